@@ -22,6 +22,7 @@ add_library(polydem
   polydem/simulation/presets.cpp
   polydem/simulation/system.cpp
   polydem/state/box.cpp
+  polydem/state/particles.cpp
 )
 add_library(polydem::polydem ALIAS polydem)
 set_target_properties(polydem PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME polydem)

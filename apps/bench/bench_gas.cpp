@@ -6,7 +6,8 @@
 // Gaussian velocities of 1 m/s per component. Variants switch one feature
 // at a time (friction, rotation, boundary) to show what each costs.
 //
-// Usage: bench_gas [N] [steps] [repeats]     (defaults 3000 2000 5)
+// Usage: bench_gas [N] [steps] [repeats] [filter]   (defaults 3000 2000 5)
+// filter: run only the baseline and the variants whose name contains it.
 // Prints one line per variant: median particle-steps/s over the repeats
 // and the ratio to the first (baseline) variant measured in the same run.
 #include "polydem/geometry/shapes.hpp"
@@ -31,20 +32,21 @@ struct Variant {
   std::string name;
   bool friction = true, rotation = true, walls = false;
   int threads = 1;
+  bool reorder = true;
 };
 
-// FNV-1a over the bytes of the final positions, angles and velocities.
+// FNV-1a over the bytes of the final positions, angles and velocities, in
+// the order of the particles' ids (slots move when the system reorders).
 std::uint64_t state_hash(const System& s) {
   std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const std::vector<double>& v) {
-    for (double x : v) {
+  const Particles& p = s.particles();
+  for (const auto* v : {&p.x, &p.y, &p.angle, &p.vx, &p.vy, &p.omega})
+    for (std::uint32_t id = 0; id < p.size(); ++id) {
+      const double x = (*v)[s.index_of(id)];
       unsigned char b[sizeof x];
       std::memcpy(b, &x, sizeof x);
       for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
     }
-  };
-  const Particles& p = s.particles();
-  for (const auto* v : {&p.x, &p.y, &p.angle, &p.vx, &p.vy, &p.omega}) mix(*v);
   return h;
 }
 
@@ -60,6 +62,7 @@ System make_gas(const Variant& v, int n, double d, double phi, double tc) {
   if (v.friction) sp.contact.friction = CundallStrack::Params{0.1 * law.k_n * 1.0, law.gamma_n / 3.0, 0.25};
   sp.rotation = v.rotation;
   sp.threads = v.threads;
+  if (!v.reorder) sp.reorder_every = 0;
   sp.dt = tc / 50.0;
   sp.skin = 0.5;
   System probe(sp);
@@ -84,6 +87,7 @@ int main(int argc, char** argv) {
     const int n = argc > 1 ? std::atoi(argv[1]) : 3000;
     const int steps = argc > 2 ? std::atoi(argv[2]) : 2000;
     const int repeats = argc > 3 ? std::atoi(argv[3]) : 5;
+    const std::string filter = argc > 4 ? argv[4] : "";
     if (n < 2 || steps < 1 || repeats < 1) {
       std::fprintf(stderr, "usage: bench_gas [N >= 2] [steps >= 1] [repeats >= 1]\n");
       return 2;
@@ -95,11 +99,13 @@ int main(int argc, char** argv) {
         {"frictionless, no rotation", false, false, false},
         {"walls instead of periodic", true, true, true},
         {"2 threads", true, true, false, 2},
+        {"no spatial reordering", true, true, false, 1, false},
     };
     std::printf("N = %d rectangles 1 x 5, phi = 0.07, t_c = 1e-3 s, dt = 2e-5 s, %d steps x %d repeats\n", n, steps,
                 repeats);
     double base = 0.0;
     for (const Variant& v : variants) {
+      if (&v != &variants.front() && v.name.find(filter) == std::string::npos) continue;
       std::vector<double> rates;
       std::size_t contacts = 0;
       std::uint64_t hash = 0;

@@ -74,4 +74,38 @@ BOOST_AUTO_TEST_CASE(rebuild_keeps_springs_of_kept_pairs) {
   }
 }
 
+BOOST_AUTO_TEST_CASE(permute_relabels_pairs_and_keeps_springs) {
+  // Random particles; a spring tagged by the pair's ids. After permuting the
+  // slots the list must hold the pairs a fresh build finds, each with its
+  // own spring, and must not need a rebuild.
+  polydem::testing::Rng rng(5);
+  const Box box = Box::periodic(30.0, 30.0);
+  const int n = 300;
+  std::vector<double> x(n), y(n), r(n, 0.8);
+  for (int k = 0; k < n; ++k) {
+    x[k] = rng.uniform(0.0, 30.0);
+    y[k] = rng.uniform(0.0, 30.0);
+  }
+  PairList list(0.4);
+  list.build(box, x, y, r);
+  BOOST_TEST_REQUIRE(list.pairs().size() > 50u);
+  auto tag = [](std::uint32_t a, std::uint32_t b) { return 1000.0 * std::min(a, b) + std::max(a, b); };
+  for (CandidatePair& p : list.pairs()) p.spring = tag(p.i, p.j);
+  std::vector<std::uint32_t> order(n);
+  for (int k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(k);
+  for (int k = n - 1; k > 0; --k) std::swap(order[k], order[rng.integer(0, k)]);
+  std::vector<double> px(n), py(n);
+  for (int k = 0; k < n; ++k) {
+    px[k] = x[order[k]];
+    py[k] = y[order[k]];
+  }
+  list.permute(order);
+  BOOST_TEST(!list.needs_rebuild(box, px, py));
+  BOOST_TEST(same(list.pairs(), brute_force_pairs(box, px, py, r, 0.4)));
+  for (const CandidatePair& p : list.pairs()) {
+    BOOST_TEST(p.i < p.j);
+    BOOST_TEST(p.spring == tag(order[p.i], order[p.j]));
+  }
+}
+
 BOOST_AUTO_TEST_SUITE_END()

@@ -366,41 +366,93 @@ BOOST_AUTO_TEST_CASE(dissipative_gas_never_trips_the_energy_guard) {
   BOOST_TEST(s.translational_energy() + s.rotational_energy() < e0);
 }
 
+namespace {
+
+// A soft, fast, frictional gas of rectangles and discs that collides a lot.
+// reorder_every = 0 keeps slots fixed; > 0 reorders every so many builds
+// (this small system is reordered only because the minimum is lowered).
+System busy_gas(int threads, int reorder_every) {
+  SystemParams sp;
+  sp.box = Box::periodic(40.0, 40.0);
+  AreaLaw::Params ap;
+  ap.gamma_n = 20.0;
+  sp.contact.normal = ap;
+  sp.contact.friction = CundallStrack::Params{40.0, 20.0 / 3.0, 0.25};
+  sp.dt = 1e-4;
+  sp.threads = threads;
+  sp.skin = 0.3;
+  sp.reorder_every = reorder_every;
+  sp.reorder_min_particles = 0;
+  sp.max_overlap_fraction = 0.5;  // deep but legitimate overlaps
+  System s(sp);
+  std::vector<std::uint32_t> shapes;
+  const auto r = s.add_shape(paper_rectangle(3.0), 0.5), d = s.add_shape(Disc(0.7), 0.5);
+  for (int k = 0; k < 150; ++k) shapes.push_back(k % 3 ? r : d);
+  GasParams gp;
+  gp.seed = 11;
+  gp.velocity_sigma = 2.0;
+  gp.angular_velocity_sigma = 1.0;
+  add_random_gas(s, shapes, gp);
+  return s;
+}
+
+// Positions, angles and velocities in the order of the particles' ids.
+std::vector<double> state_by_id(const System& s) {
+  std::vector<double> out;
+  const Particles& p = s.particles();
+  for (const auto* v : {&p.x, &p.y, &p.angle, &p.vx, &p.vy, &p.omega})
+    for (std::uint32_t id = 0; id < p.size(); ++id) out.push_back((*v)[s.index_of(id)]);
+  return out;
+}
+
+}  // namespace
+
 BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
   auto final_state = [](int threads) {
-    SystemParams sp;
-    sp.box = Box::periodic(40.0, 40.0);
-    AreaLaw::Params ap;
-    ap.gamma_n = 20.0;
-    sp.contact.normal = ap;
-    sp.contact.friction = CundallStrack::Params{40.0, 20.0 / 3.0, 0.25};
-    sp.dt = 1e-4;
-    sp.threads = threads;
-    sp.skin = 0.3;
-    sp.max_overlap_fraction = 0.5;  // a soft, fast gas: deep but legitimate overlaps
-    System s(sp);
-    std::vector<std::uint32_t> shapes;
-    const auto r = s.add_shape(paper_rectangle(3.0), 0.5), d = s.add_shape(Disc(0.7), 0.5);
-    for (int k = 0; k < 150; ++k) shapes.push_back(k % 3 ? r : d);
-    GasParams gp;
-    gp.seed = 11;
-    gp.velocity_sigma = 2.0;
-    gp.angular_velocity_sigma = 1.0;
-    add_random_gas(s, shapes, gp);
-    std::size_t contacts = 0;
+    System s = busy_gas(threads, 3);
+    std::size_t contacts = 0, sliding = 0;
     for (int k = 0; k < 3000; ++k) {
       s.step();
       contacts += s.contact_stats().contacts;
+      sliding += s.contact_stats().sliding;
     }
     BOOST_TEST(contacts > 1000u);
-    std::vector<double> out;
-    const Particles& p = s.particles();
-    for (const auto* v : {&p.x, &p.y, &p.angle, &p.vx, &p.vy, &p.omega}) out.insert(out.end(), v->begin(), v->end());
-    return out;
+    BOOST_TEST(sliding > 10u);
+    return state_by_id(s);
   };
   const auto one = final_state(1), two = final_state(2), three = final_state(3);
   BOOST_TEST(one == two);  // exact equality of every double
   BOOST_TEST(one == three);
+}
+
+BOOST_AUTO_TEST_CASE(reordering_changes_slots_not_physics) {
+  // Reordering changes the order of the force sums, so the runs agree to
+  // round-off (amplified by the collisions), not bit for bit. A spring lost
+  // or misassigned at a reorder would show as a difference of order
+  // k_t xi dt / m, far above that.
+  System fixed = busy_gas(1, 0), moving = busy_gas(1, 1);
+  std::size_t contacts = 0;
+  bool slots_moved = false;
+  double worst = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    fixed.step();
+    moving.step();
+    contacts += moving.contact_stats().contacts;
+    for (std::uint32_t id = 0; id < 150; ++id) slots_moved |= moving.index_of(id) != id;
+    if (k % 100 == 99) {
+      const auto a = state_by_id(fixed), b = state_by_id(moving);
+      for (std::size_t m = 0; m < a.size(); ++m) worst = std::max(worst, std::abs(a[m] - b[m]));
+    }
+  }
+  BOOST_TEST(slots_moved);
+  BOOST_TEST(contacts > 1000u);
+  BOOST_TEST(worst < 1e-9);
+  BOOST_TEST_MESSAGE("largest difference by id: " << worst);
+  // Every id has exactly one slot, and the slot holds that id.
+  for (std::uint32_t id = 0; id < 150; ++id) BOOST_TEST(moving.particles().id[moving.index_of(id)] == id);
+  BOOST_CHECK_THROW(moving.index_of(150), InvalidArgument);
+  const double e = fixed.translational_energy() + fixed.rotational_energy();
+  BOOST_TEST(std::abs(moving.translational_energy() + moving.rotational_energy() - e) < 1e-9 * e);
 }
 
 BOOST_AUTO_TEST_CASE(bad_arguments_are_refused) {

@@ -2,6 +2,8 @@
 
 #include "polydem/core/error.hpp"
 
+#include <algorithm>
+
 namespace polydem {
 
 const char* to_string(IntegratorKind k) {
@@ -24,39 +26,76 @@ std::unique_ptr<Integrator> make_integrator(IntegratorKind kind) {
 
 namespace {
 
-// Gear's predictor for one coordinate of n particles: q (position), v
-// (velocity), r2..r5 (scaled derivatives). Raw restrict pointers let the
-// compiler vectorise (the arrays never alias). The loops are orphaned
-// OpenMP work-sharing loops: called inside System::step's parallel region
-// they are split among its threads, called outside they run serially.
+// Gear's kernels for one coordinate of n particles: q (position), v
+// (velocity), r2..r5 (scaled derivatives), in blocks of kBlock particles.
+// Raw restrict pointers let the compiler vectorise (the arrays never
+// alias). The block loops are orphaned OpenMP work-sharing loops: called
+// inside System::step's parallel region they are split among its threads,
+// called outside they run serially.
+//
+// Quiet blocks: a block whose r2..r5 are all exactly zero (free flight, which
+// the corrector reaches exactly some tens of steps after a contact ends) is
+// predicted by q += v dt alone and, when none of its forces is non-zero,
+// needs no correction at all. That is the full scheme evaluated with zeros,
+// so the result is bit-identical; it only skips reading and writing the
+// history arrays, which dominate the memory traffic of a dilute gas.
+constexpr std::size_t kBlock = 8;
+
+bool block_is_zero(std::size_t i0, std::size_t i1, const double* r2, const double* r3, const double* r4,
+                   const double* r5) {
+  bool zero = true;
+  for (std::size_t i = i0; i < i1; ++i) zero &= (r2[i] == 0.0) & (r3[i] == 0.0) & (r4[i] == 0.0) & (r5[i] == 0.0);
+  return zero;
+}
+
 void gear_predict(std::size_t n, double* __restrict q, double* __restrict v, double* __restrict r2,
-                  double* __restrict r3, double* __restrict r4, double* __restrict r5, double dt) {
+                  double* __restrict r3, double* __restrict r4, double* __restrict r5,
+                  const std::uint8_t* __restrict quiet, double dt) {
   const double inv_dt = 1.0 / dt;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
 #pragma omp for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    q[i] += v[i] * dt + r2[i] + r3[i] + r4[i] + r5[i];
-    v[i] += (2.0 * r2[i] + 3.0 * r3[i] + 4.0 * r4[i] + 5.0 * r5[i]) * inv_dt;
-    r2[i] += 3.0 * r3[i] + 6.0 * r4[i] + 10.0 * r5[i];
-    r3[i] += 4.0 * r4[i] + 10.0 * r5[i];
-    r4[i] += 5.0 * r5[i];
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
+    if (quiet[b]) {
+      for (std::size_t i = i0; i < i1; ++i) q[i] += v[i] * dt;
+      continue;
+    }
+    for (std::size_t i = i0; i < i1; ++i) {
+      q[i] += v[i] * dt + r2[i] + r3[i] + r4[i] + r5[i];
+      v[i] += (2.0 * r2[i] + 3.0 * r3[i] + 4.0 * r4[i] + 5.0 * r5[i]) * inv_dt;
+      r2[i] += 3.0 * r3[i] + 6.0 * r4[i] + 10.0 * r5[i];
+      r3[i] += 4.0 * r4[i] + 10.0 * r5[i];
+      r4[i] += 5.0 * r5[i];
+    }
   }
 }
 
 // Gear's corrector for one coordinate, from force f and inverse mass w.
 void gear_correct(std::size_t n, double* __restrict q, double* __restrict v, double* __restrict r2,
                   double* __restrict r3, double* __restrict r4, double* __restrict r5,
-                  const double* __restrict f, const double* __restrict w, double dt) {
+                  const double* __restrict f, const double* __restrict w, std::uint8_t* __restrict quiet,
+                  double dt) {
   const auto& c = GearPC5::kCorrector;
   const double inv_dt = 1.0 / dt, h2 = 0.5 * dt * dt;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
 #pragma omp for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double delta = h2 * (f[i] * w[i]) - r2[i];
-    q[i] += c[0] * delta;
-    v[i] += c[1] * delta * inv_dt;
-    r2[i] += c[2] * delta;
-    r3[i] += c[3] * delta;
-    r4[i] += c[4] * delta;
-    r5[i] += c[5] * delta;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
+    if (quiet[b]) {
+      bool free = true;
+      for (std::size_t i = i0; i < i1; ++i) free &= f[i] == 0.0;
+      if (free) continue;  // delta = 0 for every particle: nothing changes
+    }
+    for (std::size_t i = i0; i < i1; ++i) {
+      const double delta = h2 * (f[i] * w[i]) - r2[i];
+      q[i] += c[0] * delta;
+      v[i] += c[1] * delta * inv_dt;
+      r2[i] += c[2] * delta;
+      r3[i] += c[3] * delta;
+      r4[i] += c[4] * delta;
+      r5[i] += c[5] * delta;
+    }
+    quiet[b] = block_is_zero(i0, i1, r2, r3, r4, r5);
   }
 }
 
@@ -65,7 +104,40 @@ void gear_correct(std::size_t n, double* __restrict q, double* __restrict v, dou
 void GearPC5::reset(const Particles& p) {
   for (auto& coord : d_)
     for (auto& deriv : coord) deriv.assign(p.size(), 0.0);
+  for (auto& q : quiet_) q.assign((p.size() + kBlock - 1) / kBlock, 1);
   dt_ = 0.0;
+}
+
+void GearPC5::refresh_quiet() {
+  const std::size_t n = d_[0][0].size();
+  for (std::size_t c = 0; c < 3; ++c) {
+    quiet_[c].resize((n + kBlock - 1) / kBlock);
+    const auto& r = d_[c];
+    for (std::size_t b = 0; b < quiet_[c].size(); ++b)
+      quiet_[c][b] = block_is_zero(b * kBlock, std::min(n, (b + 1) * kBlock), r[0].data(), r[1].data(), r[2].data(),
+                                   r[3].data());
+  }
+}
+
+double GearPC5::quiet_fraction() const {
+  std::size_t q = 0, all = 0;
+  for (const auto& c : quiet_) {
+    for (std::uint8_t b : c) q += b;
+    all += c.size();
+  }
+  return all ? static_cast<double>(q) / static_cast<double>(all) : 1.0;
+}
+
+void GearPC5::permute(std::span<const std::uint32_t> order) {
+  std::vector<double> scratch;
+  for (auto& coord : d_)
+    for (auto& deriv : coord) {
+      if (deriv.size() != order.size()) continue;  // not started yet: reset() will size it
+      scratch.resize(deriv.size());
+      for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = deriv[order[k]];
+      deriv.swap(scratch);
+    }
+  refresh_quiet();
 }
 
 void GearPC5::set_derivatives(const Particles& p, std::size_t i, int coordinate, double dt,
@@ -81,6 +153,9 @@ void GearPC5::set_derivatives(const Particles& p, std::size_t i, int coordinate,
     fact *= (k + 2);
     d_[static_cast<std::size_t>(coordinate)][static_cast<std::size_t>(k)][i] = d[static_cast<std::size_t>(k)] * scale / fact;
   }
+  bool zero = true;
+  for (double v : d) zero &= v == 0.0;
+  if (!zero) quiet_[static_cast<std::size_t>(coordinate)][i / kBlock] = 0;  // refreshed by the next correction
 }
 
 void GearPC5::predict(Particles& p, double dt, bool rotation) {
@@ -99,11 +174,11 @@ void GearPC5::predict(Particles& p, double dt, bool rotation) {
   const std::size_t n = p.size();
   auto& X = d_[0];
   auto& Y = d_[1];
-  gear_predict(n, p.x.data(), p.vx.data(), X[0].data(), X[1].data(), X[2].data(), X[3].data(), dt);
-  gear_predict(n, p.y.data(), p.vy.data(), Y[0].data(), Y[1].data(), Y[2].data(), Y[3].data(), dt);
+  gear_predict(n, p.x.data(), p.vx.data(), X[0].data(), X[1].data(), X[2].data(), X[3].data(), quiet_[0].data(), dt);
+  gear_predict(n, p.y.data(), p.vy.data(), Y[0].data(), Y[1].data(), Y[2].data(), Y[3].data(), quiet_[1].data(), dt);
   if (rotation) {
     auto& T = d_[2];
-    gear_predict(n, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(), dt);
+    gear_predict(n, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(), quiet_[2].data(), dt);
   }
 }
 
@@ -112,13 +187,13 @@ void GearPC5::correct(Particles& p, double dt, bool rotation) {
   auto& X = d_[0];
   auto& Y = d_[1];
   gear_correct(n, p.x.data(), p.vx.data(), X[0].data(), X[1].data(), X[2].data(), X[3].data(), p.fx.data(),
-               p.inv_mass.data(), dt);
+               p.inv_mass.data(), quiet_[0].data(), dt);
   gear_correct(n, p.y.data(), p.vy.data(), Y[0].data(), Y[1].data(), Y[2].data(), Y[3].data(), p.fy.data(),
-               p.inv_mass.data(), dt);
+               p.inv_mass.data(), quiet_[1].data(), dt);
   if (rotation) {
     auto& T = d_[2];
     gear_correct(n, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(),
-                 p.torque.data(), p.inv_inertia.data(), dt);
+                 p.torque.data(), p.inv_inertia.data(), quiet_[2].data(), dt);
   }
 }
 

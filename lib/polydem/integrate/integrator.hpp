@@ -14,6 +14,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 namespace polydem {
@@ -36,6 +37,9 @@ class Integrator {
   /// Called when particles are added or velocities are set from outside:
   /// forgets any derivative history.
   virtual void reset(const Particles& p) = 0;
+  /// Follows Particles::permute (called between steps): per-particle history
+  /// moves with its particle.
+  virtual void permute(std::span<const std::uint32_t> /*order*/) {}
   /// Order of accuracy in dt of the trajectory.
   virtual int order() const = 0;
 };
@@ -59,6 +63,7 @@ class GearPC5 final : public Integrator {
   void predict(Particles& p, double dt, bool rotation) override;
   void correct(Particles& p, double dt, bool rotation) override;
   void reset(const Particles& p) override;
+  void permute(std::span<const std::uint32_t> order) override;
   int order() const override { return 5; }
 
   /// Sets the scaled derivatives of one coordinate (0: x, 1: y, 2: angle) of
@@ -69,9 +74,15 @@ class GearPC5 final : public Integrator {
   void set_derivatives(const Particles& p, std::size_t i, int coordinate, double dt,
                        const std::array<double, 4>& derivatives);
 
+  /// Fraction of particle blocks (x, y and angle counted apart) whose
+  /// history is exactly zero, which the kernels skip (see integrator.cpp).
+  double quiet_fraction() const;
+
  private:
+  void refresh_quiet();
   // Scaled derivatives 2..5 of x, y and angle: d_[coordinate][k - 2][particle].
   std::array<std::array<std::vector<double>, 4>, 3> d_;
+  std::array<std::vector<std::uint8_t>, 3> quiet_;  // per coordinate and block of 8: history all zero
   double dt_ = 0.0;  // dt the scaled values refer to
 };
 

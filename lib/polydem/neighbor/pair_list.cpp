@@ -138,6 +138,28 @@ bool PairList::needs_rebuild(const Box& box, std::span<const double> x,
   return worst > limit;
 }
 
+void PairList::permute(std::span<const std::uint32_t> order) {
+  std::vector<std::uint32_t> slot(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) slot[order[k]] = static_cast<std::uint32_t>(k);
+  for (CandidatePair& p : pairs_) {
+    require(p.i < slot.size() && p.j < slot.size(), "PairList::permute", "order is shorter than the listed particles");
+    const std::uint32_t a = slot[p.i], b = slot[p.j];
+    // Swapping i and j reverses the tangent and the relative velocity
+    // together, so the spring's scalar value stays as it is.
+    p.i = std::min(a, b);
+    p.j = std::max(a, b);
+  }
+  std::sort(pairs_.begin(), pairs_.end(), key_less);
+  if (x0_.size() == order.size()) {
+    std::vector<double> s(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) s[k] = x0_[order[k]];
+    x0_.swap(s);
+    s.resize(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) s[k] = y0_[order[k]];
+    y0_.swap(s);
+  }
+}
+
 void PairList::build(const Box& box, std::span<const double> x, std::span<const double> y,
                      std::span<const double> radius) {
   cell_list_pairs(box, x, y, radius, skin_, scratch_);

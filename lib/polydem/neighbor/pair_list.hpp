@@ -39,6 +39,10 @@ class PairList {
   void build(const Box& box, std::span<const double> x, std::span<const double> y,
              std::span<const double> radius);
 
+  /// Follows Particles::permute: new slot k holds old slot order[k]. The
+  /// list stays valid (same pairs, relabelled and re-sorted, springs kept).
+  void permute(std::span<const std::uint32_t> order);
+
   std::vector<CandidatePair>& pairs() { return pairs_; }
   const std::vector<CandidatePair>& pairs() const { return pairs_; }
   double skin() const { return skin_; }

@@ -20,6 +20,7 @@ System::System(const SystemParams& params)
   require(std::isfinite(params.dt) && params.dt > 0.0, "SystemParams",
           "dt = " + format_number(params.dt) + " s must be finite and > 0");
   require(params.guard_interval >= 0, "SystemParams", "guard_interval must be >= 0 steps");
+  require(params.reorder_every >= 0, "SystemParams", "reorder_every must be >= 0 list builds (0: never)");
   require(std::isfinite(params.energy_tolerance) && params.energy_tolerance >= 0.0, "SystemParams",
           "energy_tolerance must be finite and >= 0");
   require(std::isfinite(params.peak_speed) && params.peak_speed > 0.0, "SystemParams",
@@ -67,6 +68,7 @@ std::size_t System::add_particle(std::uint32_t shape, const Pose& pose, const Ve
           "System::add_particle", "position, angle and velocities must be finite");
   p_.push_back(shape, shape_mass_[shape], shape_inertia_[shape], pose.position.x(), pose.position.y(),
                pose.angle, v.x(), v.y(), omega);
+  slot_of_.push_back(static_cast<std::uint32_t>(p_.size() - 1));
   radius_.push_back(shapes_[shape].bounding_radius());
   size_.push_back(std::sqrt(shapes_[shape].area()));
   if (params_.box.is_periodic()) {
@@ -75,6 +77,64 @@ std::size_t System::add_particle(std::uint32_t shape, const Pose& pose, const Ve
   }
   prepared_ = false;
   return p_.size() - 1;
+}
+
+std::size_t System::index_of(std::uint32_t id) const {
+  require(id < slot_of_.size(), "System::index_of",
+          "id " + std::to_string(id) + " is not a particle (" + std::to_string(slot_of_.size()) + " particles)");
+  return slot_of_[id];
+}
+
+bool System::reorder_due() const {
+  return params_.reorder_every > 0 && p_.size() >= params_.reorder_min_particles &&
+         pairs_.builds() >= next_reorder_build_;
+}
+
+void System::reorder() {
+  const std::size_t n = p_.size();
+  next_reorder_build_ = pairs_.builds() + static_cast<std::uint64_t>(params_.reorder_every);
+  if (n < 2) return;
+  // Cells of the neighbour search's size, in rows; slots follow the cells,
+  // and within a cell keep their previous order (a stable counting sort), so
+  // the order depends on the state only.
+  double rmax = 0.0;
+  for (double r : radius_) rmax = std::max(rmax, r);
+  const double cell = 2.0 * rmax + pairs_.skin();
+  double x0 = p_.x[0], x1 = x0, y0 = p_.y[0], y1 = y0;
+  for (std::size_t k = 1; k < n; ++k) {
+    x0 = std::min(x0, p_.x[k]); x1 = std::max(x1, p_.x[k]);
+    y0 = std::min(y0, p_.y[k]); y1 = std::max(y1, p_.y[k]);
+  }
+  auto cells_along = [&](double len) { return static_cast<std::size_t>(std::clamp(std::floor(len / cell), 1.0, 65536.0)); };
+  const std::size_t nx = cells_along(x1 - x0), ny = cells_along(y1 - y0);
+  const double cx = static_cast<double>(nx) / std::max(x1 - x0, 1e-300), cy = static_cast<double>(ny) / std::max(y1 - y0, 1e-300);
+  std::vector<std::size_t> key(n), start(nx * ny + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto ix = std::min(nx - 1, static_cast<std::size_t>(std::max(0.0, (p_.x[k] - x0) * cx)));
+    const auto iy = std::min(ny - 1, static_cast<std::size_t>(std::max(0.0, (p_.y[k] - y0) * cy)));
+    // Rows run alternately left and right (a boustrophedon), so that the
+    // end of one row is next to the start of the next.
+    key[k] = iy * nx + (iy % 2 == 0 ? ix : nx - 1 - ix);
+    ++start[key[k] + 1];
+  }
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[start[key[k]]++] = static_cast<std::uint32_t>(k);
+
+  p_.permute(order);
+  integrator_->permute(order);
+  pairs_.permute(order);
+  auto apply = [&](auto& v) {
+    if (v.size() != n) return;
+    auto s = v;
+    for (std::size_t k = 0; k < n; ++k) s[k] = v[order[k]];
+    v.swap(s);
+  };
+  apply(radius_);
+  apply(size_);
+  apply(wall_spring_);
+  xf_stamp_.assign(n, 0);  // stale: recomputed on first use
+  for (std::size_t k = 0; k < n; ++k) slot_of_[p_.id[k]] = static_cast<std::uint32_t>(k);
 }
 
 void System::set_velocity(std::size_t i, const Vec2& v, double omega) {
@@ -142,6 +202,7 @@ void System::prepare() {
     throw InvalidArgument(m.str());
   }
   integrator_->reset(p_);
+  if (reorder_due()) reorder();
   xf_.resize(p_.size());
   xf_stamp_.assign(p_.size(), 0);
   // Forces at the starting positions: Verlet's first kick and Gear's second
@@ -351,10 +412,10 @@ void System::check_finite() const {
         std::isfinite(p_.vy[i]) && std::isfinite(p_.angle[i]) && std::isfinite(p_.omega[i]))
       continue;
     std::ostringstream m;
-    m << "particle " << i << " has a non-finite position or velocity at t = " << time_ << " s (step " << steps_
+    m << "particle id " << p_.id[i] << " has a non-finite position or velocity at t = " << time_ << " s (step " << steps_
       << "); its contacts:";
     for (const CandidatePair& c : pairs_.pairs())
-      if (c.in_contact && (c.i == i || c.j == i)) m << ' ' << (c.i == i ? c.j : c.i);
+      if (c.in_contact && (c.i == i || c.j == i)) m << ' ' << p_.id[c.i == i ? c.j : c.i];
     const StepAdvice a = step_advice();
     m << ". Likely cause: dt = " << params_.dt << " s is too large for the stiffest contact (limit " << a.limit_dt
       << " s) or an overlap grew deep enough to turn the force law unstable";
@@ -381,6 +442,7 @@ void System::check_energy() {
 
 void System::step() {
   if (!prepared_) prepare();
+  else if (reorder_due()) reorder();
   // Stages 1-5 run in one OpenMP parallel region (with threads > 1) whose
   // work-sharing loops split the particles and the pairs; the guards, which
   // may throw, run after it.
@@ -396,7 +458,7 @@ void System::step() {
   check_finite();
   if (params_.max_overlap_fraction > 0.0 && stats_.max_depth_ratio > params_.max_overlap_fraction) {
     std::ostringstream m;
-    m << "the overlap of particles " << stats_.deepest_i << " and " << stats_.deepest_j << " reached "
+    m << "the overlap of particles (ids) " << p_.id[stats_.deepest_i] << " and " << p_.id[stats_.deepest_j] << " reached "
       << 100.0 * stats_.max_depth_ratio << "% of the smaller one's size at t = " << time_ << " s (limit "
       << 100.0 * params_.max_overlap_fraction
       << "%). Likely cause: an impact too fast for k_n (or k_n too soft for the speeds); raise k_n or "

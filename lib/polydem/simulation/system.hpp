@@ -48,6 +48,14 @@ struct SystemParams {
   /// smaller body's size (square root of its area): beyond it the contact
   /// geometry no longer describes a small deformation (0: never).
   double max_overlap_fraction = 0.2;
+  /// Spatial sorting for cache locality: every `reorder_every` Verlet-list
+  /// builds (and at the start) the particles' slots are put in cell order,
+  /// so that neighbours in space are neighbours in memory (0: never).
+  /// Systems of fewer than `reorder_min_particles` fit in cache and are
+  /// never reordered. Reordering changes slots, not physics: follow a
+  /// particle by Particles::id (System::index_of).
+  int reorder_every = 16;
+  std::size_t reorder_min_particles = 1024;
 };
 
 /// What the last force pass saw.
@@ -93,6 +101,11 @@ class System {
   void set_dt(double dt);
 
   const Particles& particles() const { return p_; }
+  /// The slot of the particle add_particle labelled `id` (slots change when
+  /// the system reorders itself; see SystemParams::reorder_every).
+  std::size_t index_of(std::uint32_t id) const;
+  /// Reorders the slots in cell order now (step() does it on its own).
+  void reorder();
   /// Sets a particle's velocity from outside (forgets integrator history).
   void set_velocity(std::size_t i, const Vec2& v, double omega);
   const Shape& shape(std::uint32_t k) const { return shapes_[k]; }
@@ -120,6 +133,7 @@ class System {
  private:
   void prepare();
   void step_stages();
+  bool reorder_due() const;
   template <class Normal, class Tangential>
   void force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp);
   template <class Normal, class Tangential>
@@ -149,6 +163,8 @@ class System {
   ContactStats stats_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
+  std::uint64_t next_reorder_build_ = 0;  // list build count at which the next reorder is due
+  std::vector<std::uint32_t> slot_of_;    // id -> slot
   bool prepared_ = false;
   double guard_energy_ = -1.0;      // energy + elastic bound at the last check
   double guard_time_ = 0.0;

@@ -6,9 +6,14 @@
 // and the areal density. `shape` indexes the system's shape table, which many
 // particles share. In a periodic box image_x/y count the wraps, so that the
 // unwrapped position is x + image_x * Lx.
+//
+// A particle's index is its storage slot. The System may reorder the slots
+// (spatial sorting, for cache locality); `id` is the particle's permanent
+// label: the index add_particle returned when it was added.
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace polydem {
@@ -20,6 +25,7 @@ struct Particles {
   std::vector<double> mass, inertia, inv_mass, inv_inertia;
   std::vector<std::uint32_t> shape;
   std::vector<std::int32_t> image_x, image_y;
+  std::vector<std::uint32_t> id;
 
   std::size_t size() const { return x.size(); }
 
@@ -41,7 +47,12 @@ struct Particles {
     shape.push_back(shape_index);
     image_x.push_back(0);
     image_y.push_back(0);
+    id.push_back(static_cast<std::uint32_t>(id.size()));
   }
+
+  /// Reorders the slots: new slot k holds what old slot order[k] held.
+  /// `order` must be a permutation of 0..size()-1.
+  void permute(std::span<const std::uint32_t> order);
 };
 
 }  // namespace polydem
