@@ -17,6 +17,11 @@ add_library(polydem
   polydem/integrate/integrator.cpp
   polydem/integrate/time_step.cpp
   polydem/neighbor/pair_list.cpp
+  polydem/observe/clusters.cpp
+  polydem/observe/contacts.cpp
+  polydem/observe/fields.cpp
+  polydem/observe/speeds.cpp
+  polydem/observe/structure.cpp
   polydem/simulation/impact.cpp
   polydem/simulation/initial_state.cpp
   polydem/simulation/presets.cpp

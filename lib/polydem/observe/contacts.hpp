@@ -1,0 +1,32 @@
+// Contacts at the current positions, for the observables (paper section 3).
+//
+// The paper connects two particles when their overlap area exceeds 1e-6
+// (read as m^2, with lengths in m; kPaperClusterAreaThreshold). These
+// functions run a fresh neighbour search and the exact narrow phase, at
+// sample times only: a scene that asks for no cluster observable never
+// pays for them.
+#pragma once
+
+#include "polydem/core/tolerances.hpp"
+#include "polydem/core/types.hpp"
+#include "polydem/simulation/system.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace polydem {
+
+struct Contact {
+  std::uint32_t i = 0, j = 0;    ///< slots, i < j
+  double area = 0.0;             ///< overlap area [m^2]
+  Vec2 separation = Vec2::Zero();  ///< centroid of j's nearest image minus centroid of i [m]
+};
+
+/// Every pair whose overlap area exceeds min_area [m^2] (> 0), sorted by (i, j).
+std::vector<Contact> find_contacts(const System& system, double min_area = kPaperClusterAreaThreshold);
+
+/// The orientation of a particle's long axis in the world [rad]: its angle
+/// plus its shape's principal-axis angle (0 for discs).
+double long_axis_angle(const System& system, std::size_t slot);
+
+}  // namespace polydem
