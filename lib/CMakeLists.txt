@@ -22,6 +22,7 @@ add_library(polydem
   polydem/observe/fields.cpp
   polydem/observe/speeds.cpp
   polydem/observe/structure.cpp
+  polydem/scene/scene.cpp
   polydem/simulation/impact.cpp
   polydem/simulation/initial_state.cpp
   polydem/simulation/presets.cpp
@@ -38,7 +39,19 @@ target_include_directories(polydem PUBLIC
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 target_link_libraries(polydem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE $<BUILD_INTERFACE:polydem_warnings>)
 
-install(TARGETS polydem EXPORT polydemTargets
+# polydem::scene: scene files (TOML through toml11, header-only, used in the
+# .cpp only, so consumers of the installed library need no toml11).
+find_path(TOML11_INCLUDE_DIR toml.hpp PATH_SUFFIXES toml11)
+if(NOT TOML11_INCLUDE_DIR)
+  message(FATAL_ERROR "toml11 not found: install the Debian package libtoml11-dev")
+endif()
+add_library(polydem_scene polydem/scene/scene_file.cpp)
+add_library(polydem::scene ALIAS polydem_scene)
+set_target_properties(polydem_scene PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME scene)
+target_include_directories(polydem_scene SYSTEM PRIVATE ${TOML11_INCLUDE_DIR})
+target_link_libraries(polydem_scene PUBLIC polydem PRIVATE $<BUILD_INTERFACE:polydem_warnings>)
+
+install(TARGETS polydem polydem_scene EXPORT polydemTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY polydem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")

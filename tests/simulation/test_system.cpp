@@ -10,6 +10,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 using namespace polydem;
@@ -453,6 +454,56 @@ BOOST_AUTO_TEST_CASE(reordering_changes_slots_not_physics) {
   BOOST_CHECK_THROW(moving.index_of(150), InvalidArgument);
   const double e = fixed.translational_energy() + fixed.rotational_energy();
   BOOST_TEST(std::abs(moving.translational_energy() + moving.rotational_energy() - e) < 1e-9 * e);
+}
+
+BOOST_AUTO_TEST_CASE(a_restored_state_continues_bit_identically) {
+  for (const int threads : {1, 2}) {
+    System a = busy_gas(threads, 3);
+    a.run(1500);
+    std::stringstream saved;
+    a.save_state(saved);
+    a.run(1500);
+    System b = busy_gas(threads, 3);  // same scene, fresh start
+    b.load_state(saved);
+    BOOST_TEST(b.time() == 1500 * 1e-4, boost::test_tools::tolerance(1e-12));
+    b.run(1500);
+    BOOST_TEST(state_by_id(a) == state_by_id(b));  // every bit
+    BOOST_TEST(a.collisions() == b.collisions());
+    BOOST_TEST(a.collisions() > 20u);
+  }
+  // Data that does not fit is refused with a reason, never half-applied silently.
+  System a = busy_gas(1, 3);
+  a.run(10);
+  std::stringstream saved;
+  a.save_state(saved);
+  const std::string bytes = saved.str();
+  SystemParams sp;
+  sp.box = Box::periodic(40.0, 40.0);
+  System other(sp);
+  other.add_particle(other.add_shape(Disc(1.0), 1.0), Pose(1, 1, 0));
+  std::stringstream s1(bytes);
+  BOOST_CHECK_THROW(other.load_state(s1), InvalidArgument);
+  System c = busy_gas(1, 3);
+  std::stringstream truncated(bytes.substr(0, bytes.size() / 2));
+  BOOST_CHECK_THROW(c.load_state(truncated), InvalidArgument);
+  std::stringstream garbage(std::string(bytes.size(), 'x'));
+  BOOST_CHECK_THROW(c.load_state(garbage), InvalidArgument);
+}
+
+BOOST_AUTO_TEST_CASE(collisions_are_counted_once_per_contact) {
+  SystemParams sp;
+  LinearDepthLaw::Params lp;
+  lp.k_n = 1e4;
+  lp.gamma_n = 5.0;
+  sp.contact.normal = lp;
+  sp.dt = 1e-4;
+  System s(sp);
+  const auto d = s.add_shape(Disc(0.5), 1.0);
+  s.add_particle(d, Pose(0, 0, 0), Vec2(1, 0));
+  s.add_particle(d, Pose(1.5, 0, 0), Vec2(-1, 0));
+  s.add_particle(d, Pose(0, 5, 0), Vec2(0, 0));
+  s.run(20000);
+  BOOST_TEST(s.collisions() == 1u);
 }
 
 BOOST_AUTO_TEST_CASE(bad_arguments_are_refused) {

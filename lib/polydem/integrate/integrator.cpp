@@ -1,5 +1,6 @@
 #include "polydem/integrate/integrator.hpp"
 
+#include "polydem/core/binary_io.hpp"
 #include "polydem/core/error.hpp"
 
 #include <algorithm>
@@ -138,6 +139,22 @@ void GearPC5::permute(std::span<const std::uint32_t> order) {
       deriv.swap(scratch);
     }
   refresh_quiet();
+}
+
+void GearPC5::save(std::ostream& out) const {
+  binary::put(out, dt_);
+  for (const auto& coord : d_)
+    for (const auto& deriv : coord) binary::put(out, deriv);
+}
+
+void GearPC5::load(std::istream& in, std::size_t particles) {
+  binary::get(in, dt_);
+  for (auto& coord : d_)
+    for (auto& deriv : coord) {
+      binary::get(in, deriv, particles);
+      if (deriv.size() != particles && !deriv.empty()) throw InvalidArgument("checkpoint: Gear history of the wrong length");
+    }
+  if (d_[0][0].size() == particles) refresh_quiet();
 }
 
 void GearPC5::set_derivatives(const Particles& p, std::size_t i, int coordinate, double dt,

@@ -12,6 +12,7 @@
 #include "polydem/state/particles.hpp"
 
 #include <array>
+#include <iosfwd>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -40,6 +41,10 @@ class Integrator {
   /// Follows Particles::permute (called between steps): per-particle history
   /// moves with its particle.
   virtual void permute(std::span<const std::uint32_t> /*order*/) {}
+  /// History that lives between steps, for checkpoints (none by default:
+  /// Verlet's half-step velocities and Euler live within one step).
+  virtual void save(std::ostream&) const {}
+  virtual void load(std::istream&, std::size_t /*particles*/) {}
   /// Order of accuracy in dt of the trajectory.
   virtual int order() const = 0;
 };
@@ -64,6 +69,8 @@ class GearPC5 final : public Integrator {
   void correct(Particles& p, double dt, bool rotation) override;
   void reset(const Particles& p) override;
   void permute(std::span<const std::uint32_t> order) override;
+  void save(std::ostream& out) const override;
+  void load(std::istream& in, std::size_t particles) override;
   int order() const override { return 5; }
 
   /// Sets the scaled derivatives of one coordinate (0: x, 1: y, 2: angle) of

@@ -1,5 +1,6 @@
 #include "polydem/neighbor/pair_list.hpp"
 
+#include "polydem/core/binary_io.hpp"
 #include "polydem/core/error.hpp"
 
 #include <algorithm>
@@ -158,6 +159,48 @@ void PairList::permute(std::span<const std::uint32_t> order) {
     for (std::size_t k = 0; k < order.size(); ++k) s[k] = y0_[order[k]];
     y0_.swap(s);
   }
+}
+
+void PairList::save(std::ostream& out) const {
+  binary::put(out, skin_);
+  binary::put(out, builds_);
+  // Field by field: the struct's padding bytes would make the file's bytes
+  // depend on memory contents.
+  std::vector<std::uint32_t> ij;
+  std::vector<double> spring;
+  std::vector<std::uint8_t> touching;
+  for (const CandidatePair& p : pairs_) {
+    ij.push_back(p.i);
+    ij.push_back(p.j);
+    spring.push_back(p.spring);
+    touching.push_back(p.in_contact);
+  }
+  binary::put(out, ij);
+  binary::put(out, spring);
+  binary::put(out, touching);
+  binary::put(out, x0_);
+  binary::put(out, y0_);
+}
+
+void PairList::load(std::istream& in, std::size_t particles) {
+  double skin = 0.0;
+  binary::get(in, skin);
+  if (skin != skin_) throw InvalidArgument("checkpoint: written with another skin");
+  binary::get(in, builds_);
+  std::vector<std::uint32_t> ij;
+  std::vector<double> spring;
+  std::vector<std::uint8_t> touching;
+  binary::get(in, ij, std::uint64_t{1} << 40);
+  binary::get(in, spring, std::uint64_t{1} << 40);
+  binary::get(in, touching, std::uint64_t{1} << 40);
+  if (ij.size() != 2 * spring.size() || touching.size() != spring.size())
+    throw InvalidArgument("checkpoint: corrupted pair list");
+  pairs_.resize(spring.size());
+  for (std::size_t k = 0; k < spring.size(); ++k) pairs_[k] = {ij[2 * k], ij[2 * k + 1], spring[k], touching[k] != 0};
+  binary::get(in, x0_, particles);
+  binary::get(in, y0_, particles);
+  for (const CandidatePair& p : pairs_)
+    if (p.i >= p.j || p.j >= particles) throw InvalidArgument("checkpoint: corrupted pair list");
 }
 
 void PairList::build(const Box& box, std::span<const double> x, std::span<const double> y,

@@ -15,6 +15,7 @@
 #include "polydem/state/box.hpp"
 
 #include <cstdint>
+#include <iosfwd>
 #include <span>
 #include <vector>
 
@@ -42,6 +43,10 @@ class PairList {
   /// Follows Particles::permute: new slot k holds old slot order[k]. The
   /// list stays valid (same pairs, relabelled and re-sorted, springs kept).
   void permute(std::span<const std::uint32_t> order);
+
+  /// Checkpoints: the list, its springs and the build positions.
+  void save(std::ostream& out) const;
+  void load(std::istream& in, std::size_t particles);
 
   std::vector<CandidatePair>& pairs() { return pairs_; }
   const std::vector<CandidatePair>& pairs() const { return pairs_; }

@@ -1,5 +1,6 @@
 #include "polydem/simulation/system.hpp"
 
+#include "polydem/core/binary_io.hpp"
 #include "polydem/core/error.hpp"
 #include "polydem/geometry/overlap_wall.hpp"
 
@@ -137,6 +138,99 @@ void System::reorder() {
   for (std::size_t k = 0; k < n; ++k) slot_of_[p_.id[k]] = static_cast<std::uint32_t>(k);
 }
 
+namespace {
+constexpr std::uint64_t kStateMagic = 0x31455441'5453'4450ull;  // "PDSTATE1" (little-endian)
+}
+
+void System::save_state(std::ostream& out) const {
+  using namespace binary;
+  put(out, kStateMagic);
+  put(out, static_cast<std::uint64_t>(p_.size()));
+  put(out, static_cast<std::uint64_t>(shapes_.size()));
+  put(out, static_cast<std::uint8_t>(params_.integrator));
+  put(out, params_.box.size.x());
+  put(out, params_.box.size.y());
+  put(out, prepared_);
+  put(out, time_);
+  put(out, steps_);
+  put(out, collisions_);
+  put(out, params_.dt);
+  put(out, guard_energy_);
+  put(out, guard_time_);
+  put(out, next_reorder_build_);
+  put(out, stats_);
+  for (const auto* v : {&p_.x, &p_.y, &p_.angle, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque}) put(out, *v);
+  put(out, p_.shape);
+  put(out, p_.id);
+  put(out, p_.image_x);
+  put(out, p_.image_y);
+  put(out, wall_spring_);
+  pairs_.save(out);
+  integrator_->save(out);
+  put(out, kStateMagic);
+  if (!out) throw InvalidArgument("System::save_state: writing failed (disk full?)");
+}
+
+void System::load_state(std::istream& in) {
+  using namespace binary;
+  std::uint64_t magic = 0, n = 0, nshapes = 0;
+  get(in, magic);
+  if (magic != kStateMagic) throw InvalidArgument("checkpoint: not a polydem state (bad magic number)");
+  get(in, n);
+  get(in, nshapes);
+  std::uint8_t integ = 0;
+  get(in, integ);
+  double box_x = 0.0, box_y = 0.0;
+  get(in, box_x);
+  get(in, box_y);
+  if (n != p_.size() || nshapes != shapes_.size() || integ != static_cast<std::uint8_t>(params_.integrator) ||
+      box_x != params_.box.size.x() || box_y != params_.box.size.y())
+    throw InvalidArgument("checkpoint: written for another system (" + std::to_string(n) + " particles, " +
+                          std::to_string(nshapes) + " shapes; this one has " + std::to_string(p_.size()) + ", " +
+                          std::to_string(shapes_.size()) + ")");
+  get(in, prepared_);
+  get(in, time_);
+  get(in, steps_);
+  get(in, collisions_);
+  get(in, params_.dt);
+  get(in, guard_energy_);
+  get(in, guard_time_);
+  get(in, next_reorder_build_);
+  get(in, stats_);
+  for (auto* v : {&p_.x, &p_.y, &p_.angle, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque}) {
+    get(in, *v, n);
+    if (v->size() != n) throw InvalidArgument("checkpoint: particle data of the wrong length");
+  }
+  get(in, p_.shape, n);
+  get(in, p_.id, n);
+  get(in, p_.image_x, n);
+  get(in, p_.image_y, n);
+  get(in, wall_spring_, n);
+  if (p_.shape.size() != n || p_.id.size() != n || p_.image_x.size() != n || p_.image_y.size() != n)
+    throw InvalidArgument("checkpoint: particle data of the wrong length");
+  pairs_.load(in, n);
+  integrator_->load(in, n);
+  get(in, magic);
+  if (magic != kStateMagic) throw InvalidArgument("checkpoint: corrupted (bad end marker)");
+  // What follows from the shapes and the slots.
+  std::vector<bool> seen(n, false);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t s = p_.shape[k], id = p_.id[k];
+    if (s >= shapes_.size() || id >= n || seen[id]) throw InvalidArgument("checkpoint: corrupted particle labels");
+    seen[id] = true;
+    p_.mass[k] = shape_mass_[s];
+    p_.inertia[k] = shape_inertia_[s];
+    p_.inv_mass[k] = 1.0 / shape_mass_[s];
+    p_.inv_inertia[k] = 1.0 / shape_inertia_[s];
+    radius_[k] = shapes_[s].bounding_radius();
+    size_[k] = std::sqrt(shapes_[s].area());
+    slot_of_[id] = static_cast<std::uint32_t>(k);
+  }
+  xf_.resize(n);
+  xf_stamp_.assign(n, 0);
+  xf_epoch_ = 1;
+}
+
 void System::set_velocity(std::size_t i, const Vec2& v, double omega) {
   require(i < p_.size(), "System::set_velocity", "particle index out of range");
   require(v.allFinite() && std::isfinite(omega), "System::set_velocity", "velocities must be finite");
@@ -254,6 +348,7 @@ void System::force_pass(const typename Normal::Params& np, const typename Tangen
     Vec2 d(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]);
     if (periodic) d = params_.box.minimum_image(d);  // j's image nearest to i
     const double reach = radius_[i] + radius_[j];
+    const bool was_touching = c.in_contact;
     c.in_contact = false;
     if (d.squaredNorm() >= reach * reach) {
       c.spring = 0.0;
@@ -267,6 +362,7 @@ void System::force_pass(const typename Normal::Params& np, const typename Tangen
       continue;
     }
     c.in_contact = true;
+    out.started = !was_touching;
     const double mi = p_.mass[i], mj = p_.mass[j];
     const double m_eff = mi * mj / (mi + mj);
     // Velocity of each body's material point at the contact: v + omega x arm.
@@ -303,6 +399,7 @@ void System::force_pass(const typename Normal::Params& np, const typename Tangen
       st.deepest_j = j;
     }
     st.sliding += r.sliding;
+    st.started += r.started;
     st.elastic_bound += r.elastic_bound;
     if constexpr (Normal::has_potential) st.elastic_energy += r.elastic_energy;
     p_.fx[j] += r.force.x();
@@ -315,6 +412,7 @@ void System::force_pass(const typename Normal::Params& np, const typename Tangen
     }
   }
   if (params_.box.kind == BoundaryKind::walls) wall_pass<Normal, Tangential>(np, tp, st);
+  collisions_ += st.started;
   stats_ = st;
   }
 }

@@ -17,6 +17,7 @@
 
 #include <array>
 #include <cstdint>
+#include <iosfwd>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -63,6 +64,7 @@ struct ContactStats {
   std::size_t candidates = 0;  ///< pairs in the Verlet list
   std::size_t contacts = 0;    ///< pairs that overlap
   std::size_t sliding = 0;     ///< contacts at the Coulomb cap
+  std::size_t started = 0;     ///< particle pairs that began touching in this pass (collisions)
   double elastic_bound = 0.0;  ///< sum of elastic force x depth [J]: bounds the stored elastic energy
   /// Stored elastic energy [J] where the normal law has a potential (depth
   /// laws between discs and against walls); NaN for the area law.
@@ -114,6 +116,16 @@ class System {
   const PairList& pair_list() const { return pairs_; }
   const ContactStats& contact_stats() const { return stats_; }
   double time() const { return time_; }
+  /// Pair collisions since the start: pairs that began to touch [count].
+  std::uint64_t collisions() const { return collisions_; }
+
+  /// Checkpoints: the whole dynamic state (particles, integrator history,
+  /// pair list with springs, walls' springs, time, guards), so that a run
+  /// restored into a System built with the same parameters and shapes
+  /// continues bit-identically. Same build and platform only.
+  void save_state(std::ostream& out) const;
+  /// Throws InvalidArgument when the data does not fit this System.
+  void load_state(std::istream& in);
   std::uint64_t steps() const { return steps_; }
 
   /// Runs the energy guard now (it also runs every guard_interval steps):
@@ -155,7 +167,7 @@ class System {
   struct PairResult {  // what stage A of the force pass leaves per pair
     Vec2 force = Vec2::Zero();  // on j [N]
     double torque_i = 0.0, torque_j = 0.0, elastic_bound = 0.0, elastic_energy = 0.0, depth_ratio = 0.0;
-    bool sliding = false;
+    bool sliding = false, started = false;
   };
   std::vector<PairResult> results_;
   std::vector<std::array<double, 4>> wall_spring_;  // springs against the four walls (walled boxes)
@@ -163,6 +175,7 @@ class System {
   ContactStats stats_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
+  std::uint64_t collisions_ = 0;
   std::uint64_t next_reorder_build_ = 0;  // list build count at which the next reorder is due
   std::vector<std::uint32_t> slot_of_;    // id -> slot
   bool prepared_ = false;

@@ -1,0 +1,92 @@
+// Scene: everything a free-cooling run needs, as plain data with units and
+// defaults (paper section 3). A scene file (scene_file.hpp) fills one; a
+// program may fill one in code. build_system() turns it into a System with
+// its initial gas.
+#pragma once
+
+#include "polydem/simulation/system.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace polydem {
+
+enum class SpeciesShape : std::uint8_t { rectangle, voronoi, disc, polygon };
+const char* to_string(SpeciesShape s);
+
+/// One kind of particle in the gas.
+struct Species {
+  SpeciesShape shape = SpeciesShape::rectangle;
+  double aspect = 5.0;         ///< rectangle, voronoi: length / width (width 1 m, paper section 2)
+  double irregularity = 0.25;  ///< voronoi: a in [0, 1/2] (paper: 1/4 and 1/2)
+  double radius = 0.5;         ///< disc [m]
+  std::vector<Vec2> vertices;  ///< polygon: counter-clockwise [m]
+  double fraction = 1.0;       ///< share of the particles (the shares are normalised)
+  std::uint64_t shape_seed = 1;  ///< voronoi: the cell pattern's seed
+  int variants = 8;            ///< voronoi: distinct cells drawn from the pattern
+};
+
+enum class NormalLawKind : std::uint8_t { area, linear, hertz };
+enum class Observable : std::uint8_t { energy, speeds, clusters, structure, nematic, fields, snapshots };
+
+struct Scene {
+  std::string name = "scene";
+  std::vector<Species> species{Species{}};
+  // gas
+  std::size_t n = 300;              ///< particles
+  double area_fraction = 0.07;      ///< paper: 0.07
+  double box_aspect = 1.0;          ///< Lx / Ly
+  bool periodic = true;             ///< periodic box (paper) or walls
+  std::uint64_t seed = 1;
+  double velocity_sigma = 0.5;      ///< per component [m/s]
+  double spin_sigma = 0.0;          ///< [rad/s]
+  // contact
+  bool paper_preset = true;         ///< start from paper::contact_model(gamma_n) and paper::areal_density()
+  NormalLawKind law = NormalLawKind::area;
+  double gamma_n = 1e3;             ///< [1/s] (area, linear)
+  double k_n = 400.0;               ///< area [N/m^2], linear [N/m]
+  double hertz_rho = 1e4;           ///< [N/m^1.5]
+  double hertz_dissipation = 0.0;   ///< A [s]
+  bool clamp_repulsive = false;
+  bool friction = true;
+  double k_t = 40.0;                ///< [N/m]
+  double gamma_t = 1e3 / 3.0;       ///< [1/s]
+  double mu = 0.25;
+  double areal_density = 0.0;       ///< [kg/m^2]; 0: the preset's
+  // integration
+  IntegratorKind integrator = IntegratorKind::gear_pc5;
+  std::optional<double> dt;         ///< [s]; empty: advised (t_c / 50)
+  bool rotation = true;
+  double skin = 0.5;                ///< [m]
+  int threads = 1;
+  // run
+  double end_time = 45.0;           ///< [s] after the warm-up
+  double end_energy_ratio = 0.0;    ///< stop once E/E0 falls below (0: never)
+  double warmup_collisions = 0.0;   ///< collisions per particle before t = 0
+  int samples = 60;                 ///< log-spaced samples of the time series
+  double checkpoint_every = 30.0;   ///< wall-clock seconds between checkpoints (0: none)
+  // observables: time series at every sample, snapshot kinds at `snapshot_times`
+  std::vector<Observable> observe{Observable::energy};
+  std::vector<double> snapshot_times;  ///< [s] for speeds, structure, fields, snapshots
+  int field_cells = 24;             ///< coarse-grained cells along x
+  double r_max = 15.0;              ///< G(r), Q(r) range [m]
+  int r_bins = 150;
+
+  bool observes(Observable o) const;
+};
+
+/// A small version of the paper's gas (the main job's default scene): 300
+/// rectangles 1 x 5 at area fraction 0.07, periodic, paper preset at
+/// gamma_N = 1e3 1/s, 45 s, every observable.
+Scene default_scene();
+
+/// Checks every field (ranges, consistency); throws InvalidArgument naming
+/// the field and its allowed range.
+void validate(const Scene& scene);
+
+/// The System of the scene with its initial gas (and nothing stepped yet).
+System build_system(const Scene& scene);
+
+}  // namespace polydem

@@ -1,0 +1,377 @@
+#include "polydem/scene/scene_file.hpp"
+
+#include "polydem/core/error.hpp"
+
+#include <toml.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace polydem {
+
+namespace {
+
+// Where each key of the scene was written, for messages from validate().
+using Lines = std::map<std::string, std::size_t>;
+
+class Reader {
+ public:
+  Reader(const toml::value& table, std::string path, std::string origin, Lines& lines)
+      : t_(table), path_(std::move(path)), origin_(std::move(origin)), lines_(lines) {}
+
+  [[noreturn]] void fail(const toml::value& v, const std::string& key, const std::string& what) const {
+    throw InvalidArgument(where(v) + ": " + full(key) + ": " + what);
+  }
+  [[noreturn]] void fail_here(const std::string& what) const { throw InvalidArgument(where(t_) + ": " + what); }
+
+  bool has(const std::string& key) const { return t_.as_table().count(key) != 0; }
+  const toml::value& at(const std::string& key) {
+    used_.insert(key);
+    const toml::value& v = t_.as_table().at(key);
+    lines_[full(key)] = v.location().line();
+    return v;
+  }
+
+  double number(const std::string& key, double fallback) {
+    if (!has(key)) return fallback;
+    const toml::value& v = at(key);
+    double x;
+    if (v.is_integer()) x = static_cast<double>(v.as_integer());
+    else if (v.is_floating()) x = v.as_floating();
+    else fail(v, key, "expected a number, got " + type_name(v));
+    if (!std::isfinite(x)) fail(v, key, "must be a finite number, got " + toml::format(v));
+    return x;
+  }
+  std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t lo, std::int64_t hi) {
+    if (!has(key)) return fallback;
+    const toml::value& v = at(key);
+    if (!v.is_integer()) fail(v, key, "expected an integer, got " + type_name(v));
+    const std::int64_t x = v.as_integer();
+    if (x < lo || x > hi) fail(v, key, std::to_string(x) + " is out of range; allowed: " + std::to_string(lo) + " to " + std::to_string(hi));
+    return x;
+  }
+  bool boolean(const std::string& key, bool fallback) {
+    if (!has(key)) return fallback;
+    const toml::value& v = at(key);
+    if (!v.is_boolean()) fail(v, key, "expected true or false, got " + type_name(v));
+    return v.as_boolean();
+  }
+  std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed) {
+    if (!has(key)) return fallback;
+    const toml::value& v = at(key);
+    if (!v.is_string()) fail(v, key, "expected a string, got " + type_name(v) + "; allowed: " + list(allowed));
+    const std::string s = v.as_string();
+    for (const std::string& a : allowed)
+      if (a == s) return s;
+    fail(v, key, "\"" + s + "\" is not allowed; allowed: " + list(allowed));
+  }
+  std::vector<double> numbers(const std::string& key) {
+    std::vector<double> out;
+    if (!has(key)) return out;
+    const toml::value& v = at(key);
+    if (!v.is_array()) fail(v, key, "expected an array of numbers, got " + type_name(v));
+    for (const toml::value& e : v.as_array()) {
+      if (e.is_integer()) out.push_back(static_cast<double>(e.as_integer()));
+      else if (e.is_floating() && std::isfinite(e.as_floating())) out.push_back(e.as_floating());
+      else fail(e, key, "expected finite numbers, got " + toml::format(e));
+    }
+    return out;
+  }
+  /// Subtable `key` (absent: an empty one).
+  const toml::value* table(const std::string& key) {
+    if (!has(key)) return nullptr;
+    const toml::value& v = at(key);
+    if (!v.is_table()) fail(v, key, "expected a table [" + key + "], got " + type_name(v));
+    return &v;
+  }
+  /// Every key must have been read.
+  void finish(const std::vector<std::string>& allowed) const {
+    for (const auto& [k, v] : t_.as_table())
+      if (!used_.count(k)) {
+        const bool known = std::find(allowed.begin(), allowed.end(), k) != allowed.end();
+        fail(v, k, known ? "is not used in this context" : "unknown key; allowed here: " + list(allowed));
+      }
+  }
+  std::string full(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  void set_prefix(std::string p) { prefix_ = std::move(p); }
+  std::string where(const toml::value& v) const {
+    const auto loc = v.location();
+    return origin_ + ":" + std::to_string(loc.line());
+  }
+
+  static std::string type_name(const toml::value& v) {
+    std::ostringstream o;
+    o << v.type();
+    return o.str() + " (" + toml::format(v) + ")";
+  }
+  static std::string list(const std::vector<std::string>& a) {
+    std::string s;
+    for (const std::string& x : a) s += (s.empty() ? "" : ", ") + x;
+    return s;
+  }
+
+ private:
+  const toml::value& t_;
+  std::string path_, origin_, prefix_;
+  Lines& lines_;
+  std::set<std::string> used_;
+};
+
+Species read_species(const toml::value& v, std::size_t index, const std::string& origin, Lines& lines) {
+  Reader r(v, "", origin, lines);
+  r.set_prefix("particles[" + std::to_string(index) + "]");
+  Species s;
+  const std::string shape = r.choice("shape", "rectangle", {"rectangle", "voronoi", "disc", "polygon"});
+  s.fraction = r.number("fraction", 1.0);
+  if (shape == "rectangle") {
+    s.shape = SpeciesShape::rectangle;
+    s.aspect = r.number("aspect", s.aspect);
+    r.finish({"shape", "fraction", "aspect"});
+  } else if (shape == "voronoi") {
+    s.shape = SpeciesShape::voronoi;
+    s.aspect = r.number("aspect", 1.0);
+    s.irregularity = r.number("irregularity", s.irregularity);
+    s.variants = static_cast<int>(r.integer("variants", s.variants, 1, 1024));
+    s.shape_seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+    r.finish({"shape", "fraction", "aspect", "irregularity", "variants", "seed"});
+  } else if (shape == "disc") {
+    s.shape = SpeciesShape::disc;
+    s.radius = r.number("radius", s.radius);
+    r.finish({"shape", "fraction", "radius"});
+  } else {
+    s.shape = SpeciesShape::polygon;
+    if (!r.has("vertices")) r.fail_here("particles[" + std::to_string(index) + "]: shape = \"polygon\" needs vertices = [[x, y], ...] in m, counter-clockwise");
+    const toml::value& vs = r.at("vertices");
+    if (!vs.is_array()) r.fail(vs, "vertices", "expected an array of [x, y] pairs");
+    for (const toml::value& p : vs.as_array()) {
+      if (!p.is_array() || p.as_array().size() != 2) r.fail(p, "vertices", "each vertex must be [x, y], got " + toml::format(p));
+      double xy[2];
+      for (int c = 0; c < 2; ++c) {
+        const toml::value& e = p.as_array()[static_cast<std::size_t>(c)];
+        if (e.is_integer()) xy[c] = static_cast<double>(e.as_integer());
+        else if (e.is_floating() && std::isfinite(e.as_floating())) xy[c] = e.as_floating();
+        else r.fail(e, "vertices", "coordinates must be finite numbers, got " + toml::format(e));
+      }
+      s.vertices.emplace_back(xy[0], xy[1]);
+    }
+    try {
+      ConvexPolygon{s.vertices};
+    } catch (const InvalidArgument& e) {
+      r.fail(vs, "vertices", e.what());
+    }
+    r.finish({"shape", "fraction", "vertices"});
+  }
+  return s;
+}
+
+Scene read_scene(const toml::value& root, const std::string& origin) {
+  Lines lines;
+  Scene s;
+  Reader top(root, "", origin, lines);
+  if (top.has("name")) {
+    const toml::value& v = top.at("name");
+    if (!v.is_string()) top.fail(v, "name", "expected a string");
+    s.name = v.as_string();
+  }
+  if (top.has("particles")) {
+    const toml::value& ps = top.at("particles");
+    if (!ps.is_array() || ps.as_array().empty())
+      top.fail(ps, "particles", "expected one or more [[particles]] tables");
+    s.species.clear();
+    for (std::size_t k = 0; k < ps.as_array().size(); ++k) {
+      const toml::value& p = ps.as_array()[k];
+      if (!p.is_table()) top.fail(p, "particles", "expected [[particles]] tables");
+      s.species.push_back(read_species(p, k, origin, lines));
+    }
+  }
+  if (const toml::value* g = top.table("gas")) {
+    Reader r(*g, "", origin, lines);
+    r.set_prefix("gas");
+    s.n = static_cast<std::size_t>(r.integer("n", static_cast<std::int64_t>(s.n), 2, 100000000));
+    s.area_fraction = r.number("area_fraction", s.area_fraction);
+    s.box_aspect = r.number("box_aspect", s.box_aspect);
+    s.periodic = r.choice("boundary", "periodic", {"periodic", "walls"}) == "periodic";
+    s.seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<std::int64_t>(s.seed), 0, std::numeric_limits<std::int64_t>::max()));
+    s.velocity_sigma = r.number("velocity_sigma", s.velocity_sigma);
+    s.spin_sigma = r.number("spin_sigma", s.spin_sigma);
+    r.finish({"n", "area_fraction", "box_aspect", "boundary", "seed", "velocity_sigma", "spin_sigma"});
+  }
+  if (const toml::value* c = top.table("contact")) {
+    Reader r(*c, "", origin, lines);
+    r.set_prefix("contact");
+    s.paper_preset = r.choice("preset", "paper", {"paper", "none"}) == "paper";
+    s.gamma_n = r.number("gamma_n", s.gamma_n);
+    s.clamp_repulsive = r.boolean("clamp_repulsive", s.clamp_repulsive);
+    s.friction = r.boolean("friction", s.friction);
+    if (s.paper_preset) {
+      for (const char* k : {"law", "k_n", "rho", "dissipation", "k_t", "gamma_t", "mu", "areal_density"})
+        if (r.has(k)) r.fail(c->as_table().at(k), k, "is fixed by preset = \"paper\"; set preset = \"none\" to give it");
+      r.finish({"preset", "gamma_n", "clamp_repulsive", "friction"});
+    } else {
+      const std::string law = r.choice("law", "area", {"area", "linear", "hertz"});
+      s.law = law == "area" ? NormalLawKind::area : law == "linear" ? NormalLawKind::linear : NormalLawKind::hertz;
+      s.k_n = r.number("k_n", s.k_n);
+      s.hertz_rho = r.number("rho", s.hertz_rho);
+      s.hertz_dissipation = r.number("dissipation", s.hertz_dissipation);
+      s.k_t = r.number("k_t", s.k_t);
+      s.gamma_t = r.number("gamma_t", s.gamma_n / 3.0);
+      s.mu = r.number("mu", s.mu);
+      if (!r.has("areal_density")) r.fail_here("contact: preset = \"none\" needs areal_density (kg/m^2)");
+      s.areal_density = r.number("areal_density", 0.0);
+      r.finish({"preset", "law", "gamma_n", "k_n", "rho", "dissipation", "clamp_repulsive", "friction", "k_t", "gamma_t",
+                "mu", "areal_density"});
+    }
+  }
+  if (const toml::value* in = top.table("integration")) {
+    Reader r(*in, "", origin, lines);
+    r.set_prefix("integration");
+    const std::string integ = r.choice("integrator", "gear", {"gear", "verlet", "euler"});
+    s.integrator = integ == "gear" ? IntegratorKind::gear_pc5
+                   : integ == "verlet" ? IntegratorKind::velocity_verlet
+                                       : IntegratorKind::semi_implicit_euler;
+    if (r.has("dt")) {
+      const toml::value& v = in->as_table().at("dt");
+      if (v.is_string()) {
+        if (r.choice("dt", "auto", {"auto"}) == "auto") s.dt.reset();
+      } else {
+        s.dt = r.number("dt", 0.0);
+      }
+    }
+    s.rotation = r.boolean("rotation", s.rotation);
+    s.skin = r.number("skin", s.skin);
+    s.threads = static_cast<int>(r.integer("threads", s.threads, 1, 1024));
+    r.finish({"integrator", "dt", "rotation", "skin", "threads"});
+  }
+  if (const toml::value* rn = top.table("run")) {
+    Reader r(*rn, "", origin, lines);
+    r.set_prefix("run");
+    s.end_time = r.number("end_time", s.end_time);
+    s.end_energy_ratio = r.number("end_energy_ratio", s.end_energy_ratio);
+    s.warmup_collisions = r.number("warmup_collisions", s.warmup_collisions);
+    s.samples = static_cast<int>(r.integer("samples", s.samples, 2, 1000000));
+    s.checkpoint_every = r.number("checkpoint_every", s.checkpoint_every);
+    r.finish({"end_time", "end_energy_ratio", "warmup_collisions", "samples", "checkpoint_every"});
+  }
+  if (const toml::value* ob = top.table("observe")) {
+    Reader r(*ob, "", origin, lines);
+    r.set_prefix("observe");
+    if (r.has("quantities")) {
+      const toml::value& q = r.at("quantities");
+      if (!q.is_array()) r.fail(q, "quantities", "expected an array of names");
+      const std::vector<std::string> names{"energy", "speeds", "clusters", "structure", "nematic", "fields", "snapshots"};
+      s.observe.clear();
+      for (const toml::value& e : q.as_array()) {
+        const auto it = e.is_string() ? std::find(names.begin(), names.end(), e.as_string()) : names.end();
+        if (it == names.end()) r.fail(e, "quantities", toml::format(e) + " is not an observable; allowed: " + Reader::list(names));
+        s.observe.push_back(static_cast<Observable>(it - names.begin()));
+      }
+    }
+    s.snapshot_times = r.numbers("times");
+    s.field_cells = static_cast<int>(r.integer("field_cells", s.field_cells, 1, 4096));
+    s.r_max = r.number("r_max", s.r_max);
+    s.r_bins = static_cast<int>(r.integer("r_bins", s.r_bins, 1, 100000));
+    r.finish({"quantities", "times", "field_cells", "r_max", "r_bins"});
+  }
+  top.finish({"name", "particles", "gas", "contact", "integration", "run", "observe"});
+  try {
+    validate(s);
+  } catch (const InvalidArgument& e) {
+    // validate() names the key ("scene: gas.n = ..."): add the file and line.
+    std::string msg = e.what();
+    const std::string head = "scene: ";
+    std::size_t line = 0;
+    if (msg.rfind(head, 0) == 0) {
+      const std::string key = msg.substr(head.size(), msg.find(' ', head.size()) - head.size());
+      if (lines.count(key)) line = lines[key];
+      msg = msg.substr(head.size());
+    }
+    throw InvalidArgument(origin + (line ? ":" + std::to_string(line) : "") + ": " + msg);
+  }
+  return s;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& origin) {
+  toml::value root;
+  try {
+    std::istringstream in(text);
+    root = toml::parse(in, origin);
+  } catch (const std::exception& e) {
+    throw InvalidArgument(origin + ": not valid TOML: " + e.what());
+  }
+  return read_scene(root, origin);
+}
+
+Scene load_scene(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InvalidArgument(path + ": cannot open the scene file");
+  std::ostringstream text;
+  text << f.rdbuf();
+  return parse_scene(text.str(), path);
+}
+
+std::string to_toml(const Scene& s) {
+  std::ostringstream o;
+  o << std::setprecision(17);
+  auto str = [](const std::string& x) {
+    std::string q = "\"";
+    for (char c : x) {
+      if (c == '"' || c == '\\') q += '\\';
+      q += c;
+    }
+    return q + "\"";
+  };
+  o << "name = " << str(s.name) << "\n";
+  for (const Species& sp : s.species) {
+    o << "\n[[particles]]\nshape = \"" << to_string(sp.shape) << "\"\nfraction = " << sp.fraction << "\n";
+    switch (sp.shape) {
+      case SpeciesShape::rectangle: o << "aspect = " << sp.aspect << "\n"; break;
+      case SpeciesShape::voronoi:
+        o << "aspect = " << sp.aspect << "\nirregularity = " << sp.irregularity << "\nvariants = " << sp.variants
+          << "\nseed = " << sp.shape_seed << "\n";
+        break;
+      case SpeciesShape::disc: o << "radius = " << sp.radius << "\n"; break;
+      case SpeciesShape::polygon:
+        o << "vertices = [";
+        for (std::size_t k = 0; k < sp.vertices.size(); ++k)
+          o << (k ? ", " : "") << "[" << sp.vertices[k].x() << ", " << sp.vertices[k].y() << "]";
+        o << "]\n";
+        break;
+    }
+  }
+  o << "\n[gas]\nn = " << s.n << "\narea_fraction = " << s.area_fraction << "\nbox_aspect = " << s.box_aspect
+    << "\nboundary = \"" << (s.periodic ? "periodic" : "walls") << "\"\nseed = " << s.seed
+    << "\nvelocity_sigma = " << s.velocity_sigma << "\nspin_sigma = " << s.spin_sigma << "\n";
+  o << "\n[contact]\npreset = \"" << (s.paper_preset ? "paper" : "none") << "\"\ngamma_n = " << s.gamma_n
+    << "\nclamp_repulsive = " << (s.clamp_repulsive ? "true" : "false") << "\nfriction = " << (s.friction ? "true" : "false")
+    << "\n";
+  if (!s.paper_preset) {
+    const char* law = s.law == NormalLawKind::area ? "area" : s.law == NormalLawKind::linear ? "linear" : "hertz";
+    o << "law = \"" << law << "\"\nk_n = " << s.k_n << "\nrho = " << s.hertz_rho << "\ndissipation = " << s.hertz_dissipation
+      << "\nk_t = " << s.k_t << "\ngamma_t = " << s.gamma_t << "\nmu = " << s.mu << "\nareal_density = " << s.areal_density
+      << "\n";
+  }
+  const char* integ = s.integrator == IntegratorKind::gear_pc5 ? "gear"
+                      : s.integrator == IntegratorKind::velocity_verlet ? "verlet" : "euler";
+  o << "\n[integration]\nintegrator = \"" << integ << "\"\ndt = ";
+  if (s.dt) o << *s.dt; else o << "\"auto\"";
+  o << "\nrotation = " << (s.rotation ? "true" : "false") << "\nskin = " << s.skin << "\nthreads = " << s.threads << "\n";
+  o << "\n[run]\nend_time = " << s.end_time << "\nend_energy_ratio = " << s.end_energy_ratio
+    << "\nwarmup_collisions = " << s.warmup_collisions << "\nsamples = " << s.samples
+    << "\ncheckpoint_every = " << s.checkpoint_every << "\n";
+  const char* names[] = {"energy", "speeds", "clusters", "structure", "nematic", "fields", "snapshots"};
+  o << "\n[observe]\nquantities = [";
+  for (std::size_t k = 0; k < s.observe.size(); ++k) o << (k ? ", " : "") << '"' << names[static_cast<int>(s.observe[k])] << '"';
+  o << "]\ntimes = [";
+  for (std::size_t k = 0; k < s.snapshot_times.size(); ++k) o << (k ? ", " : "") << s.snapshot_times[k];
+  o << "]\nfield_cells = " << s.field_cells << "\nr_max = " << s.r_max << "\nr_bins = " << s.r_bins << "\n";
+  return o.str();
+}
+
+}  // namespace polydem
