@@ -74,8 +74,9 @@ void validate(const Scene& s) {
         s.box_aspect);
   check(std::isfinite(s.velocity_sigma) && s.velocity_sigma > 0.0 && s.velocity_sigma <= 1e3, "gas.velocity_sigma",
         "> 0 and <= 1000 m/s", s.velocity_sigma);
-  check(std::isfinite(s.spin_sigma) && s.spin_sigma >= 0.0 && s.spin_sigma <= 1e4, "gas.spin_sigma",
-        ">= 0 and <= 1e4 rad/s", s.spin_sigma);
+  if (s.spin_sigma)
+    check(std::isfinite(*s.spin_sigma) && *s.spin_sigma >= 0.0 && *s.spin_sigma <= 1e4, "gas.spin_sigma",
+          ">= 0 and <= 1e4 rad/s, or \"equipartition\"", *s.spin_sigma);
   check(std::isfinite(s.gamma_n) && s.gamma_n >= 0.0 && s.gamma_n <= 1e9, "contact.gamma_n", "0 to 1e9 1/s", s.gamma_n);
   if (!s.paper_preset) {
     check(std::isfinite(s.k_n) && s.k_n > 0.0, "contact.k_n", "finite and > 0", s.k_n);
@@ -212,7 +213,16 @@ System build_system(const Scene& s) {
   GasParams gp;
   gp.seed = s.seed;
   gp.velocity_sigma = s.velocity_sigma;
-  gp.angular_velocity_sigma = s.spin_sigma;
+  if (s.spin_sigma) {
+    gp.angular_velocity_sigma = *s.spin_sigma;
+  } else {
+    double area = 0.0, moment = 0.0;
+    for (std::uint32_t k : list) {
+      area += shapes[k].area();
+      moment += shapes[k].second_moment();
+    }
+    gp.angular_velocity_sigma = s.velocity_sigma * std::sqrt(area / moment);
+  }
   add_random_gas(system, list, gp);
   return system;
 }

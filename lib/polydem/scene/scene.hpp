@@ -41,7 +41,11 @@ struct Scene {
   bool periodic = true;             ///< periodic box (paper) or walls
   std::uint64_t seed = 1;
   double velocity_sigma = 0.5;      ///< per component [m/s]
-  double spin_sigma = 0.0;          ///< [rad/s]
+  /// Std. deviation of the angular velocity [rad/s]; empty: equipartition,
+  /// sigma_v sqrt(m / I) of the mean particle (mean area over mean polar
+  /// second moment), so that spin and each velocity component start with
+  /// the same mean energy.
+  std::optional<double> spin_sigma;
   // contact
   bool paper_preset = true;         ///< start from paper::contact_model(gamma_n) and paper::areal_density()
   NormalLawKind law = NormalLawKind::area;

@@ -198,7 +198,12 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
     s.periodic = r.choice("boundary", "periodic", {"periodic", "walls"}) == "periodic";
     s.seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<std::int64_t>(s.seed), 0, std::numeric_limits<std::int64_t>::max()));
     s.velocity_sigma = r.number("velocity_sigma", s.velocity_sigma);
-    s.spin_sigma = r.number("spin_sigma", s.spin_sigma);
+    if (r.has("spin_sigma") && g->as_table().at("spin_sigma").is_string()) {
+      r.choice("spin_sigma", "equipartition", {"equipartition"});
+      s.spin_sigma.reset();
+    } else if (r.has("spin_sigma")) {
+      s.spin_sigma = r.number("spin_sigma", 0.0);
+    }
     r.finish({"n", "area_fraction", "box_aspect", "boundary", "seed", "velocity_sigma", "spin_sigma"});
   }
   if (const toml::value* c = top.table("contact")) {
@@ -347,7 +352,9 @@ std::string to_toml(const Scene& s) {
   }
   o << "\n[gas]\nn = " << s.n << "\narea_fraction = " << s.area_fraction << "\nbox_aspect = " << s.box_aspect
     << "\nboundary = \"" << (s.periodic ? "periodic" : "walls") << "\"\nseed = " << s.seed
-    << "\nvelocity_sigma = " << s.velocity_sigma << "\nspin_sigma = " << s.spin_sigma << "\n";
+    << "\nvelocity_sigma = " << s.velocity_sigma << "\nspin_sigma = ";
+  if (s.spin_sigma) o << *s.spin_sigma; else o << "\"equipartition\"";
+  o << "\n";
   o << "\n[contact]\npreset = \"" << (s.paper_preset ? "paper" : "none") << "\"\ngamma_n = " << s.gamma_n
     << "\nclamp_repulsive = " << (s.clamp_repulsive ? "true" : "false") << "\nfriction = " << (s.friction ? "true" : "false")
     << "\n";

@@ -1,0 +1,392 @@
+#include "cooling_run.hpp"
+
+#include "picture.hpp"
+#include "polydem/core/binary_io.hpp"
+#include "polydem/observe/speeds.hpp"
+#include "polydem/observe/structure.hpp"
+#include "polydem/scene/scene_file.hpp"
+#include "vtk_file.hpp"
+
+#include <gsl/gsl_fit.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace polydem::run {
+
+namespace {
+
+constexpr std::uint64_t kRunMagic = 0x31304e5552'4d44'50ull;  // "PDMRUN01" (little-endian)
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+void put_table(std::ostream& o, const Table& t) {
+  binary::put(o, static_cast<std::uint64_t>(t.rows.size()));
+  for (const auto& r : t.rows) binary::put(o, r);
+}
+
+void get_table(std::istream& in, Table& t) {
+  std::uint64_t n = 0;
+  binary::get(in, n);
+  if (n > (1u << 26)) throw InvalidArgument("checkpoint: corrupted table");
+  t.rows.resize(static_cast<std::size_t>(n));
+  for (auto& r : t.rows) {
+    binary::get(in, r, t.columns.size());
+    if (r.size() != t.columns.size()) throw InvalidArgument("checkpoint: corrupted table row");
+  }
+}
+
+struct PowerLaw {
+  double exponent = NAN, error = NAN;
+  int points = 0;
+};
+
+// Least squares of log y on log t over [t0, t1] (GSL), with the slope's
+// standard error from the residuals.
+PowerLaw fit_power_law(const Table& t, std::size_t column, double t0, double t1) {
+  std::vector<double> x, y;
+  for (const auto& r : t.rows)
+    if (r[0] >= t0 && r[0] <= t1 && r[0] > 0.0 && r[column] > 0.0) {
+      x.push_back(std::log(r[0]));
+      y.push_back(std::log(r[column]));
+    }
+  PowerLaw p;
+  p.points = static_cast<int>(x.size());
+  if (x.size() < 3) return p;
+  double c0, c1, cov00, cov01, cov11, sumsq;
+  gsl_fit_linear(x.data(), 1, y.data(), 1, x.size(), &c0, &c1, &cov00, &cov01, &cov11, &sumsq);
+  p.exponent = c1;
+  p.error = std::sqrt(cov11);
+  return p;
+}
+
+std::string fmt(double v, int prec = 4) {
+  std::ostringstream o;
+  o.precision(prec);
+  o << v;
+  return o.str();
+}
+
+}  // namespace
+
+CoolingRun::CoolingRun(const Scene& scene, fs::path out, System system)
+    : scene_(scene), out_(std::move(out)), system_(std::move(system)) {
+  energy_.columns = {"time_s", "E_over_E0", "R_over_R0", "E_per_particle_J", "R_per_particle_J", "R_over_E", "contacts",
+                     "collisions_per_particle"};
+  clusters_.columns = {"time_s", "clusters_of_2_or_more", "largest", "mean_size_of_clusters", "fraction_in_clusters"};
+  nematic_.columns = {"time_s", "S", "fraction_with_contacts"};
+  start_ = last_checkpoint_ = std::chrono::steady_clock::now();
+}
+
+CoolingRun::CoolingRun(const Scene& scene, fs::path out) : CoolingRun(scene, std::move(out), build_system(scene)) {
+  write_atomically(out_ / "scene.toml", "# the scene of this run, as polydem-run read it\n" + to_toml(scene_));
+}
+
+CoolingRun CoolingRun::resume(const fs::path& out) {
+  const fs::path path = out / "checkpoint.bin";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidArgument("'" + path.string() + "': no checkpoint to resume from");
+  std::uint64_t magic = 0;
+  binary::get(in, magic);
+  if (magic != kRunMagic) throw InvalidArgument("'" + path.string() + "' is not a polydem-run checkpoint");
+  std::vector<char> text;
+  binary::get(in, text, 1u << 24);
+  const Scene scene = parse_scene(std::string(text.begin(), text.end()), path.string() + " (stored scene)");
+  CoolingRun r(scene, out, build_system(scene));
+  binary::get(in, r.t_offset_);
+  binary::get(in, r.e0_);
+  binary::get(in, r.r0_);
+  binary::get(in, r.warmed_);
+  binary::get(in, r.next_sample_);
+  std::uint64_t snap = 0;
+  binary::get(in, snap);
+  r.next_snapshot_ = static_cast<std::size_t>(snap);
+  binary::get(in, r.wall_before_);
+  binary::get(in, r.resumed_);
+  ++r.resumed_;
+  get_table(in, r.energy_);
+  get_table(in, r.clusters_);
+  get_table(in, r.nematic_);
+  r.system_.load_state(in);
+  binary::get(in, magic);
+  if (magic != kRunMagic) throw InvalidArgument("'" + path.string() + "' is corrupted (bad end marker)");
+  return r;
+}
+
+void CoolingRun::write_checkpoint() {
+  std::ostringstream o(std::ios::binary);
+  binary::put(o, kRunMagic);
+  const std::string text = to_toml(scene_);
+  binary::put(o, std::vector<char>(text.begin(), text.end()));
+  binary::put(o, t_offset_);
+  binary::put(o, e0_);
+  binary::put(o, r0_);
+  binary::put(o, warmed_);
+  binary::put(o, next_sample_);
+  binary::put(o, static_cast<std::uint64_t>(next_snapshot_));
+  binary::put(o, wall_seconds());
+  binary::put(o, resumed_);
+  put_table(o, energy_);
+  put_table(o, clusters_);
+  put_table(o, nematic_);
+  system_.save_state(o);
+  binary::put(o, kRunMagic);
+  write_atomically(out_ / "checkpoint.bin", o.str());
+  last_checkpoint_ = std::chrono::steady_clock::now();
+}
+
+double CoolingRun::sample_time(int k) const {
+  if (k == 0) return 0.0;
+  const double dt = system_.params().dt;
+  const double t_first = std::max(10.0 * dt, scene_.end_time * 1e-3);
+  if (t_first >= scene_.end_time) return scene_.end_time * k / scene_.samples;
+  return t_first * std::pow(scene_.end_time / t_first, static_cast<double>(k - 1) / (scene_.samples - 1));
+}
+
+void CoolingRun::sample() {
+  const double t = time();
+  const double n = static_cast<double>(system_.particles().size());
+  const double e = system_.translational_energy(), r = system_.rotational_energy();
+  if (next_sample_ == 0) {
+    e0_ = e;
+    r0_ = r;
+  }
+  energy_.rows.push_back({t, e0_ > 0 ? e / e0_ : 0.0, r0_ > 0 ? r / r0_ : 0.0, e / n, r / n, e > 0 ? r / e : 0.0,
+                          static_cast<double>(system_.contact_stats().contacts), 2.0 * system_.collisions() / n});
+  const bool want_clusters = scene_.observes(Observable::clusters), want_s = scene_.observes(Observable::nematic);
+  if (want_clusters || want_s) {
+    const auto contacts = find_contacts(system_);
+    if (want_clusters) {
+      const Clusters c = find_clusters(system_.particles().size(), contacts);
+      std::size_t in = 0;
+      for (std::uint32_t s : c.size) in += s >= 2 ? s : 0;
+      const std::size_t multi = c.multi();
+      clusters_.rows.push_back({t, static_cast<double>(multi), static_cast<double>(c.largest),
+                                multi ? static_cast<double>(in) / multi : 0.0, static_cast<double>(in) / n});
+    }
+    if (want_s) {
+      std::vector<bool> touched(system_.particles().size(), false);
+      for (const Contact& c : contacts) touched[c.i] = touched[c.j] = true;
+      const double with = static_cast<double>(std::count(touched.begin(), touched.end(), true));
+      nematic_.rows.push_back({t, nematic_order_at_contact(system_, contacts), with / n});
+    }
+  }
+}
+
+void CoolingRun::snapshot(double t) {
+  const std::string tag = time_tag(t);
+  if (scene_.observes(Observable::speeds)) {
+    const SpeedDistribution d = speed_distribution(system_.particles(), 40, 4.0);
+    Table tb;
+    tb.columns = {"c", "P", "maxwell_2d"};
+    for (std::size_t k = 0; k < d.density.size(); ++k) tb.rows.push_back({d.centre(k), d.density[k], maxwell_2d(d.centre(k))});
+    write_atomically(out_ / ("speeds_" + tag + ".csv"), tb.to_csv());
+  }
+  const bool want_structure = scene_.observes(Observable::structure), want_pictures = scene_.observes(Observable::snapshots);
+  std::vector<Contact> contacts;
+  Clusters clusters;
+  if (want_structure || want_pictures) {
+    contacts = find_contacts(system_);
+    clusters = find_clusters(system_.particles().size(), contacts);
+  }
+  if (want_structure) {
+    RadialBins bins;
+    bins.r_max = scene_.r_max;
+    bins.bins = scene_.r_bins;
+    const RadialProfile prof = radial_structure(system_, clusters, bins);
+    Table tb;
+    tb.columns = {"r_m", "G", "Q", "ordered_pairs"};
+    for (int k = 0; k < bins.bins; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      tb.rows.push_back({bins.centre(k), prof.g[i], prof.pairs[i] ? prof.q[i] : 0.0, static_cast<double>(prof.pairs[i])});
+    }
+    write_atomically(out_ / ("structure_" + tag + ".csv"), tb.to_csv());
+  }
+  const bool want_fields = scene_.observes(Observable::fields);
+  if (want_fields || want_pictures) {
+    const double aspect = system_.params().box.size.y() / system_.params().box.size.x();
+    const int nx = scene_.field_cells, ny = std::max(1, static_cast<int>(std::lround(nx * aspect)));
+    const CoarseField f = coarse_grain(system_, nx, ny);
+    if (want_fields) {
+      Table tb;
+      tb.columns = {"ix", "iy", "x_m", "y_m", "area_fraction", "vx_m_s", "vy_m_s", "particles"};
+      for (int iy = 0; iy < ny; ++iy)
+        for (int ix = 0; ix < nx; ++ix) {
+          const std::size_t c = f.index(ix, iy);
+          const Vec2 x = f.centre(ix, iy);
+          tb.rows.push_back({double(ix), double(iy), x.x(), x.y(), f.area_fraction[c], f.velocity[c].x(), f.velocity[c].y(),
+                             double(f.count[c])});
+        }
+      write_atomically(out_ / ("fields_" + tag + ".csv"), tb.to_csv());
+    }
+    if (want_pictures) {
+      PictureStyle style;
+      style.title = scene_.name + "   t = " + fmt(t) + " s   E/E0 = " +
+                    fmt(e0_ > 0 ? system_.translational_energy() / e0_ : 1.0, 3) + "   (lighter: faster; arrows: velocity field)";
+      draw_snapshot(system_, f, out_ / ("snapshot_" + tag), style);
+      write_vtk(system_, &clusters, t, out_ / ("particles_" + tag + ".vtk"));
+    }
+  }
+}
+
+void CoolingRun::run(const std::function<void(const std::string&)>& progress) {
+  start_ = last_checkpoint_ = std::chrono::steady_clock::now();
+  const double dt = system_.params().dt;
+  auto last_print = start_;
+  std::uint64_t k = 0;
+  const std::uint64_t steps_at_start = system_.steps();
+  auto tick = [&] {
+    if ((++k & 255) != 0) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (scene_.checkpoint_every > 0.0 &&
+        std::chrono::duration<double>(now - last_checkpoint_).count() >= scene_.checkpoint_every)
+      write_checkpoint();
+    if (progress && now - last_print > std::chrono::milliseconds(500)) {
+      last_print = now;
+      const double wall = std::chrono::duration<double>(now - start_).count();
+      const double rate = static_cast<double>(system_.particles().size()) * static_cast<double>(system_.steps() - steps_at_start) / wall;
+      const double frac = warmed_ ? time() / scene_.end_time : 0.0;
+      const double e = e0_ > 0 ? system_.translational_energy() / e0_ : 1.0;
+      char line[256];
+      std::snprintf(line, sizeof line, "%s t = %9.3f s (%5.1f%%)  %.3g particle-steps/s  ETA %7.0f s  E/E0 = %.3e",
+                    warmed_ ? "" : "[warm-up]", time(), 100.0 * frac, rate,
+                    frac > 0 ? wall * (1.0 / frac - 1.0) : 0.0, e);
+      progress(line);
+    }
+  };
+  if (!warmed_) {
+    const double target = scene_.warmup_collisions * 0.5 * static_cast<double>(system_.particles().size());
+    while (static_cast<double>(system_.collisions()) < target) {
+      if (system_.time() > 100.0 * scene_.end_time)
+        throw SimulationError("warm-up: only " + fmt(2.0 * system_.collisions() / system_.particles().size()) +
+                              " collisions per particle in " + fmt(system_.time()) + " s (asked for " +
+                              fmt(scene_.warmup_collisions) + "); lower run.warmup_collisions");
+      system_.step();
+      tick();
+    }
+    t_offset_ = system_.time();
+    warmed_ = true;
+  }
+  while (!done_) {
+    const double t_sample = next_sample_ <= scene_.samples ? sample_time(next_sample_) : kInf;
+    const double t_snap = next_snapshot_ < scene_.snapshot_times.size() ? scene_.snapshot_times[next_snapshot_] : kInf;
+    const double target = std::min(t_sample, t_snap);
+    if (target == kInf) break;
+    while (time() < target - 0.5 * dt) {
+      system_.step();
+      tick();
+    }
+    if (t_snap == target) {
+      snapshot(time());
+      ++next_snapshot_;
+    }
+    if (t_sample == target) {
+      sample();
+      ++next_sample_;
+      if (scene_.end_energy_ratio > 0.0 && energy_.rows.back()[1] < scene_.end_energy_ratio) done_ = true;
+    }
+  }
+  finish();
+}
+
+std::string CoolingRun::summary() const {
+  std::ostringstream o;
+  const Particles& p = system_.particles();
+  const double wall = wall_seconds();
+  const double end = energy_.rows.empty() ? 0.0 : energy_.rows.back()[0];
+  const PowerLaw fe = fit_power_law(energy_, 1, 0.1 * end, end), fr = fit_power_law(energy_, 2, 0.1 * end, end);
+  o << "polydem-run: " << scene_.name << "\n"
+    << "  " << p.size() << " particles, box " << fmt(system_.params().box.size.x()) << " x "
+    << fmt(system_.params().box.size.y()) << " m (" << (scene_.periodic ? "periodic" : "walls") << "), area fraction "
+    << scene_.area_fraction << ", seed " << scene_.seed << "\n"
+    << "  dt = " << fmt(system_.params().dt) << " s, " << system_.steps() << " steps, t = " << fmt(end)
+    << " s after a warm-up of " << fmt(t_offset_) << " s\n"
+    << "  wall time " << fmt(wall) << " s (" << fmt(p.size() * static_cast<double>(system_.steps()) / std::max(wall, 1e-9), 3)
+    << " particle-steps/s, " << scene_.threads << " thread(s)" << (resumed_ ? ", resumed " + std::to_string(resumed_) + " time(s)" : "")
+    << ")\n";
+  if (!energy_.rows.empty()) {
+    const auto& last = energy_.rows.back();
+    o << "  at the end: E/E0 = " << fmt(last[1]) << ", R/R0 = " << fmt(last[2]) << ", R/E = " << fmt(last[5]) << ", "
+      << fmt(last[7]) << " collisions per particle\n";
+    o << "  fitted over the last decade [" << fmt(0.1 * end) << ", " << fmt(end) << "] s: E ~ t^(" << fmt(fe.exponent)
+      << " +- " << fmt(fe.error, 2) << "), R ~ t^(" << fmt(fr.exponent) << " +- " << fmt(fr.error, 2) << ")  ("
+      << fe.points << " samples; paper: E -5/3 weak, about -1.2 strong damping; R -2)\n";
+  }
+  if (!clusters_.rows.empty()) {
+    const auto& c = clusters_.rows.back();
+    o << "  clusters at the end: " << c[1] << " of 2 or more, largest " << c[2] << ", " << fmt(100.0 * c[4], 3)
+      << "% of the particles in clusters\n";
+  }
+  if (!nematic_.rows.empty()) o << "  S (nematic order at contact) at the end: " << fmt(nematic_.rows.back()[1]) << "\n";
+  if (done_ && next_snapshot_ < scene_.snapshot_times.size())
+    o << "  stopped at E/E0 < " << scene_.end_energy_ratio << " before " << scene_.snapshot_times.size() - next_snapshot_
+      << " snapshot time(s)\n";
+  return o.str();
+}
+
+void CoolingRun::finish() {
+  write_atomically(out_ / "energy.csv", energy_.to_csv());
+  if (scene_.observes(Observable::clusters)) write_atomically(out_ / "clusters.csv", clusters_.to_csv());
+  if (scene_.observes(Observable::nematic)) write_atomically(out_ / "nematic.csv", nematic_.to_csv());
+  const double end = energy_.rows.empty() ? 1.0 : energy_.rows.back()[0];
+  const PowerLaw fe = fit_power_law(energy_, 1, 0.1 * end, end), fr = fit_power_law(energy_, 2, 0.1 * end, end);
+  const std::string title = "set title \"" + scene_.name + "\" noenhanced\n";
+  const std::string csv = "set datafile separator ','\n";
+  {
+    std::ostringstream g;
+    g << csv << title << "set logscale xy\nset format y '10^{%L}'\nset xlabel 't [s]'\nset ylabel 'energy / initial'\n"
+      << "set key bottom left\nset samples 200\nt0 = " << 0.1 * end << "\nT = " << end << "\n";
+    const auto& last = energy_.rows.back();
+    g << "fe(x) = x >= t0 ? " << last[1] << " * (x / T)**(" << (std::isfinite(fe.exponent) ? fe.exponent : -2.0) << ") : 1/0\n"
+      << "fr(x) = x >= t0 ? " << (last[2] > 0 ? last[2] : 1e-300) << " * (x / T)**(" << (std::isfinite(fr.exponent) ? fr.exponent : -2.0)
+      << ") : 1/0\n"
+      << "plot '" << (out_ / "energy.csv").string() << "' every ::2 using 1:2 with linespoints pt 7 ps 0.5 title 'E/E_0 (translation)', "
+      << "'' every ::2 using 1:3 with linespoints pt 5 ps 0.5 title 'R/R_0 (rotation)', "
+      << "fe(x) lw 2 lc rgb 'black' title 'fit t^{" << fmt(fe.exponent, 3) << "}', "
+      << "fr(x) lw 2 dt 2 lc rgb 'black' title 'fit t^{" << fmt(fr.exponent, 3) << "}'\n";
+    plot(out_, "energy", g.str());
+  }
+  std::vector<std::string> tags;
+  for (std::size_t k = 0; k < next_snapshot_; ++k) tags.push_back(time_tag(scene_.snapshot_times[k]));
+  if (scene_.observes(Observable::speeds) && !tags.empty()) {
+    std::ostringstream g;
+    g << csv << title << "set xlabel 'c = v / <v>'\nset ylabel 'P(c)'\nset key top right\nset multiplot\n"
+      << "plot ";
+    for (const std::string& t : tags) g << "'" << (out_ / ("speeds_" + t + ".csv")).string() << "' every ::1 using 1:2 with linespoints pt 7 ps 0.5 title '" << t << "', ";
+    g << "(pi/2)*x*exp(-pi*x*x/4) lw 2 lc rgb 'black' title '2D Maxwellian'\n"
+      << "set origin 0.45,0.35\nset size 0.5,0.45\nset logscale y\nset xrange [1.5:4]\nunset title\nunset key\nset xlabel ''\nset ylabel ''\nplot ";
+    for (const std::string& t : tags) g << "'" << (out_ / ("speeds_" + t + ".csv")).string() << "' every ::1 using 1:($2 > 0 ? $2 : 1/0) with points pt 7 ps 0.5, ";
+    g << "(pi/2)*x*exp(-pi*x*x/4) lw 2 lc rgb 'black'\nunset multiplot\n";
+    plot(out_, "speeds", g.str());
+  }
+  if (scene_.observes(Observable::structure) && !tags.empty()) {
+    std::ostringstream g;
+    g << csv << "set multiplot layout 2,1 title \"" << scene_.name << "\" noenhanced\nset xlabel 'r [m]'\nset ylabel 'G(r)'\nplot ";
+    for (const std::string& t : tags) g << "'" << (out_ / ("structure_" + t + ".csv")).string() << "' every ::1 using 1:2 with lines title '" << t << "', ";
+    g << "\nset ylabel 'Q(r)'\nset yrange [-1.05:1.05]\nplot ";
+    for (const std::string& t : tags) g << "'" << (out_ / ("structure_" + t + ".csv")).string() << "' every ::1 using 1:($4 > 0 ? $3 : 1/0) with linespoints pt 7 ps 0.3 title '" << t << "', ";
+    g << "\nunset multiplot\n";
+    plot(out_, "structure", g.str());
+  }
+  if (scene_.observes(Observable::nematic)) {
+    std::ostringstream g;
+    g << csv << title << "set logscale x\nset xlabel 't [s]'\nset ylabel 'S(t)'\nset yrange [-0.1:1.05]\n"
+      << "plot '" << (out_ / "nematic.csv").string() << "' every ::2 using 1:2 with linespoints pt 7 ps 0.5 title 'S (nematic order at contact)', "
+      << "'' every ::2 using 1:3 with lines title 'fraction of particles in contact'\n";
+    plot(out_, "nematic", g.str());
+  }
+  if (scene_.observes(Observable::clusters)) {
+    std::ostringstream g;
+    g << csv << title << "set logscale x\nset xlabel 't [s]'\nset ylabel 'particles'\nset y2label 'fraction in clusters'\nset y2tics\nset ytics nomirror\n"
+      << "plot '" << (out_ / "clusters.csv").string() << "' every ::2 using 1:3 with linespoints pt 7 ps 0.5 title 'largest cluster', "
+      << "'' every ::2 using 1:2 with linespoints pt 5 ps 0.5 title 'clusters of 2 or more', "
+      << "'' every ::2 using 1:5 axes x1y2 with lines title 'fraction in clusters'\n";
+    plot(out_, "clusters", g.str());
+  }
+  write_atomically(out_ / "summary.txt", summary());
+  std::error_code ec;
+  fs::remove(out_ / "checkpoint.bin", ec);
+}
+
+}  // namespace polydem::run

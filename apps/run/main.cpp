@@ -1,0 +1,98 @@
+// polydem-run: the main job. Runs the free cooling of a scene (paper
+// section 3) and writes its observables, plots and pictures into one folder.
+//
+//   polydem-run [SCENE.toml] [--out DIR] [--force | --resume] [--threads N]
+//
+// Without a scene file it runs the built-in default scene (a small version
+// of the paper's gas; `--print-scene` shows it as TOML). Exit codes: 0 done,
+// 1 the simulation stopped (its guard says why), 2 bad input.
+#include "cooling_run.hpp"
+#include "polydem/core/error.hpp"
+#include "polydem/scene/scene_file.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <unistd.h>
+
+using namespace polydem;
+using namespace polydem::run;
+
+namespace {
+
+// Files a run writes; --force removes these (and only these) first.
+bool is_run_output(const fs::path& p) {
+  const std::string name = p.filename().string(), ext = p.extension().string();
+  if (name == "summary.txt" || name == "checkpoint.bin" || name == "scene.toml") return true;
+  if (name.ends_with(".partial") || name.ends_with(".gp.log")) return true;
+  return ext == ".csv" || ext == ".png" || ext == ".svg" || ext == ".vtk" || ext == ".gp";
+}
+
+void prepare_folder(const fs::path& dir, bool force, bool resume) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw InvalidArgument("--out '" + dir.string() + "': cannot create the folder (" + ec.message() + ")");
+  if (::access(dir.c_str(), W_OK) != 0) throw InvalidArgument("--out '" + dir.string() + "': the folder is not writable");
+  if (resume) return;
+  bool has_results = false;
+  for (const auto& e : fs::directory_iterator(dir)) has_results |= is_run_output(e.path());
+  if (has_results && !force)
+    throw InvalidArgument("--out '" + dir.string() +
+                          "' already holds results of a run; use --force to replace them, --resume to continue a "
+                          "stopped run, or another --out");
+  if (has_results)
+    for (const auto& e : fs::directory_iterator(dir))
+      if (is_run_output(e.path())) fs::remove(e.path());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"polydem-run: free cooling of a granular gas of polygons (paper section 3); SI units"};
+  std::string scene_path, out = "results";
+  bool force = false, resume = false, quiet = false, print_scene = false;
+  int threads = 0;
+  app.add_option("scene", scene_path, "scene file (TOML; see data/scenes/README.md); default: the built-in scene")
+      ->check(CLI::ExistingFile);
+  app.add_option("--out", out, "output folder")->capture_default_str();
+  app.add_flag("--force", force, "replace the results already in the output folder");
+  app.add_flag("--resume", resume, "continue the stopped run whose checkpoint is in the output folder");
+  app.add_option("--threads", threads, "OpenMP threads (overrides the scene; results do not depend on it)")
+      ->check(CLI::Range(1, 1024));
+  app.add_flag("--quiet", quiet, "no progress line (it is shown only on a terminal anyway)");
+  app.add_flag("--print-scene", print_scene, "print the scene as TOML and exit");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (force && resume) throw InvalidArgument("--force and --resume exclude each other");
+    if (resume && !scene_path.empty())
+      throw InvalidArgument("--resume takes the scene stored in the checkpoint; give no scene file");
+    Scene scene = scene_path.empty() ? default_scene() : load_scene(scene_path);
+    if (threads > 0) scene.threads = threads;
+    if (print_scene) {
+      std::fputs(to_toml(scene).c_str(), stdout);
+      return 0;
+    }
+    const fs::path dir(out);
+    prepare_folder(dir, force, resume);
+    CoolingRun run = resume ? CoolingRun::resume(dir) : CoolingRun(scene, dir);
+    const bool tty = !quiet && isatty(fileno(stderr));
+    std::function<void(const std::string&)> progress;
+    if (tty) progress = [](const std::string& line) { std::fprintf(stderr, "\r%s   ", line.c_str()); };
+    run.run(progress);
+    if (tty) std::fputc('\n', stderr);
+    std::fputs(run.summary().c_str(), stdout);
+    std::printf("  results in %s/\n", dir.c_str());
+  } catch (const InvalidArgument& e) {
+    std::fprintf(stderr, "polydem-run: %s\n", e.what());
+    return 2;
+  } catch (const SimulationError& e) {
+    std::fprintf(stderr, "polydem-run: the simulation stopped: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "polydem-run: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
