@@ -9,7 +9,27 @@ if(POLYDEM_BUILD_APPS)
   pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg)
   add_executable(polydem-run run/main.cpp run/cooling_run.cpp run/output_files.cpp run/picture.cpp run/vtk_file.cpp)
   target_link_libraries(polydem-run PRIVATE polydem::scene CLI11::CLI11 GSL::gsl PkgConfig::CAIRO polydem_warnings)
-  install(TARGETS polydem-demo polydem-restitution polydem-run RUNTIME DESTINATION bin)
+  add_executable(polydem-example example/main.cpp)
+  target_link_libraries(polydem-example PRIVATE polydem::polydem polydem_warnings)
+  install(TARGETS polydem-demo polydem-restitution polydem-run polydem-example RUNTIME DESTINATION bin)
+
+  # The apps as a user runs them (label app): the main job end to end, bad
+  # command lines, and SIGKILL at random moments with resume.
+  if(POLYDEM_BUILD_TESTS)
+    set(app_tests ${PROJECT_SOURCE_DIR}/tests/apps)
+    add_test(NAME app.run.quick
+             COMMAND bash ${app_tests}/quick_run.sh $<TARGET_FILE:polydem-run>
+                     ${PROJECT_SOURCE_DIR}/data/scenes/quick.toml ${CMAKE_CURRENT_BINARY_DIR}/test-quick)
+    add_test(NAME app.bad_command_lines
+             COMMAND bash ${app_tests}/bad_command_lines.sh $<TARGET_FILE:polydem-run>
+                     $<TARGET_FILE:polydem-restitution> ${app_tests}/bad_command_lines.md
+                     ${CMAKE_CURRENT_BINARY_DIR}/test-bad-command-lines)
+    add_test(NAME app.run.kill_and_resume
+             COMMAND bash ${app_tests}/kill_and_resume.sh $<TARGET_FILE:polydem-run> ${app_tests}/kill_scene.toml
+                     ${CMAKE_CURRENT_BINARY_DIR}/test-kill 20)
+    add_test(NAME app.example COMMAND polydem-example)
+    set_tests_properties(app.example app.run.quick app.bad_command_lines app.run.kill_and_resume PROPERTIES LABELS app TIMEOUT 600)
+  endif()
 endif()
 
 if(POLYDEM_BUILD_BENCHMARKS)

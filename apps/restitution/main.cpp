@@ -21,6 +21,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "../common/cli_checks.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -42,9 +44,10 @@ Shape parse_shape(const std::string& text) {
   for (std::string item; std::getline(ss, item, ':');) f.push_back(item);
   auto num = [&](std::size_t k) {
     if (k >= f.size()) throw InvalidArgument("shape '" + text + "': missing a number");
-    std::size_t used = 0;
-    const double v = std::stod(f[k], &used);
-    if (used != f[k].size()) throw InvalidArgument("shape '" + text + "': '" + f[k] + "' is not a number");
+    bool ok = false;
+    const double v = cli::parse_finite(f[k], ok);
+    if (!ok)
+      throw InvalidArgument("shape '" + text + "': '" + f[k] + "' is not a finite number (expected rect:D, disc:R, ngon:N:R or voronoi:A[:seed])");
     return v;
   };
   if (f.empty()) throw InvalidArgument("empty shape");
@@ -58,6 +61,14 @@ Shape parse_shape(const std::string& text) {
     return voronoi_polygons(vp)[0];
   }
   throw InvalidArgument("shape '" + text + "' is not one of rect:D, disc:R, ngon:N:R, voronoi:A[:seed]");
+}
+
+// A collision the guards stopped: a refused dt is the user's input, anything
+// else is reported beside the row.
+void check_stopped(const ImpactResult& r, const std::string& what) {
+  if (r.outcome != ImpactOutcome::stopped) return;
+  if (r.diagnostic.find("stability limit") != std::string::npos) throw InvalidArgument("--dt: " + r.diagnostic);
+  std::fprintf(stderr, "polydem-restitution: %s stopped: %s\n", what.c_str(), r.diagnostic.c_str());
 }
 
 IntegratorKind parse_integrator(const std::string& s) {
@@ -147,20 +158,20 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   app.add_option("--shape-a", shape_a, "rect:D | disc:R | ngon:N:R | voronoi:A[:seed]")->capture_default_str();
   app.add_option("--shape-b", shape_b, "as --shape-a")->capture_default_str();
-  app.add_option("--density", density, "areal density [kg/m^2] (default: the paper preset)")->check(CLI::PositiveNumber);
-  app.add_option("--kn", k_n, "normal stiffness per overlap area [N/m^2]")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--kt-ratio", kt_ratio, "k_t / k_n, times 1 m")->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--gamma-ratio", gamma_ratio, "gamma_N / gamma_T")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--mu", mu, "Coulomb friction coefficient")->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--gamma", gammas, "normal damping rates gamma_N [1/s]")->delimiter(',')->check(CLI::NonNegativeNumber);
-  app.add_option("--speed", speeds, "relative impact speeds [m/s]")->delimiter(',')->check(CLI::PositiveNumber);
+  app.add_option("--density", density, "areal density [kg/m^2] (default: the paper preset)")->check(cli::positive);
+  app.add_option("--kn", k_n, "normal stiffness per overlap area [N/m^2]")->check(cli::positive)->capture_default_str();
+  app.add_option("--kt-ratio", kt_ratio, "k_t / k_n, times 1 m")->check(cli::non_negative)->capture_default_str();
+  app.add_option("--gamma-ratio", gamma_ratio, "gamma_N / gamma_T")->check(cli::positive)->capture_default_str();
+  app.add_option("--mu", mu, "Coulomb friction coefficient")->check(cli::non_negative)->capture_default_str();
+  app.add_option("--gamma", gammas, "normal damping rates gamma_N [1/s]")->delimiter(',')->check(cli::non_negative);
+  app.add_option("--speed", speeds, "relative impact speeds [m/s]")->delimiter(',')->check(cli::positive);
   app.add_option("--config", configs, "face-long, face-short, vertex-face, vertex-vertex, random")->delimiter(',');
   app.add_option("--samples", samples, "collisions per random configuration")->check(CLI::Range(2, 100000));
   app.add_option("--seed", seed, "random seed for the random configuration");
   app.add_option("--integrator", integrator, "gear, verlet or euler")->capture_default_str();
-  app.add_option("--dt", dt, "time step [s] (refused above the stability limit)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--dt", dt, "time step [s] (refused above the stability limit)")->check(cli::positive)->capture_default_str();
   app.add_option("--time-limit", g_time_limit, "a contact still open after this long is reported captured [s]")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(cli::positive)->capture_default_str();
   app.add_option("--csv", csv, "also write the table as CSV to this file");
   app.add_option("--md", md, "also write the table as Markdown to this file");
   app.add_option("--curve", curve, "write E_T(t)/E_T0 through a face-on collision per gamma to FILE.csv (+ FILE.png)");
@@ -181,6 +192,7 @@ int main(int argc, char** argv) {
         for (const std::string& cname : configs) {
           if (cname != "random") {
             const ImpactResult r = simulate_impact(make_setup(a, b, density, model, integ, dt, v, named(cname)));
+            check_stopped(r, cname);
             rows.push_back({g, v, cname, to_string(r.outcome), r.e_n, r.e_t, r.energy_ratio, r.duration,
                             static_cast<double>(r.steps_in_contact), r.max_depth / size});
             continue;
@@ -193,6 +205,7 @@ int main(int argc, char** argv) {
             const double ra = a.bounding_radius(), rb = b.bounding_radius();
             Config c{"random", 2 * M_PI * u(), 2 * M_PI * u(), (2 * u() - 1) * 0.9 * (ra + rb)};
             const ImpactResult r = simulate_impact(make_setup(a, b, density, model, integ, dt, v, c));
+            check_stopped(r, "random sample " + std::to_string(k));
             if (r.outcome == ImpactOutcome::missed) continue;
             captured += r.outcome == ImpactOutcome::captured;
             en.push_back(r.e_n);

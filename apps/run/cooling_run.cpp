@@ -38,7 +38,7 @@ void get_table(std::istream& in, Table& t) {
 }
 
 struct PowerLaw {
-  double exponent = NAN, error = NAN;
+  double exponent = NAN, error = NAN, prefactor = NAN;  // y = prefactor t^exponent
   int points = 0;
 };
 
@@ -58,6 +58,7 @@ PowerLaw fit_power_law(const Table& t, std::size_t column, double t0, double t1)
   gsl_fit_linear(x.data(), 1, y.data(), 1, x.size(), &c0, &c1, &cov00, &cov01, &cov11, &sumsq);
   p.exponent = c1;
   p.error = std::sqrt(cov11);
+  p.prefactor = std::exp(c0);
   return p;
 }
 
@@ -337,10 +338,13 @@ void CoolingRun::finish() {
     std::ostringstream g;
     g << csv << title << "set logscale xy\nset format y '10^{%L}'\nset xlabel 't [s]'\nset ylabel 'energy / initial'\n"
       << "set key bottom left\nset samples 200\nt0 = " << 0.1 * end << "\nT = " << end << "\n";
-    const auto& last = energy_.rows.back();
-    g << "fe(x) = x >= t0 ? " << last[1] << " * (x / T)**(" << (std::isfinite(fe.exponent) ? fe.exponent : -2.0) << ") : 1/0\n"
-      << "fr(x) = x >= t0 ? " << (last[2] > 0 ? last[2] : 1e-300) << " * (x / T)**(" << (std::isfinite(fr.exponent) ? fr.exponent : -2.0)
-      << ") : 1/0\n"
+    auto line = [&](const char* name, const PowerLaw& f) {
+      if (std::isfinite(f.exponent)) g << name << "(x) = x >= t0 ? " << f.prefactor << " * x**(" << f.exponent << ") : 1/0\n";
+      else g << name << "(x) = 1/0\n";
+    };
+    line("fe", fe);
+    line("fr", fr);
+    g
       << "plot '" << (out_ / "energy.csv").string() << "' every ::2 using 1:2 with linespoints pt 7 ps 0.5 title 'E/E_0 (translation)', "
       << "'' every ::2 using 1:3 with linespoints pt 5 ps 0.5 title 'R/R_0 (rotation)', "
       << "fe(x) lw 2 lc rgb 'black' title 'fit t^{" << fmt(fe.exponent, 3) << "}', "

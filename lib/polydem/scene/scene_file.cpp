@@ -293,6 +293,8 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
     if (msg.rfind(head, 0) == 0) {
       const std::string key = msg.substr(head.size(), msg.find(' ', head.size()) - head.size());
       if (lines.count(key)) line = lines[key];
+      else if (const auto b = key.rfind('['); b != std::string::npos && lines.count(key.substr(0, b)))
+        line = lines[key.substr(0, b)];  // an array's element: the array's line
       msg = msg.substr(head.size());
     }
     throw InvalidArgument(origin + (line ? ":" + std::to_string(line) : "") + ": " + msg);

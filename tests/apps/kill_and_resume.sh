@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Kills polydem-run with SIGKILL at random moments (at least KILLS times),
+# resumes it each time, and checks that every result file of the finished
+# run is byte-identical to an uninterrupted run's, that no completion marker
+# (summary.txt) ever appears before the end, and that no torn result file is
+# left behind (every file present is complete or still named *.partial).
+# usage: kill_and_resume.sh POLYDEM_RUN SCENE WORK_DIR [KILLS]
+set -euo pipefail
+run=$1 scene=$2 work=$3 kills=${4:-20}
+rm -rf "$work" && mkdir -p "$work"
+"$run" "$scene" --out "$work/reference" --quiet > /dev/null
+
+out="$work/interrupted"
+RANDOM=12345  # the kill moments are random but the same every time
+killed=0 fresh=0 resumed=0
+start() {
+  if [ -f "$out/checkpoint.bin" ]; then
+    "$run" --resume --out "$out" --quiet > /dev/null 2>> "$work/stderr.txt" &
+    resumed=$((resumed + 1))
+  else
+    "$run" "$scene" --out "$out" --force --quiet > /dev/null 2>> "$work/stderr.txt" &
+    fresh=$((fresh + 1))
+  fi
+  pid=$!
+}
+while [ $killed -lt "$kills" ]; do
+  start
+  sleep "0.$((RANDOM % 40 + 5))"
+  if kill -9 "$pid" 2> /dev/null; then
+    wait "$pid" 2> /dev/null || true
+    killed=$((killed + 1))
+    if [ -f "$out/summary.txt" ]; then echo "FAIL: summary.txt exists after a kill"; exit 1; fi
+    # Every finished CSV ends with a newline (torn files would be *.partial).
+    for f in "$out"/*.csv; do
+      [ -e "$f" ] || continue
+      if [ -n "$(tail -c 1 "$f")" ]; then echo "FAIL: torn file $f"; exit 1; fi
+    done
+  else
+    wait "$pid" || { echo "FAIL: the run failed; stderr:"; cat "$work/stderr.txt"; exit 1; }
+    break  # finished before the kill: start again from scratch to keep killing
+  fi
+  if [ -f "$out/summary.txt" ]; then rm -rf "$out"; fi
+done
+# Let it finish.
+start
+wait "$pid" || { echo "FAIL: the last resume failed; stderr:"; cat "$work/stderr.txt"; exit 1; }
+[ -f "$out/summary.txt" ] || { echo "FAIL: no summary.txt at the end"; exit 1; }
+[ ! -f "$out/checkpoint.bin" ] || { echo "FAIL: checkpoint.bin left after the end"; exit 1; }
+n=0
+for f in "$work/reference"/*.csv; do
+  cmp -s "$f" "$out/$(basename "$f")" || { echo "FAIL: $(basename "$f") differs from the uninterrupted run"; exit 1; }
+  n=$((n + 1))
+done
+echo "kills survived: $killed (fresh starts $fresh, resumes $resumed); $n result files byte-identical to the uninterrupted run"
+[ $killed -ge "$kills" ] || { echo "FAIL: only $killed kills"; exit 1; }

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The main job end to end on data/scenes/quick.toml: every file the scene
+# asks for is written, and what they hold is physical: the kinetic energy
+# E + R never exceeds its start (no energy enters a free dissipative gas; R
+# alone may grow as collisions turn translation into spin), R/E starts at equipartition
+# (1/2 within sampling error: one rotational against two translational
+# degrees of freedom), every
+# P(c) integrates to 1 and has unit mean, the coarse-grained area fractions
+# average to the scene's, and G(r) >= 0 with |Q(r)| <= 1.
+# usage: quick_run.sh POLYDEM_RUN SCENE WORK_DIR
+set -euo pipefail
+run=$1 scene=$2 out=$3
+rm -rf "$out"
+"$run" "$scene" --out "$out" --quiet > "$out.stdout"
+fail() { echo "FAIL: $*"; exit 1; }
+for f in summary.txt scene.toml energy.csv clusters.csv nematic.csv energy.png speeds.png structure.png nematic.png \
+         clusters.png speeds_t0000.000.csv speeds_t0004.000.csv structure_t0004.000.csv fields_t0004.000.csv \
+         snapshot_t0000.000.png snapshot_t0004.000.svg particles_t0004.000.vtk; do
+  [ -s "$out/$f" ] || fail "$f missing or empty"
+done
+ls "$out" | grep -q '\.partial$' && fail "a .partial file was left"
+# R/E at the start: 1/2 within three standard deviations of a sample of
+# N = 200 Gaussian spins (relative spread sqrt(2/N) = 0.1).
+awk -F, 'NR == 2 && ($2 != 1 || $6 < 0.35 || $6 > 0.65) { print "start: E/E0 " $2 ", R/E " $6; bad = 1 }
+         NR == 2 { k0 = $4 + $5 }
+         NR > 2 && $4 + $5 > k0 * (1 + 1e-9) { print "kinetic energy above its start at t = " $1; bad = 1 }
+         { last = $2 }
+         END { if (last >= 0.99) { print "no cooling: E/E0 = " last; bad = 1 }; exit bad }' "$out/energy.csv" || fail "energy.csv"
+for f in "$out"/speeds_t*.csv; do
+  awk -F, 'NR == 2 { w = 2 * $1 } NR > 1 { s += $2 * w; m += $1 * $2 * w } END {
+             if (s < 0.97 || s > 1.0000001 || m < 0.95 || m > 1.05) { print FILENAME ": integral " s ", mean " m; exit 1 } }' "$f" \
+    || fail "$f"
+done
+phi=$(awk -F, 'NR > 1 { s += $5; n++ } END { printf "%.6f", s / n }' "$out/fields_t0004.000.csv")
+awk -v p="$phi" 'BEGIN { if (p < 0.0699 || p > 0.0701) exit 1 }' || fail "mean area fraction $phi, scene 0.07"
+awk -F, 'NR > 1 && ($2 < 0 || $3 > 1.0000001 || $3 < -1.0000001) { print; exit 1 }' "$out/structure_t0004.000.csv" \
+  || fail "G < 0 or |Q| > 1"
+echo "quick run: all files present; E + R decays; P(c) normalised; area fraction $phi"

@@ -1,0 +1,123 @@
+// Scene files: the shipped scenes parse, a scene survives a round trip
+// through TOML, and every malformed scene of bad_scenes.md is refused with
+// its documented message.
+#include "polydem/core/error.hpp"
+#include "polydem/scene/scene_file.hpp"
+
+#include <boost/test/unit_test.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace polydem;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct BadScene {
+  int row = 0;
+  std::string text, expected;
+};
+
+// Rows "| n | `text` | `expected` ... |" of the table; "\n" in the text is a
+// line break.
+std::vector<BadScene> read_table(const fs::path& path) {
+  std::ifstream f(path);
+  BOOST_TEST_REQUIRE(static_cast<bool>(f), "cannot read " << path);
+  std::vector<BadScene> rows;
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.size() < 4 || line[0] != '|' || !std::isdigit(static_cast<unsigned char>(line[2]))) continue;
+    BadScene b;
+    b.row = std::stoi(line.substr(2));
+    const auto a1 = line.find('`'), a2 = line.find('`', a1 + 1);
+    const auto b1 = line.find('`', a2 + 1), b2 = line.find('`', b1 + 1);
+    BOOST_TEST_REQUIRE((a1 != std::string::npos && b2 != std::string::npos), "malformed row " << b.row);
+    const std::string t = line.substr(a1 + 1, a2 - a1 - 1);
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      if (t[k] == '\\' && k + 1 < t.size() && t[k + 1] == 'n') {
+        b.text += '\n';
+        ++k;
+      } else {
+        b.text += t[k];
+      }
+    }
+    b.expected = line.substr(b1 + 1, b2 - b1 - 1);
+    rows.push_back(b);
+  }
+  return rows;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(scene_scene_file)
+
+BOOST_AUTO_TEST_CASE(every_bad_scene_is_refused) {
+  const auto rows = read_table(fs::path(POLYDEM_TESTS_DIR) / "scene" / "bad_scenes.md");
+  BOOST_TEST(rows.size() >= 60u);
+  for (const BadScene& b : rows) {
+    std::string message;
+    try {
+      const Scene s = parse_scene(b.text, "scene.toml");
+      build_system(s);  // some problems only show when the gas is built
+    } catch (const InvalidArgument& e) {
+      message = e.what();
+    }
+    BOOST_TEST_CONTEXT("row " << b.row << ": " << b.text) {
+      BOOST_TEST(!message.empty(), "accepted");
+      BOOST_TEST(message.find(b.expected) != std::string::npos, "message: " << message);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(shipped_scenes_parse_and_build) {
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(POLYDEM_SOURCE_DIR) / "data" / "scenes")) {
+    if (e.path().extension() != ".toml") continue;
+    ++count;
+    BOOST_TEST_CONTEXT(e.path()) {
+      const Scene s = load_scene(e.path().string());
+      BOOST_TEST(s.n >= 2u);
+      if (s.n <= 300) BOOST_TEST(build_system(s).particles().size() == s.n);
+    }
+  }
+  BOOST_TEST(count >= 12);
+}
+
+BOOST_AUTO_TEST_CASE(round_trip_through_toml) {
+  Scene s = default_scene();
+  s.species = {Species{}, Species{}, Species{}};
+  s.species[1].shape = SpeciesShape::disc;
+  s.species[1].radius = 0.7;
+  s.species[1].fraction = 0.25;
+  s.species[2].shape = SpeciesShape::polygon;
+  s.species[2].vertices = {Vec2(0, 0), Vec2(1.5, 0), Vec2(0.3, 1.1)};
+  s.spin_sigma = 0.125;
+  s.dt = 3e-5;
+  s.periodic = false;
+  s.end_energy_ratio = 0.01;
+  const std::string text = to_toml(s);
+  const Scene back = parse_scene(text, "round trip");
+  BOOST_TEST(to_toml(back) == text);
+  BOOST_TEST(back.species.size() == 3u);
+  BOOST_TEST(back.species[2].vertices.size() == 3u);
+  BOOST_TEST(*back.dt == 3e-5);
+  BOOST_TEST(*back.spin_sigma == 0.125);
+  BOOST_TEST(!back.periodic);
+  // The default scene itself.
+  BOOST_TEST(to_toml(parse_scene(to_toml(default_scene()), "default")) == to_toml(default_scene()));
+}
+
+BOOST_AUTO_TEST_CASE(missing_file_is_named) {
+  try {
+    load_scene("/nonexistent/scene.toml");
+    BOOST_FAIL("accepted");
+  } catch (const InvalidArgument& e) {
+    BOOST_TEST(std::string(e.what()).find("/nonexistent/scene.toml: cannot open") != std::string::npos);
+  }
+}
+
+BOOST_AUTO_TEST_SUITE_END()
