@@ -7,6 +7,9 @@ option(POLYDEM_BUILD_VALIDATION  "Build the validation cases (Box2D, Boost.Geome
 option(POLYDEM_BUILD_APPS        "Build the command-line programs"                 ON)
 option(POLYDEM_BUILD_BENCHMARKS  "Build the Google Benchmark programs"             ON)
 option(POLYDEM_WERROR            "Treat compiler warnings as errors"               ON)
+option(POLYDEM_OPENMP            "Threads through OpenMP (off: serial)"            ON)
+option(POLYDEM_SANITIZE          "AddressSanitizer + UndefinedBehaviorSanitizer on every target" OFF)
+option(POLYDEM_FUZZ              "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -24,6 +27,20 @@ target_compile_options(polydem_warnings INTERFACE
   -Wall -Wextra -Wpedantic -ffp-contract=off
   $<$<BOOL:${POLYDEM_WERROR}>:-Werror>)
 
+if(POLYDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(POLYDEM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "POLYDEM_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Everything instrumented for coverage and checked by ASan + UBSan; the
+  # fuzz executables add libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(lib)
@@ -33,6 +50,9 @@ if(POLYDEM_BUILD_TESTS OR POLYDEM_BUILD_VALIDATION)
 endif()
 if(POLYDEM_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(POLYDEM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(POLYDEM_BUILD_VALIDATION)
   add_subdirectory(validation)

@@ -27,8 +27,12 @@ if(POLYDEM_BUILD_APPS)
     add_test(NAME app.run.kill_and_resume
              COMMAND bash ${app_tests}/kill_and_resume.sh $<TARGET_FILE:polydem-run> ${app_tests}/kill_scene.toml
                      ${CMAKE_CURRENT_BINARY_DIR}/test-kill 20)
+    add_test(NAME app.run.disk_faults
+             COMMAND bash ${app_tests}/disk_faults.sh $<TARGET_FILE:polydem-run> ${app_tests}/kill_scene.toml
+                     ${PROJECT_SOURCE_DIR}/data/scenes/quick.toml ${CMAKE_CURRENT_BINARY_DIR}/test-disk-faults)
+    set_tests_properties(app.run.disk_faults PROPERTIES SKIP_RETURN_CODE 77)
     add_test(NAME app.example COMMAND polydem-example)
-    set_tests_properties(app.example app.run.quick app.bad_command_lines app.run.kill_and_resume PROPERTIES LABELS app TIMEOUT 600)
+    set_tests_properties(app.example app.run.quick app.run.disk_faults app.bad_command_lines app.run.kill_and_resume PROPERTIES LABELS app TIMEOUT 600)
   endif()
 endif()
 

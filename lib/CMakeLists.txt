@@ -36,8 +36,15 @@ target_compile_features(polydem PUBLIC cxx_std_20)
 target_include_directories(polydem PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-find_package(OpenMP REQUIRED COMPONENTS CXX)
-target_link_libraries(polydem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE $<BUILD_INTERFACE:polydem_warnings>)
+target_link_libraries(polydem PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:polydem_warnings>)
+# OpenMP (threads) unless POLYDEM_OPENMP=OFF: without it the pragmas are
+# ignored and every run is serial (the fuzzing build uses that).
+if(POLYDEM_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  target_link_libraries(polydem PUBLIC OpenMP::OpenMP_CXX)
+else()
+  target_compile_options(polydem PRIVATE -Wno-unknown-pragmas)
+endif()
 
 # polydem::scene: scene files (TOML through toml11, header-only, used in the
 # .cpp only, so consumers of the installed library need no toml11).

@@ -22,3 +22,10 @@ polydem_validation(restitution_vertex SOURCES restitution/vertex_reference.cpp L
 polydem_validation(restitution_extreme SOURCES restitution/extreme.cpp)
 polydem_validation(restitution_oblique SOURCES restitution/oblique.cpp)
 polydem_validation(haff SOURCES cooling/haff.cpp LIBS GSL::gsl)
+polydem_validation(viscoelastic SOURCES cooling/viscoelastic.cpp LIBS GSL::gsl)
+polydem_validation(rotation SOURCES cooling/rotation.cpp LIBS GSL::gsl)
+
+# build/VALIDATION.md from the results of the last `ctest -L validation`.
+add_custom_target(validation_report
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/report.cmake
+  COMMENT "Collecting the validation tables into VALIDATION.md")

@@ -55,6 +55,23 @@ bool plot(const fs::path& dir, const std::string& name, const std::string& scrip
                  (dir / (name + ".gp.log")).c_str());
     return false;
   }
+  // gnuplot may exit 0 after a short write (a full disk): a PNG is complete
+  // only if it ends with its IEND chunk.
+  {
+    std::ifstream f(partial, std::ios::binary | std::ios::ate);
+    char tail[8] = {};
+    const bool long_enough = f && f.tellg() >= 8;
+    if (long_enough) {
+      f.seekg(-8, std::ios::end);
+      f.read(tail, 8);
+    }
+    if (!long_enough || !f || std::string(tail, 4) != "IEND") {
+      std::error_code ec;
+      fs::remove(partial, ec);
+      std::fprintf(stderr, "polydem-run: writing %s failed (disk full?); no plot written\n", png.c_str());
+      return false;
+    }
+  }
   std::error_code ec;
   fs::remove(dir / (name + ".gp.log"), ec);
   fs::rename(partial, png, ec);

@@ -97,8 +97,12 @@ void draw(cairo_t* cr, const System& s, const CoarseField& field, const PictureS
   cairo_restore(cr);
 }
 
-void check(cairo_status_t st, const std::string& what) {
-  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(what + ": " + cairo_status_to_string(st));
+// A failed write leaves no .partial file behind and says what to suspect.
+void check(cairo_status_t st, const std::string& path) {
+  if (st == CAIRO_STATUS_SUCCESS) return;
+  std::error_code ec;
+  std::filesystem::remove(path + ".partial", ec);
+  throw std::runtime_error("writing '" + path + "' failed: " + cairo_status_to_string(st) + " (disk full or folder gone?)");
 }
 
 }  // namespace
@@ -117,7 +121,7 @@ void draw_snapshot(const System& system, const CoarseField& field, const std::fi
     cairo_destroy(cr);
     const cairo_status_t st = cairo_surface_write_to_png(surface, (png + ".partial").c_str());
     cairo_surface_destroy(surface);
-    check(st, "writing " + png);
+    check(st, png);
     std::filesystem::rename(png + ".partial", png);
   }
   {
@@ -128,7 +132,7 @@ void draw_snapshot(const System& system, const CoarseField& field, const std::fi
     cairo_surface_finish(surface);
     const cairo_status_t st = cairo_surface_status(surface);
     cairo_surface_destroy(surface);
-    check(st, "writing " + svg);
+    check(st, svg);
     std::filesystem::rename(svg + ".partial", svg);
   }
 }

@@ -6,7 +6,8 @@
 # (1/2 within sampling error: one rotational against two translational
 # degrees of freedom), every
 # P(c) integrates to 1 and has unit mean, the coarse-grained area fractions
-# average to the scene's, and G(r) >= 0 with |Q(r)| <= 1.
+# average to the scene's, and G(r) >= 0 with |Q(r)| <= 1. Run again on two
+# threads, every CSV and VTK file is bit-identical.
 # usage: quick_run.sh POLYDEM_RUN SCENE WORK_DIR
 set -euo pipefail
 run=$1 scene=$2 out=$3
@@ -35,4 +36,10 @@ phi=$(awk -F, 'NR > 1 { s += $5; n++ } END { printf "%.6f", s / n }' "$out/field
 awk -v p="$phi" 'BEGIN { if (p < 0.0699 || p > 0.0701) exit 1 }' || fail "mean area fraction $phi, scene 0.07"
 awk -F, 'NR > 1 && ($2 < 0 || $3 > 1.0000001 || $3 < -1.0000001) { print; exit 1 }' "$out/structure_t0004.000.csv" \
   || fail "G < 0 or |Q| > 1"
-echo "quick run: all files present; E + R decays; P(c) normalised; area fraction $phi"
+# Same scene, same seed, 2 threads: every result file bit-identical.
+"$run" "$scene" --out "$out-2threads" --threads 2 --quiet > /dev/null
+for f in "$out"/*.csv "$out"/*.vtk; do
+  cmp -s "$f" "$out-2threads/$(basename "$f")" || fail "$(basename "$f") differs between 1 and 2 threads"
+done
+rm -rf "$out-2threads"
+echo "quick run: all files present; 1 and 2 threads bit-identical; E + R decays; P(c) normalised; area fraction $phi"

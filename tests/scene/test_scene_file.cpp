@@ -111,6 +111,29 @@ BOOST_AUTO_TEST_CASE(round_trip_through_toml) {
   BOOST_TEST(to_toml(parse_scene(to_toml(default_scene()), "default")) == to_toml(default_scene()));
 }
 
+BOOST_AUTO_TEST_CASE(text_that_is_not_utf8_is_refused) {
+  // Found by the scene fuzzer: invalid UTF-8 in a literal string made
+  // toml11 3.7.1 read out of bounds (tests/fuzz/corpus/scene/regression-*).
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"name = 'a\xfb b'\n", ":1: byte 0xFB at offset 9 is not valid UTF-8"},
+      {"# ok\nname = \"\xc3\"\n", ":2: byte 0xC3 at offset 13 starts an invalid UTF-8 sequence"},
+      {"name = \"\xc0\xaf\"", "overlong or invalid code point"},
+      {"name = \"\xed\xa0\x80\"", "overlong or invalid code point"},  // a UTF-16 surrogate
+      {std::string("name = \"a\0b\"", 12), "is a control character"},
+      {"name = \"\xe2\x82", "truncated UTF-8 sequence"},
+  };
+  for (const auto& [text, expected] : cases) {
+    try {
+      parse_scene(text, "scene.toml");
+      BOOST_ERROR("accepted: " << text);
+    } catch (const InvalidArgument& e) {
+      BOOST_TEST(std::string(e.what()).find(expected) != std::string::npos, e.what());
+    }
+  }
+  // Valid UTF-8 beyond ASCII is fine.
+  BOOST_TEST(parse_scene("name = \"Kanzaki \xc3\xa9t al. \xe2\x80\x94 \xf0\x9f\x98\x80\"", "utf8").name.size() == 24u);
+}
+
 BOOST_AUTO_TEST_CASE(missing_file_is_named) {
   try {
     load_scene("/nonexistent/scene.toml");

@@ -29,11 +29,9 @@
 // Usage: validate_haff [markdown-file]
 #include "polydem/simulation/initial_state.hpp"
 #include "polydem/simulation/system.hpp"
+#include "support/decay_fit.hpp"
 #include "support/report.hpp"
 
-#include <gsl/gsl_blas.h>
-#include <gsl/gsl_multifit_nlinear.h>
-#include <gsl/gsl_vector.h>
 
 #include <chrono>
 #include <cmath>
@@ -44,61 +42,9 @@
 using namespace polydem;
 using polydem::validation::fmt;
 using polydem::validation::Report;
+using namespace polydem::validation;
 
 namespace {
-
-struct Data {
-  std::vector<double> t, logE;
-};
-
-// Residuals of log E - [log E0 - beta log(1 + t/tau)], parameters (log E0, log tau, beta).
-int residual(const gsl_vector* x, void* p, gsl_vector* f) {
-  const auto* d = static_cast<const Data*>(p);
-  const double le0 = gsl_vector_get(x, 0), tau = std::exp(gsl_vector_get(x, 1)), beta = gsl_vector_get(x, 2);
-  for (std::size_t k = 0; k < d->t.size(); ++k)
-    gsl_vector_set(f, k, d->logE[k] - (le0 - beta * std::log1p(d->t[k] / tau)));
-  return GSL_SUCCESS;
-}
-
-struct Fit {
-  double tau, beta, tau_err, beta_err;
-  bool ok;
-};
-
-Fit fit(const Data& d, double tau_guess) {
-  const std::size_t n = d.t.size(), p = 3;
-  gsl_multifit_nlinear_fdf fdf;
-  fdf.f = residual;
-  fdf.df = nullptr;  // finite-difference Jacobian
-  fdf.fvv = nullptr;
-  fdf.n = n;
-  fdf.p = p;
-  fdf.params = const_cast<Data*>(&d);
-  gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
-  gsl_multifit_nlinear_workspace* w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, p);
-  double x0[3] = {d.logE.front(), std::log(tau_guess), 2.0};
-  gsl_vector_view xv = gsl_vector_view_array(x0, p);
-  gsl_multifit_nlinear_init(&xv.vector, &fdf, w);
-  int info = 0;
-  const int status = gsl_multifit_nlinear_driver(200, 1e-12, 1e-12, 1e-12, nullptr, nullptr, &info, w);
-  gsl_matrix* J = gsl_multifit_nlinear_jac(w);
-  gsl_matrix* cov = gsl_matrix_alloc(p, p);
-  gsl_multifit_nlinear_covar(J, 0.0, cov);
-  const gsl_vector* f = gsl_multifit_nlinear_residual(w);
-  double chisq = 0.0;
-  gsl_blas_ddot(f, f, &chisq);
-  const double s2 = chisq / static_cast<double>(n - p);  // residual variance scales the covariance
-  const gsl_vector* x = gsl_multifit_nlinear_position(w);
-  Fit r;
-  r.tau = std::exp(gsl_vector_get(x, 1));
-  r.beta = gsl_vector_get(x, 2);
-  r.tau_err = r.tau * std::sqrt(s2 * gsl_matrix_get(cov, 1, 1));
-  r.beta_err = std::sqrt(s2 * gsl_matrix_get(cov, 2, 2));
-  r.ok = status == GSL_SUCCESS;
-  gsl_matrix_free(cov);
-  gsl_multifit_nlinear_free(w);
-  return r;
-}
 
 }  // namespace
 
@@ -159,14 +105,14 @@ int run(int argc, char** argv) {
     const double t0 = s.translational_energy() / n;  // T0 = <m v^2/2>
     const double tau = 2.0 / ((1.0 - e * e) * sigma * nd * g_sigma * std::sqrt(M_PI * t0 / m));
     const double t_end = 5.0 * tau;
-    Data d;
+    Series d;
     const auto start = std::chrono::steady_clock::now();
     const auto steps = static_cast<std::uint64_t>(t_end / sp.dt);
     const std::uint64_t every = std::max<std::uint64_t>(1, steps / 200);
     for (std::uint64_t k = 0; k <= steps; ++k) {
       if (k % every == 0) {
         d.t.push_back(s.time());
-        d.logE.push_back(std::log(s.translational_energy()));
+        d.y.push_back(s.translational_energy());
       }
       s.step();
     }
@@ -186,7 +132,7 @@ int run(int argc, char** argv) {
     var /= count.size();
     const double fluct = var / mean;
     const bool homogeneous = fluct <= 2.0;
-    const Fit f = fit(d, tau);
+    const DecayFit f = fit_decay(d, tau, 2.0);
     const bool beta_ok = f.ok && homogeneous && std::abs(f.beta - 2.0) <= 2.0 * f.beta_err + 0.05;
     const bool tau_ok = f.ok && homogeneous && std::abs(f.tau / tau - 1.0) <= 0.05;
     const std::string ps = fmt("%.3g", double(n) * steps);
@@ -200,6 +146,11 @@ int run(int argc, char** argv) {
              homogeneous ? "homogeneous" : "LEFT THE HOMOGENEOUS STATE", "2", "-", "-"},
             homogeneous);
     all_ok = all_ok && beta_ok && tau_ok && homogeneous;
+    if (argc > 1) {
+      const std::string stem = std::string(argv[1]).substr(0, std::string(argv[1]).size() - 3) + fmt("-e%.1f", e);
+      rep.figure(plot_decay(stem, fmt("Haff, e = %.1f", e), {{"E(t)", &d, &f}}),
+                 fmt("e = %.1f: E(t) and the fit E0 / (1 + t/tau)^beta", e));
+    }
   }
   rep.print();
   if (argc > 1) rep.write_markdown(argv[1]);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace polydem::validation {
@@ -52,9 +53,20 @@ class Report {
       for (const auto& c : r) f << ' ' << c << " |";
       f << "\n";
     }
+    for (const auto& n : notes_) f << "\n" << n << "\n";
+    for (const auto& [png, caption] : figures_) f << "\n![" << caption << "](" << png << ")\n\n*" << caption << "*\n";
+  }
+
+  /// A paragraph under the table (Markdown only).
+  void note(std::string text) { notes_.push_back(std::move(text)); }
+  /// A figure under the table (Markdown only); png relative to the report.
+  void figure(std::string png, std::string caption) {
+    if (!png.empty()) figures_.emplace_back(std::move(png), std::move(caption));
   }
 
  private:
+  std::vector<std::string> notes_;
+  std::vector<std::pair<std::string, std::string>> figures_;
   std::string title_;
   std::vector<std::string> columns_;
   std::vector<std::vector<std::string>> rows_;

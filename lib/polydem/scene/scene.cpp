@@ -43,12 +43,10 @@ void check(bool ok, const std::string& field, const std::string& allowed, double
 
 void validate(const Scene& s) {
   require(!s.species.empty(), "scene", "particles: at least one species is needed");
-  double share = 0.0;
   for (std::size_t k = 0; k < s.species.size(); ++k) {
     const Species& sp = s.species[k];
     const std::string at = "particles[" + std::to_string(k) + "].";
     check(std::isfinite(sp.fraction) && sp.fraction > 0.0, at + "fraction", "finite and > 0", sp.fraction);
-    share += sp.fraction;
     switch (sp.shape) {
       case SpeciesShape::rectangle:
         check(std::isfinite(sp.aspect) && sp.aspect >= 1.0 && sp.aspect <= 100.0, at + "aspect", "1 to 100", sp.aspect);

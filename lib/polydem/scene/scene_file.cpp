@@ -5,6 +5,7 @@
 #include <toml.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -302,9 +303,49 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
   return s;
 }
 
+// TOML files must be UTF-8 (TOML 1.0) without control characters other than
+// tab and line ends. Checked before toml11 sees the text: Debian's toml11
+// 3.7.1 reads past its buffer on invalid UTF-8 in a literal string
+// (toml11 issue #199, fixed upstream by pull request #208), which the scene
+// fuzzer found.
+void require_clean_utf8(const std::string& text, const std::string& origin) {
+  std::size_t line = 1;
+  auto bad = [&](std::size_t at, const char* what) {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(text[at]));
+    throw InvalidArgument(origin + ":" + std::to_string(line) + ": byte " + hex + " at offset " + std::to_string(at) + " " +
+                          what + " (scene files are UTF-8 text)");
+  };
+  for (std::size_t k = 0; k < text.size();) {
+    const auto c = static_cast<unsigned char>(text[k]);
+    if (c == '\n') ++line;
+    if (c < 0x80) {
+      if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) bad(k, "is a control character");
+      ++k;
+      continue;
+    }
+    int len = 0;
+    std::uint32_t cp = 0;
+    if ((c & 0xe0) == 0xc0) { len = 2; cp = c & 0x1f; }
+    else if ((c & 0xf0) == 0xe0) { len = 3; cp = c & 0x0f; }
+    else if ((c & 0xf8) == 0xf0) { len = 4; cp = c & 0x07; }
+    else bad(k, "is not valid UTF-8");
+    if (k + static_cast<std::size_t>(len) > text.size()) bad(k, "starts a truncated UTF-8 sequence");
+    for (int m = 1; m < len; ++m) {
+      const auto d = static_cast<unsigned char>(text[k + static_cast<std::size_t>(m)]);
+      if ((d & 0xc0) != 0x80) bad(k, "starts an invalid UTF-8 sequence");
+      cp = (cp << 6) | (d & 0x3f);
+    }
+    const std::uint32_t min[5] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < min[len] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) bad(k, "starts an overlong or invalid code point");
+    k += static_cast<std::size_t>(len);
+  }
+}
+
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& origin) {
+  require_clean_utf8(text, origin);
   toml::value root;
   try {
     std::istringstream in(text);

@@ -4,7 +4,11 @@
 #include "polydem/core/error.hpp"
 #include "polydem/geometry/overlap_wall.hpp"
 
+#ifdef _OPENMP
 #include <omp.h>
+#else
+static int omp_get_num_threads() { return 1; }  // built without OpenMP: always serial
+#endif
 
 #include <algorithm>
 #include <cmath>
