@@ -30,6 +30,7 @@
 #include "polydem/simulation/initial_state.hpp"
 #include "polydem/simulation/system.hpp"
 #include "support/decay_fit.hpp"
+#include "support/homogeneity.hpp"
 #include "support/report.hpp"
 
 
@@ -120,17 +121,7 @@ int run(int argc, char** argv) {
     // Homogeneity: counts in boxes of ~2 mean free paths against Poisson
     // (15 x 15 boxes here, so the ratio itself scatters by only ~10%).
     const double mfp = 1.0 / (2.0 * sigma * nd * g_sigma);
-    const int cells = std::max(2, static_cast<int>(side / (2.0 * mfp)));
-    std::vector<int> count(static_cast<std::size_t>(cells * cells), 0);
-    for (std::size_t i = 0; i < s.particles().size(); ++i) {
-      const int cx = std::min(cells - 1, static_cast<int>(s.particles().x[i] / side * cells));
-      const int cy = std::min(cells - 1, static_cast<int>(s.particles().y[i] / side * cells));
-      ++count[static_cast<std::size_t>(cy * cells + cx)];
-    }
-    double mean = double(n) / count.size(), var = 0.0;
-    for (int c : count) var += (c - mean) * (c - mean);
-    var /= count.size();
-    const double fluct = var / mean;
+    const double fluct = count_variance_ratio(s, 2.0 * mfp);
     const bool homogeneous = fluct <= 2.0;
     const DecayFit f = fit_decay(d, tau, 2.0);
     const bool beta_ok = f.ok && homogeneous && std::abs(f.beta - 2.0) <= 2.0 * f.beta_err + 0.05;

@@ -32,6 +32,7 @@
 #include "polydem/simulation/initial_state.hpp"
 #include "polydem/simulation/system.hpp"
 #include "support/decay_fit.hpp"
+#include "support/homogeneity.hpp"
 #include "support/report.hpp"
 
 #include <chrono>
@@ -105,17 +106,7 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // Homogeneity as in the Haff case.
     const double mfp = 1.0 / (2.0 * sigma * nd * g_sigma);
-    const int cells = std::max(2, static_cast<int>(side / (2.0 * mfp)));
-    std::vector<int> count(static_cast<std::size_t>(cells * cells), 0);
-    for (std::size_t i = 0; i < c.particles().size(); ++i) {
-      const int cx = std::min(cells - 1, static_cast<int>(c.particles().x[i] / side * cells));
-      const int cy = std::min(cells - 1, static_cast<int>(c.particles().y[i] / side * cells));
-      ++count[static_cast<std::size_t>(cy * cells + cx)];
-    }
-    const double mean = double(n) / count.size();
-    double var = 0.0;
-    for (int k : count) var += (k - mean) * (k - mean);
-    const double fluct = var / count.size() / mean;
+    const double fluct = count_variance_ratio(c, 2.0 * mfp);
     const bool homogeneous = fluct <= 2.0;
 
     const DecayFit full = fit_decay(e_series, tau_est, 5.0 / 3.0);
