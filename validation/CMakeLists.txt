@@ -22,6 +22,8 @@ polydem_validation(restitution_vertex SOURCES restitution/vertex_reference.cpp L
 polydem_validation(restitution_extreme SOURCES restitution/extreme.cpp)
 polydem_validation(restitution_oblique SOURCES restitution/oblique.cpp)
 polydem_validation(haff SOURCES cooling/haff.cpp LIBS GSL::gsl)
+polydem_validation(haff_cost SOURCES cooling/haff_cost.cpp LIBS GSL::gsl)
+set_tests_properties(validation.haff_cost PROPERTIES LABELS "validation;slow" TIMEOUT 7200)
 polydem_validation(viscoelastic SOURCES cooling/viscoelastic.cpp LIBS GSL::gsl)
 polydem_validation(rotation SOURCES cooling/rotation.cpp LIBS GSL::gsl)
 
@@ -29,3 +31,4 @@ polydem_validation(rotation SOURCES cooling/rotation.cpp LIBS GSL::gsl)
 add_custom_target(validation_report
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/report.cmake
   COMMENT "Collecting the validation tables into VALIDATION.md")
+polydem_validation(paper_rectangles SOURCES cooling/paper_rectangles.cpp LIBS GSL::gsl)

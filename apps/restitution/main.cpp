@@ -174,6 +174,10 @@ int main(int argc, char** argv) {
       ->check(cli::positive)->capture_default_str();
   app.add_option("--csv", csv, "also write the table as CSV to this file");
   app.add_option("--md", md, "also write the table as Markdown to this file");
+  std::string thresholds;
+  app.add_option("--thresholds", thresholds,
+                 "find, per speed and named configuration, the damping gamma_N above which the pair is captured (no "
+                 "rebound) by bisection, and write that table to FILE.csv (also printed)");
   app.add_option("--curve", curve, "write E_T(t)/E_T0 through a face-on collision per gamma to FILE.csv (+ FILE.png)");
   CLI11_PARSE(app, argc, argv);
 
@@ -262,6 +266,56 @@ int main(int argc, char** argv) {
     std::fputs(text.str().c_str(), stdout);
     if (!csv.empty()) write_atomically(csv, csvs.str());
     if (!md.empty()) write_atomically(md, mds.str());
+
+    if (!thresholds.empty()) {
+      // The capture threshold: bisection in log gamma between a rebound and a
+      // capture, to 0.1% (about 12 impacts per bracket). A contact whose
+      // restoring force vanishes faster than the damping (vertex contacts,
+      // F ~ depth^2) creeps without end above it.
+      std::ostringstream tx, tc;
+      tc << "speed_m_per_s,configuration,gamma_threshold_per_s,bracket_low,bracket_high\n";
+      std::snprintf(line, sizeof line, "\n%7s %-14s %16s  %s\n", "v [m/s]", "configuration", "gamma* [1/s]", "capture above gamma*");
+      tx << line;
+      auto captured_at = [&](double g, double v, const std::string& cname) {
+        ContactModel model = paper::contact_model(g);
+        std::get<AreaLaw::Params>(model.normal).k_n = k_n;
+        model.friction->k_t = kt_ratio * k_n * 1.0;
+        model.friction->gamma_t = g / gamma_ratio;
+        model.friction->mu = mu;
+        const ImpactResult r = simulate_impact(make_setup(a, b, density, model, integ, dt, v, named(cname)));
+        check_stopped(r, cname + " threshold search");
+        return r.outcome == ImpactOutcome::captured;
+      };
+      for (double v : speeds)
+        for (const std::string& cname : configs) {
+          if (cname == "random") continue;
+          // The upper end: the largest damping this dt can integrate (the
+          // guards stop strongly overdamped contacts well below the formal
+          // stability limit of about 0.5 / gamma).
+          const double top = std::min(1e7, 0.01 / dt);
+          double lo = 1e-2, hi = top;
+          std::string note;
+          if (captured_at(lo, v, cname)) {
+            note = "captured even at gamma = 0.01 1/s";
+            hi = lo;
+          } else if (!captured_at(hi, v, cname)) {
+            note = "rebounds up to gamma = " + format_number(top) + " 1/s (the largest this dt allows)";
+            lo = hi;
+          } else {
+            while (hi / lo > 1.001) {
+              const double mid = std::sqrt(lo * hi);
+              (captured_at(mid, v, cname) ? hi : lo) = mid;
+            }
+          }
+          const double gstar = std::sqrt(lo * hi);
+          std::snprintf(line, sizeof line, "%7g %-14s %16.5g  %s\n", v, cname.c_str(), gstar,
+                        note.empty() ? "yes" : note.c_str());
+          tx << line;
+          tc << v << ',' << cname << ',' << (note.empty() ? gstar : NAN) << ',' << lo << ',' << hi << '\n';
+        }
+      std::fputs(tx.str().c_str(), stdout);
+      write_atomically(thresholds + ".csv", tc.str());
+    }
 
     if (!curve.empty()) {
       std::ostringstream c;

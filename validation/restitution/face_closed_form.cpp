@@ -40,6 +40,8 @@
 #include "support/report.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -153,6 +155,13 @@ int main(int argc, char** argv) {
   Report wp("work-precision: error of e against wall time per collision (generic phases)",
             {"gamma / gamma_c", "integrator", "steps/collision", "e rel. error", "wall [ms]", "observed order", "required"});
   struct Best { double wall = INFINITY; std::string who; };
+  // The work-precision diagram: one curve per damping and integrator.
+  const std::string wp_stem = argc > 1 ? std::string(argv[1]) + ".work_precision" : "";
+  std::ofstream wp_csv;
+  if (!wp_stem.empty()) {
+    wp_csv.open(wp_stem + ".csv");
+    wp_csv << "gamma_over_gamma_c,integrator,steps_per_collision,e_rel_error,wall_ms\n";
+  }
   for (double frac : {0.0, 0.3}) {
     const double g = frac * gc;
     const double tc = M_PI / std::sqrt(w0 * w0 - 0.25 * g * g);
@@ -180,6 +189,8 @@ int main(int argc, char** argv) {
         wp.row({fmt("%.1f", frac), to_string(integ), fmt("%.0f", n), fmt("%.2e", err), fmt("%.3f", 1e3 * w.wall),
                 lx.size() >= 3 ? fmt("%.2f", order) : "-", last ? fmt(">= %.1f", need) : "-"},
                !last || order >= need);
+        if (wp_csv.is_open())
+          wp_csv << frac << ',' << to_string(integ) << ',' << n << ',' << err << ',' << 1e3 * w.wall << '\n';
         const std::string who = std::string(to_string(integ)) + fmt(" at %.0f steps", n);
         if (err <= 1e-3 && w.wall < best3.wall) best3 = {w.wall, who};
         if (err <= 1e-6 && w.wall < best6.wall) best6 = {w.wall, who};
@@ -187,6 +198,28 @@ int main(int argc, char** argv) {
     }
     std::printf("gamma = %.1f gamma_c: cheapest at 1e-3: %s (%.3f ms); at 1e-6: %s\n", frac, best3.who.c_str(),
                 1e3 * best3.wall, best6.who.empty() ? "none of these steps" : best6.who.c_str());
+  }
+  if (wp_csv.is_open()) {
+    wp_csv.close();
+    std::ofstream gp(wp_stem + ".gp");
+    gp << "set terminal pngcairo size 1000,460\nset output '" << wp_stem << ".png'\nset datafile separator ','\n"
+       << "set multiplot layout 1,2 title 'work-precision: face-to-face restitution (closed form), error of e against wall time per collision'\n"
+       << "set logscale xy\nset format y '10^{%L}'\nset xlabel 'wall time per collision [ms]'\nset ylabel 'relative error of e'\n"
+       << "set key bottom left\n";
+    for (const char* frac : {"0", "0.3"}) {
+      gp << "set title 'gamma = " << frac << " gamma_c'\nplot ";
+      const char* names[] = {"gear_pc5", "velocity_verlet", "semi_implicit_euler"};
+      for (int k = 0; k < 3; ++k)
+        gp << (k ? ", " : "") << "'" << wp_stem << ".csv' every ::1 using ($1 == " << frac << " && strcol(2) eq '" << names[k]
+           << "' ? $5 : 1/0):4 with linespoints pt 7 title '" << names[k] << "' noenhanced";
+      gp << "\n";
+    }
+    gp << "unset multiplot\n";
+    gp.close();
+    if (std::system(("gnuplot '" + wp_stem + ".gp' 2>/dev/null").c_str()) == 0) {
+      const std::string png = wp_stem + ".png";
+      wp.figure(png.substr(png.find_last_of('/') + 1), "work-precision diagram: error of e against wall time per collision");
+    }
   }
   wp.print();
   ok = ok && wp.all_pass();
