@@ -9,6 +9,7 @@ add_library(polydem
   polydem/geometry/clip.cpp
   polydem/geometry/overlap_disc.cpp
   polydem/geometry/overlap_polygon_polygon.cpp
+  polydem/geometry/separation.cpp
   polydem/geometry/overlap_wall.cpp
   polydem/geometry/polygon.cpp
   polydem/geometry/shape.cpp
@@ -27,6 +28,7 @@ add_library(polydem
   polydem/simulation/initial_state.cpp
   polydem/simulation/presets.cpp
   polydem/simulation/system.cpp
+  polydem/simulation/system_activity.cpp
   polydem/state/box.cpp
   polydem/state/particles.cpp
 )

@@ -26,6 +26,7 @@ polydem_unit_test(geometry overlap_polygon_polygon)
 polydem_unit_test(geometry overlap_disc)
 polydem_unit_test(geometry shape)
 polydem_unit_test(geometry overlap_wall)
+polydem_unit_test(geometry separation)
 polydem_unit_test(state box)
 polydem_unit_test(state particles)
 polydem_unit_test(neighbor pair_list)
@@ -45,3 +46,4 @@ add_test(NAME unit.install.find_package
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(unit.install.find_package PROPERTIES LABELS unit TIMEOUT 300)
+polydem_unit_test(simulation system_activity)

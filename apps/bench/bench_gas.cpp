@@ -7,7 +7,8 @@
 // at a time (friction, rotation, boundary) to show what each costs.
 //
 // Usage: bench_gas [N] [steps] [repeats] [filter]   (defaults 3000 2000 5)
-// filter: run only the baseline and the variants whose name contains it.
+// filter: run only the baseline and the variants whose name contains it
+// ("only:NAME": without the baseline).
 // Prints one line per variant: median particle-steps/s over the repeats
 // and the ratio to the first (baseline) variant measured in the same run.
 #include "polydem/geometry/shapes.hpp"
@@ -33,6 +34,8 @@ struct Variant {
   bool friction = true, rotation = true, walls = false;
   int threads = 1;
   bool reorder = true;
+  Stepping stepping = Stepping::brute_force;
+  double gamma_n = 1.0;  // [1/s]
 };
 
 // FNV-1a over the bytes of the final positions, angles and velocities, in
@@ -54,7 +57,7 @@ System make_gas(const Variant& v, int n, double d, double phi, double tc) {
   SystemParams sp;
   AreaLaw::Params law;
   law.k_n = 4e2;
-  law.gamma_n = 1.0;
+  law.gamma_n = v.gamma_n;
   sp.contact.normal = law;
   // Face-on stiffness k_n d; m_eff = rho d / 2; omega0 = pi / t_c.
   const double omega0 = M_PI / tc;
@@ -63,6 +66,7 @@ System make_gas(const Variant& v, int n, double d, double phi, double tc) {
   sp.rotation = v.rotation;
   sp.threads = v.threads;
   if (!v.reorder) sp.reorder_every = 0;
+  sp.stepping = v.stepping;
   sp.dt = tc / 50.0;
   sp.skin = 0.5;
   System probe(sp);
@@ -100,14 +104,20 @@ int main(int argc, char** argv) {
         {"walls instead of periodic", true, true, true},
         {"2 threads", true, true, false, 2},
         {"no spatial reordering", true, true, false, 1, false},
+        {"activity-aware", true, true, false, 1, true, Stepping::activity},
+        {"activity-aware, strong damping", true, true, false, 1, true, Stepping::activity, 1e3},
     };
     std::printf("N = %d rectangles 1 x 5, phi = 0.07, t_c = 1e-3 s, dt = 2e-5 s, %d steps x %d repeats\n", n, steps,
                 repeats);
     double base = 0.0;
     for (const Variant& v : variants) {
-      if (&v != &variants.front() && v.name.find(filter) == std::string::npos) continue;
+      // "only:NAME" skips the baseline too (for profiling one variant).
+      const bool only = filter.rfind("only:", 0) == 0;
+      const std::string key = only ? filter.substr(5) : filter;
+      if ((only || &v != &variants.front()) && v.name.find(key) == std::string::npos) continue;
       std::vector<double> rates;
       std::size_t contacts = 0;
+      double awake = 0.0;
       std::uint64_t hash = 0;
       for (int r = 0; r < repeats; ++r) {
         System s = make_gas(v, n, 5.0, 0.07, 1e-3);
@@ -117,13 +127,22 @@ int main(int argc, char** argv) {
         const auto t1 = std::chrono::steady_clock::now();
         rates.push_back(double(n) * steps / std::chrono::duration<double>(t1 - t0).count());
         contacts = s.contact_stats().contacts;
+        awake = s.activity_stats().awake_steps / (double(n) * steps);
+        if (v.stepping == Stepping::activity && r == 0) {
+          const ActivityStats& a = s.activity_stats();
+          std::printf("  [%s: wakes %llu, sleeps %llu, late %llu, skipped steps %llu, rebuilds %llu, gap bounds %llu]\n",
+                      v.name.c_str(), (unsigned long long)a.wakes, (unsigned long long)a.sleeps,
+                      (unsigned long long)a.late_wakes, (unsigned long long)a.skipped_steps,
+                      (unsigned long long)a.rebuilds, (unsigned long long)a.bound_checks);
+        }
         hash = state_hash(s);
       }
       std::sort(rates.begin(), rates.end());
       const double med = rates[rates.size() / 2];
       if (base == 0.0) base = med;
-      std::printf("%-30s %10.3e particle-steps/s  ratio %.3f  (min %.3e, max %.3e; %zu contacts; state %016llx)\n",
-                  v.name.c_str(), med, med / base, rates.front(), rates.back(), contacts,
+      std::printf("%-32s %10.3e particle-steps/s  ratio %7.3f  %8.3f simulated s per wall s  (min %.3e, max %.3e; %zu "
+                  "contacts; awake %.4f; state %016llx)\n",
+                  v.name.c_str(), med, med / base, med / n * 2e-5, rates.front(), rates.back(), contacts, awake,
                   static_cast<unsigned long long>(hash));
     }
   } catch (const std::exception& e) {

@@ -4,6 +4,7 @@
 #include "polydem/core/error.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace polydem {
 
@@ -41,6 +42,24 @@ namespace {
 // so the result is bit-identical; it only skips reading and writing the
 // history arrays, which dominate the memory traffic of a dilute gas.
 constexpr std::size_t kBlock = 8;
+
+// After a contact ends, the history decays by about five orders of
+// magnitude per step, but round-off leaves a limit cycle of the smallest
+// denormal (+-5e-324) that never reaches zero. History below kDeadHistory
+// (scaled values [m or rad]) is therefore set to exact zero: its effect on
+// any later position or velocity is beyond 80 orders of magnitude below
+// round-off, and it makes free flight exactly x += v dt (quiet blocks,
+// activity-aware stepping) about 25 steps after a contact.
+constexpr double kDeadHistory = 1e-120;
+
+inline void flush_dead_history(double& r2, double& r3, double& r4, double& r5) {
+  const bool dead = (std::abs(r2) < kDeadHistory) & (std::abs(r3) < kDeadHistory) & (std::abs(r4) < kDeadHistory) &
+                    (std::abs(r5) < kDeadHistory);
+  r2 = dead ? 0.0 : r2;
+  r3 = dead ? 0.0 : r3;
+  r4 = dead ? 0.0 : r4;
+  r5 = dead ? 0.0 : r5;
+}
 
 bool block_is_zero(std::size_t i0, std::size_t i1, const double* r2, const double* r3, const double* r4,
                    const double* r5) {
@@ -95,6 +114,7 @@ void gear_correct(std::size_t n, double* __restrict q, double* __restrict v, dou
       r3[i] += c[3] * delta;
       r4[i] += c[4] * delta;
       r5[i] += c[5] * delta;
+      flush_dead_history(r2[i], r3[i], r4[i], r5[i]);
     }
     quiet[b] = block_is_zero(i0, i1, r2, r3, r4, r5);
   }
@@ -175,8 +195,7 @@ void GearPC5::set_derivatives(const Particles& p, std::size_t i, int coordinate,
   if (!zero) quiet_[static_cast<std::size_t>(coordinate)][i / kBlock] = 0;  // refreshed by the next correction
 }
 
-void GearPC5::predict(Particles& p, double dt, bool rotation) {
-  if (d_[0][0].size() != p.size()) reset(p);
+void GearPC5::rescale(double dt) {
   if (dt_ != 0.0 && dt_ != dt) {
     // The scaled values refer to the old step: rescale r_k by (dt/dt_old)^k.
     const double s = dt / dt_;
@@ -188,6 +207,11 @@ void GearPC5::predict(Particles& p, double dt, bool rotation) {
     }
   }
   dt_ = dt;
+}
+
+void GearPC5::predict(Particles& p, double dt, bool rotation) {
+  if (d_[0][0].size() != p.size()) reset(p);
+  rescale(dt);
   const std::size_t n = p.size();
   auto& X = d_[0];
   auto& Y = d_[1];
@@ -212,6 +236,57 @@ void GearPC5::correct(Particles& p, double dt, bool rotation) {
     gear_correct(n, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(),
                  p.torque.data(), p.inv_inertia.data(), quiet_[2].data(), dt);
   }
+}
+
+// The listed particles only, one at a time, with the arithmetic of the
+// block kernels above (a quiet particle's terms are exact zeros there too).
+void GearPC5::predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
+  if (d_[0][0].size() != p.size()) reset(p);
+  rescale(dt);
+  const double inv_dt = 1.0 / dt;
+  std::array<double*, 3> q{p.x.data(), p.y.data(), p.angle.data()}, v{p.vx.data(), p.vy.data(), p.omega.data()};
+  const std::size_t coords = rotation ? 3 : 2;
+  for (std::size_t c = 0; c < coords; ++c) {
+    double *r2 = d_[c][0].data(), *r3 = d_[c][1].data(), *r4 = d_[c][2].data(), *r5 = d_[c][3].data();
+    for (const std::uint32_t i : which) {
+      q[c][i] += v[c][i] * dt + r2[i] + r3[i] + r4[i] + r5[i];
+      v[c][i] += (2.0 * r2[i] + 3.0 * r3[i] + 4.0 * r4[i] + 5.0 * r5[i]) * inv_dt;
+      r2[i] += 3.0 * r3[i] + 6.0 * r4[i] + 10.0 * r5[i];
+      r3[i] += 4.0 * r4[i] + 10.0 * r5[i];
+      r4[i] += 5.0 * r5[i];
+    }
+  }
+}
+
+void GearPC5::correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
+  const auto& c = kCorrector;
+  const double inv_dt = 1.0 / dt, h2 = 0.5 * dt * dt;
+  std::array<double*, 3> q{p.x.data(), p.y.data(), p.angle.data()}, v{p.vx.data(), p.vy.data(), p.omega.data()};
+  std::array<const double*, 3> f{p.fx.data(), p.fy.data(), p.torque.data()},
+      w{p.inv_mass.data(), p.inv_mass.data(), p.inv_inertia.data()};
+  const std::size_t coords = rotation ? 3 : 2;
+  for (std::size_t k = 0; k < coords; ++k) {
+    double *r2 = d_[k][0].data(), *r3 = d_[k][1].data(), *r4 = d_[k][2].data(), *r5 = d_[k][3].data();
+    for (const std::uint32_t i : which) {
+      const double delta = h2 * (f[k][i] * w[k][i]) - r2[i];
+      q[k][i] += c[0] * delta;
+      v[k][i] += c[1] * delta * inv_dt;
+      r2[i] += c[2] * delta;
+      r3[i] += c[3] * delta;
+      r4[i] += c[4] * delta;
+      r5[i] += c[5] * delta;
+      flush_dead_history(r2[i], r3[i], r4[i], r5[i]);
+    }
+    for (const std::uint32_t i : which) quiet_[k][i / kBlock] = 0;  // refreshed by a whole correction
+  }
+}
+
+bool GearPC5::at_rest(std::size_t i) const {
+  if (i >= d_[0][0].size()) return true;  // no history yet
+  for (const auto& coord : d_)
+    for (const auto& deriv : coord)
+      if (deriv[i] != 0.0) return false;
+  return true;
 }
 
 // Velocity Verlet: the forces of the previous step (still in fx, fy, torque)
@@ -250,6 +325,50 @@ void VelocityVerlet::correct(Particles& p, double dt, bool rotation) {
   }
   if (rotation)
     for (std::size_t i = 0; i < n; ++i) p.omega[i] = homega_[i] + h * p.torque[i] * p.inv_inertia[i];
+}
+
+void VelocityVerlet::predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
+  const double h = 0.5 * dt;
+  hvx_.resize(p.size());
+  hvy_.resize(p.size());
+  if (rotation) homega_.resize(p.size());
+  for (const std::uint32_t i : which) {
+    const double ax = p.fx[i] * p.inv_mass[i], ay = p.fy[i] * p.inv_mass[i];
+    hvx_[i] = p.vx[i] + h * ax;
+    hvy_[i] = p.vy[i] + h * ay;
+    p.x[i] += dt * hvx_[i];
+    p.y[i] += dt * hvy_[i];
+    p.vx[i] = hvx_[i] + h * ax;
+    p.vy[i] = hvy_[i] + h * ay;
+    if (rotation) {
+      const double al = p.torque[i] * p.inv_inertia[i];
+      homega_[i] = p.omega[i] + h * al;
+      p.angle[i] += dt * homega_[i];
+      p.omega[i] = homega_[i] + h * al;
+    }
+  }
+}
+
+void VelocityVerlet::correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
+  const double h = 0.5 * dt;
+  for (const std::uint32_t i : which) {
+    p.vx[i] = hvx_[i] + h * p.fx[i] * p.inv_mass[i];
+    p.vy[i] = hvy_[i] + h * p.fy[i] * p.inv_mass[i];
+    if (rotation) p.omega[i] = homega_[i] + h * p.torque[i] * p.inv_inertia[i];
+  }
+}
+
+void SemiImplicitEuler::correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
+  for (const std::uint32_t i : which) {
+    p.vx[i] += dt * p.fx[i] * p.inv_mass[i];
+    p.vy[i] += dt * p.fy[i] * p.inv_mass[i];
+    p.x[i] += dt * p.vx[i];
+    p.y[i] += dt * p.vy[i];
+    if (rotation) {
+      p.omega[i] += dt * p.torque[i] * p.inv_inertia[i];
+      p.angle[i] += dt * p.omega[i];
+    }
+  }
 }
 
 void SemiImplicitEuler::correct(Particles& p, double dt, bool rotation) {

@@ -35,6 +35,15 @@ class Integrator {
   virtual void predict(Particles& p, double dt, bool rotation) = 0;
   /// Uses the forces (fx, fy, torque) evaluated at the predicted state.
   virtual void correct(Particles& p, double dt, bool rotation) = 0;
+  /// predict and correct for the listed particles only (activity-aware
+  /// stepping: the others are in free flight and advanced exactly by the
+  /// caller). Per particle, the same arithmetic as predict and correct.
+  virtual void predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) = 0;
+  virtual void correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) = 0;
+  /// Whether particle i carries no history beyond its position and
+  /// velocity, so that with zero force its next steps are exactly
+  /// x += v dt (Gear: the scaled derivatives 2..5 all zero).
+  virtual bool at_rest(std::size_t /*i*/) const { return true; }
   /// Called when particles are added or velocities are set from outside:
   /// forgets any derivative history.
   virtual void reset(const Particles& p) = 0;
@@ -67,6 +76,9 @@ class GearPC5 final : public Integrator {
                                                     11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0};
   void predict(Particles& p, double dt, bool rotation) override;
   void correct(Particles& p, double dt, bool rotation) override;
+  void predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) override;
+  void correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) override;
+  bool at_rest(std::size_t i) const override;
   void reset(const Particles& p) override;
   void permute(std::span<const std::uint32_t> order) override;
   void save(std::ostream& out) const override;
@@ -87,6 +99,7 @@ class GearPC5 final : public Integrator {
 
  private:
   void refresh_quiet();
+  void rescale(double dt);
   // Scaled derivatives 2..5 of x, y and angle: d_[coordinate][k - 2][particle].
   std::array<std::array<std::vector<double>, 4>, 3> d_;
   std::array<std::vector<std::uint8_t>, 3> quiet_;  // per coordinate and block of 8: history all zero
@@ -102,6 +115,8 @@ class VelocityVerlet final : public Integrator {
  public:
   void predict(Particles& p, double dt, bool rotation) override;
   void correct(Particles& p, double dt, bool rotation) override;
+  void predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) override;
+  void correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) override;
   void reset(const Particles&) override {}
   int order() const override { return 2; }
 
@@ -113,6 +128,8 @@ class SemiImplicitEuler final : public Integrator {
  public:
   void predict(Particles&, double, bool) override {}
   void correct(Particles& p, double dt, bool rotation) override;
+  void predict_some(Particles&, double, bool, std::span<const std::uint32_t>) override {}
+  void correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) override;
   void reset(const Particles&) override {}
   int order() const override { return 1; }
 };

@@ -48,6 +48,10 @@ class PairList {
   void save(std::ostream& out) const;
   void load(std::istream& in, std::size_t particles);
 
+  /// Where particle k was at the last build [m].
+  double build_x(std::size_t k) const { return x0_[k]; }
+  double build_y(std::size_t k) const { return y0_[k]; }
+
   std::vector<CandidatePair>& pairs() { return pairs_; }
   const std::vector<CandidatePair>& pairs() const { return pairs_; }
   double skin() const { return skin_; }

@@ -3,6 +3,7 @@
 #include "polydem/core/binary_io.hpp"
 #include "polydem/core/error.hpp"
 #include "polydem/geometry/overlap_wall.hpp"
+#include "polydem/simulation/activity_state.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -17,7 +18,7 @@ static int omp_get_num_threads() { return 1; }  // built without OpenMP: always 
 namespace polydem {
 
 System::System(const SystemParams& params)
-    : params_(params), pairs_(params.skin), integrator_(make_integrator(params.integrator)) {
+    : params_(params), integrator_(make_integrator(params.integrator)) {
   require(std::isfinite(params.max_overlap_fraction) && params.max_overlap_fraction >= 0.0, "SystemParams",
           "max_overlap_fraction must be finite and >= 0");
   require(params.threads >= 1 && params.threads <= 1024, "SystemParams",
@@ -49,6 +50,25 @@ System::System(const SystemParams& params)
     require(std::isfinite(f.gamma_t) && f.gamma_t >= 0.0, "CundallStrack", "gamma_t must be finite and >= 0 1/s");
     require(std::isfinite(f.mu) && f.mu >= 0.0, "CundallStrack", "mu must be finite and >= 0");
   }
+  require(std::isfinite(params.skin) && params.skin >= 0.0, "SystemParams", "skin must be finite and >= 0 m");
+  if (params.stepping == Stepping::activity) {
+    require(std::isfinite(params.activity_skin) && params.activity_skin >= 0.0, "SystemParams",
+            "activity_skin = " + format_number(params.activity_skin) + " m must be finite and >= 0 (0: automatic)");
+    require(params.wake_margin_steps >= 2 && params.wake_margin_steps <= 1000, "SystemParams",
+            "wake_margin_steps = " + std::to_string(params.wake_margin_steps) + " must be 2 to 1000");
+    require(params.min_sleep_steps >= 1 && params.min_sleep_steps <= 1000000, "SystemParams",
+            "min_sleep_steps = " + std::to_string(params.min_sleep_steps) + " must be 1 to 1e6");
+    act_ = std::make_unique<Activity>();
+  } else {
+    pairs_ = PairList(params.skin);
+  }
+}
+
+const char* to_string(Stepping s) { return s == Stepping::activity ? "activity" : "brute_force"; }
+
+const ActivityStats& System::activity_stats() const {
+  static const ActivityStats none;
+  return act_ ? act_->stats : none;
 }
 
 System::~System() = default;
@@ -91,11 +111,12 @@ std::size_t System::index_of(std::uint32_t id) const {
 }
 
 bool System::reorder_due() const {
-  return params_.reorder_every > 0 && p_.size() >= params_.reorder_min_particles &&
+  return !act_ && params_.reorder_every > 0 && p_.size() >= params_.reorder_min_particles &&
          pairs_.builds() >= next_reorder_build_;
 }
 
 void System::reorder() {
+  if (act_) return;  // activity-aware stepping keeps its slots
   const std::size_t n = p_.size();
   next_reorder_build_ = pairs_.builds() + static_cast<std::uint64_t>(params_.reorder_every);
   if (n < 2) return;
@@ -147,6 +168,7 @@ constexpr std::uint64_t kStateMagic = 0x31455441'5453'4450ull;  // "PDSTATE1" (l
 }
 
 void System::save_state(std::ostream& out) const {
+  if (stale_) materialize();  // the same bytes whether or not someone looked
   using namespace binary;
   put(out, kStateMagic);
   put(out, static_cast<std::uint64_t>(p_.size()));
@@ -171,6 +193,7 @@ void System::save_state(std::ostream& out) const {
   put(out, wall_spring_);
   pairs_.save(out);
   integrator_->save(out);
+  if (act_) activity_save(out);
   put(out, kStateMagic);
   if (!out) throw InvalidArgument("System::save_state: writing failed (disk full?)");
 }
@@ -212,8 +235,10 @@ void System::load_state(std::istream& in) {
   get(in, wall_spring_, n);
   if (p_.shape.size() != n || p_.id.size() != n || p_.image_x.size() != n || p_.image_y.size() != n)
     throw InvalidArgument("checkpoint: particle data of the wrong length");
+  if (act_ && pairs_.builds() == 0) pairs_ = PairList(activity_list_skin());
   pairs_.load(in, n);
   integrator_->load(in, n);
+  if (act_) activity_load(in);
   get(in, magic);
   if (magic != kStateMagic) throw InvalidArgument("checkpoint: corrupted (bad end marker)");
   // What follows from the shapes and the slots.
@@ -238,6 +263,7 @@ void System::load_state(std::istream& in) {
 void System::set_velocity(std::size_t i, const Vec2& v, double omega) {
   require(i < p_.size(), "System::set_velocity", "particle index out of range");
   require(v.allFinite() && std::isfinite(omega), "System::set_velocity", "velocities must be finite");
+  if (stale_) materialize();  // a sleeper's free flight so far used the old velocity
   p_.vx[i] = v.x();
   p_.vy[i] = v.y();
   p_.omega[i] = omega;
@@ -286,10 +312,24 @@ StepAdvice System::step_advice() const {
   return a;
 }
 
-void System::prepare() {
+// The activity list's skin: wide, since it bounds how long a sleeper may go
+// unchecked; clipped so that one image stays nearest in a periodic box.
+double System::activity_list_skin() const {
   double rmax = 0.0;
   for (const Shape& s : shapes_) rmax = std::max(rmax, s.bounding_radius());
-  params_.box.require_minimum_image(2.0 * rmax + params_.skin);
+  if (params_.activity_skin > 0.0) return params_.activity_skin;
+  double skin = 2.0 * rmax;
+  if (params_.box.is_periodic())
+    skin = std::min(skin, 0.5 * std::min(params_.box.size.x(), params_.box.size.y()) - 2.0 * rmax - 1e-9 * rmax);
+  return std::max(skin, params_.skin);
+}
+
+void System::prepare() {
+  if (stale_) materialize();
+  double rmax = 0.0;
+  for (const Shape& s : shapes_) rmax = std::max(rmax, s.bounding_radius());
+  if (act_ && pairs_.builds() == 0) pairs_ = PairList(activity_list_skin());
+  params_.box.require_minimum_image(2.0 * rmax + pairs_.skin());
   const StepAdvice a = step_advice();
   if (!params_.allow_unstable_dt && params_.dt > a.limit_dt) {
     std::ostringstream m;
@@ -324,7 +364,80 @@ void System::prepare() {
   // before the first periodic check is caught too.
   guard_energy_ = translational_energy() + rotational_energy() + stats_.elastic_bound;
   guard_time_ = time_;
+  if (act_) activity_prepare();
   prepared_ = true;
+}
+
+// One listed pair: its contact, force on j, torques and energy terms into
+// `out`, its spring advanced; returns whether it touches.
+template <class Normal, class Tangential>
+bool System::pair_force(CandidatePair& c, PairResult& out, const typename Normal::Params& np,
+                        const typename Tangential::Params& tp) {
+  const bool rotation = params_.rotation;
+  const std::uint32_t i = c.i, j = c.j;
+  Vec2 d(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]);
+  if (params_.box.is_periodic()) d = params_.box.minimum_image(d);  // j's image nearest to i
+  const double reach = radius_[i] + radius_[j];
+  const bool was_touching = c.in_contact;
+  c.in_contact = false;
+  if (d.squaredNorm() >= reach * reach) {
+    c.spring = 0.0;
+    return false;
+  }
+  const Transform& xi = transform(i);
+  const Transform xj(xi.position + d, transform(j).rotation);
+  const ContactGeometry g =
+      collide(shapes_[p_.shape[i]], xi, shapes_[p_.shape[j]], xj, params_.tolerances, Normal::needs_area);
+  if (!g.touching) {
+    c.spring = 0.0;
+    return false;
+  }
+  c.in_contact = true;
+  out.started = !was_touching;
+  const double mi = p_.mass[i], mj = p_.mass[j];
+  const double m_eff = mi * mj / (mi + mj);
+  // Velocity of each body's material point at the contact: v + omega x arm.
+  Vec2 vrel(p_.vx[j] - p_.vx[i], p_.vy[j] - p_.vy[i]);
+  if (rotation) vrel += p_.omega[j] * perp_ccw(g.arm_j) - p_.omega[i] * perp_ccw(g.arm_i);
+  const double fn = Normal::force(np, g, m_eff, vrel.dot(g.normal));
+  out.elastic_bound = std::abs(Normal::elastic(np, g)) * g.depth;
+  out.depth_ratio = g.depth / std::min(size_[i], size_[j]);
+  if constexpr (Normal::has_potential) out.elastic_energy = Normal::potential(np, g);
+  Vec2 f = fn * g.normal;  // on j
+  out.sliding = false;
+  if constexpr (Tangential::needs_history) {
+    f += Tangential::force(tp, c.spring, vrel.dot(g.tangent), params_.dt, m_eff, fn, out.sliding) * g.tangent;
+  }
+  out.force = f;
+  if (rotation) {
+    out.torque_i = -cross(g.arm_i, f);
+    out.torque_j = cross(g.arm_j, f);
+  }
+  return true;
+}
+
+// Adds a touching pair's result to the particles and the statistics.
+template <class Normal>
+void System::accumulate(ContactStats& st, const CandidatePair& c, const PairResult& r) {
+  const std::uint32_t i = c.i, j = c.j;
+  ++st.contacts;
+  if (r.depth_ratio > st.max_depth_ratio) {
+    st.max_depth_ratio = r.depth_ratio;
+    st.deepest_i = i;
+    st.deepest_j = j;
+  }
+  st.sliding += r.sliding;
+  st.started += r.started;
+  st.elastic_bound += r.elastic_bound;
+  if constexpr (Normal::has_potential) st.elastic_energy += r.elastic_energy;
+  p_.fx[j] += r.force.x();
+  p_.fy[j] += r.force.y();
+  p_.fx[i] -= r.force.x();
+  p_.fy[i] -= r.force.y();
+  if (params_.rotation) {
+    p_.torque[i] += r.torque_i;
+    p_.torque[j] += r.torque_j;
+  }
 }
 
 // The pair forces in two stages. A (parallel over pairs): each listed pair
@@ -336,86 +449,20 @@ void System::prepare() {
 // list and a few additions per contact.
 template <class Normal, class Tangential>
 void System::force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp) {
-  const bool periodic = params_.box.is_periodic();
-  const bool rotation = params_.rotation;
-  const double dt = params_.dt;
-  const GeometryTolerances& tol = params_.tolerances;
   auto& list = pairs_.pairs();
   const std::size_t npairs = list.size();
 #pragma omp single
   results_.resize(npairs);
 #pragma omp for schedule(static)
-  for (std::size_t k = 0; k < npairs; ++k) {
-    CandidatePair& c = list[k];
-    PairResult& out = results_[k];
-    const std::uint32_t i = c.i, j = c.j;
-    Vec2 d(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]);
-    if (periodic) d = params_.box.minimum_image(d);  // j's image nearest to i
-    const double reach = radius_[i] + radius_[j];
-    const bool was_touching = c.in_contact;
-    c.in_contact = false;
-    if (d.squaredNorm() >= reach * reach) {
-      c.spring = 0.0;
-      continue;
-    }
-    const Transform& xi = transform(i);
-    const Transform xj(xi.position + d, transform(j).rotation);
-    const ContactGeometry g = collide(shapes_[p_.shape[i]], xi, shapes_[p_.shape[j]], xj, tol, Normal::needs_area);
-    if (!g.touching) {
-      c.spring = 0.0;
-      continue;
-    }
-    c.in_contact = true;
-    out.started = !was_touching;
-    const double mi = p_.mass[i], mj = p_.mass[j];
-    const double m_eff = mi * mj / (mi + mj);
-    // Velocity of each body's material point at the contact: v + omega x arm.
-    Vec2 vrel(p_.vx[j] - p_.vx[i], p_.vy[j] - p_.vy[i]);
-    if (rotation) vrel += p_.omega[j] * perp_ccw(g.arm_j) - p_.omega[i] * perp_ccw(g.arm_i);
-    const double fn = Normal::force(np, g, m_eff, vrel.dot(g.normal));
-    out.elastic_bound = std::abs(Normal::elastic(np, g)) * g.depth;
-    out.depth_ratio = g.depth / std::min(size_[i], size_[j]);
-    if constexpr (Normal::has_potential) out.elastic_energy = Normal::potential(np, g);
-    Vec2 f = fn * g.normal;  // on j
-    out.sliding = false;
-    if constexpr (Tangential::needs_history) {
-      f += Tangential::force(tp, c.spring, vrel.dot(g.tangent), dt, m_eff, fn, out.sliding) * g.tangent;
-    }
-    out.force = f;
-    if (rotation) {
-      out.torque_i = -cross(g.arm_i, f);
-      out.torque_j = cross(g.arm_j, f);
-    }
-  }
+  for (std::size_t k = 0; k < npairs; ++k) pair_force<Normal, Tangential>(list[k], results_[k], np, tp);
 #pragma omp single
   {
   ContactStats st;
   if constexpr (!Normal::has_potential) st.elastic_energy = std::nan("");
   st.candidates = npairs;
-  for (std::size_t k = 0; k < npairs; ++k) {
-    if (!list[k].in_contact) continue;
-    const PairResult& r = results_[k];
-    const std::uint32_t i = list[k].i, j = list[k].j;
-    ++st.contacts;
-    if (r.depth_ratio > st.max_depth_ratio) {
-      st.max_depth_ratio = r.depth_ratio;
-      st.deepest_i = i;
-      st.deepest_j = j;
-    }
-    st.sliding += r.sliding;
-    st.started += r.started;
-    st.elastic_bound += r.elastic_bound;
-    if constexpr (Normal::has_potential) st.elastic_energy += r.elastic_energy;
-    p_.fx[j] += r.force.x();
-    p_.fy[j] += r.force.y();
-    p_.fx[i] -= r.force.x();
-    p_.fy[i] -= r.force.y();
-    if (rotation) {
-      p_.torque[i] += r.torque_i;
-      p_.torque[j] += r.torque_j;
-    }
-  }
-  if (params_.box.kind == BoundaryKind::walls) wall_pass<Normal, Tangential>(np, tp, st);
+  for (std::size_t k = 0; k < npairs; ++k)
+    if (list[k].in_contact) accumulate<Normal>(st, list[k], results_[k]);
+  if (params_.box.kind == BoundaryKind::walls) wall_pass<Normal, Tangential>(np, tp, st, nullptr, p_.size());
   collisions_ += st.started;
   stats_ = st;
   }
@@ -425,13 +472,15 @@ void System::force_pass(const typename Normal::Params& np, const typename Tangen
 // j of infinite mass (m_eff = m_i, zero velocity); its spring per particle
 // and side lives in wall_spring_.
 template <class Normal, class Tangential>
-void System::wall_pass(const typename Normal::Params& np, const typename Tangential::Params& tp, ContactStats& st) {
+void System::wall_pass(const typename Normal::Params& np, const typename Tangential::Params& tp, ContactStats& st,
+                       const std::uint32_t* which, std::size_t count) {
   const Box& b = params_.box;
   const Vec2 normals[4] = {Vec2(-1, 0), Vec2(1, 0), Vec2(0, -1), Vec2(0, 1)};
   const double offsets[4] = {-b.lower.x(), b.lower.x() + b.size.x(), -b.lower.y(), b.lower.y() + b.size.y()};
   const bool rotation = params_.rotation;
   wall_spring_.resize(p_.size());
-  for (std::uint32_t i = 0; i < p_.size(); ++i) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = which ? which[k] : static_cast<std::uint32_t>(k);
     const double r = radius_[i];
     const double reach[4] = {b.lower.x() + r - p_.x[i], p_.x[i] + r - offsets[1], b.lower.y() + r - p_.y[i],
                              p_.y[i] + r - offsets[3]};
@@ -446,6 +495,7 @@ void System::wall_pass(const typename Normal::Params& np, const typename Tangent
         continue;
       }
       ++st.contacts;
+      if (act_) act_touch(i);
       const double m_eff = p_.mass[i];
       Vec2 vrel(-p_.vx[i], -p_.vy[i]);
       if (rotation) vrel -= p_.omega[i] * perp_ccw(g.arm_i);
@@ -502,12 +552,62 @@ void System::compute_forces() {
   }, params_.contact.normal);
 }
 
+// Activity-aware stepping's force pass: the pairs of two awake particles,
+// visited from the lower slot in the order of the list (so each particle's
+// sum runs in the order of the brute-force pass), serially.
+template <class Normal, class Tangential>
+void System::activity_force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp) {
+  Activity& a = *act_;
+  auto& list = pairs_.pairs();
+  ContactStats st;
+  if constexpr (!Normal::has_potential) st.elastic_energy = std::nan("");
+  PairResult r;
+  for (const std::uint32_t i : a.active) {
+    for (std::uint32_t e = a.adj_start[i]; e < a.adj_start[i + 1]; ++e) {
+      CandidatePair& c = list[a.adj[e]];
+      if (c.i != i || a.awake[c.j] != 1) continue;  // 1: awake in this step (not just woken)
+      ++st.candidates;
+      if (!pair_force<Normal, Tangential>(c, r, np, tp)) continue;
+      accumulate<Normal>(st, c, r);
+      a.touching[c.i] = a.touching[c.j] = 1;
+    }
+  }
+  if (params_.box.kind == BoundaryKind::walls)
+    wall_pass<Normal, Tangential>(np, tp, st, a.active.data(), a.active.size());
+  collisions_ += st.started;
+  stats_ = st;
+}
+
+void System::act_touch(std::uint32_t i) {
+  if (i < act_->touching.size()) act_->touching[i] = 1;  // not sized yet in prepare()'s first force pass
+}
+
+void System::activity_forces() {
+  ++xf_epoch_;
+  for (const std::uint32_t i : act_->active) {
+    p_.fx[i] = 0.0;
+    p_.fy[i] = 0.0;
+    p_.torque[i] = 0.0;
+    act_->touching[i] = 0;
+  }
+  std::visit([&](const auto& np) {
+    using N = typename std::decay_t<decltype(np)>::Law;
+    if (params_.contact.friction) activity_force_pass<N, CundallStrack>(np, *params_.contact.friction);
+    else activity_force_pass<N, Frictionless>(np, Frictionless::Params{});
+  }, params_.contact.normal);
+}
+
 void System::check_finite() const {
   // NaN and infinities propagate through a sum: one vectorisable pass, and
   // the particle-by-particle search only when it fails.
   double sum = 0.0;
-  for (std::size_t i = 0; i < p_.size(); ++i)
-    sum += (p_.x[i] + p_.y[i]) + (p_.vx[i] + p_.vy[i]) + (p_.angle[i] + p_.omega[i]);
+  if (act_) {  // sleepers keep the finite values they fell asleep with
+    for (const std::uint32_t i : act_->active)
+      sum += (p_.x[i] + p_.y[i]) + (p_.vx[i] + p_.vy[i]) + (p_.angle[i] + p_.omega[i]);
+  } else {
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      sum += (p_.x[i] + p_.y[i]) + (p_.vx[i] + p_.vy[i]) + (p_.angle[i] + p_.omega[i]);
+  }
   if (std::isfinite(sum)) return;
   for (std::size_t i = 0; i < p_.size(); ++i) {
     if (std::isfinite(p_.x[i]) && std::isfinite(p_.y[i]) && std::isfinite(p_.vx[i]) &&
@@ -545,10 +645,12 @@ void System::check_energy() {
 void System::step() {
   if (!prepared_) prepare();
   else if (reorder_due()) reorder();
-  // Stages 1-5 run in one OpenMP parallel region (with threads > 1) whose
-  // work-sharing loops split the particles and the pairs; the guards, which
-  // may throw, run after it.
-  if (params_.threads > 1) {
+  if (act_) {
+    activity_step();
+  } else if (params_.threads > 1) {
+    // Stages 1-5 run in one OpenMP parallel region (with threads > 1) whose
+    // work-sharing loops split the particles and the pairs; the guards,
+    // which may throw, run after it.
 #pragma omp parallel num_threads(params_.threads)
     step_stages();
   } else {
@@ -556,7 +658,11 @@ void System::step() {
   }
   time_ += params_.dt;
   ++steps_;
-  // 6. guards
+  after_step();
+}
+
+// 6. guards
+void System::after_step() {
   check_finite();
   if (params_.max_overlap_fraction > 0.0 && stats_.max_depth_ratio > params_.max_overlap_fraction) {
     std::ostringstream m;
@@ -599,7 +705,35 @@ void System::set_dt(double dt) {
 }
 
 void System::run(std::uint64_t n) {
-  for (std::uint64_t k = 0; k < n; ++k) step();
+  for (std::uint64_t k = 0; k < n;) {
+    if (act_ && prepared_ && act_->active.empty()) {
+      // Nobody awake: nothing happens until the next wake-up or list
+      // expiry, so the clock ticks on alone (exactly as the steps would).
+      const double next = std::min(act_->heap.empty() ? INFINITY : act_->heap.front().time, act_->list_expiry);
+      const double dt = params_.dt;
+      std::uint64_t skipped = 0;
+      while (k < n && time_ + dt < next) {
+        time_ += dt;
+        ++steps_;
+        ++k;
+        ++skipped;
+        if (params_.guard_interval > 0 && steps_ % static_cast<std::uint64_t>(params_.guard_interval) == 0) {
+          stats_ = ContactStats{};
+          check_energy();
+        }
+      }
+      if (skipped > 0) {
+        stats_ = ContactStats{};
+        if (!std::visit([](const auto& np) { return std::decay_t<decltype(np)>::Law::has_potential; }, params_.contact.normal))
+          stats_.elastic_energy = std::nan("");
+        act_->stats.skipped_steps += skipped;
+        stale_ = true;
+        continue;
+      }
+    }
+    step();
+    ++k;
+  }
 }
 
 double System::translational_energy() const {
@@ -621,6 +755,7 @@ Vec2 System::momentum() const {
 }
 
 double System::angular_momentum() const {
+  if (stale_) materialize();
   double l = 0.0;
   for (std::size_t i = 0; i < p_.size(); ++i)
     l += p_.mass[i] * (p_.x[i] * p_.vy[i] - p_.y[i] * p_.vx[i]) + p_.inertia[i] * p_.omega[i];

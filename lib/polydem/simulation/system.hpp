@@ -32,6 +32,16 @@ class SimulationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// How step() advances the particles.
+enum class Stepping : std::uint8_t {
+  brute_force,  ///< every particle through the integrator at every step
+  /// Only particles in or near contact go through the integrator; the
+  /// others are in free flight, which is exact (x + v t, angle + omega t),
+  /// and are woken before they can touch anything (see system_activity.cpp).
+  activity,
+};
+const char* to_string(Stepping s);
+
 struct SystemParams {
   Box box = Box::open();            ///< domain and boundary
   ContactModel contact;             ///< force laws and their parameters
@@ -57,6 +67,31 @@ struct SystemParams {
   /// particle by Particles::id (System::index_of).
   int reorder_every = 16;
   std::size_t reorder_min_particles = 1024;
+  /// Activity-aware stepping (a dilute gas mostly in free flight). Serial
+  /// whatever `threads` says; never reorders.
+  Stepping stepping = Stepping::brute_force;
+  /// Its neighbour-list skin [m]; 0: the largest bounding diameter.
+  double activity_skin = 0.0;
+  /// A sleeping particle wakes when a contact may begin within this many
+  /// steps (its earliest possible contact, from a gap lower bound and the
+  /// fastest closing speed) [steps].
+  int wake_margin_steps = 3;
+  /// An awake particle falls asleep only when it has no history (zero force,
+  /// the integrator's higher derivatives exactly zero) and no contact is
+  /// possible within this many steps [steps].
+  int min_sleep_steps = 16;
+};
+
+/// What activity-aware stepping did since the start (all zero for brute force).
+struct ActivityStats {
+  std::size_t awake = 0;             ///< particles awake now
+  std::uint64_t wakes = 0;           ///< sleepers woken
+  std::uint64_t sleeps = 0;          ///< awake particles put to sleep
+  std::uint64_t late_wakes = 0;      ///< woken already touching (a missed contact onset: should stay 0)
+  std::uint64_t skipped_steps = 0;   ///< steps with nobody awake, passed over without work
+  std::uint64_t rebuilds = 0;        ///< neighbour-list builds
+  std::uint64_t bound_checks = 0;    ///< pair gap bounds computed
+  double awake_steps = 0.0;          ///< sum over steps of the awake count (cost in particle-steps)
 };
 
 /// What the last force pass saw.
@@ -96,13 +131,20 @@ class System {
   ///  6. guards    NaN and overlap depth every step; energy bound every
   ///               guard_interval steps (referenced to the start)
   void step();
-  /// step() n times.
+  /// step() n times; with activity-aware stepping, steps in which nobody is
+  /// awake are passed over at the cost of a clock tick.
   void run(std::uint64_t steps);
   /// Changes the time step from the next step on [s] (the integrators carry
   /// their history over; the stability limit is checked as at the start).
   void set_dt(double dt);
 
-  const Particles& particles() const { return p_; }
+  /// The particles at time(). With activity-aware stepping the sleepers'
+  /// positions are brought up to date here, on demand (exact free flight).
+  const Particles& particles() const {
+    if (stale_) materialize();
+    return p_;
+  }
+  const ActivityStats& activity_stats() const;
   /// The slot of the particle add_particle labelled `id` (slots change when
   /// the system reorders itself; see SystemParams::reorder_every).
   std::size_t index_of(std::uint32_t id) const;
@@ -143,32 +185,67 @@ class System {
   double angular_momentum() const;
 
  private:
+  struct PairResult {  // what stage A of the force pass leaves per pair
+    Vec2 force = Vec2::Zero();  // on j [N]
+    double torque_i = 0.0, torque_j = 0.0, elastic_bound = 0.0, elastic_energy = 0.0, depth_ratio = 0.0;
+    bool sliding = false, started = false;
+  };
   void prepare();
   void step_stages();
   bool reorder_due() const;
   template <class Normal, class Tangential>
   void force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp);
   template <class Normal, class Tangential>
-  void wall_pass(const typename Normal::Params& np, const typename Tangential::Params& tp, ContactStats& st);
+  void wall_pass(const typename Normal::Params& np, const typename Tangential::Params& tp, ContactStats& st,
+                 const std::uint32_t* which, std::size_t count);  // which: nullptr for all
+  template <class Normal>
+  void accumulate(ContactStats& st, const CandidatePair& c, const PairResult& r);
+  void act_touch(std::uint32_t i);
   void compute_forces();
   const Transform& transform(std::uint32_t i);
   void check_finite() const;
+  template <class Normal, class Tangential>
+  bool pair_force(CandidatePair& c, PairResult& out, const typename Normal::Params& np,
+                  const typename Tangential::Params& tp);
+  void after_step();
+  // Activity-aware stepping (system_activity.cpp).
+  struct Activity;
+  void activity_prepare();
+  double activity_list_skin() const;
+  void activity_step();
+  void activity_forces();
+  template <class Normal, class Tangential>
+  void activity_force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp);
+  void activity_rebuild(double t);
+  void activity_schedule(double t);
+  void activity_sleep(std::uint32_t i, double t, double earliest);
+  void activity_wake(std::uint32_t i, double t, std::uint32_t by);
+  struct PairGap {
+    double gap = 0.0, speed = 0.0;  // [m], [m/s]
+  };
+  PairGap pair_gap(std::uint32_t i, std::uint32_t j, double t);
+  double pair_contact_time(std::uint32_t i, std::uint32_t j, double t);
+  void activity_check_sleepers(std::uint32_t i, double t);
+  double wall_contact_time(std::uint32_t i, double t) const;
+  void activity_save(std::ostream& out) const;
+  void activity_load(std::istream& in);
+  void materialize() const;
+  void materialize_at(double t) const;
+  void activity_merge_woken();
 
   SystemParams params_;
   std::vector<Shape> shapes_;
   std::vector<double> shape_mass_, shape_inertia_;  // per shape [kg], [kg m^2]
-  Particles p_;
+  // mutable: particles() brings sleepers up to date (activity-aware stepping).
+  mutable Particles p_;
+  mutable bool stale_ = false;  // some sleeper's entries in p_ lag behind time_
+  std::unique_ptr<Activity> act_;
   std::vector<double> radius_;      // bounding radius per particle
   std::vector<double> size_;        // square root of the area per particle
   std::vector<Transform> xf_;       // per-step transforms (cos/sin once per body, only if needed)
   std::vector<std::uint64_t> xf_stamp_;
   std::uint64_t xf_epoch_ = 0;
   PairList pairs_;
-  struct PairResult {  // what stage A of the force pass leaves per pair
-    Vec2 force = Vec2::Zero();  // on j [N]
-    double torque_i = 0.0, torque_j = 0.0, elastic_bound = 0.0, elastic_energy = 0.0, depth_ratio = 0.0;
-    bool sliding = false, started = false;
-  };
   std::vector<PairResult> results_;
   std::vector<std::array<double, 4>> wall_spring_;  // springs against the four walls (walled boxes)
   std::unique_ptr<Integrator> integrator_;

@@ -1,0 +1,45 @@
+// The state of activity-aware stepping, private to System (system.cpp and
+// system_activity.cpp).
+#pragma once
+
+#include "polydem/simulation/system.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace polydem {
+
+struct System::Activity {
+  // Per particle slot.
+  std::vector<std::uint8_t> awake;       // integrated at every step
+  std::vector<std::uint8_t> touching;    // awake: touched something in this step's force pass
+  std::vector<double> ref_x, ref_y, ref_angle, ref_t;  // sleepers: where they were at ref_t [m, rad, s]
+  std::vector<std::int32_t> ref_ix, ref_iy;            // ... and their image counts then
+  std::vector<std::uint32_t> epoch;      // counts a particle's sleeps: older wake-ups are stale
+  // Awake: its gaps to sleeping neighbours were checked at some time with
+  // velocity (check_vx, check_vy, check_omega); drift integrates how far its
+  // points may since have run ahead of motion at that velocity [m], and
+  // the check holds until next_check [s] while drift <= drift_allow [m].
+  // sleeper_bound [s] is the exact earliest wake-up while drift is 0.
+  std::vector<double> next_check, sleeper_bound, drift, drift_allow, check_vx, check_vy, check_omega;
+  // The awake slots, ascending (the integrator's and the force pass's order).
+  std::vector<std::uint32_t> active;
+  // The pair list by particle (CSR): adj[adj_start[i] .. adj_start[i+1]) are
+  // the indices of the listed pairs that hold i.
+  std::vector<std::uint32_t> adj_start, adj;
+  // Wake-ups of sleepers, a binary min-heap on (time, slot).
+  struct Wake {
+    double time;  // [s]: wake at the start of the step that ends at or after it
+    std::uint32_t slot, epoch;
+  };
+  std::vector<Wake> heap;
+  double list_expiry = 0.0;  // [s]: a sleeper may have moved skin/2 since the build by then
+  std::vector<std::uint32_t> woken, staying;  // scratch
+  std::vector<std::uint32_t> awake_near;
+  std::vector<PairGap> gaps;  // scratch  // scratch: awake neighbours of a particle falling asleep
+  ActivityStats stats;
+
+  static bool later(const Wake& a, const Wake& b) { return a.time != b.time ? a.time > b.time : a.slot > b.slot; }
+};
+
+}  // namespace polydem

@@ -1,0 +1,462 @@
+// Activity-aware stepping: a dilute gas spends most of its time in free
+// flight, which is exact (x + v t, angle + omega t), so only particles in or
+// near contact go through the integrator and the force pass.
+//
+// Every particle is awake or asleep. A sleeper is stored as its state at the
+// time it fell asleep and is advanced on demand (particles(), a wake-up, a
+// list build): nothing is spent on it in between. It is woken before any
+// contact can begin, from two bounds:
+//   gap    separation_bound (a separating-axis lower bound on the distance),
+//   speed  |v_j - v_i| + |omega_i| R_i + |omega_j| R_j (R: bounding radius),
+//          which no point of j approaches any point of i faster than,
+// so that no contact of the pair begins before t + gap / speed, as long as
+// neither velocity changes. Two sleepers' velocities do not change: the
+// pair's wake-up goes on a heap at that time minus wake_margin_steps steps.
+// An awake particle whose velocity changed in a step (a contact, or the
+// integrator's history dying out after one) checks its gaps to its sleeping
+// neighbours again after that step, and wakes those it may reach within the
+// margin. An awake particle in free flight with no history falls asleep
+// once no contact is possible within min_sleep_steps steps.
+//
+// The neighbours come from a Verlet list with a wide skin (activity_skin),
+// rebuilt when an awake particle has moved skin/2 since the build or a
+// sleeper may have (known in advance from its speed). With nobody awake,
+// run() lets the clock tick to the next wake-up without any other work.
+//
+// The awake particles go through the same integrator arithmetic, pair
+// force code and summation order as brute force; what differs is the free
+// flight of sleepers (one product instead of a sum of steps, a round-off
+// difference) and the order of pairs in no sum. A sleeper woken already
+// touching would be a missed contact onset: it is counted (late_wakes), and
+// the validation requires none.
+#include "polydem/simulation/activity_state.hpp"
+
+#include "polydem/core/binary_io.hpp"
+#include "polydem/geometry/separation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace polydem {
+
+namespace {
+constexpr std::uint32_t kNobody = std::numeric_limits<std::uint32_t>::max();
+constexpr std::uint8_t kAsleep = 0, kAwake = 1, kWaking = 2;  // kWaking: woken in this step, awake from the next
+
+void build_adjacency(const std::vector<CandidatePair>& list, std::size_t n, std::vector<std::uint32_t>& start,
+                     std::vector<std::uint32_t>& adj) {
+  start.assign(n + 1, 0);
+  for (const CandidatePair& c : list) {
+    ++start[c.i + 1];
+    ++start[c.j + 1];
+  }
+  for (std::size_t k = 1; k <= n; ++k) start[k] += start[k - 1];
+  adj.resize(2 * list.size());
+  std::vector<std::uint32_t> at(start.begin(), start.end() - 1);
+  for (std::uint32_t k = 0; k < list.size(); ++k) {
+    adj[at[list[k].i]++] = k;
+    adj[at[list[k].j]++] = k;
+  }
+}
+}  // namespace
+
+void System::activity_prepare() {
+  Activity& a = *act_;
+  const std::size_t n = p_.size();
+  a.awake.assign(n, kAwake);
+  a.touching.assign(n, 0);
+  a.ref_x.assign(n, 0.0);
+  a.ref_y.assign(n, 0.0);
+  a.ref_angle.assign(n, 0.0);
+  a.ref_t.assign(n, 0.0);
+  a.ref_ix.assign(n, 0);
+  a.ref_iy.assign(n, 0);
+  a.epoch.assign(n, 0);
+  a.next_check.assign(n, -INFINITY);
+  a.sleeper_bound.assign(n, INFINITY);
+  a.drift.assign(n, 0.0);
+  a.drift_allow.assign(n, 0.0);
+  a.check_vx.assign(n, 0.0);
+  a.check_vy.assign(n, 0.0);
+  a.check_omega.assign(n, 0.0);
+  a.active.resize(n);
+  std::iota(a.active.begin(), a.active.end(), 0u);
+  a.heap.clear();
+  a.list_expiry = INFINITY;
+  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj);
+  a.stats.awake = n;
+  stale_ = false;
+}
+
+// Sleepers' entries in p_ brought to time t (their reference is untouched,
+// so looking never changes a trajectory).
+void System::materialize_at(double t) const {
+  const Activity& a = *act_;
+  const bool periodic = params_.box.is_periodic();
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (a.awake[i] != kAsleep) continue;
+    const double s = t - a.ref_t[i];
+    p_.x[i] = a.ref_x[i] + p_.vx[i] * s;
+    p_.y[i] = a.ref_y[i] + p_.vy[i] * s;
+    if (params_.rotation) p_.angle[i] = a.ref_angle[i] + p_.omega[i] * s;
+    p_.image_x[i] = a.ref_ix[i];
+    p_.image_y[i] = a.ref_iy[i];
+    if (periodic) params_.box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
+  }
+}
+
+void System::materialize() const {
+  if (act_ && act_->awake.size() == p_.size()) materialize_at(time_);
+  stale_ = false;
+}
+
+void System::activity_wake(std::uint32_t i, double t, std::uint32_t by) {
+  Activity& a = *act_;
+  const double s = t - a.ref_t[i];
+  p_.x[i] = a.ref_x[i] + p_.vx[i] * s;
+  p_.y[i] = a.ref_y[i] + p_.vy[i] * s;
+  if (params_.rotation) p_.angle[i] = a.ref_angle[i] + p_.omega[i] * s;
+  p_.image_x[i] = a.ref_ix[i];
+  p_.image_y[i] = a.ref_iy[i];
+  if (params_.box.is_periodic()) params_.box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
+  a.awake[i] = kWaking;
+  a.touching[i] = 0;
+  a.next_check[i] = -INFINITY;
+  a.woken.push_back(i);
+  ++a.stats.wakes;
+  if (by == kNobody) return;
+  // Woken by an awake neighbour: already touching it would be a contact
+  // whose onset the bounds missed.
+  Vec2 d(p_.x[i] - p_.x[by], p_.y[i] - p_.y[by]);
+  if (params_.box.is_periodic()) d = params_.box.minimum_image(d);
+  const Transform xb(Vec2(p_.x[by], p_.y[by]), Rot::from_angle(p_.angle[by]));
+  const Transform xi(xb.position + d, Rot::from_angle(p_.angle[i]));
+  if (separation_bound(shapes_[p_.shape[by]], xb, shapes_[p_.shape[i]], xi) <= 0.0 &&
+      collide(shapes_[p_.shape[by]], xb, shapes_[p_.shape[i]], xi, params_.tolerances, false).touching)
+    ++a.stats.late_wakes;
+}
+
+void System::activity_sleep(std::uint32_t i, double t, double earliest) {
+  Activity& a = *act_;
+  a.awake[i] = kAsleep;
+  a.ref_x[i] = p_.x[i];
+  a.ref_y[i] = p_.y[i];
+  a.ref_angle[i] = p_.angle[i];
+  a.ref_t[i] = t;
+  a.ref_ix[i] = p_.image_x[i];
+  a.ref_iy[i] = p_.image_y[i];
+  ++a.epoch[i];
+  ++a.stats.sleeps;
+  if (std::isfinite(earliest)) {
+    a.heap.push_back({earliest, i, a.epoch[i]});
+    std::push_heap(a.heap.begin(), a.heap.end(), Activity::later);
+  }
+  // When it may have moved skin/2 from where the list was built.
+  const double speed = std::hypot(p_.vx[i], p_.vy[i]);
+  if (speed > 0.0) {
+    double dx = p_.x[i] - pairs_.build_x(i), dy = p_.y[i] - pairs_.build_y(i);
+    if (params_.box.is_periodic()) {
+      dx = params_.box.near_image_x(dx);
+      dy = params_.box.near_image_y(dy);
+    }
+    const double left = 0.5 * pairs_.skin() - std::hypot(dx, dy);
+    a.list_expiry = std::min(a.list_expiry, t + left / speed - 2.0 * params_.dt);
+  }
+}
+
+// A lower bound on the distance of pair (i, j) at time t [m] (<= 0: they
+// may touch) and on the speed at which it can close [m/s], while their
+// velocities stay as they are.
+System::PairGap System::pair_gap(std::uint32_t i, std::uint32_t j, double t) {
+  Activity& a = *act_;
+  auto pose = [&](std::uint32_t k, double& x, double& y, double& angle) {
+    if (a.awake[k] != kAsleep) {
+      x = p_.x[k];
+      y = p_.y[k];
+      angle = p_.angle[k];
+      return;
+    }
+    const double s = t - a.ref_t[k];
+    x = a.ref_x[k] + p_.vx[k] * s;
+    y = a.ref_y[k] + p_.vy[k] * s;
+    angle = params_.rotation ? a.ref_angle[k] + p_.omega[k] * s : a.ref_angle[k];
+  };
+  double xi, yi, ai, xj, yj, aj;
+  pose(i, xi, yi, ai);
+  pose(j, xj, yj, aj);
+  Vec2 d(xj - xi, yj - yi);
+  if (params_.box.is_periodic()) d = params_.box.minimum_image(d);
+  PairGap g;
+  g.speed = std::hypot(p_.vx[j] - p_.vx[i], p_.vy[j] - p_.vy[i]);
+  if (params_.rotation) g.speed += std::abs(p_.omega[i]) * radius_[i] + std::abs(p_.omega[j]) * radius_[j];
+  // The bounding circles first: past the list's expiry the pair is looked
+  // at again anyway, so a finer gap would buy nothing.
+  g.gap = d.norm() - radius_[i] - radius_[j];
+  if (g.gap > 0.0 && (g.speed == 0.0 || t + g.gap / g.speed >= a.list_expiry)) return g;
+  ++a.stats.bound_checks;
+  const Transform ti(Vec2(xi, yi), Rot::from_angle(ai));
+  const Transform tj(ti.position + d, Rot::from_angle(aj));
+  g.gap = separation_bound(shapes_[p_.shape[i]], ti, shapes_[p_.shape[j]], tj);
+  return g;
+}
+
+// The earliest time [s] pair (i, j) can touch, from their states at t, if
+// their velocities stay as they are; t when they may touch already.
+double System::pair_contact_time(std::uint32_t i, std::uint32_t j, double t) {
+  const PairGap g = pair_gap(i, j, t);
+  if (g.gap <= 0.0) return t;
+  return g.speed > 0.0 ? t + g.gap / g.speed : INFINITY;
+}
+
+// Awake particle i's gaps to its sleeping neighbours at time t: wakes those
+// it may reach within the margin; the others hold until next_check, or
+// until i's drift from its present velocity eats half the smallest gap.
+void System::activity_check_sleepers(std::uint32_t i, double t) {
+  Activity& a = *act_;
+  const double margin = params_.wake_margin_steps * params_.dt;
+  const auto& list = pairs_.pairs();
+  double smallest = INFINITY, exact = INFINITY;
+  a.gaps.clear();
+  for (std::uint32_t e = a.adj_start[i]; e < a.adj_start[i + 1]; ++e) {
+    const CandidatePair& c = list[a.adj[e]];
+    const std::uint32_t j = c.i == i ? c.j : c.i;
+    if (a.awake[j] != kAsleep) continue;
+    const PairGap g = pair_gap(i, j, t);
+    if (g.gap <= g.speed * margin) {
+      activity_wake(j, t, i);
+      continue;
+    }
+    smallest = std::min(smallest, g.gap);
+    if (g.speed > 0.0) {
+      exact = std::min(exact, t + g.gap / g.speed - margin);
+      a.gaps.push_back(g);
+    }
+  }
+  const double allow = 0.5 * smallest;
+  double next = INFINITY;
+  for (const PairGap& g : a.gaps) next = std::min(next, t + (g.gap - allow) / g.speed - margin);
+  a.next_check[i] = next;
+  a.sleeper_bound[i] = exact;
+  a.drift[i] = 0.0;
+  a.drift_allow[i] = allow;
+  a.check_vx[i] = p_.vx[i];
+  a.check_vy[i] = p_.vy[i];
+  a.check_omega[i] = p_.omega[i];
+}
+
+// The earliest time [s] particle i can reach a wall (bounding circle).
+double System::wall_contact_time(std::uint32_t i, double t) const {
+  if (params_.box.kind != BoundaryKind::walls) return INFINITY;
+  const Activity& a = *act_;
+  double x = p_.x[i], y = p_.y[i];
+  if (a.awake[i] == kAsleep) {
+    x = a.ref_x[i] + p_.vx[i] * (t - a.ref_t[i]);
+    y = a.ref_y[i] + p_.vy[i] * (t - a.ref_t[i]);
+  }
+  const Box& b = params_.box;
+  const double gap = std::min({x - b.lower.x(), b.lower.x() + b.size.x() - x, y - b.lower.y(), b.lower.y() + b.size.y() - y}) -
+                     radius_[i];
+  if (gap <= 0.0) return t;
+  const double speed = std::hypot(p_.vx[i], p_.vy[i]);
+  return speed > 0.0 ? t + gap / speed : INFINITY;
+}
+
+// A new list at time t: sleepers brought to t, their wake-ups recomputed.
+void System::activity_rebuild(double t) {
+  Activity& a = *act_;
+  const std::size_t n = p_.size();
+  const double margin = params_.wake_margin_steps * params_.dt;
+  materialize_at(t);
+  pairs_.build(params_.box, p_.x, p_.y, radius_);
+  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj);
+  ++a.stats.rebuilds;
+  a.heap.clear();
+  a.list_expiry = INFINITY;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (a.awake[i] != kAsleep) {
+      a.next_check[i] = -INFINITY;
+      continue;
+    }
+    const double speed = std::hypot(p_.vx[i], p_.vy[i]);
+    if (speed > 0.0) a.list_expiry = std::min(a.list_expiry, t + 0.5 * pairs_.skin() / speed - 2.0 * params_.dt);
+  }
+  std::vector<double> earliest(n, INFINITY);
+  for (const CandidatePair& c : pairs_.pairs()) {
+    if (a.awake[c.i] != kAsleep || a.awake[c.j] != kAsleep) continue;
+    const double tc = pair_contact_time(c.i, c.j, t) - margin;
+    earliest[c.i] = std::min(earliest[c.i], tc);
+    earliest[c.j] = std::min(earliest[c.j], tc);
+  }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (a.awake[i] != kAsleep) continue;
+    const double e = std::min(earliest[i], wall_contact_time(i, t) - margin);
+    if (e <= t) {
+      activity_wake(i, t, kNobody);
+    } else if (std::isfinite(e)) {
+      ++a.epoch[i];
+      a.heap.push_back({e, i, a.epoch[i]});
+    }
+  }
+  std::make_heap(a.heap.begin(), a.heap.end(), Activity::later);
+  stale_ = false;
+}
+
+// After the correction at time t: who must be checked, woken or put to sleep.
+void System::activity_schedule(double t) {
+  Activity& a = *act_;
+  const double dt = params_.dt;
+  const double margin = params_.wake_margin_steps * dt, horizon = t + params_.min_sleep_steps * dt;
+  const bool rotation = params_.rotation;
+  const auto& list = pairs_.pairs();
+  a.staying.clear();
+  for (const std::uint32_t i : a.active) {
+    const bool free = !a.touching[i] && p_.fx[i] == 0.0 && p_.fy[i] == 0.0 && p_.torque[i] == 0.0 &&
+                      integrator_->at_rest(i);
+    // How far its points may have run ahead of motion at the checked velocity.
+    double deviation = std::hypot(p_.vx[i] - a.check_vx[i], p_.vy[i] - a.check_vy[i]);
+    if (rotation) deviation += std::abs(p_.omega[i] - a.check_omega[i]) * radius_[i];
+    a.drift[i] += deviation * dt;
+    if (t >= a.next_check[i] || a.drift[i] > a.drift_allow[i] || (free && a.drift[i] > 0.0))
+      activity_check_sleepers(i, t);
+    if (free) {
+      // Asleep, it must be woken before any contact: with sleepers (the
+      // exact bound of the check just made), walls and awake neighbours.
+      const double earliest = std::min(a.sleeper_bound[i], wall_contact_time(i, t) - margin);
+      bool can_sleep = earliest >= horizon;
+      a.awake_near.clear();
+      for (std::uint32_t e = a.adj_start[i]; e < a.adj_start[i + 1] && can_sleep; ++e) {
+        const CandidatePair& c = list[a.adj[e]];
+        const std::uint32_t j = c.i == i ? c.j : c.i;
+        if (a.awake[j] == kAsleep) continue;
+        can_sleep = pair_contact_time(i, j, t) - margin >= horizon;
+        a.awake_near.push_back(j);
+      }
+      if (can_sleep) {
+        activity_sleep(i, t, earliest);
+        // Its awake neighbours check their gap to it at their next step.
+        for (const std::uint32_t j : a.awake_near) a.next_check[j] = -INFINITY;
+        continue;
+      }
+    }
+    a.staying.push_back(i);
+  }
+  a.active.swap(a.staying);
+}
+
+// The particles woken in this step join the awake list (kept ascending).
+void System::activity_merge_woken() {
+  Activity& a = *act_;
+  if (a.woken.empty()) return;
+  std::sort(a.woken.begin(), a.woken.end());
+  for (const std::uint32_t i : a.woken) a.awake[i] = kAwake;
+  const std::size_t mid = a.active.size();
+  a.active.insert(a.active.end(), a.woken.begin(), a.woken.end());
+  std::inplace_merge(a.active.begin(), a.active.begin() + static_cast<std::ptrdiff_t>(mid), a.active.end());
+  a.woken.clear();
+}
+
+void System::activity_step() {
+  Activity& a = *act_;
+  const double dt = params_.dt, t0 = time_, t1 = time_ + dt;
+  const bool rotation = params_.rotation;
+  // 0. wake the sleepers due in this step
+  while (!a.heap.empty() && a.heap.front().time <= t1) {
+    std::pop_heap(a.heap.begin(), a.heap.end(), Activity::later);
+    const Activity::Wake w = a.heap.back();
+    a.heap.pop_back();
+    if (a.awake[w.slot] == kAsleep && a.epoch[w.slot] == w.epoch) activity_wake(w.slot, t0, kNobody);
+  }
+  activity_merge_woken();
+  a.stats.awake_steps += static_cast<double>(a.active.size());
+  // 1. predict
+  integrator_->predict_some(p_, dt, rotation, a.active);
+  // 2. wrap
+  const bool periodic = params_.box.is_periodic();
+  if (periodic)
+    for (const std::uint32_t i : a.active) params_.box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
+  // 3. neighbours: an awake particle moved skin/2, or a sleeper may have
+  bool rebuild = t1 >= a.list_expiry;
+  const double limit = 0.25 * pairs_.skin() * pairs_.skin();
+  for (std::size_t k = 0; k < a.active.size() && !rebuild; ++k) {
+    const std::uint32_t i = a.active[k];
+    double dx = p_.x[i] - pairs_.build_x(i), dy = p_.y[i] - pairs_.build_y(i);
+    if (periodic) {
+      dx = params_.box.near_image_x(dx);
+      dy = params_.box.near_image_y(dy);
+    }
+    rebuild = dx * dx + dy * dy > limit;
+  }
+  if (rebuild) activity_rebuild(t1);
+  // 4. forces
+  activity_forces();
+  // 5. correct
+  integrator_->correct_some(p_, dt, rotation, a.active);
+  // 6. schedule: checks, wake-ups, sleep
+  activity_schedule(t1);
+  activity_merge_woken();
+  a.stats.awake = a.active.size();
+  stale_ = a.active.size() < p_.size();
+}
+
+void System::activity_save(std::ostream& out) const {
+  using namespace binary;
+  const Activity& a = *act_;
+  put(out, a.awake);
+  for (const auto* v : {&a.ref_x, &a.ref_y, &a.ref_angle, &a.ref_t, &a.next_check, &a.sleeper_bound, &a.drift,
+                        &a.drift_allow, &a.check_vx, &a.check_vy, &a.check_omega})
+    put(out, *v);
+  put(out, a.ref_ix);
+  put(out, a.ref_iy);
+  put(out, a.epoch);
+  put(out, a.active);
+  std::vector<double> wake_time;
+  std::vector<std::uint32_t> wake_slot;
+  for (const Activity::Wake& w : a.heap) {
+    wake_time.push_back(w.time);
+    wake_slot.push_back(w.slot);
+    wake_slot.push_back(w.epoch);
+  }
+  put(out, wake_time);
+  put(out, wake_slot);
+  put(out, a.list_expiry);
+  put(out, a.stats);
+}
+
+void System::activity_load(std::istream& in) {
+  using namespace binary;
+  Activity& a = *act_;
+  const std::size_t n = p_.size();
+  get(in, a.awake, n);
+  for (auto* v : {&a.ref_x, &a.ref_y, &a.ref_angle, &a.ref_t, &a.next_check, &a.sleeper_bound, &a.drift,
+                  &a.drift_allow, &a.check_vx, &a.check_vy, &a.check_omega}) {
+    get(in, *v, n);
+    if (v->size() != n) throw InvalidArgument("checkpoint: corrupted activity-aware stepping state");
+  }
+  get(in, a.ref_ix, n);
+  get(in, a.ref_iy, n);
+  get(in, a.epoch, n);
+  get(in, a.active, n);
+  std::vector<double> wake_time;
+  std::vector<std::uint32_t> wake_slot;
+  get(in, wake_time, std::uint64_t{1} << 32);
+  get(in, wake_slot, std::uint64_t{1} << 33);
+  get(in, a.list_expiry);
+  get(in, a.stats);
+  bool ok = a.awake.size() == n && a.ref_x.size() == n && a.ref_y.size() == n && a.ref_angle.size() == n &&
+            a.ref_t.size() == n && a.next_check.size() == n && a.ref_ix.size() == n && a.ref_iy.size() == n &&
+            a.epoch.size() == n && wake_slot.size() == 2 * wake_time.size();
+  for (const std::uint32_t i : a.active) ok = ok && i < n && a.awake[i] == kAwake;
+  a.heap.clear();
+  for (std::size_t k = 0; ok && k < wake_time.size(); ++k) {
+    ok = wake_slot[2 * k] < n;
+    a.heap.push_back({wake_time[k], wake_slot[2 * k], wake_slot[2 * k + 1]});
+  }
+  if (!ok) throw InvalidArgument("checkpoint: corrupted activity-aware stepping state");
+  a.touching.assign(n, 0);
+  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj);
+  stale_ = true;
+}
+
+}  // namespace polydem

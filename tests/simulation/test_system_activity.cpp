@@ -1,0 +1,224 @@
+// Activity-aware stepping against brute force: the same physics where free
+// flight is exact (round-off apart), no contact onset missed, checkpoints,
+// walls, and the clock passing over empty stretches.
+#include "polydem/core/error.hpp"
+#include "polydem/geometry/shapes.hpp"
+#include "polydem/geometry/voronoi.hpp"
+#include "polydem/simulation/initial_state.hpp"
+#include "polydem/simulation/system.hpp"
+
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <sstream>
+
+using namespace polydem;
+
+namespace {
+
+struct GasSpec {
+  int n = 120;
+  double phi = 0.07;
+  bool friction = true, rotation = true, walls = false, mixed = false;
+  IntegratorKind integrator = IntegratorKind::gear_pc5;
+  double gamma_n = 1e3;
+  std::uint64_t seed = 3;
+};
+
+// Rectangles 1 x 5 (or a mixture with discs and Voronoi cells) with the area
+// law, t_c about 1e-3 s and dt = t_c / 50, as the paper's gas.
+System gas(const GasSpec& g, Stepping stepping) {
+  SystemParams sp;
+  AreaLaw::Params law;
+  law.k_n = 4e2;
+  law.gamma_n = g.gamma_n;
+  sp.contact.normal = law;
+  const double tc = 1e-3, omega0 = M_PI / tc, rho = 2.0 * law.k_n / (omega0 * omega0);
+  if (g.friction) sp.contact.friction = CundallStrack::Params{40.0, g.gamma_n / 3.0, 0.25};
+  sp.rotation = g.rotation;
+  sp.integrator = g.integrator;
+  sp.dt = tc / 50.0;
+  sp.skin = 0.5;
+  sp.stepping = stepping;
+  sp.allow_unstable_dt = true;  // vertex contacts of the mixture
+  std::vector<ConvexPolygon> kinds{paper_rectangle(5.0)};
+  if (g.mixed) {
+    VoronoiParams vp;
+    vp.seed = 5;
+    kinds.push_back(voronoi_polygons(vp)[2]);
+    kinds.push_back(paper_rectangle(2.0));
+  }
+  System probe(sp);
+  std::vector<std::uint32_t> shapes;
+  for (const auto& k : kinds) probe.add_shape(k, rho);
+  if (g.mixed) probe.add_shape(Disc(0.8), rho);
+  for (int k = 0; k < g.n; ++k) shapes.push_back(static_cast<std::uint32_t>(k % (g.mixed ? 4 : 1)));
+  const double L = box_side_for(probe, shapes, g.phi);
+  sp.box = g.walls ? Box::walls(L, L) : Box::periodic(L, L);
+  System s(sp);
+  for (const auto& k : kinds) s.add_shape(k, rho);
+  if (g.mixed) s.add_shape(Disc(0.8), rho);
+  GasParams gp;
+  gp.seed = g.seed;
+  gp.velocity_sigma = 1.0;
+  gp.angular_velocity_sigma = g.rotation ? 0.5 : 0.0;
+  add_random_gas(s, shapes, gp);
+  return s;
+}
+
+// Largest difference of positions [m] (minimum image), angles and velocities between two
+// systems, by particle id.
+struct Difference {
+  double position = 0.0, angle = 0.0, velocity = 0.0;
+};
+Difference difference(const System& a, const System& b) {
+  Difference d;
+  const Particles &p = a.particles(), &q = b.particles();
+  for (std::uint32_t id = 0; id < p.size(); ++id) {
+    const std::size_t i = a.index_of(id), j = b.index_of(id);
+    Vec2 dx(p.x[i] - q.x[j], p.y[i] - q.y[j]);
+    if (a.params().box.is_periodic()) dx = a.params().box.minimum_image(dx);
+    d.position = std::max(d.position, dx.norm());
+    d.angle = std::max(d.angle, std::abs(p.angle[i] - q.angle[j]));
+    d.velocity = std::max({d.velocity, std::abs(p.vx[i] - q.vx[j]), std::abs(p.vy[i] - q.vy[j]),
+                           std::abs(p.omega[i] - q.omega[j])});
+  }
+  return d;
+}
+
+void compare_runs(const GasSpec& g, std::uint64_t steps, double tolerance) {
+  System brute = gas(g, Stepping::brute_force), active = gas(g, Stepping::activity);
+  brute.run(steps);
+  active.run(steps);
+  const Difference d = difference(brute, active);
+  BOOST_TEST_MESSAGE("n " << g.n << " steps " << steps << ": collisions " << brute.collisions() << " / "
+                          << active.collisions() << ", position diff " << d.position << " m, velocity diff "
+                          << d.velocity << ", awake share "
+                          << active.activity_stats().awake_steps / (double(steps) * g.n) << ", skipped "
+                          << active.activity_stats().skipped_steps);
+  BOOST_TEST(active.activity_stats().late_wakes == 0u);
+  BOOST_TEST(brute.collisions() == active.collisions());
+  BOOST_TEST(brute.collisions() > 0u);
+  BOOST_TEST(d.position < tolerance);
+  BOOST_TEST(d.angle < tolerance);
+  BOOST_TEST(d.velocity < tolerance);
+  BOOST_TEST(std::abs(brute.translational_energy() - active.translational_energy()) <=
+             1e-9 * brute.translational_energy());
+  // It did what it is for: most particle-steps were not integrated.
+  BOOST_TEST(active.activity_stats().awake_steps < 0.5 * double(steps) * g.n);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(simulation_system_activity)
+
+BOOST_AUTO_TEST_CASE(paper_gas_matches_brute_force) { compare_runs(GasSpec{}, 20000, 1e-8); }
+
+BOOST_AUTO_TEST_CASE(frictionless_without_rotation_matches) {
+  GasSpec g;
+  g.friction = false;
+  g.rotation = false;
+  compare_runs(g, 20000, 1e-8);
+}
+
+BOOST_AUTO_TEST_CASE(mixture_with_walls_matches) {
+  GasSpec g;
+  g.walls = true;
+  g.mixed = true;
+  g.phi = 0.12;
+  compare_runs(g, 10000, 1e-8);
+}
+
+BOOST_AUTO_TEST_CASE(other_integrators_match) {
+  for (IntegratorKind k : {IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
+    GasSpec g;
+    g.integrator = k;
+    compare_runs(g, 10000, 1e-8);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(free_flight_is_exact_and_costs_nothing) {
+  // Two rods that never meet, in a periodic box: positions are x0 + v t
+  // (wrapped), and nearly every step is passed over.
+  SystemParams sp;
+  sp.box = Box::periodic(40, 40);
+  sp.dt = 2e-5;
+  sp.stepping = Stepping::activity;
+  System s(sp);
+  const auto k = s.add_shape(paper_rectangle(5.0), 1.0);
+  s.add_particle(k, Pose(5, 5, 0.0), Vec2(20.5, 0.0), 0.0);
+  s.add_particle(k, Pose(5, 25, 0.0), Vec2(-20.5, 0.0), 0.0);
+  const std::uint64_t steps = 100000;
+  s.run(steps);
+  const double t = s.time();
+  const double x0 = std::fmod(5 + 20.5 * t, 40.0), x1 = std::fmod(5 - 20.5 * t + 80.0, 40.0);
+  BOOST_TEST(std::abs(s.particles().x[s.index_of(0)] - x0) < 1e-12);
+  BOOST_TEST(std::abs(s.particles().x[s.index_of(1)] - x1) < 1e-12);
+  BOOST_TEST(s.particles().image_x[s.index_of(0)] == 1);
+  BOOST_TEST(s.particles().image_x[s.index_of(1)] == -1);
+  BOOST_TEST(s.activity_stats().skipped_steps > steps - 100);
+  BOOST_TEST(s.steps() == steps);
+}
+
+BOOST_AUTO_TEST_CASE(checkpoint_resumes_bit_identically) {
+  GasSpec g;
+  System a = gas(g, Stepping::activity);
+  a.run(7000);
+  std::stringstream state;
+  a.save_state(state);
+  a.run(9000);
+  System b = gas(g, Stepping::activity);
+  b.load_state(state);
+  b.run(9000);
+  BOOST_TEST(b.time() == a.time());
+  const Difference d = difference(a, b);
+  BOOST_TEST(d.position == 0.0);
+  BOOST_TEST(d.angle == 0.0);
+  BOOST_TEST(d.velocity == 0.0);
+  BOOST_TEST(a.activity_stats().wakes == b.activity_stats().wakes);
+}
+
+BOOST_AUTO_TEST_CASE(looking_does_not_change_the_run) {
+  // particles() brings sleepers up to date; doing so every step must not
+  // change the trajectory.
+  GasSpec g;
+  System a = gas(g, Stepping::activity), b = gas(g, Stepping::activity);
+  double sink = 0.0;
+  for (int k = 0; k < 5000; ++k) {
+    a.step();
+    sink += a.particles().x[0];
+  }
+  b.run(5000);
+  BOOST_TEST(std::isfinite(sink));
+  const Difference d = difference(a, b);
+  BOOST_TEST(d.position == 0.0);
+  BOOST_TEST(d.velocity == 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(velocities_set_from_outside_are_followed) {
+  GasSpec g;
+  System brute = gas(g, Stepping::brute_force), active = gas(g, Stepping::activity);
+  brute.run(3000);
+  active.run(3000);
+  for (System* s : {&brute, &active})
+    for (std::uint32_t id = 0; id < 120; id += 7) s->set_velocity(s->index_of(id), Vec2(-2.0, 1.0), 0.3);
+  brute.run(5000);
+  active.run(5000);
+  BOOST_TEST(difference(brute, active).position < 1e-8);
+  BOOST_TEST(brute.collisions() == active.collisions());
+}
+
+BOOST_AUTO_TEST_CASE(bad_parameters_are_refused) {
+  SystemParams sp;
+  sp.stepping = Stepping::activity;
+  sp.wake_margin_steps = 1;
+  BOOST_CHECK_THROW(System{sp}, InvalidArgument);
+  sp.wake_margin_steps = 3;
+  sp.activity_skin = -1.0;
+  BOOST_CHECK_THROW(System{sp}, InvalidArgument);
+  sp.activity_skin = 0.0;
+  sp.min_sleep_steps = 0;
+  BOOST_CHECK_THROW(System{sp}, InvalidArgument);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
