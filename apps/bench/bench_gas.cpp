@@ -11,9 +11,7 @@
 // ("only:NAME": without the baseline).
 // Prints one line per variant: median particle-steps/s over the repeats
 // and the ratio to the first (baseline) variant measured in the same run.
-#include "polydem/geometry/shapes.hpp"
-#include "polydem/simulation/initial_state.hpp"
-#include "polydem/simulation/system.hpp"
+#include "paper_gas.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -26,6 +24,7 @@
 #include <vector>
 
 using namespace polydem;
+using namespace polydem::bench;
 
 namespace {
 
@@ -53,35 +52,17 @@ std::uint64_t state_hash(const System& s) {
   return h;
 }
 
-System make_gas(const Variant& v, int n, double d, double phi, double tc) {
-  SystemParams sp;
-  AreaLaw::Params law;
-  law.k_n = 4e2;
-  law.gamma_n = v.gamma_n;
-  sp.contact.normal = law;
-  // Face-on stiffness k_n d; m_eff = rho d / 2; omega0 = pi / t_c.
-  const double omega0 = M_PI / tc;
-  const double rho = 2.0 * law.k_n * d / (d * omega0 * omega0);
-  if (v.friction) sp.contact.friction = CundallStrack::Params{0.1 * law.k_n * 1.0, law.gamma_n / 3.0, 0.25};
-  sp.rotation = v.rotation;
-  sp.threads = v.threads;
-  if (!v.reorder) sp.reorder_every = 0;
-  sp.stepping = v.stepping;
-  sp.dt = tc / 50.0;
-  sp.skin = 0.5;
-  System probe(sp);
-  const std::uint32_t s0 = probe.add_shape(paper_rectangle(d), rho);
-  const std::vector<std::uint32_t> shapes(static_cast<std::size_t>(n), s0);
-  const double L = box_side_for(probe, shapes, phi);
-  sp.box = v.walls ? Box::walls(L, L) : Box::periodic(L, L);
-  System s(sp);
-  s.add_shape(paper_rectangle(d), rho);
-  GasParams gp;
-  gp.seed = 42;
-  gp.velocity_sigma = 1.0;
-  gp.angular_velocity_sigma = 0.5;
-  add_random_gas(s, shapes, gp);
-  return s;
+System make_gas(const Variant& v, int n) {
+  PaperGas g;
+  g.n = n;
+  g.friction = v.friction;
+  g.rotation = v.rotation;
+  g.walls = v.walls;
+  g.threads = v.threads;
+  g.reorder = v.reorder;
+  g.stepping = v.stepping;
+  g.gamma_n = v.gamma_n;
+  return make_paper_gas(g);
 }
 
 }  // namespace
@@ -120,7 +101,7 @@ int main(int argc, char** argv) {
       double awake = 0.0;
       std::uint64_t hash = 0;
       for (int r = 0; r < repeats; ++r) {
-        System s = make_gas(v, n, 5.0, 0.07, 1e-3);
+        System s = make_gas(v, n);
         s.step();  // set-up (first neighbour build, initial forces) outside the timing
         const auto t0 = std::chrono::steady_clock::now();
         s.run(static_cast<std::uint64_t>(steps));

@@ -237,8 +237,10 @@ void CoolingRun::run(const std::function<void(const std::string&)>& progress) {
   auto last_print = start_;
   std::uint64_t k = 0;
   const std::uint64_t steps_at_start = system_.steps();
-  auto tick = [&] {
-    if ((++k & 255) != 0) return;
+  auto tick = [&](std::uint64_t steps) {
+    k += steps;
+    if (k < 256) return;
+    k = 0;
     const auto now = std::chrono::steady_clock::now();
     if (scene_.checkpoint_every > 0.0 &&
         std::chrono::duration<double>(now - last_checkpoint_).count() >= scene_.checkpoint_every)
@@ -263,8 +265,8 @@ void CoolingRun::run(const std::function<void(const std::string&)>& progress) {
         throw SimulationError("warm-up: only " + fmt(2.0 * system_.collisions() / system_.particles().size()) +
                               " collisions per particle in " + fmt(system_.time()) + " s (asked for " +
                               fmt(scene_.warmup_collisions) + "); lower run.warmup_collisions");
-      system_.step();
-      tick();
+      system_.run(64);  // activity-aware stepping passes over idle steps within a call
+      tick(64);
     }
     t_offset_ = system_.time();
     warmed_ = true;
@@ -275,8 +277,12 @@ void CoolingRun::run(const std::function<void(const std::string&)>& progress) {
     const double target = std::min(t_sample, t_snap);
     if (target == kInf) break;
     while (time() < target - 0.5 * dt) {
-      system_.step();
-      tick();
+      // Steps up to the target in calls of at most 256, the last ones one
+      // by one, so that it is reached as step by step.
+      const double left = std::ceil((target - 0.5 * dt - time()) / dt) - 1.0;
+      const std::uint64_t n = left > 1.0 ? static_cast<std::uint64_t>(std::min(left, 256.0)) : 1;
+      system_.run(n);
+      tick(n);
     }
     if (t_snap == target) {
       snapshot(time());
@@ -304,8 +310,16 @@ std::string CoolingRun::summary() const {
     << "  dt = " << fmt(system_.params().dt) << " s, " << system_.steps() << " steps, t = " << fmt(end)
     << " s after a warm-up of " << fmt(t_offset_) << " s\n"
     << "  wall time " << fmt(wall) << " s (" << fmt(p.size() * static_cast<double>(system_.steps()) / std::max(wall, 1e-9), 3)
-    << " particle-steps/s, " << scene_.threads << " thread(s)" << (resumed_ ? ", resumed " + std::to_string(resumed_) + " time(s)" : "")
-    << ")\n";
+    << " particle-steps/s, " << fmt(end / std::max(wall, 1e-9), 3) << " simulated s per wall s, "
+    << (scene_.stepping == Stepping::activity ? std::string("activity-aware stepping")
+                                              : std::to_string(scene_.threads) + " thread(s)")
+    << (resumed_ ? ", resumed " + std::to_string(resumed_) + " time(s)" : "") << ")\n";
+  if (scene_.stepping == Stepping::activity) {
+    const ActivityStats& a = system_.activity_stats();
+    o << "  activity-aware: " << fmt(100.0 * a.awake_steps / std::max(1.0, p.size() * static_cast<double>(system_.steps())), 3)
+      << "% of the particle-steps integrated, " << a.skipped_steps << " idle steps passed over, " << a.wakes
+      << " wake-ups, " << a.late_wakes << " late\n";
+  }
   if (!energy_.rows.empty()) {
     const auto& last = energy_.rows.back();
     o << "  at the end: E/E0 = " << fmt(last[1]) << ", R/R0 = " << fmt(last[2]) << ", R/E = " << fmt(last[5]) << ", "

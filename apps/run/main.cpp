@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   std::string scene_path, out = "results";
   bool force = false, resume = false, quiet = false, print_scene = false;
   int threads = 0;
+  std::string stepping;
   app.add_option("scene", scene_path, "scene file (TOML; see data/scenes/README.md); default: the built-in scene")
       ->check(CLI::ExistingFile);
   app.add_option("--out", out, "output folder")->capture_default_str();
@@ -60,6 +61,8 @@ int main(int argc, char** argv) {
   app.add_flag("--resume", resume, "continue the stopped run whose checkpoint is in the output folder");
   app.add_option("--threads", threads, "OpenMP threads (overrides the scene; results do not depend on it)")
       ->check(CLI::Range(1, 1024));
+  app.add_option("--stepping", stepping, "activity or brute_force (overrides the scene)")
+      ->check(CLI::IsMember({"activity", "brute_force"}));
   app.add_flag("--quiet", quiet, "no progress line (it is shown only on a terminal anyway)");
   app.add_flag("--print-scene", print_scene, "print the scene as TOML and exit");
   CLI11_PARSE(app, argc, argv);
@@ -70,6 +73,7 @@ int main(int argc, char** argv) {
       throw InvalidArgument("--resume takes the scene stored in the checkpoint; give no scene file");
     Scene scene = scene_path.empty() ? default_scene() : load_scene(scene_path);
     if (threads > 0) scene.threads = threads;
+    if (!stepping.empty()) scene.stepping = stepping == "activity" ? Stepping::activity : Stepping::brute_force;
     if (print_scene) {
       std::fputs(to_toml(scene).c_str(), stdout);
       return 0;

@@ -6,8 +6,10 @@
 # (1/2 within sampling error: one rotational against two translational
 # degrees of freedom), every
 # P(c) integrates to 1 and has unit mean, the coarse-grained area fractions
-# average to the scene's, and G(r) >= 0 with |Q(r)| <= 1. Run again on two
-# threads, every CSV and VTK file is bit-identical.
+# average to the scene's, and G(r) >= 0 with |Q(r)| <= 1. The scene runs
+# with activity-aware stepping; run again with brute force, E/E0 and R/R0
+# agree to 1e-6 at every sample, and brute force on 1 and 2 threads gives
+# bit-identical CSV and VTK files.
 # usage: quick_run.sh POLYDEM_RUN SCENE WORK_DIR
 set -euo pipefail
 run=$1 scene=$2 out=$3
@@ -36,10 +38,16 @@ phi=$(awk -F, 'NR > 1 { s += $5; n++ } END { printf "%.6f", s / n }' "$out/field
 awk -v p="$phi" 'BEGIN { if (p < 0.0699 || p > 0.0701) exit 1 }' || fail "mean area fraction $phi, scene 0.07"
 awk -F, 'NR > 1 && ($2 < 0 || $3 > 1.0000001 || $3 < -1.0000001) { print; exit 1 }' "$out/structure_t0004.000.csv" \
   || fail "G < 0 or |Q| > 1"
-# Same scene, same seed, 2 threads: every result file bit-identical.
-"$run" "$scene" --out "$out-2threads" --threads 2 --quiet > /dev/null
-for f in "$out"/*.csv "$out"/*.vtk; do
+# Brute force: the same physics as activity-aware stepping (round-off
+# apart, grown by the collisions), and bit-identical on 1 and 2 threads.
+"$run" "$scene" --out "$out-brute" --stepping brute_force --quiet > /dev/null
+paste -d, "$out/energy.csv" "$out-brute/energy.csv" |
+  awk -F, 'NR > 1 { n = NF / 2; for (c = 2; c <= 3; c++) { d = $c - $(n + c); if (d < 0) d = -d; if (d > m) m = d } }
+           END { if (m > 1e-6) { print "activity vs brute force: largest E/E0 or R/R0 difference " m; exit 1 } }' ||
+  fail "activity-aware and brute-force stepping disagree"
+"$run" "$scene" --out "$out-2threads" --stepping brute_force --threads 2 --quiet > /dev/null
+for f in "$out-brute"/*.csv "$out-brute"/*.vtk; do
   cmp -s "$f" "$out-2threads/$(basename "$f")" || fail "$(basename "$f") differs between 1 and 2 threads"
 done
-rm -rf "$out-2threads"
-echo "quick run: all files present; 1 and 2 threads bit-identical; E + R decays; P(c) normalised; area fraction $phi"
+rm -rf "$out-2threads" "$out-brute"
+echo "quick run: all files present; activity = brute force to 1e-6; 1 and 2 threads bit-identical; E + R decays; P(c) normalised; area fraction $phi"

@@ -156,6 +156,7 @@ System build_system(const Scene& s) {
   sp.rotation = s.rotation;
   sp.skin = s.skin;
   sp.threads = s.threads;
+  sp.stepping = s.stepping;
   sp.peak_speed = 4.0 * s.velocity_sigma * std::sqrt(2.0);  // a rare fast pair at the start
   sp.dt = s.dt.value_or(1e-9);  // replaced by the advice below when "auto"
 

@@ -65,6 +65,8 @@ struct Scene {
   bool rotation = true;
   double skin = 0.5;                ///< [m]
   int threads = 1;
+  /// activity-aware (sleepers in exact free flight; serial) or brute force
+  Stepping stepping = Stepping::activity;
   // run
   double end_time = 45.0;           ///< [s] after the warm-up
   double end_energy_ratio = 0.0;    ///< stop once E/E0 falls below (0: never)

@@ -251,7 +251,10 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
     s.rotation = r.boolean("rotation", s.rotation);
     s.skin = r.number("skin", s.skin);
     s.threads = static_cast<int>(r.integer("threads", s.threads, 1, 1024));
-    r.finish({"integrator", "dt", "rotation", "skin", "threads"});
+    s.stepping = r.choice("stepping", to_string(s.stepping), {"activity", "brute_force"}) == "activity"
+                     ? Stepping::activity
+                     : Stepping::brute_force;
+    r.finish({"integrator", "dt", "rotation", "skin", "threads", "stepping"});
   }
   if (const toml::value* rn = top.table("run")) {
     Reader r(*rn, "", origin, lines);
@@ -411,7 +414,8 @@ std::string to_toml(const Scene& s) {
                       : s.integrator == IntegratorKind::velocity_verlet ? "verlet" : "euler";
   o << "\n[integration]\nintegrator = \"" << integ << "\"\ndt = ";
   if (s.dt) o << *s.dt; else o << "\"auto\"";
-  o << "\nrotation = " << (s.rotation ? "true" : "false") << "\nskin = " << s.skin << "\nthreads = " << s.threads << "\n";
+  o << "\nrotation = " << (s.rotation ? "true" : "false") << "\nskin = " << s.skin << "\nthreads = " << s.threads
+    << "\nstepping = \"" << to_string(s.stepping) << "\"\n";
   o << "\n[run]\nend_time = " << s.end_time << "\nend_energy_ratio = " << s.end_energy_ratio
     << "\nwarmup_collisions = " << s.warmup_collisions << "\nsamples = " << s.samples
     << "\ncheckpoint_every = " << s.checkpoint_every << "\n";
