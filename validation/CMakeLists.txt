@@ -32,3 +32,4 @@ add_custom_target(validation_report
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/report.cmake
   COMMENT "Collecting the validation tables into VALIDATION.md")
 polydem_validation(paper_rectangles SOURCES cooling/paper_rectangles.cpp LIBS GSL::gsl)
+polydem_validation(activity SOURCES cooling/activity.cpp LIBS polydem::scene)
