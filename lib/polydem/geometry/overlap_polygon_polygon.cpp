@@ -239,10 +239,10 @@ ContactGeometry overlap_polygon_polygon(const ConvexPolygon& a, const Transform&
   return c;
 }
 
-double separating_axis_gap(const ConvexPolygon& a, const Pose& pa, const ConvexPolygon& b,
-                           const Pose& pb) {
+double separating_axis_gap(const ConvexPolygon& a, const Transform& xa, const ConvexPolygon& b,
+                           const Transform& xb) {
   LocalPair lp;
-  make_local(b, Transform(pa), Transform(pb), lp);
+  make_local(b, xa, xb, lp);
   return sat_gap_local(a, b, lp, false);
 }
 

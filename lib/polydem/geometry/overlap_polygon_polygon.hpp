@@ -55,8 +55,11 @@ inline ContactGeometry overlap_polygon_polygon(const ConvexPolygon& a, const Pos
 /// Largest separation over the edge normals of both polygons [m]: > 0 means
 /// separated (and is a lower bound on the distance), <= 0 means overlapping
 /// or touching. +infinity-free: always finite for valid input.
-double separating_axis_gap(const ConvexPolygon& a, const Pose& pa, const ConvexPolygon& b,
-                           const Pose& pb);
+double separating_axis_gap(const ConvexPolygon& a, const Transform& xa, const ConvexPolygon& b,
+                           const Transform& xb);
+inline double separating_axis_gap(const ConvexPolygon& a, const Pose& pa, const ConvexPolygon& b, const Pose& pb) {
+  return separating_axis_gap(a, Transform(pa), b, Transform(pb));
+}
 
 /// Everything overlap_polygon_polygon works out, in the world frame, for
 /// tests, drawings and diagnostics.

@@ -1,5 +1,7 @@
 #include "polydem/geometry/separation.hpp"
 
+#include "polydem/geometry/overlap_polygon_polygon.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -14,20 +16,15 @@ double support_extent(const Shape& s, const Vec2& u) {
 
 namespace {
 
-// The best gap along the edge normals of polygon a (world normal R_a n_e,
-// pointing from a towards b when it separates): n . d - offset_e - h_b(-n).
-double best_face_gap(const ConvexPolygon& a, const Rot& ra, const Shape& b, const Rot& rb, const Vec2& d) {
-  // The normals in b's frame: the rotation from b's frame to a's.
-  const Rot a_in_b = rb.relative(ra);
+// The best gap along the edge normals of polygon a towards a disc of radius
+// r at offset d: n . d - offset_e - r.
+double face_gap_to_disc(const ConvexPolygon& a, const Rot& ra, double r, const Vec2& d) {
+  const Vec2 d_body = ra.apply_inverse(d);
   const auto normals = a.normals();
   const auto offsets = a.offsets();
   double best = -INFINITY;
-  for (std::size_t e = 0; e < normals.size(); ++e) {
-    const double along = ra.apply(normals[e]).dot(d) - offsets[e];
-    if (along <= best) continue;  // cannot beat the best even with h_b = 0
-    best = std::max(best, along - support_extent(b, -a_in_b.apply(normals[e])));
-  }
-  return best;
+  for (std::size_t e = 0; e < normals.size(); ++e) best = std::max(best, normals[e].dot(d_body) - offsets[e]);
+  return best - r;
 }
 
 }  // namespace
@@ -40,8 +37,10 @@ double separation_bound(const Shape& a, const Transform& xa, const Shape& b, con
     const Vec2 u = d / dist;
     best = dist - support_extent(a, xa.rotation.apply_inverse(u)) - support_extent(b, xb.rotation.apply_inverse(-u));
   }
-  if (a.kind() == ShapeKind::polygon) best = std::max(best, best_face_gap(a.polygon(), xa.rotation, b, xb.rotation, d));
-  if (b.kind() == ShapeKind::polygon) best = std::max(best, best_face_gap(b.polygon(), xb.rotation, a, xa.rotation, -d));
+  const bool pa = a.kind() == ShapeKind::polygon, pb = b.kind() == ShapeKind::polygon;
+  if (pa && pb) return std::max(best, separating_axis_gap(a.polygon(), xa, b.polygon(), xb));
+  if (pa) best = std::max(best, face_gap_to_disc(a.polygon(), xa.rotation, b.disc().radius(), d));
+  if (pb) best = std::max(best, face_gap_to_disc(b.polygon(), xb.rotation, a.disc().radius(), -d));
   return best;
 }
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -80,6 +81,30 @@ class Reader {
       if (e.is_integer()) out.push_back(static_cast<double>(e.as_integer()));
       else if (e.is_floating() && std::isfinite(e.as_floating())) out.push_back(e.as_floating());
       else fail(e, key, "expected finite numbers, got " + toml::format(e));
+    }
+    return out;
+  }
+  std::vector<std::string> strings(const std::string& key) {
+    std::vector<std::string> out;
+    if (!has(key)) return out;
+    const toml::value& v = at(key);
+    if (!v.is_array()) fail(v, key, "expected an array of strings, got " + type_name(v));
+    for (const toml::value& e : v.as_array()) {
+      if (!e.is_string()) fail(e, key, "expected strings, got " + type_name(e));
+      out.push_back(e.as_string());
+    }
+    return out;
+  }
+  std::vector<std::int64_t> integers(const std::string& key, std::int64_t lo, std::int64_t hi) {
+    std::vector<std::int64_t> out;
+    if (!has(key)) return out;
+    const toml::value& v = at(key);
+    if (!v.is_array()) fail(v, key, "expected an array of integers, got " + type_name(v));
+    for (const toml::value& e : v.as_array()) {
+      if (!e.is_integer()) fail(e, key, "expected integers, got " + type_name(e));
+      if (e.as_integer() < lo || e.as_integer() > hi)
+        fail(e, key, std::to_string(e.as_integer()) + " is out of range; allowed: " + std::to_string(lo) + " to " + std::to_string(hi));
+      out.push_back(e.as_integer());
     }
     return out;
   }
@@ -168,6 +193,20 @@ Species read_species(const toml::value& v, std::size_t index, const std::string&
     r.finish({"shape", "fraction", "vertices"});
   }
   return s;
+}
+
+// [observe] quantities (or a sweep's override of it): names of observables.
+std::vector<Observable> read_observables(Reader& r) {
+  const toml::value& q = r.at("quantities");
+  if (!q.is_array()) r.fail(q, "quantities", "expected an array of names");
+  const std::vector<std::string> names{"energy", "speeds", "clusters", "structure", "nematic", "fields", "snapshots"};
+  std::vector<Observable> out;
+  for (const toml::value& e : q.as_array()) {
+    const auto it = e.is_string() ? std::find(names.begin(), names.end(), e.as_string()) : names.end();
+    if (it == names.end()) r.fail(e, "quantities", toml::format(e) + " is not an observable; allowed: " + Reader::list(names));
+    out.push_back(static_cast<Observable>(it - names.begin()));
+  }
+  return out;
 }
 
 Scene read_scene(const toml::value& root, const std::string& origin) {
@@ -269,17 +308,7 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
   if (const toml::value* ob = top.table("observe")) {
     Reader r(*ob, "", origin, lines);
     r.set_prefix("observe");
-    if (r.has("quantities")) {
-      const toml::value& q = r.at("quantities");
-      if (!q.is_array()) r.fail(q, "quantities", "expected an array of names");
-      const std::vector<std::string> names{"energy", "speeds", "clusters", "structure", "nematic", "fields", "snapshots"};
-      s.observe.clear();
-      for (const toml::value& e : q.as_array()) {
-        const auto it = e.is_string() ? std::find(names.begin(), names.end(), e.as_string()) : names.end();
-        if (it == names.end()) r.fail(e, "quantities", toml::format(e) + " is not an observable; allowed: " + Reader::list(names));
-        s.observe.push_back(static_cast<Observable>(it - names.begin()));
-      }
-    }
+    if (r.has("quantities")) s.observe = read_observables(r);
     s.snapshot_times = r.numbers("times");
     s.field_cells = static_cast<int>(r.integer("field_cells", s.field_cells, 1, 4096));
     s.r_max = r.number("r_max", s.r_max);
@@ -365,6 +394,89 @@ Scene load_scene(const std::string& path) {
   std::ostringstream text;
   text << f.rdbuf();
   return parse_scene(text.str(), path);
+}
+
+namespace {
+
+toml::value parse_checked(const std::string& path, const char* kind) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InvalidArgument(path + ": cannot open the " + kind + " file");
+  std::ostringstream text;
+  text << f.rdbuf();
+  require_clean_utf8(text.str(), path);
+  try {
+    std::istringstream in(text.str());
+    return toml::parse(in, path);
+  } catch (const std::exception& e) {
+    throw InvalidArgument(path + ": not valid TOML: " + e.what());
+  }
+}
+
+}  // namespace
+
+Sweep load_sweep(const std::string& path) {
+  const toml::value root = parse_checked(path, "sweep");
+  Lines lines;
+  Reader r(root, path, path, lines);
+  Sweep w;
+  if (r.has("name")) {
+    const toml::value& v = r.at("name");
+    if (!v.is_string()) r.fail(v, "name", "expected a string, got " + Reader::type_name(v));
+    w.name = v.as_string();
+  }
+  if (!r.has("scenes")) r.fail_here("scenes: missing; a sweep needs scenes = [\"a.toml\", ...] (paths relative to the sweep file)");
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  for (const std::string& s : r.strings("scenes")) {
+    const std::filesystem::path p(s);
+    w.scenes.push_back((p.is_absolute() ? p : folder / p).lexically_normal().string());
+  }
+  if (w.scenes.empty()) r.fail(r.at("scenes"), "scenes", "is empty; give at least one scene file");
+  if (!r.has("seeds")) r.fail_here("seeds: missing; a sweep needs seeds = [1, 2, ...] (each scene runs once per seed)");
+  for (const std::int64_t s : r.integers("seeds", 0, std::int64_t{1} << 53)) w.seeds.push_back(static_cast<std::uint64_t>(s));
+  if (w.seeds.empty()) r.fail(r.at("seeds"), "seeds", "is empty; give at least one seed");
+  for (std::size_t a = 0; a < w.seeds.size(); ++a)
+    for (std::size_t b = a + 1; b < w.seeds.size(); ++b)
+      if (w.seeds[a] == w.seeds[b]) r.fail(r.at("seeds"), "seeds", "seed " + std::to_string(w.seeds[a]) + " is given twice");
+  for (std::size_t a = 0; a < w.scenes.size(); ++a)
+    for (std::size_t b = a + 1; b < w.scenes.size(); ++b)
+      if (std::filesystem::path(w.scenes[a]).stem() == std::filesystem::path(w.scenes[b]).stem())
+        r.fail(r.at("scenes"), "scenes", "two scene files are named " + std::filesystem::path(w.scenes[a]).stem().string() +
+                                             " (each scene's results go into a folder of that name)");
+  if (const toml::value* o = r.table("override")) {
+    Reader q(*o, path, path, lines);
+    q.set_prefix("override");
+    if (q.has("n")) w.n = static_cast<std::size_t>(q.integer("n", 0, 2, 100000000));
+    if (q.has("end_time")) w.end_time = q.number("end_time", 0.0);
+    if (q.has("end_energy_ratio")) w.end_energy_ratio = q.number("end_energy_ratio", 0.0);
+    if (q.has("samples")) w.samples = static_cast<int>(q.integer("samples", 0, 2, 1000000));
+    if (q.has("quantities")) w.observe = read_observables(q);
+    if (q.has("times")) w.times = q.numbers("times");
+    if (q.has("stepping"))
+      w.stepping = q.choice("stepping", "activity", {"activity", "brute_force"}) == "activity" ? Stepping::activity
+                                                                                             : Stepping::brute_force;
+    q.finish({"n", "end_time", "end_energy_ratio", "samples", "stepping", "quantities", "times"});
+  }
+  r.finish({"name", "scenes", "seeds", "override"});
+  return w;
+}
+
+Scene sweep_member(const Sweep& w, std::size_t k, std::uint64_t seed) {
+  require(k < w.scenes.size(), "sweep_member", "scene index out of range");
+  Scene s = load_scene(w.scenes[k]);
+  s.seed = seed;
+  if (w.n) s.n = *w.n;
+  if (w.end_time) s.end_time = *w.end_time;
+  if (w.end_energy_ratio) s.end_energy_ratio = *w.end_energy_ratio;
+  if (w.samples) s.samples = *w.samples;
+  if (w.stepping) s.stepping = *w.stepping;
+  if (w.observe) s.observe = *w.observe;
+  if (w.times) s.snapshot_times = *w.times;
+  try {
+    validate(s);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(w.scenes[k] + " with the sweep's overrides: " + e.what());
+  }
+  return s;
 }
 
 std::string to_toml(const Scene& s) {

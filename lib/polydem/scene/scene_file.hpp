@@ -10,7 +10,10 @@
 
 #include "polydem/scene/scene.hpp"
 
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace polydem {
 
@@ -22,5 +25,26 @@ Scene parse_scene(const std::string& text, const std::string& origin);
 
 /// The scene as TOML text that parse_scene reads back to the same Scene.
 std::string to_toml(const Scene& scene);
+
+/// A sweep (an ensemble study): every scene file once per seed, with
+/// optional overrides applied to every scene. Format: data/sweeps/README.md.
+struct Sweep {
+  std::string name = "sweep";
+  std::vector<std::string> scenes;   ///< scene files, relative paths resolved against the sweep file's folder
+  std::vector<std::uint64_t> seeds;  ///< gas seeds; each scene runs once per seed
+  std::optional<std::size_t> n;              ///< [override] particles
+  std::optional<double> end_time;            ///< [override] [s]
+  std::optional<double> end_energy_ratio;    ///< [override] stop once E/E0 falls below
+  std::optional<int> samples;                ///< [override] samples of the time series
+  std::optional<Stepping> stepping;          ///< [override]
+  std::optional<std::vector<Observable>> observe;  ///< [override] quantities
+  std::optional<std::vector<double>> times;         ///< [override] snapshot times [s]
+};
+
+/// Parses a sweep file strictly (as scene files: "FILE:LINE: message").
+Sweep load_sweep(const std::string& path);
+
+/// Member scene: the sweep's scene k (loaded), with seed and overrides; validated.
+Scene sweep_member(const Sweep& sweep, std::size_t scene, std::uint64_t seed);
 
 }  // namespace polydem

@@ -231,6 +231,7 @@ class System {
   void activity_load(std::istream& in);
   void materialize() const;
   void materialize_at(double t) const;
+  void fly(std::uint32_t i, double t) const;
   void activity_merge_woken();
 
   SystemParams params_;

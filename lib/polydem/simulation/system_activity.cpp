@@ -93,18 +93,20 @@ void System::activity_prepare() {
 // Sleepers' entries in p_ brought to time t (their reference is untouched,
 // so looking never changes a trajectory).
 void System::materialize_at(double t) const {
+  for (std::uint32_t i = 0; i < p_.size(); ++i)
+    if (act_->awake[i] == kAsleep) fly(i, t);
+}
+
+// Sleeper i's free flight from its reference to time t, into p_ (wrapped).
+void System::fly(std::uint32_t i, double t) const {
   const Activity& a = *act_;
-  const bool periodic = params_.box.is_periodic();
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (a.awake[i] != kAsleep) continue;
-    const double s = t - a.ref_t[i];
-    p_.x[i] = a.ref_x[i] + p_.vx[i] * s;
-    p_.y[i] = a.ref_y[i] + p_.vy[i] * s;
-    if (params_.rotation) p_.angle[i] = a.ref_angle[i] + p_.omega[i] * s;
-    p_.image_x[i] = a.ref_ix[i];
-    p_.image_y[i] = a.ref_iy[i];
-    if (periodic) params_.box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
-  }
+  const double s = t - a.ref_t[i];
+  p_.x[i] = a.ref_x[i] + p_.vx[i] * s;
+  p_.y[i] = a.ref_y[i] + p_.vy[i] * s;
+  if (params_.rotation) p_.angle[i] = a.ref_angle[i] + p_.omega[i] * s;
+  p_.image_x[i] = a.ref_ix[i];
+  p_.image_y[i] = a.ref_iy[i];
+  if (params_.box.is_periodic()) params_.box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
 }
 
 void System::materialize() const {
@@ -114,13 +116,7 @@ void System::materialize() const {
 
 void System::activity_wake(std::uint32_t i, double t, std::uint32_t by) {
   Activity& a = *act_;
-  const double s = t - a.ref_t[i];
-  p_.x[i] = a.ref_x[i] + p_.vx[i] * s;
-  p_.y[i] = a.ref_y[i] + p_.vy[i] * s;
-  if (params_.rotation) p_.angle[i] = a.ref_angle[i] + p_.omega[i] * s;
-  p_.image_x[i] = a.ref_ix[i];
-  p_.image_y[i] = a.ref_iy[i];
-  if (params_.box.is_periodic()) params_.box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
+  fly(i, t);
   a.awake[i] = kWaking;
   a.touching[i] = 0;
   a.next_check[i] = -INFINITY;
@@ -444,9 +440,8 @@ void System::activity_load(std::istream& in) {
   get(in, wake_slot, std::uint64_t{1} << 33);
   get(in, a.list_expiry);
   get(in, a.stats);
-  bool ok = a.awake.size() == n && a.ref_x.size() == n && a.ref_y.size() == n && a.ref_angle.size() == n &&
-            a.ref_t.size() == n && a.next_check.size() == n && a.ref_ix.size() == n && a.ref_iy.size() == n &&
-            a.epoch.size() == n && wake_slot.size() == 2 * wake_time.size();
+  bool ok = a.awake.size() == n && a.ref_ix.size() == n && a.ref_iy.size() == n && a.epoch.size() == n &&
+            wake_slot.size() == 2 * wake_time.size();
   for (const std::uint32_t i : a.active) ok = ok && i < n && a.awake[i] == kAwake;
   a.heap.clear();
   for (std::size_t k = 0; ok && k < wake_time.size(); ++k) {

@@ -1,0 +1,197 @@
+// polydem-sweep: an ensemble study. Runs every scene of a sweep file once per
+// seed (the members), each into its own folder as polydem-run would, then
+// averages each scene's members into ensemble series with error bars and
+// plots them (E(t) and R(t) on log-log axes, the paper's figs. 5 and 6).
+//
+//   polydem-sweep SWEEP.toml [--out DIR] [--quiet]
+//   mpirun -np K polydem-sweep SWEEP.toml --out DIR     (K members at once)
+//
+// Built with MPI (Open MPI), member k runs on rank k mod K; the same command
+// spreads them over a cluster's nodes. Without MPI, or started without
+// mpirun, the members run one after another. The same command again resumes
+// a killed sweep: finished members (summary.txt) are not rerun, members with
+// a checkpoint continue from it, the others start again. Exit codes: 0 all
+// members done, 1 some member's simulation stopped (the others finish and
+// are averaged), 2 bad input.
+#include "../run/cooling_run.hpp"
+#include "ensemble.hpp"
+#include "polydem/core/error.hpp"
+#include "polydem/scene/scene_file.hpp"
+
+#include <CLI/CLI.hpp>
+
+#ifdef POLYDEM_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+using namespace polydem;
+using namespace polydem::run;
+
+namespace {
+
+struct Member {
+  std::size_t scene = 0;
+  std::uint64_t seed = 0;
+  fs::path dir;
+};
+
+std::string read_text(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// One member to its end; returns "done", "done earlier" or "stopped: ...".
+std::string run_member(const Sweep& w, const Member& m, bool quiet) {
+  if (fs::exists(m.dir / "summary.txt")) return "done earlier";
+  fs::create_directories(m.dir);
+  const bool resume = fs::exists(m.dir / "checkpoint.bin");
+  if (!resume)  // killed before its first checkpoint: start again
+    for (const auto& e : fs::directory_iterator(m.dir)) fs::remove_all(e.path());
+  try {
+    CoolingRun run = resume ? CoolingRun::resume(m.dir) : CoolingRun(sweep_member(w, m.scene, m.seed), m.dir);
+    run.run({});
+    if (!quiet) std::fputs(run.summary().c_str(), stdout);
+    return resume ? "done (resumed)" : "done";
+  } catch (const SimulationError& e) {
+    std::ofstream(m.dir / "stopped.txt") << e.what() << "\n";
+    return std::string("stopped: ") + e.what();
+  }
+}
+
+// The plot of one column pair (mean, se) of every scene's ensemble.
+std::string plot_script(const std::vector<std::pair<std::string, fs::path>>& sets, int column, const std::string& title) {
+  std::ostringstream g;
+  g << "set logscale xy\nset xlabel 't [s]'\nset ylabel '" << title << "'\nset key outside right\nset datafile separator ','\n"
+    << "set title '" << title << ", ensemble mean +- 1 standard error'\nplot ";
+  for (std::size_t k = 0; k < sets.size(); ++k)
+    g << (k ? ", " : "") << "'" << sets[k].second.string() << "' using 1:" << column << ":" << column + 1
+      << " with yerrorlines title '" << sets[k].first << "'";
+  g << "\n";
+  return g.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int rank = 0, ranks = 1;
+#ifdef POLYDEM_HAVE_MPI
+  MPI_Init(&argc, &argv);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+#endif
+  auto finish = [&](int code) {
+#ifdef POLYDEM_HAVE_MPI
+    MPI_Finalize();
+#endif
+    return code;
+  };
+  CLI::App app{"polydem-sweep: an ensemble of free-cooling runs (scenes x seeds), averaged; SI units"};
+  std::string sweep_path, out = "sweep";
+  bool quiet = false;
+  app.add_option("sweep", sweep_path, "sweep file (TOML; see data/sweeps/README.md)")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", out, "output folder")->capture_default_str();
+  app.add_flag("--quiet", quiet, "no per-member summaries");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return finish(code == 0 ? 0 : 2);
+  }
+  int failed = 0;
+  try {
+    const Sweep w = load_sweep(sweep_path);
+    // Every member's scene is checked before any runs.
+    std::vector<Member> members;
+    for (std::size_t k = 0; k < w.scenes.size(); ++k)
+      for (const std::uint64_t seed : w.seeds) {
+        sweep_member(w, k, seed);
+        members.push_back({k, seed, fs::path(out) / fs::path(w.scenes[k]).stem() / ("seed_" + std::to_string(seed))});
+      }
+    const fs::path dir(out);
+    if (rank == 0) {
+      std::error_code ec;
+      fs::create_directories(dir, ec);
+      if (ec || ::access(dir.c_str(), W_OK) != 0)
+        throw InvalidArgument("--out '" + dir.string() + "': cannot create or write the folder");
+      const std::string text = read_text(sweep_path);
+      if (fs::exists(dir / "sweep.toml") && read_text(dir / "sweep.toml") != text)
+        throw InvalidArgument("--out '" + dir.string() + "' holds another sweep (its sweep.toml differs); use another --out");
+      write_atomically(dir / "sweep.toml", text);
+    }
+#ifdef POLYDEM_HAVE_MPI
+    MPI_Barrier(MPI_COMM_WORLD);
+#endif
+    for (std::size_t k = static_cast<std::size_t>(rank); k < members.size(); k += static_cast<std::size_t>(ranks)) {
+      const Member& m = members[k];
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::string status = run_member(w, m, quiet);
+      failed += status.rfind("stopped", 0) == 0;
+      std::printf("polydem-sweep [%d/%d]: %s seed %llu: %s (%.1f s)\n", rank, ranks,
+                  fs::path(w.scenes[m.scene]).stem().c_str(), static_cast<unsigned long long>(m.seed), status.c_str(),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      std::fflush(stdout);
+    }
+#ifdef POLYDEM_HAVE_MPI
+    MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+#endif
+    if (rank == 0) {
+      // Per member: its end and wall time; per scene: the ensemble.
+      std::ostringstream members_csv, summary;
+      members_csv.precision(10);
+      members_csv << "scene,seed,status,end_time_s,E_over_E0_end,wall_s\n";
+      std::vector<std::pair<std::string, fs::path>> sets;
+      summary << "polydem-sweep: " << w.name << ", " << w.scenes.size() << " scenes x " << w.seeds.size()
+              << " seeds, " << ranks << " rank(s)\n";
+      for (std::size_t s = 0; s < w.scenes.size(); ++s) {
+        const std::string stem = fs::path(w.scenes[s]).stem().string();
+        std::vector<Table> series;
+        double wall = 0.0;
+        for (const Member& m : members) {
+          if (m.scene != s) continue;
+          const bool done = fs::exists(m.dir / "summary.txt");
+          double end_t = NAN, end_e = NAN, mwall = NAN;
+          if (done) {
+            series.push_back(sweep::read_csv(m.dir / "energy.csv"));
+            end_t = series.back().rows.back()[0];
+            end_e = series.back().rows.back()[1];
+            // "wall time X s" in the summary
+            const std::string text = read_text(m.dir / "summary.txt");
+            const auto at = text.find("wall time ");
+            if (at != std::string::npos) mwall = std::strtod(text.c_str() + at + 10, nullptr);
+            wall += mwall;
+          }
+          members_csv << stem << "," << m.seed << "," << (done ? "done" : "stopped") << "," << end_t << "," << end_e
+                      << "," << mwall << "\n";
+        }
+        if (series.empty()) continue;
+        const Table e = sweep::ensemble(series, {1, 2, 5});  // E/E0, R/R0, R/E
+        write_atomically(dir / stem / "ensemble_energy.csv", e.to_csv());
+        sets.emplace_back(stem, fs::absolute(dir / stem / "ensemble_energy.csv"));
+        summary << "  " << stem << ": " << series.size() << " members, E/E0 at t = " << e.rows.back()[0] << " s: "
+                << e.rows.back()[2] << " +- " << e.rows.back()[3] << " (" << e.rows.back()[1] << " members), wall "
+                << wall << " s in all\n";
+      }
+      write_atomically(dir / "members.csv", members_csv.str());
+      plot(dir, "fig_energy", plot_script(sets, 3, "E(t)/E0"));
+      plot(dir, "fig_rotation", plot_script(sets, 5, "R(t)/R0"));
+      if (failed) summary << "  " << failed << " member(s) stopped: see their stopped.txt\n";
+      write_atomically(dir / "summary.txt", summary.str());
+      std::fputs(summary.str().c_str(), stdout);
+    }
+  } catch (const InvalidArgument& e) {
+    std::fprintf(stderr, "polydem-sweep: %s\n", e.what());
+    return finish(2);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "polydem-sweep: %s\n", e.what());
+    return finish(1);
+  }
+  return finish(failed ? 1 : 0);
+}

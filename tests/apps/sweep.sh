@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# polydem-sweep end to end on two tiny scenes x three seeds:
+#  - every member finishes, and each ensemble row is the mean (and standard
+#    error) of the members' energy.csv rows, recomputed here with awk;
+#  - the same command again reruns nothing and leaves the ensembles as they were;
+#  - a sweep killed with SIGKILL and started again ends with the same ensembles
+#    (finished members kept, the others resumed or restarted);
+#  - with MPI, mpirun -np 2 gives the same ensembles;
+#  - bad sweep files and a folder holding another sweep are refused (exit 2).
+# usage: sweep.sh POLYDEM_SWEEP SWEEP_DIR WORK_DIR
+set -euo pipefail
+sweep=$1 src=$2 work=$3
+rm -rf "$work"
+mkdir -p "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+"$sweep" "$src/tiny.toml" --out "$work/a" --quiet > "$work/a.stdout" || fail "sweep exited $?"
+[ "$(grep -c ',done,' "$work/a/members.csv")" -eq 6 ] || fail "not every member is done"
+for s in tiny_a tiny_b; do
+  # Mean and standard error of E/E0 (column 2) over the members, row by row.
+  paste -d, "$work/a/$s"/seed_*/energy.csv | awk -F, -v n=3 -v w=8 'NR > 1 {
+      m = 0; for (k = 0; k < n; k++) m += $(k * w + 2) / n
+      v = 0; for (k = 0; k < n; k++) v += ($(k * w + 2) - m) ^ 2
+      printf "%.9g,%.9g\n", m, sqrt(v / (n - 1) / n) }' > "$work/$s.expected"
+  awk -F, 'NR > 1 { printf "%.9g,%.9g\n", $3, $4 }' "$work/a/$s/ensemble_energy.csv" > "$work/$s.got"
+  paste -d, "$work/$s.expected" "$work/$s.got" | awk -F, '{ for (c = 1; c <= 2; c++) { d = $c - $(c + 2); if (d < 0) d = -d
+      if (d > 1e-8 * ($c < 0 ? -$c : $c) + 1e-15) { print "row " NR ": " $0; exit 1 } } }' ||
+    fail "$s: ensemble is not the mean of its members"
+done
+[ -s "$work/a/fig_energy.png" ] && [ -s "$work/a/fig_rotation.png" ] && [ -s "$work/a/summary.txt" ] || fail "plots or summary missing"
+# Again: nothing reruns.
+"$sweep" "$src/tiny.toml" --out "$work/a" --quiet > "$work/again.stdout"
+[ "$(grep -c 'done earlier' "$work/again.stdout")" -eq 6 ] || fail "a finished member ran again"
+# Killed and started again: the same ensembles.
+( "$sweep" "$src/tiny.toml" --out "$work/k" --quiet > /dev/null 2>&1 & pid=$!; sleep 0.7; kill -9 $pid 2> /dev/null || true; wait $pid 2> /dev/null || true )
+"$sweep" "$src/tiny.toml" --out "$work/k" --quiet > "$work/k.stdout" || fail "resumed sweep exited $?"
+for s in tiny_a tiny_b; do
+  cmp -s "$work/a/$s/ensemble_energy.csv" "$work/k/$s/ensemble_energy.csv" || fail "$s: killed and resumed sweep differs"
+done
+# MPI: two ranks, the same ensembles.
+mpi=no
+if command -v mpirun > /dev/null && grep -q "ranks\|rank(s)" "$work/a.stdout"; then
+  if mpirun --allow-run-as-root --oversubscribe -np 2 "$sweep" "$src/tiny.toml" --out "$work/m" --quiet > "$work/m.stdout" 2>&1; then
+    if grep -q "2 rank(s)" "$work/m.stdout"; then
+      mpi=yes
+      for s in tiny_a tiny_b; do
+        cmp -s "$work/a/$s/ensemble_energy.csv" "$work/m/$s/ensemble_energy.csv" || fail "$s: 2 MPI ranks differ from 1"
+      done
+    fi
+  else
+    fail "mpirun -np 2 failed: $(tail -3 "$work/m.stdout")"
+  fi
+fi
+# Bad input.
+expect_refusal() {  # file-content expected-message
+  printf '%s\n' "$1" > "$work/bad.toml"
+  cp "$src"/tiny_?.toml "$work/"
+  set +e
+  "$sweep" "$work/bad.toml" --out "$work/bad" --quiet > "$work/bad.out" 2>&1
+  code=$?
+  set -e
+  [ $code -eq 2 ] || fail "bad sweep ($1): exit $code, expected 2"
+  grep -q "$2" "$work/bad.out" || fail "bad sweep ($1): message lacks '$2': $(cat "$work/bad.out")"
+  [ ! -e "$work/bad/summary.txt" ] || fail "bad sweep ($1) wrote a summary"
+}
+expect_refusal 'seeds = [1]' "scenes: missing"
+expect_refusal 'scenes = ["tiny_a.toml"]' "seeds: missing"
+expect_refusal 'scenes = ["tiny_a.toml"]
+seeds = [1, 1]' "given twice"
+expect_refusal 'scenes = ["nowhere.toml"]
+seeds = [1]' "cannot open the scene file"
+expect_refusal 'scenes = ["tiny_a.toml"]
+seeds = [1]
+[override]
+n = 1' "out of range"
+expect_refusal 'scenes = ["tiny_a.toml"]
+seeds = [1]
+[override]
+end_time = 0.5
+times = [0.9]' "with the sweep's overrides"
+expect_refusal 'scenes = ["tiny_a.toml"]
+seeds = [1]
+colour = 3' "unknown key"
+cp "$src/tiny.toml" "$work/other.toml"; echo '# changed' >> "$work/other.toml"; cp "$src"/tiny_?.toml "$work/"
+set +e; "$sweep" "$work/other.toml" --out "$work/a" --quiet > "$work/other.out" 2>&1; code=$?; set -e
+[ $code -eq 2 ] && grep -q "holds another sweep" "$work/other.out" || fail "another sweep into the same folder was not refused"
+echo "sweep: 6 members averaged correctly; nothing rerun; killed and resumed identical; MPI 2 ranks identical: $mpi; 8 bad inputs refused"
