@@ -73,7 +73,7 @@ std::string plot_script(const std::vector<std::pair<std::string, fs::path>>& set
     << "set title '" << title << ", ensemble mean +- 1 standard error'\nplot ";
   for (std::size_t k = 0; k < sets.size(); ++k)
     g << (k ? ", " : "") << "'" << sets[k].second.string() << "' using 1:" << column << ":" << column + 1
-      << " with yerrorlines title '" << sets[k].first << "'";
+      << " with yerrorlines title '" << sets[k].first << "' noenhanced";
   g << "\n";
   return g.str();
 }
