@@ -37,7 +37,7 @@ run::Table read_csv(const fs::path& path) {
 run::Table ensemble(const std::vector<run::Table>& members, const std::vector<std::size_t>& columns) {
   run::Table out;
   if (members.empty()) return out;
-  out.columns = {"time_s", "members"};
+  out.columns = {members.front().columns.front(), "members"};
   for (const std::size_t c : columns) {
     require(c < members.front().columns.size(), "ensemble", "column index out of range");
     out.columns.push_back(members.front().columns[c] + "_mean");

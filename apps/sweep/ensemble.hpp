@@ -17,8 +17,9 @@ namespace fs = std::filesystem;
 run::Table read_csv(const fs::path& path);
 
 /// Mean and standard error (sample standard deviation / sqrt(n); 0 for one
-/// member) of the listed columns, row by row; the time column (0) is kept.
-/// Columns: time_s, members, then mean and se of each of `columns`.
+/// member) of the listed columns, row by row; the first column (time, or
+/// the bins of a distribution, the same in every member) is kept.
+/// Columns: the first one, members, then mean and se of each of `columns`.
 run::Table ensemble(const std::vector<run::Table>& members, const std::vector<std::size_t>& columns);
 
 }  // namespace polydem::sweep

@@ -24,7 +24,9 @@
 #include <mpi.h>
 #endif
 
+#include <algorithm>
 #include <chrono>
+#include <map>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -66,16 +68,43 @@ std::string run_member(const Sweep& w, const Member& m, bool quiet) {
   }
 }
 
-// The plot of one column pair (mean, se) of every scene's ensemble.
-std::string plot_script(const std::vector<std::pair<std::string, fs::path>>& sets, int column, const std::string& title) {
+// The plot of one column pair (mean, se) of every scene's ensemble file `file`.
+std::string plot_script(const std::vector<std::pair<std::string, fs::path>>& sets, const std::string& file, int column,
+                        const std::string& xlabel, const std::string& title, const std::string& axes,
+                        const std::string& extra = "") {
   std::ostringstream g;
-  g << "set logscale xy\nset xlabel 't [s]'\nset ylabel '" << title << "'\nset key outside right\nset datafile separator ','\n"
-    << "set title '" << title << ", ensemble mean +- 1 standard error'\nplot ";
+  g << axes << "\nset xlabel '" << xlabel << "'\nset ylabel '" << title
+    << "' noenhanced\nset key outside right\nset datafile separator ','\n"
+    << "set title '" << title << ", ensemble mean +- 1 standard error' noenhanced\nplot ";
   for (std::size_t k = 0; k < sets.size(); ++k)
-    g << (k ? ", " : "") << "'" << sets[k].second.string() << "' using 1:" << column << ":" << column + 1
+    g << (k ? ", " : "") << "'" << (sets[k].second / file).string() << "' using 1:" << column << ":" << column + 1
       << " with yerrorlines title '" << sets[k].first << "' noenhanced";
-  g << "\n";
+  g << extra << "\n";
   return g.str();
+}
+
+// Every CSV the members of a scene have in common (but energy.csv, done
+// apart, and the spatial fields, which seeds do not share), averaged column
+// by column into ensemble_NAME.csv; returns the names.
+std::vector<std::string> average_the_rest(const std::vector<fs::path>& dirs, const fs::path& out) {
+  std::vector<std::string> names;
+  if (dirs.empty()) return names;
+  for (const auto& e : fs::directory_iterator(dirs.front())) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() != ".csv" || name == "energy.csv" || name.rfind("fields_", 0) == 0) continue;
+    bool everywhere = true;
+    for (const fs::path& d : dirs) everywhere = everywhere && fs::exists(d / name);
+    if (everywhere) names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  for (const std::string& name : names) {
+    std::vector<Table> tables;
+    for (const fs::path& d : dirs) tables.push_back(sweep::read_csv(d / name));
+    std::vector<std::size_t> columns;
+    for (std::size_t c = 1; c < tables.front().columns.size(); ++c) columns.push_back(c);
+    write_atomically(out / ("ensemble_" + name), sweep::ensemble(tables, columns).to_csv());
+  }
+  return names;
 }
 
 }  // namespace
@@ -148,11 +177,13 @@ int main(int argc, char** argv) {
       members_csv.precision(10);
       members_csv << "scene,seed,status,end_time_s,E_over_E0_end,wall_s\n";
       std::vector<std::pair<std::string, fs::path>> sets;
+      std::map<std::string, std::size_t> common;  // ensemble file -> scenes that have it
       summary << "polydem-sweep: " << w.name << ", " << w.scenes.size() << " scenes x " << w.seeds.size()
               << " seeds, " << ranks << " rank(s)\n";
       for (std::size_t s = 0; s < w.scenes.size(); ++s) {
         const std::string stem = fs::path(w.scenes[s]).stem().string();
         std::vector<Table> series;
+        std::vector<fs::path> done_dirs;
         double wall = 0.0;
         for (const Member& m : members) {
           if (m.scene != s) continue;
@@ -160,6 +191,7 @@ int main(int argc, char** argv) {
           double end_t = NAN, end_e = NAN, mwall = NAN;
           if (done) {
             series.push_back(sweep::read_csv(m.dir / "energy.csv"));
+            done_dirs.push_back(m.dir);
             end_t = series.back().rows.back()[0];
             end_e = series.back().rows.back()[1];
             // "wall time X s" in the summary
@@ -174,14 +206,33 @@ int main(int argc, char** argv) {
         if (series.empty()) continue;
         const Table e = sweep::ensemble(series, {1, 2, 5});  // E/E0, R/R0, R/E
         write_atomically(dir / stem / "ensemble_energy.csv", e.to_csv());
-        sets.emplace_back(stem, fs::absolute(dir / stem / "ensemble_energy.csv"));
+        sets.emplace_back(stem, fs::absolute(dir / stem));
+        for (const std::string& name : average_the_rest(done_dirs, dir / stem)) common[name] += 1;
         summary << "  " << stem << ": " << series.size() << " members, E/E0 at t = " << e.rows.back()[0] << " s: "
                 << e.rows.back()[2] << " +- " << e.rows.back()[3] << " (" << e.rows.back()[1] << " members), wall "
                 << wall << " s in all\n";
       }
       write_atomically(dir / "members.csv", members_csv.str());
-      plot(dir, "fig_energy", plot_script(sets, 3, "E(t)/E0"));
-      plot(dir, "fig_rotation", plot_script(sets, 5, "R(t)/R0"));
+      // The paper's figures: 5 (E), 6 (R), 7 (P(c)), 8 (G), 9 (Q), 10 (S), and the largest cluster.
+      const std::string loglog = "set logscale xy", logx = "set logscale x";
+      plot(dir, "fig5_energy", plot_script(sets, "ensemble_energy.csv", 3, "t [s]", "E(t)/E0", loglog));
+      plot(dir, "fig6_rotation", plot_script(sets, "ensemble_energy.csv", 5, "t [s]", "R(t)/R0", loglog));
+      for (const auto& [name, scenes] : common) {
+        if (scenes != sets.size()) continue;  // only what every scene has
+        const std::string file = "ensemble_" + name, stem = fs::path(name).stem().string();
+        if (name == "nematic.csv") {
+          plot(dir, "fig10_nematic", plot_script(sets, file, 3, "t [s]", "S(t), nematic order at contact", logx));
+        } else if (name == "clusters.csv") {
+          plot(dir, "fig_largest_cluster", plot_script(sets, file, 5, "t [s]", "largest cluster [particles]", logx));
+        } else if (name.rfind("speeds_", 0) == 0) {
+          plot(dir, "fig7_" + stem, plot_script(sets, file, 3, "c = v / <v>", "P(c) at " + stem.substr(7), "set logscale y\nset format y '%g'",
+                                              ", '" + (sets.front().second / file).string() +
+                                                  "' using 1:5 with lines dashtype 2 title 'Maxwell (2D)'"));
+        } else if (name.rfind("structure_", 0) == 0) {
+          plot(dir, "fig8_G_" + stem.substr(10), plot_script(sets, file, 3, "r [m]", "G(r) at " + stem.substr(10), ""));
+          plot(dir, "fig9_Q_" + stem.substr(10), plot_script(sets, file, 5, "r [m]", "Q(r) at " + stem.substr(10), ""));
+        }
+      }
       if (failed) summary << "  " << failed << " member(s) stopped: see their stopped.txt\n";
       write_atomically(dir / "summary.txt", summary.str());
       std::fputs(summary.str().c_str(), stdout);

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # polydem-sweep end to end on two tiny scenes x three seeds:
+#  - every figure is drawn (E, R, P(c), G, Q, S, largest cluster);
 #  - every member finishes, and each ensemble row is the mean (and standard
 #    error) of the members' energy.csv rows, recomputed here with awk;
 #  - the same command again reruns nothing and leaves the ensembles as they were;
@@ -26,7 +27,18 @@ for s in tiny_a tiny_b; do
       if (d > 1e-8 * ($c < 0 ? -$c : $c) + 1e-15) { print "row " NR ": " $0; exit 1 } } }' ||
     fail "$s: ensemble is not the mean of its members"
 done
-[ -s "$work/a/fig_energy.png" ] && [ -s "$work/a/fig_rotation.png" ] && [ -s "$work/a/summary.txt" ] || fail "plots or summary missing"
+# S(t) too (the other series and distributions go through the same code).
+for s in tiny_a tiny_b; do
+  paste -d, "$work/a/$s"/seed_*/nematic.csv | awk -F, -v n=3 -v w=3 'NR > 1 {
+      m = 0; for (k = 0; k < n; k++) m += $(k * w + 2) / n; printf "%.9g\n", m }' > "$work/$s.s.expected"
+  awk -F, 'NR > 1 { printf "%.9g\n", $3 }' "$work/a/$s/ensemble_nematic.csv" > "$work/$s.s.got"
+  paste -d, "$work/$s.s.expected" "$work/$s.s.got" | awk -F, '{ d = $1 - $2; if (d < 0) d = -d; if (d > 1e-8) exit 1 }' ||
+    fail "$s: ensemble S(t) is not the mean of its members"
+done
+for f in fig5_energy fig6_rotation fig7_speeds_t0001.500 fig8_G_t0001.500 fig9_Q_t0001.500 fig10_nematic fig_largest_cluster; do
+  [ -s "$work/a/$f.png" ] || fail "$f.png missing"
+done
+[ -s "$work/a/summary.txt" ] || fail "summary missing"
 # Again: nothing reruns.
 "$sweep" "$src/tiny.toml" --out "$work/a" --quiet > "$work/again.stdout"
 [ "$(grep -c 'done earlier' "$work/again.stdout")" -eq 6 ] || fail "a finished member ran again"

@@ -87,6 +87,26 @@ BOOST_AUTO_TEST_CASE(shipped_scenes_parse_and_build) {
   BOOST_TEST(count >= 12);
 }
 
+BOOST_AUTO_TEST_CASE(shipped_sweeps_parse_and_their_members_validate) {
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(POLYDEM_SOURCE_DIR) / "data" / "sweeps")) {
+    if (e.path().extension() != ".toml") continue;
+    ++count;
+    BOOST_TEST_CONTEXT(e.path()) {
+      const Sweep w = load_sweep(e.path().string());
+      BOOST_TEST(!w.scenes.empty());
+      BOOST_TEST(!w.seeds.empty());
+      for (std::size_t k = 0; k < w.scenes.size(); ++k) {
+        const Scene s = sweep_member(w, k, w.seeds.back());
+        BOOST_TEST(s.seed == w.seeds.back());
+        if (w.n) BOOST_TEST(s.n == *w.n);
+        if (w.end_time) BOOST_TEST(s.end_time == *w.end_time);
+      }
+    }
+  }
+  BOOST_TEST(count >= 2);
+}
+
 BOOST_AUTO_TEST_CASE(round_trip_through_toml) {
   Scene s = default_scene();
   s.species = {Species{}, Species{}, Species{}};
