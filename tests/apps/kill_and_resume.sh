@@ -36,8 +36,8 @@ while [ $killed -lt "$kills" ]; do
       if [ -n "$(tail -c 1 "$f")" ]; then echo "FAIL: torn file $f"; exit 1; fi
     done
   else
+    # Finished before the kill: it is started again from scratch below, to keep killing.
     wait "$pid" || { echo "FAIL: the run failed; stderr:"; cat "$work/stderr.txt"; exit 1; }
-    break  # finished before the kill: start again from scratch to keep killing
   fi
   if [ -f "$out/summary.txt" ]; then rm -rf "$out"; fi
 done
