@@ -26,6 +26,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <map>
 #include <cstdio>
 #include <fstream>
@@ -36,6 +37,12 @@ using namespace polydem;
 using namespace polydem::run;
 
 namespace {
+
+#ifdef POLYDEM_HAVE_MPI
+constexpr bool kWithMpi = true;
+#else
+constexpr bool kWithMpi = false;
+#endif
 
 struct Member {
   std::size_t scene = 0;
@@ -136,6 +143,15 @@ int main(int argc, char** argv) {
   }
   int failed = 0;
   try {
+#ifndef POLYDEM_HAVE_MPI
+    // Started by mpirun without MPI inside, the copies would all run every
+    // member into the same folders.
+    for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+      if (const char* n = std::getenv(var); n && std::atoi(n) > 1)
+        throw InvalidArgument(std::string("started by mpirun with ") + n +
+                              " processes, but this polydem-sweep was built without MPI; run it without mpirun, or "
+                              "rebuild with Open MPI installed (libopenmpi-dev) and -DPOLYDEM_MPI=ON");
+#endif
     const Sweep w = load_sweep(sweep_path);
     // Every member's scene is checked before any runs.
     std::vector<Member> members;
@@ -179,7 +195,7 @@ int main(int argc, char** argv) {
       std::vector<std::pair<std::string, fs::path>> sets;
       std::map<std::string, std::size_t> common;  // ensemble file -> scenes that have it
       summary << "polydem-sweep: " << w.name << ", " << w.scenes.size() << " scenes x " << w.seeds.size()
-              << " seeds, " << ranks << " rank(s)\n";
+              << " seeds, " << ranks << " rank(s), built " << (kWithMpi ? "with" : "without") << " MPI\n";
       for (std::size_t s = 0; s < w.scenes.size(); ++s) {
         const std::string stem = fs::path(w.scenes[s]).stem().string();
         std::vector<Table> series;

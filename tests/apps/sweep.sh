@@ -50,8 +50,10 @@ for s in tiny_a tiny_b; do
 done
 # MPI: two ranks, the same ensembles.
 mpi=no
-# (skipped where mpirun is missing or cannot start two trivial processes here)
-if command -v mpirun > /dev/null && mpirun --allow-run-as-root --oversubscribe -np 2 true > /dev/null 2>&1; then
+# (skipped for a build without MPI, and where mpirun is missing or cannot
+# start two trivial processes here)
+if grep -q "built with MPI" "$work/a/summary.txt" && command -v mpirun > /dev/null &&
+   mpirun --allow-run-as-root --oversubscribe -np 2 true > /dev/null 2>&1; then
   if mpirun --allow-run-as-root --oversubscribe -np 2 "$sweep" "$src/tiny.toml" --out "$work/m" --quiet > "$work/m.stdout" 2>&1; then
     if grep -q "2 rank(s)" "$work/m.stdout"; then
       mpi=yes

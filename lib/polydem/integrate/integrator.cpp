@@ -53,8 +53,8 @@ constexpr std::size_t kBlock = 8;
 constexpr double kDeadHistory = 1e-120;
 
 inline void flush_dead_history(double& r2, double& r3, double& r4, double& r5) {
-  const bool dead = (std::abs(r2) < kDeadHistory) & (std::abs(r3) < kDeadHistory) & (std::abs(r4) < kDeadHistory) &
-                    (std::abs(r5) < kDeadHistory);
+  const bool dead = std::abs(r2) < kDeadHistory && std::abs(r3) < kDeadHistory && std::abs(r4) < kDeadHistory &&
+                    std::abs(r5) < kDeadHistory;
   r2 = dead ? 0.0 : r2;
   r3 = dead ? 0.0 : r3;
   r4 = dead ? 0.0 : r4;
