@@ -126,16 +126,8 @@ bool PairList::needs_rebuild(const Box& box, std::span<const double> x,
                              std::span<const double> y) const {
   if (builds_ == 0 || x.size() != x0_.size() || skin_ == 0.0) return true;
   const double limit = 0.25 * skin_ * skin_;  // (skin / 2)^2
-  const bool periodic = box.is_periodic();
   double worst = 0.0;  // branch-free maximum over the particles
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    double dx = x[k] - x0_[k], dy = y[k] - y0_[k];
-    if (periodic) {
-      dx = box.near_image_x(dx);
-      dy = box.near_image_y(dy);
-    }
-    worst = std::max(worst, dx * dx + dy * dy);
-  }
+  for (std::size_t k = 0; k < x.size(); ++k) worst = std::max(worst, moved_squared(box, k, x[k], y[k]));
   return worst > limit;
 }
 

@@ -48,9 +48,15 @@ class PairList {
   void save(std::ostream& out) const;
   void load(std::istream& in, std::size_t particles);
 
-  /// Where particle k was at the last build [m].
-  double build_x(std::size_t k) const { return x0_[k]; }
-  double build_y(std::size_t k) const { return y0_[k]; }
+  /// Squared distance [m^2] particle k at (x, y) has moved since the last build.
+  double moved_squared(const Box& box, std::size_t k, double x, double y) const {
+    double dx = x - x0_[k], dy = y - y0_[k];
+    if (box.is_periodic()) {
+      dx = box.near_image_x(dx);
+      dy = box.near_image_y(dy);
+    }
+    return dx * dx + dy * dy;
+  }
 
   std::vector<CandidatePair>& pairs() { return pairs_; }
   const std::vector<CandidatePair>& pairs() const { return pairs_; }

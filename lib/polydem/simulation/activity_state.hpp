@@ -4,14 +4,18 @@
 
 #include "polydem/simulation/system.hpp"
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
 namespace polydem {
 
 struct System::Activity {
+  // States of `awake`: kWaking is woken in this step, awake from the next.
+  static constexpr std::uint8_t kAsleep = 0, kAwake = 1, kWaking = 2;
+
   // Per particle slot.
-  std::vector<std::uint8_t> awake;       // integrated at every step
+  std::vector<std::uint8_t> awake;       // kAsleep, kAwake or kWaking
   std::vector<std::uint8_t> touching;    // awake: touched something in this step's force pass
   std::vector<double> ref_x, ref_y, ref_angle, ref_t;  // sleepers: where they were at ref_t [m, rad, s]
   std::vector<std::int32_t> ref_ix, ref_iy;            // ... and their image counts then
@@ -38,6 +42,12 @@ struct System::Activity {
   std::vector<std::uint32_t> awake_near;
   std::vector<PairGap> gaps;  // scratch  // scratch: awake neighbours of a particle falling asleep
   ActivityStats stats;
+
+  // The per-particle reals, for sizing and checkpoints alike.
+  std::array<std::vector<double>*, 11> reals() {
+    return {&ref_x, &ref_y, &ref_angle, &ref_t, &next_check, &sleeper_bound, &drift, &drift_allow, &check_vx,
+            &check_vy, &check_omega};
+  }
 
   static bool later(const Wake& a, const Wake& b) { return a.time != b.time ? a.time > b.time : a.slot > b.slot; }
 };

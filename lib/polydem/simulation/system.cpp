@@ -315,19 +315,32 @@ StepAdvice System::step_advice() const {
 // The activity list's skin: wide, since it bounds how long a sleeper may go
 // unchecked; clipped so that one image stays nearest in a periodic box.
 double System::activity_list_skin() const {
-  double rmax = 0.0;
-  for (const Shape& s : shapes_) rmax = std::max(rmax, s.bounding_radius());
   if (params_.activity_skin > 0.0) return params_.activity_skin;
+  const double rmax = largest_bounding_radius();
   double skin = 2.0 * rmax;
   if (params_.box.is_periodic())
     skin = std::min(skin, 0.5 * std::min(params_.box.size.x(), params_.box.size.y()) - 2.0 * rmax - 1e-9 * rmax);
   return std::max(skin, params_.skin);
 }
 
-void System::prepare() {
-  if (stale_) materialize();
+double System::largest_bounding_radius() const {
   double rmax = 0.0;
   for (const Shape& s : shapes_) rmax = std::max(rmax, s.bounding_radius());
+  return rmax;
+}
+
+// Statistics of a force pass that found nothing (the stored elastic energy
+// is undefined, NaN, for laws without a potential).
+ContactStats System::no_contacts() const {
+  ContactStats st;
+  if (!std::visit([](const auto& np) { return std::decay_t<decltype(np)>::Law::has_potential; }, params_.contact.normal))
+    st.elastic_energy = std::nan("");
+  return st;
+}
+
+void System::prepare() {
+  if (stale_) materialize();
+  const double rmax = largest_bounding_radius();
   if (act_ && pairs_.builds() == 0) pairs_ = PairList(activity_list_skin());
   params_.box.require_minimum_image(2.0 * rmax + pairs_.skin());
   const StepAdvice a = step_advice();
@@ -457,8 +470,7 @@ void System::force_pass(const typename Normal::Params& np, const typename Tangen
   for (std::size_t k = 0; k < npairs; ++k) pair_force<Normal, Tangential>(list[k], results_[k], np, tp);
 #pragma omp single
   {
-  ContactStats st;
-  if constexpr (!Normal::has_potential) st.elastic_energy = std::nan("");
+  ContactStats st = no_contacts();
   st.candidates = npairs;
   for (std::size_t k = 0; k < npairs; ++k)
     if (list[k].in_contact) accumulate<Normal>(st, list[k], results_[k]);
@@ -559,13 +571,12 @@ template <class Normal, class Tangential>
 void System::activity_force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp) {
   Activity& a = *act_;
   auto& list = pairs_.pairs();
-  ContactStats st;
-  if constexpr (!Normal::has_potential) st.elastic_energy = std::nan("");
+  ContactStats st = no_contacts();
   PairResult r;
   for (const std::uint32_t i : a.active) {
     for (std::uint32_t e = a.adj_start[i]; e < a.adj_start[i + 1]; ++e) {
       CandidatePair& c = list[a.adj[e]];
-      if (c.i != i || a.awake[c.j] != 1) continue;  // 1: awake in this step (not just woken)
+      if (c.i != i || a.awake[c.j] != Activity::kAwake) continue;  // not one woken in this step
       ++st.candidates;
       if (!pair_force<Normal, Tangential>(c, r, np, tp)) continue;
       accumulate<Normal>(st, c, r);
@@ -712,20 +723,16 @@ void System::run(std::uint64_t n) {
       const double next = std::min(act_->heap.empty() ? INFINITY : act_->heap.front().time, act_->list_expiry);
       const double dt = params_.dt;
       std::uint64_t skipped = 0;
+      if (time_ + dt < next) stats_ = no_contacts();
       while (k < n && time_ + dt < next) {
         time_ += dt;
         ++steps_;
         ++k;
         ++skipped;
-        if (params_.guard_interval > 0 && steps_ % static_cast<std::uint64_t>(params_.guard_interval) == 0) {
-          stats_ = ContactStats{};
+        if (params_.guard_interval > 0 && steps_ % static_cast<std::uint64_t>(params_.guard_interval) == 0)
           check_energy();
-        }
       }
       if (skipped > 0) {
-        stats_ = ContactStats{};
-        if (!std::visit([](const auto& np) { return std::decay_t<decltype(np)>::Law::has_potential; }, params_.contact.normal))
-          stats_.elastic_energy = std::nan("");
         act_->stats.skipped_steps += skipped;
         stale_ = true;
         continue;

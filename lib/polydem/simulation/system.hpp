@@ -212,6 +212,8 @@ class System {
   struct Activity;
   void activity_prepare();
   double activity_list_skin() const;
+  double largest_bounding_radius() const;
+  ContactStats no_contacts() const;
   void activity_step();
   void activity_forces();
   template <class Normal, class Tangential>
@@ -232,6 +234,7 @@ class System {
   void materialize() const;
   void materialize_at(double t) const;
   void fly(std::uint32_t i, double t) const;
+  Pose pose_at(std::uint32_t k, double t) const;
   void activity_merge_woken();
 
   SystemParams params_;

@@ -43,7 +43,6 @@ namespace polydem {
 
 namespace {
 constexpr std::uint32_t kNobody = std::numeric_limits<std::uint32_t>::max();
-constexpr std::uint8_t kAsleep = 0, kAwake = 1, kWaking = 2;  // kWaking: woken in this step, awake from the next
 
 void build_adjacency(const std::vector<CandidatePair>& list, std::size_t n, std::vector<std::uint32_t>& start,
                      std::vector<std::uint32_t>& adj) {
@@ -65,22 +64,13 @@ void build_adjacency(const std::vector<CandidatePair>& list, std::size_t n, std:
 void System::activity_prepare() {
   Activity& a = *act_;
   const std::size_t n = p_.size();
-  a.awake.assign(n, kAwake);
+  a.awake.assign(n, Activity::kAwake);
   a.touching.assign(n, 0);
-  a.ref_x.assign(n, 0.0);
-  a.ref_y.assign(n, 0.0);
-  a.ref_angle.assign(n, 0.0);
-  a.ref_t.assign(n, 0.0);
+  for (std::vector<double>* v : a.reals()) v->assign(n, 0.0);
+  a.next_check.assign(n, -INFINITY);  // every particle checks its neighbours after the first step
   a.ref_ix.assign(n, 0);
   a.ref_iy.assign(n, 0);
   a.epoch.assign(n, 0);
-  a.next_check.assign(n, -INFINITY);
-  a.sleeper_bound.assign(n, INFINITY);
-  a.drift.assign(n, 0.0);
-  a.drift_allow.assign(n, 0.0);
-  a.check_vx.assign(n, 0.0);
-  a.check_vy.assign(n, 0.0);
-  a.check_omega.assign(n, 0.0);
   a.active.resize(n);
   std::iota(a.active.begin(), a.active.end(), 0u);
   a.heap.clear();
@@ -94,18 +84,27 @@ void System::activity_prepare() {
 // so looking never changes a trajectory).
 void System::materialize_at(double t) const {
   for (std::uint32_t i = 0; i < p_.size(); ++i)
-    if (act_->awake[i] == kAsleep) fly(i, t);
+    if (act_->awake[i] == Activity::kAsleep) fly(i, t);
+}
+
+// Where particle k is at time t (awake: its present state; asleep: its
+// free flight from its reference, not wrapped).
+Pose System::pose_at(std::uint32_t k, double t) const {
+  const Activity& a = *act_;
+  if (a.awake[k] != Activity::kAsleep) return Pose(p_.x[k], p_.y[k], p_.angle[k]);
+  const double s = t - a.ref_t[k];
+  return Pose(a.ref_x[k] + p_.vx[k] * s, a.ref_y[k] + p_.vy[k] * s,
+              params_.rotation ? a.ref_angle[k] + p_.omega[k] * s : a.ref_angle[k]);
 }
 
 // Sleeper i's free flight from its reference to time t, into p_ (wrapped).
 void System::fly(std::uint32_t i, double t) const {
-  const Activity& a = *act_;
-  const double s = t - a.ref_t[i];
-  p_.x[i] = a.ref_x[i] + p_.vx[i] * s;
-  p_.y[i] = a.ref_y[i] + p_.vy[i] * s;
-  if (params_.rotation) p_.angle[i] = a.ref_angle[i] + p_.omega[i] * s;
-  p_.image_x[i] = a.ref_ix[i];
-  p_.image_y[i] = a.ref_iy[i];
+  const Pose q = pose_at(i, t);
+  p_.x[i] = q.position.x();
+  p_.y[i] = q.position.y();
+  p_.angle[i] = q.angle;
+  p_.image_x[i] = act_->ref_ix[i];
+  p_.image_y[i] = act_->ref_iy[i];
   if (params_.box.is_periodic()) params_.box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
 }
 
@@ -117,7 +116,7 @@ void System::materialize() const {
 void System::activity_wake(std::uint32_t i, double t, std::uint32_t by) {
   Activity& a = *act_;
   fly(i, t);
-  a.awake[i] = kWaking;
+  a.awake[i] = Activity::kWaking;
   a.touching[i] = 0;
   a.next_check[i] = -INFINITY;
   a.woken.push_back(i);
@@ -136,7 +135,7 @@ void System::activity_wake(std::uint32_t i, double t, std::uint32_t by) {
 
 void System::activity_sleep(std::uint32_t i, double t, double earliest) {
   Activity& a = *act_;
-  a.awake[i] = kAsleep;
+  a.awake[i] = Activity::kAsleep;
   a.ref_x[i] = p_.x[i];
   a.ref_y[i] = p_.y[i];
   a.ref_angle[i] = p_.angle[i];
@@ -152,12 +151,7 @@ void System::activity_sleep(std::uint32_t i, double t, double earliest) {
   // When it may have moved skin/2 from where the list was built.
   const double speed = std::hypot(p_.vx[i], p_.vy[i]);
   if (speed > 0.0) {
-    double dx = p_.x[i] - pairs_.build_x(i), dy = p_.y[i] - pairs_.build_y(i);
-    if (params_.box.is_periodic()) {
-      dx = params_.box.near_image_x(dx);
-      dy = params_.box.near_image_y(dy);
-    }
-    const double left = 0.5 * pairs_.skin() - std::hypot(dx, dy);
+    const double left = 0.5 * pairs_.skin() - std::sqrt(pairs_.moved_squared(params_.box, i, p_.x[i], p_.y[i]));
     a.list_expiry = std::min(a.list_expiry, t + left / speed - 2.0 * params_.dt);
   }
 }
@@ -166,23 +160,9 @@ void System::activity_sleep(std::uint32_t i, double t, double earliest) {
 // may touch) and on the speed at which it can close [m/s], while their
 // velocities stay as they are.
 System::PairGap System::pair_gap(std::uint32_t i, std::uint32_t j, double t) {
-  Activity& a = *act_;
-  auto pose = [&](std::uint32_t k, double& x, double& y, double& angle) {
-    if (a.awake[k] != kAsleep) {
-      x = p_.x[k];
-      y = p_.y[k];
-      angle = p_.angle[k];
-      return;
-    }
-    const double s = t - a.ref_t[k];
-    x = a.ref_x[k] + p_.vx[k] * s;
-    y = a.ref_y[k] + p_.vy[k] * s;
-    angle = params_.rotation ? a.ref_angle[k] + p_.omega[k] * s : a.ref_angle[k];
-  };
-  double xi, yi, ai, xj, yj, aj;
-  pose(i, xi, yi, ai);
-  pose(j, xj, yj, aj);
-  Vec2 d(xj - xi, yj - yi);
+  const Activity& a = *act_;
+  const Pose pi = pose_at(i, t), pj = pose_at(j, t);
+  Vec2 d = pj.position - pi.position;
   if (params_.box.is_periodic()) d = params_.box.minimum_image(d);
   PairGap g;
   g.speed = std::hypot(p_.vx[j] - p_.vx[i], p_.vy[j] - p_.vy[i]);
@@ -191,9 +171,9 @@ System::PairGap System::pair_gap(std::uint32_t i, std::uint32_t j, double t) {
   // at again anyway, so a finer gap would buy nothing.
   g.gap = d.norm() - radius_[i] - radius_[j];
   if (g.gap > 0.0 && (g.speed == 0.0 || t + g.gap / g.speed >= a.list_expiry)) return g;
-  ++a.stats.bound_checks;
-  const Transform ti(Vec2(xi, yi), Rot::from_angle(ai));
-  const Transform tj(ti.position + d, Rot::from_angle(aj));
+  ++act_->stats.bound_checks;
+  const Transform ti(pi);
+  const Transform tj(ti.position + d, Rot::from_angle(pj.angle));
   g.gap = separation_bound(shapes_[p_.shape[i]], ti, shapes_[p_.shape[j]], tj);
   return g;
 }
@@ -218,7 +198,7 @@ void System::activity_check_sleepers(std::uint32_t i, double t) {
   for (std::uint32_t e = a.adj_start[i]; e < a.adj_start[i + 1]; ++e) {
     const CandidatePair& c = list[a.adj[e]];
     const std::uint32_t j = c.i == i ? c.j : c.i;
-    if (a.awake[j] != kAsleep) continue;
+    if (a.awake[j] != Activity::kAsleep) continue;
     const PairGap g = pair_gap(i, j, t);
     if (g.gap <= g.speed * margin) {
       activity_wake(j, t, i);
@@ -245,12 +225,8 @@ void System::activity_check_sleepers(std::uint32_t i, double t) {
 // The earliest time [s] particle i can reach a wall (bounding circle).
 double System::wall_contact_time(std::uint32_t i, double t) const {
   if (params_.box.kind != BoundaryKind::walls) return INFINITY;
-  const Activity& a = *act_;
-  double x = p_.x[i], y = p_.y[i];
-  if (a.awake[i] == kAsleep) {
-    x = a.ref_x[i] + p_.vx[i] * (t - a.ref_t[i]);
-    y = a.ref_y[i] + p_.vy[i] * (t - a.ref_t[i]);
-  }
+  const Vec2 c = pose_at(i, t).position;
+  const double x = c.x(), y = c.y();
   const Box& b = params_.box;
   const double gap = std::min({x - b.lower.x(), b.lower.x() + b.size.x() - x, y - b.lower.y(), b.lower.y() + b.size.y() - y}) -
                      radius_[i];
@@ -271,7 +247,7 @@ void System::activity_rebuild(double t) {
   a.heap.clear();
   a.list_expiry = INFINITY;
   for (std::uint32_t i = 0; i < n; ++i) {
-    if (a.awake[i] != kAsleep) {
+    if (a.awake[i] != Activity::kAsleep) {
       a.next_check[i] = -INFINITY;
       continue;
     }
@@ -280,13 +256,13 @@ void System::activity_rebuild(double t) {
   }
   std::vector<double> earliest(n, INFINITY);
   for (const CandidatePair& c : pairs_.pairs()) {
-    if (a.awake[c.i] != kAsleep || a.awake[c.j] != kAsleep) continue;
+    if (a.awake[c.i] != Activity::kAsleep || a.awake[c.j] != Activity::kAsleep) continue;
     const double tc = pair_contact_time(c.i, c.j, t) - margin;
     earliest[c.i] = std::min(earliest[c.i], tc);
     earliest[c.j] = std::min(earliest[c.j], tc);
   }
   for (std::uint32_t i = 0; i < n; ++i) {
-    if (a.awake[i] != kAsleep) continue;
+    if (a.awake[i] != Activity::kAsleep) continue;
     const double e = std::min(earliest[i], wall_contact_time(i, t) - margin);
     if (e <= t) {
       activity_wake(i, t, kNobody);
@@ -325,7 +301,7 @@ void System::activity_schedule(double t) {
       for (std::uint32_t e = a.adj_start[i]; e < a.adj_start[i + 1] && can_sleep; ++e) {
         const CandidatePair& c = list[a.adj[e]];
         const std::uint32_t j = c.i == i ? c.j : c.i;
-        if (a.awake[j] == kAsleep) continue;
+        if (a.awake[j] == Activity::kAsleep) continue;
         can_sleep = pair_contact_time(i, j, t) - margin >= horizon;
         a.awake_near.push_back(j);
       }
@@ -346,7 +322,7 @@ void System::activity_merge_woken() {
   Activity& a = *act_;
   if (a.woken.empty()) return;
   std::sort(a.woken.begin(), a.woken.end());
-  for (const std::uint32_t i : a.woken) a.awake[i] = kAwake;
+  for (const std::uint32_t i : a.woken) a.awake[i] = Activity::kAwake;
   const std::size_t mid = a.active.size();
   a.active.insert(a.active.end(), a.woken.begin(), a.woken.end());
   std::inplace_merge(a.active.begin(), a.active.begin() + static_cast<std::ptrdiff_t>(mid), a.active.end());
@@ -362,7 +338,7 @@ void System::activity_step() {
     std::pop_heap(a.heap.begin(), a.heap.end(), Activity::later);
     const Activity::Wake w = a.heap.back();
     a.heap.pop_back();
-    if (a.awake[w.slot] == kAsleep && a.epoch[w.slot] == w.epoch) activity_wake(w.slot, t0, kNobody);
+    if (a.awake[w.slot] == Activity::kAsleep && a.epoch[w.slot] == w.epoch) activity_wake(w.slot, t0, kNobody);
   }
   activity_merge_woken();
   a.stats.awake_steps += static_cast<double>(a.active.size());
@@ -377,12 +353,7 @@ void System::activity_step() {
   const double limit = 0.25 * pairs_.skin() * pairs_.skin();
   for (std::size_t k = 0; k < a.active.size() && !rebuild; ++k) {
     const std::uint32_t i = a.active[k];
-    double dx = p_.x[i] - pairs_.build_x(i), dy = p_.y[i] - pairs_.build_y(i);
-    if (periodic) {
-      dx = params_.box.near_image_x(dx);
-      dy = params_.box.near_image_y(dy);
-    }
-    rebuild = dx * dx + dy * dy > limit;
+    rebuild = pairs_.moved_squared(params_.box, i, p_.x[i], p_.y[i]) > limit;
   }
   if (rebuild) activity_rebuild(t1);
   // 4. forces
@@ -400,9 +371,7 @@ void System::activity_save(std::ostream& out) const {
   using namespace binary;
   const Activity& a = *act_;
   put(out, a.awake);
-  for (const auto* v : {&a.ref_x, &a.ref_y, &a.ref_angle, &a.ref_t, &a.next_check, &a.sleeper_bound, &a.drift,
-                        &a.drift_allow, &a.check_vx, &a.check_vy, &a.check_omega})
-    put(out, *v);
+  for (const std::vector<double>* v : act_->reals()) put(out, *v);
   put(out, a.ref_ix);
   put(out, a.ref_iy);
   put(out, a.epoch);
@@ -425,8 +394,7 @@ void System::activity_load(std::istream& in) {
   Activity& a = *act_;
   const std::size_t n = p_.size();
   get(in, a.awake, n);
-  for (auto* v : {&a.ref_x, &a.ref_y, &a.ref_angle, &a.ref_t, &a.next_check, &a.sleeper_bound, &a.drift,
-                  &a.drift_allow, &a.check_vx, &a.check_vy, &a.check_omega}) {
+  for (std::vector<double>* v : a.reals()) {
     get(in, *v, n);
     if (v->size() != n) throw InvalidArgument("checkpoint: corrupted activity-aware stepping state");
   }
@@ -442,7 +410,7 @@ void System::activity_load(std::istream& in) {
   get(in, a.stats);
   bool ok = a.awake.size() == n && a.ref_ix.size() == n && a.ref_iy.size() == n && a.epoch.size() == n &&
             wake_slot.size() == 2 * wake_time.size();
-  for (const std::uint32_t i : a.active) ok = ok && i < n && a.awake[i] == kAwake;
+  for (const std::uint32_t i : a.active) ok = ok && i < n && a.awake[i] == Activity::kAwake;
   a.heap.clear();
   for (std::size_t k = 0; ok && k < wake_time.size(); ++k) {
     ok = wake_slot[2 * k] < n;
