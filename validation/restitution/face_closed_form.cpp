@@ -30,8 +30,9 @@
 // calibration: energy ratio 0.3 at gamma = 1e3 1/s; (3) work-precision: error
 // of e against wall time for each integrator over two and a half decades of
 // dt, undamped and at gamma = 0.3 gamma_c, with the observed order (least
-// squares over the sweep), required >= 1.8 for Verlet, >= 0.8 for Gear and
-// semi-implicit Euler.
+// squares over the points above round-off, 1e-10), required >= 1.8 for
+// Verlet, >= 0.8 for Gear and semi-implicit Euler where three or more points
+// lie above round-off (the undamped Verlet reaches it at 1000 steps).
 //
 // Usage: validate_restitution_face [markdown-file]
 #include "polydem/geometry/shapes.hpp"
@@ -162,6 +163,7 @@ int main(int argc, char** argv) {
     wp_csv.open(wp_stem + ".csv");
     wp_csv << "gamma_over_gamma_c,integrator,steps_per_collision,e_rel_error,wall_ms\n";
   }
+  constexpr double kRoundOff = 1e-10;
   for (double frac : {0.0, 0.3}) {
     const double g = frac * gc;
     const double tc = M_PI / std::sqrt(w0 * w0 - 0.25 * g * g);
@@ -173,11 +175,16 @@ int main(int argc, char** argv) {
       for (double n : {100.0, 300.0, 1e3, 3e3, 1e4, 3e4}) {
         const Worst w = worst_over_phases(g, tc / n, integ, e, tc);
         const double err = std::max(w.e_err / e, 1e-16);
-        lx.push_back(std::log(n));
-        ly.push_back(std::log(err));
+        // The fit uses the errors above round-off (1e-10: the undamped
+        // Verlet reaches it at 1000 steps); the order is required where at
+        // least three such points exist.
+        if (err > kRoundOff) {
+          lx.push_back(std::log(n));
+          ly.push_back(std::log(err));
+        }
         // Least-squares slope of log error against log steps so far.
         double order = 0.0;
-        if (lx.size() >= 3) {
+        if (lx.size() >= 2) {
           const double k = static_cast<double>(lx.size());
           double sx = 0, sy = 0, sxx = 0, sxy = 0;
           for (std::size_t q = 0; q < lx.size(); ++q) {
@@ -185,10 +192,13 @@ int main(int argc, char** argv) {
           }
           order = -(k * sxy - sx * sy) / (k * sxx - sx * sx);
         }
-        const bool last = n == 3e4;
-        wp.row({fmt("%.1f", frac), to_string(integ), fmt("%.0f", n), fmt("%.2e", err), fmt("%.3f", 1e3 * w.wall),
-                lx.size() >= 3 ? fmt("%.2f", order) : "-", last ? fmt(">= %.1f", need) : "-"},
-               !last || order >= need);
+        const bool last = n == 3e4, judged = last && lx.size() >= 3;
+        std::string shown = "-";
+        if (lx.size() >= 2) shown = fmt("%.2f", order);
+        if (last && !judged) shown += " (" + std::to_string(lx.size()) + " points above 1e-10)";
+        wp.row({fmt("%.1f", frac), to_string(integ), fmt("%.0f", n), fmt("%.2e", err), fmt("%.3f", 1e3 * w.wall), shown,
+                last ? fmt(">= %.1f", need) : "-"},
+               !judged || order >= need);
         if (wp_csv.is_open())
           wp_csv << frac << ',' << to_string(integ) << ',' << n << ',' << err << ',' << 1e3 * w.wall << '\n';
         const std::string who = std::string(to_string(integ)) + fmt(" at %.0f steps", n);

@@ -21,14 +21,12 @@
 // x'' = -x^2 - gamma T x', so gamma* grows as v^(1/3) and e depends on
 // gamma / gamma* alone; the table shows both.
 //
-// polydem (velocity Verlet, 2e4 steps per contact, contact ends landed on
-// step boundaries) must match e_n to 1e-6 relative without damping. With
-// damping the error is first order in dt: the damping force jumps at the end
-// of contact and, as the vertex contact decelerates, the driver's linear
-// estimate of that end misses it, so the jump falls inside a step
-// (5.5e-6 at 2e4 steps, 6e-7 at 2e5, at 0.3 gamma*). The requirement there
-// is therefore 1e-3 (the issue asks 1e-6: not met yet; the errors are
-// printed), and capture must be reported above gamma*.
+// polydem (velocity Verlet, contact ends landed on step boundaries with
+// both one-sided limits of the damping jump in place, see impact.hpp) must
+// match e_n and the contact time to 1e-6 relative at 2e4 steps per undamped
+// contact time, from no damping up to 0.9 gamma*, and report capture above
+// gamma*. Run again at 2e3 steps, the observed order of convergence of e_n
+// must be at least 1.8 (second order: the jump no longer costs an order).
 //
 // Usage: validate_restitution_vertex [markdown-file]
 #include "polydem/geometry/shapes.hpp"
@@ -140,7 +138,7 @@ int main(int argc, char** argv) {
              {"v [m/s]", "undamped t_c [s]", "gamma* [1/s]", "e just below", "result of polydem at 1.1 gamma*"});
   Report cmp("vertex-into-face: polydem (Verlet, 2e4 steps per contact) against the GSL reference",
              {"v [m/s]", "gamma / gamma*", "gamma [1/s]", "e reference", "e polydem", "rel. error", "t_c rel. error",
-              "tolerance", "wall [s]"});
+              "tolerance", "rel. error at 2e3 steps", "order", "wall [s]"});
   for (double v : {1e-2, 1e-1, 1.0, 10.0}) {
     const Oscillator elastic{paper::k_n / meff, 0.0};
     const Reference r0 = reference(elastic, v, 1e9);
@@ -163,12 +161,19 @@ int main(int argc, char** argv) {
       const double g = frac * gstar;
       const Reference ref = reference({elastic.k_over_m, g}, v, horizon);
       const ImpactResult r = simulate(g, v, ref.duration / 2e4, horizon);
+      const ImpactResult coarse = simulate(g, v, ref.duration / 2e3, horizon);
       const double err = r.e_n / ref.e - 1, terr = r.duration / ref.duration - 1;
-      const double tol = g == 0.0 ? 1e-6 : 1e-3;
-      const bool pass = !ref.captured && r.outcome == ImpactOutcome::rebound && std::abs(err) <= tol &&
-                        std::abs(terr) <= tol;
+      const double err_coarse = coarse.e_n / ref.e - 1;
+      // The order is only measurable above round-off (undamped: both errors ~1e-12).
+      const bool measurable = std::abs(err) > 1e-11;
+      const double order = measurable ? std::log10(std::abs(err_coarse / err)) : NAN;
+      const double tol = 1e-6;
+      const bool pass = !ref.captured && r.outcome == ImpactOutcome::rebound &&
+                        coarse.outcome == ImpactOutcome::rebound && std::abs(err) <= tol && std::abs(terr) <= tol &&
+                        (!measurable || order >= 1.8);
       cmp.row({fmt("%g", v), fmt("%.1f", frac), fmt("%.4g", g), fmt("%.8f", ref.e), fmt("%.8f", r.e_n), fmt("%.2e", err),
-               fmt("%.2e", terr), g == 0.0 ? "1e-6" : "1e-3", fmt("%.3f", r.wall_seconds)},
+               fmt("%.2e", terr), "1e-6", fmt("%.2e", err_coarse), measurable ? fmt("%.2f", order) : "round-off",
+               fmt("%.3f", r.wall_seconds)},
               pass);
     }
   }

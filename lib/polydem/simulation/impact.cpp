@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
 
 namespace polydem {
 
@@ -29,6 +32,86 @@ double signed_gap(const Shape& a, const Pose& pa, const Shape& b, const Pose& pb
 double crossing_fraction(double g0, double g1) {
   if (!std::isfinite(g0) || !std::isfinite(g1) || g0 == g1) return 1.0;
   return std::clamp(g0 / (g0 - g1), 0.0, 1.0);
+}
+
+// The steps that land the pair on its next contact end (onset or end),
+// found by trial steps from a saved copy of the state: two equal steps of
+// H/2 end where the gap has changed sign for H beyond the end and not before
+// it; H is bracketed within two steps and bisected to round-off. Returns the
+// steps to take (empty: no end within two steps; the caller tries again a
+// step later). The two equal steps stop just short of the end, so the
+// forces of their last evaluation are still those before it (its left
+// limit). Except with Gear (a tiny step would spoil its rescaled history),
+// a tiny third step then crosses the end, so that the forces carried into
+// the next step are those after it (its right limit). With both limits in
+// their places velocity Verlet keeps its second order through the jump of
+// the damping force. The system is left as it was found.
+// The steps that land the pair on its next contact end (onset or end),
+// found by trial steps from a saved copy of the state: after two equal steps
+// of H/2 the force pass sees the contact changed (begun, or ended) for H
+// beyond the end and not before it; H is bracketed within two steps and
+// bisected to round-off. Returns the steps to take (empty: no end within two
+// steps; the caller tries again a step later). The two equal steps stop just
+// short of the end, so the forces of their last evaluation are still those
+// before it (its left limit). Except with Gear (a tiny step would spoil its
+// rescaled history), a tiny third step then crosses the end, so that the
+// forces carried into the next step are those after it (its right limit).
+// With both limits in their places velocity Verlet keeps its second order
+// through the jump of the damping force. The system is left as it was found.
+std::vector<double> plan_landing(System& sys, bool touched, double estimate, double dt, bool gear) {
+  std::ostringstream saved_out;
+  sys.save_state(saved_out);
+  const std::string saved = saved_out.str();
+  auto restore = [&] {
+    std::istringstream in(saved);
+    sys.load_state(in);
+    sys.set_dt(dt);
+  };
+  // Whether the force pass's view of the contact has changed after `steps`.
+  auto crossed = [&](const std::vector<double>& steps) {
+    restore();
+    for (double h : steps) {
+      sys.set_dt(h);
+      sys.step();
+    }
+    sys.set_dt(dt);
+    return (sys.contact_stats().contacts > 0) != touched;
+  };
+  double lo = 0.0, hi = std::clamp(estimate, 0.05 * dt, 2.0 * dt);
+  while (!crossed({0.5 * hi, 0.5 * hi})) {
+    if (hi >= 2.0 * dt) {
+      restore();
+      return {};
+    }
+    lo = hi;
+    hi = std::min(1.25 * hi, 2.0 * dt);
+  }
+  // To 1e-10 dt: the tiny step then changes the result by about 1e-10 of a
+  // step's damping impulse, far below the scheme's own error.
+  for (int it = 0; it < 200 && hi - lo > 1e-10 * dt; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    (crossed({0.5 * mid, 0.5 * mid}) ? hi : lo) = mid;
+  }
+  if (lo < 0.05 * dt && gear) {  // too short for Gear's history: step over this end
+    restore();
+    return {};
+  }
+  std::vector<double> plan;
+  if (lo > 0.0) plan = {0.5 * lo, 0.5 * lo};
+  if (!gear) {
+    // The tiny step across, grown until it crosses.
+    double tiny = std::max(hi - lo, 1e-12 * dt);
+    std::vector<double> trial;
+    for (int it = 0; it < 60; ++it, tiny *= 4.0) {
+      trial = plan;
+      trial.push_back(tiny);
+      if (crossed(trial)) break;
+    }
+    plan = trial;
+  }
+  restore();
+  return plan;
 }
 
 }  // namespace
@@ -98,31 +181,26 @@ ImpactResult run_impact(const ImpactSetup& s) {
   };
   double gap_prev = gap_now(), t_on = 0.0, t_off = 0.0;
   const double dt = sp.dt;
-  int planned = 0;
-  double planned_step = dt;
+  // Steps planned to land on a contact end, taken front to back.
+  std::vector<double> plan;
+  std::size_t planned = 0;
   bool landed_onset = false, landed_end = false;
+  const bool gear = sp.integrator == IntegratorKind::gear_pc5;
   for (std::uint64_t k = 0; k < limit; ++k) {
-    // Land on the next contact end: when it is less than two steps away,
-    // take two equal steps that end on it (steps of at least about dt/2, so
-    // that Gear's rescaled history stays well conditioned).
-    double step = dt;
-    if (s.locate_ends && planned == 0 && std::isfinite(gap_prev)) {
+    // Land on the next contact end once it is less than about two steps away.
+    if (s.locate_ends && planned == plan.size() && std::isfinite(gap_prev) && !(touched ? landed_end : landed_onset)) {
       const Vec2 dv(p.vx[1] - p.vx[0], p.vy[1] - p.vy[0]);
       const Vec2 d(p.x[1] - p.x[0], p.y[1] - p.y[0]);
       const double closing = d.norm() > 0.0 ? -dv.dot(d) / d.norm() : 0.0;  // > 0 while approaching
       const double rate = touched ? -closing : closing;                      // speed toward the end
       const double dist = touched ? -gap_prev : gap_prev;                    // gap, or depth
-      if (rate > 0.0 && dist > 0.0 && dist < 2.0 * rate * dt && (touched || !landed_onset) &&
-          (!touched || !landed_end)) {
-        planned = 2;
-        planned_step = std::max(0.5 * dist / rate, 0.05 * dt);
-        (touched ? landed_end : landed_onset) = true;
+      if (rate > 0.0 && dist > 0.0 && dist < 2.0 * rate * dt) {
+        plan = plan_landing(sys, touched, dist / rate, dt, gear);
+        planned = 0;
+        if (!plan.empty()) (touched ? landed_end : landed_onset) = true;
       }
     }
-    if (planned > 0) {
-      step = planned_step;
-      --planned;
-    }
+    const double step = planned < plan.size() ? plan[planned++] : dt;
     if (step != dt) sys.set_dt(step);
     sys.step();
     if (step != dt) sys.set_dt(dt);

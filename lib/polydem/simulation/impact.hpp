@@ -18,12 +18,14 @@
 // Contact ends on step boundaries (locate_ends, default on): the damping
 // force jumps where a contact begins and ends, and a fixed step that crosses
 // such a jump makes the restitution first order in dt, with an error that
-// depends on where in the step the jump falls. Two steps before each end the
-// driver replaces them by two equal steps that land on it: on the onset
-// estimated from gap / approach speed (exact in free flight without
-// rotation), on the end from depth / separation speed (approximate: the
-// bodies still decelerate).
-// Two extra steps per collision; the integrator's order then shows.
+// depends on where in the step the jump falls. When an end is less than about
+// two steps away, the driver finds it by bisection on trial steps from a
+// saved copy of the state (to round-off in time) and takes two equal steps
+// that stop just short of it, then (except with Gear, whose rescaled history
+// a tiny step would spoil) a tiny step across it. The force evaluations on
+// either side of the jump then see the contact state of their own side, and
+// velocity Verlet stays second order through damped impacts (the vertex
+// validation measures order 2.00). Three extra steps per contact end.
 #pragma once
 
 #include "polydem/simulation/system.hpp"
