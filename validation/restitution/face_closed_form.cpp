@@ -39,6 +39,7 @@
 #include "polydem/simulation/impact.hpp"
 #include "polydem/simulation/presets.hpp"
 #include "support/report.hpp"
+#include "support/work_precision.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -49,7 +50,10 @@
 
 using namespace polydem;
 using polydem::validation::fmt;
+using polydem::validation::Cheapest;
+using polydem::validation::OrderFit;
 using polydem::validation::Report;
+using polydem::validation::WorkPrecisionPlot;
 
 namespace {
 
@@ -155,82 +159,37 @@ int main(int argc, char** argv) {
 
   Report wp("work-precision: error of e against wall time per collision (generic phases)",
             {"gamma / gamma_c", "integrator", "steps/collision", "e rel. error", "wall [ms]", "observed order", "required"});
-  struct Best { double wall = INFINITY; std::string who; };
   // The work-precision diagram: one curve per damping and integrator.
-  const std::string wp_stem = argc > 1 ? std::string(argv[1]) + ".work_precision" : "";
-  std::ofstream wp_csv;
-  if (!wp_stem.empty()) {
-    wp_csv.open(wp_stem + ".csv");
-    wp_csv << "gamma_over_gamma_c,integrator,steps_per_collision,e_rel_error,wall_ms\n";
-  }
-  constexpr double kRoundOff = 1e-10;
+  WorkPrecisionPlot plot(argc > 1 ? std::string(argv[1]) + ".work_precision" : "");
   for (double frac : {0.0, 0.3}) {
     const double g = frac * gc;
     const double tc = M_PI / std::sqrt(w0 * w0 - 0.25 * g * g);
     const double e = std::exp(-0.5 * g * tc);
-    Best best3, best6;
+    Cheapest best3{1e-3}, best6{1e-6};
     for (auto integ : {IntegratorKind::gear_pc5, IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
       const double need = integ == IntegratorKind::velocity_verlet ? 1.8 : 0.8;
-      std::vector<double> lx, ly;
+      OrderFit fit;  // the undamped Verlet reaches round-off at 1000 steps
       for (double n : {100.0, 300.0, 1e3, 3e3, 1e4, 3e4}) {
         const Worst w = worst_over_phases(g, tc / n, integ, e, tc);
         const double err = std::max(w.e_err / e, 1e-16);
-        // The fit uses the errors above round-off (1e-10: the undamped
-        // Verlet reaches it at 1000 steps); the order is required where at
-        // least three such points exist.
-        if (err > kRoundOff) {
-          lx.push_back(std::log(n));
-          ly.push_back(std::log(err));
-        }
-        // Least-squares slope of log error against log steps so far.
-        double order = 0.0;
-        if (lx.size() >= 2) {
-          const double k = static_cast<double>(lx.size());
-          double sx = 0, sy = 0, sxx = 0, sxy = 0;
-          for (std::size_t q = 0; q < lx.size(); ++q) {
-            sx += lx[q]; sy += ly[q]; sxx += lx[q] * lx[q]; sxy += lx[q] * ly[q];
-          }
-          order = -(k * sxy - sx * sy) / (k * sxx - sx * sx);
-        }
-        const bool last = n == 3e4, judged = last && lx.size() >= 3;
-        std::string shown = "-";
-        if (lx.size() >= 2) shown = fmt("%.2f", order);
-        if (last && !judged) shown += " (" + std::to_string(lx.size()) + " points above 1e-10)";
-        wp.row({fmt("%.1f", frac), to_string(integ), fmt("%.0f", n), fmt("%.2e", err), fmt("%.3f", 1e3 * w.wall), shown,
-                last ? fmt(">= %.1f", need) : "-"},
-               !judged || order >= need);
-        if (wp_csv.is_open())
-          wp_csv << frac << ',' << to_string(integ) << ',' << n << ',' << err << ',' << 1e3 * w.wall << '\n';
+        fit.add(n, err);
+        const bool last = n == 3e4;
+        wp.row({fmt("%.1f", frac), to_string(integ), fmt("%.0f", n), fmt("%.2e", err), fmt("%.3f", 1e3 * w.wall),
+                fit.shown(last), last ? fmt(">= %.1f", need) : "-"},
+               !(last && fit.judged()) || fit.order() >= need);
+        plot.add(fmt("%.1f", frac), to_string(integ), n, err, 1e3 * w.wall);
         const std::string who = std::string(to_string(integ)) + fmt(" at %.0f steps", n);
-        if (err <= 1e-3 && w.wall < best3.wall) best3 = {w.wall, who};
-        if (err <= 1e-6 && w.wall < best6.wall) best6 = {w.wall, who};
+        best3.offer(err, w.wall, who);
+        best6.offer(err, w.wall, who);
       }
     }
-    std::printf("gamma = %.1f gamma_c: cheapest at 1e-3: %s (%.3f ms); at 1e-6: %s\n", frac, best3.who.c_str(),
-                1e3 * best3.wall, best6.who.empty() ? "none of these steps" : best6.who.c_str());
+    std::printf("gamma = %.1f gamma_c: cheapest at 1e-3: %s; at 1e-6: %s\n", frac, best3.said().c_str(),
+                best6.said().c_str());
   }
-  if (wp_csv.is_open()) {
-    wp_csv.close();
-    std::ofstream gp(wp_stem + ".gp");
-    gp << "set terminal pngcairo size 1000,460\nset output '" << wp_stem << ".png'\nset datafile separator ','\n"
-       << "set multiplot layout 1,2 title 'work-precision: face-to-face restitution (closed form), error of e against wall time per collision'\n"
-       << "set logscale xy\nset format y '10^{%L}'\nset xlabel 'wall time per collision [ms]'\nset ylabel 'relative error of e'\n"
-       << "set key bottom left\n";
-    for (const char* frac : {"0", "0.3"}) {
-      gp << "set title 'gamma = " << frac << " gamma_c'\nplot ";
-      const char* names[] = {"gear_pc5", "velocity_verlet", "semi_implicit_euler"};
-      for (int k = 0; k < 3; ++k)
-        gp << (k ? ", " : "") << "'" << wp_stem << ".csv' every ::1 using ($1 == " << frac << " && strcol(2) eq '" << names[k]
-           << "' ? $5 : 1/0):4 with linespoints pt 7 title '" << names[k] << "' noenhanced";
-      gp << "\n";
-    }
-    gp << "unset multiplot\n";
-    gp.close();
-    if (std::system(("gnuplot '" + wp_stem + ".gp' 2>/dev/null").c_str()) == 0) {
-      const std::string png = wp_stem + ".png";
-      wp.figure(png.substr(png.find_last_of('/') + 1), "work-precision diagram: error of e against wall time per collision");
-    }
-  }
+  if (plot.draw("work-precision: face-to-face restitution (closed form), error of e against wall time per collision",
+                {"0.0", "0.3"}, {"gamma = 0", "gamma = 0.3 gamma_c"},
+                {"gear_pc5", "velocity_verlet", "semi_implicit_euler"}))
+    wp.figure(plot.png_name(), "work-precision diagram: error of e against wall time per collision");
   wp.print();
   ok = ok && wp.all_pass();
   if (argc > 1) {

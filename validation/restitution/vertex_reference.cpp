@@ -33,6 +33,7 @@
 #include "polydem/simulation/impact.hpp"
 #include "polydem/simulation/presets.hpp"
 #include "support/report.hpp"
+#include "support/work_precision.hpp"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -40,10 +41,14 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 using namespace polydem;
 using polydem::validation::fmt;
+using polydem::validation::Cheapest;
+using polydem::validation::OrderFit;
 using polydem::validation::Report;
+using polydem::validation::WorkPrecisionPlot;
 
 namespace {
 
@@ -103,12 +108,30 @@ Reference reference(const Oscillator& o, double v, double horizon) {
   return {true, 0.0, horizon};
 }
 
-ImpactResult simulate(double gamma, double v, double dt, double limit) {
+// The undamped contact time and the damping gamma* above which the contact
+// never ends (bisection on a log scale to a relative 1e-6).
+struct Capture {
+  double tc0, horizon, gstar, below;  // below: the bracket's lower end (rebounds)
+};
+Capture capture_threshold(const Oscillator& elastic, double v) {
+  const double tc0 = reference(elastic, v, 1e9).duration, horizon = 50.0 * tc0;
+  double hi = 1.0 / tc0;
+  while (!reference({elastic.k_over_m, hi}, v, horizon).captured) hi *= 2.0;
+  double lo = 0.5 * hi;
+  for (int it = 0; it < 20; ++it) {
+    const double mid = std::sqrt(lo * hi);
+    (reference({elastic.k_over_m, mid}, v, horizon).captured ? hi : lo) = mid;
+  }
+  return {tc0, horizon, std::sqrt(lo * hi), lo};
+}
+
+ImpactResult simulate(double gamma, double v, double dt, double limit,
+                      IntegratorKind integ = IntegratorKind::velocity_verlet) {
   ImpactSetup s;
   AreaLaw::Params a;
   a.gamma_n = gamma;
   s.params.contact.normal = a;
-  s.params.integrator = IntegratorKind::velocity_verlet;
+  s.params.integrator = integ;
   s.params.dt = dt;
   s.params.guard_interval = 0;
   s.params.allow_unstable_dt = true;
@@ -141,17 +164,8 @@ int main(int argc, char** argv) {
               "tolerance", "rel. error at 2e3 steps", "order", "wall [s]"});
   for (double v : {1e-2, 1e-1, 1.0, 10.0}) {
     const Oscillator elastic{paper::k_n / meff, 0.0};
-    const Reference r0 = reference(elastic, v, 1e9);
-    const double tc0 = r0.duration, horizon = 50.0 * tc0;
-    // Bisection on gamma for the onset of capture (log scale).
-    double lo = 0.0, hi = 1.0 / tc0;
-    while (!reference({elastic.k_over_m, hi}, v, horizon).captured) hi *= 2.0;
-    lo = 0.5 * hi;
-    for (int it = 0; it < 20; ++it) {  // gamma* to a relative 1e-6
-      const double mid = std::sqrt(lo * hi);
-      (reference({elastic.k_over_m, mid}, v, horizon).captured ? hi : lo) = mid;
-    }
-    const double gstar = std::sqrt(lo * hi);
+    const Capture c = capture_threshold(elastic, v);
+    const double tc0 = c.tc0, horizon = c.horizon, gstar = c.gstar, lo = c.below;
     const ImpactResult above = simulate(1.1 * gstar, v, tc0 / 2e4, horizon);
     const bool cap_ok = above.outcome == ImpactOutcome::captured;
     thr.row({fmt("%g", v), fmt("%.4g", tc0), fmt("%.5g", gstar), fmt("%.3g", reference({elastic.k_over_m, lo}, v, horizon).e),
@@ -177,12 +191,56 @@ int main(int argc, char** argv) {
               pass);
     }
   }
+
+  // Work-precision at 1 m/s, undamped and at 0.3 gamma*: each integrator
+  // from 100 to 3e4 steps per undamped contact time.
+  Report wp("vertex-into-face work-precision (1 m/s): error of e against wall time per collision",
+            {"gamma / gamma*", "integrator", "steps/contact", "e rel. error", "wall [ms]", "observed order", "required"});
+  WorkPrecisionPlot plot(argc > 1 ? std::string(argv[1]) + ".work_precision" : "");
+  std::vector<std::string> cheapest;
+  {
+    const double v = 1.0;
+    const Oscillator elastic{paper::k_n / meff, 0.0};
+    const Capture c = capture_threshold(elastic, v);
+    const double tc0 = c.tc0, horizon = c.horizon, gstar = c.gstar;
+    for (double frac : {0.0, 0.3}) {
+      const Reference ref = reference({elastic.k_over_m, frac * gstar}, v, horizon);
+      Cheapest best3{1e-3}, best6{1e-6};
+      for (auto integ : {IntegratorKind::gear_pc5, IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
+        const double need = integ == IntegratorKind::velocity_verlet ? 1.8 : 0.8;
+        OrderFit fit;
+        for (double n : {100.0, 300.0, 1e3, 3e3, 1e4, 3e4}) {
+          const ImpactResult r = simulate(frac * gstar, v, tc0 / n, horizon, integ);
+          const double err = r.outcome == ImpactOutcome::rebound ? std::max(std::abs(r.e_n / ref.e - 1), 1e-16) : 1.0;
+          fit.add(n, err);
+          const bool last = n == 3e4;
+          wp.row({fmt("%.1f", frac), to_string(integ), fmt("%.0f", n), fmt("%.2e", err), fmt("%.3f", 1e3 * r.wall_seconds),
+                  fit.shown(last), last ? fmt(">= %.1f", need) : "-"},
+                 r.outcome == ImpactOutcome::rebound && (!(last && fit.judged()) || fit.order() >= need));
+          plot.add(fmt("%.1f", frac), to_string(integ), n, err, 1e3 * r.wall_seconds);
+          const std::string who = std::string(to_string(integ)) + fmt(" at %.0f steps", n);
+          best3.offer(err, r.wall_seconds, who);
+          best6.offer(err, r.wall_seconds, who);
+        }
+      }
+      cheapest.push_back(fmt("gamma = %.1f gamma*: cheapest at 1e-3: ", frac) + best3.said() + "; at 1e-6: " + best6.said());
+    }
+  }
+  if (plot.draw("work-precision: vertex-into-face restitution (GSL reference), error of e against wall time per collision",
+                {"0.0", "0.3"}, {"gamma = 0", "gamma = 0.3 gamma*"}, {"gear_pc5", "velocity_verlet", "semi_implicit_euler"}))
+    wp.figure(plot.png_name(), "work-precision diagram of the vertex impact: error of e against wall time per collision");
   thr.print();
   cmp.print();
-  ok = thr.all_pass() && cmp.all_pass();
+  wp.print();
+  for (const auto& c : cheapest) {
+    std::printf("%s\n", c.c_str());
+    wp.note(c);
+  }
+  ok = thr.all_pass() && cmp.all_pass() && wp.all_pass();
   if (argc > 1) {
     cmp.write_markdown(argv[1]);
     thr.write_markdown(std::string(argv[1]) + ".capture.md");
+    wp.write_markdown(std::string(argv[1]) + ".work_precision.md");
   }
   std::printf("\n%s\n", ok ? "validation passed" : "VALIDATION FAILED");
   return ok ? 0 : 1;
