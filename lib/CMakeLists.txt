@@ -60,7 +60,14 @@ set_target_properties(polydem_scene PROPERTIES POSITION_INDEPENDENT_CODE ON EXPO
 target_include_directories(polydem_scene SYSTEM PRIVATE ${TOML11_INCLUDE_DIR})
 target_link_libraries(polydem_scene PUBLIC polydem PRIVATE $<BUILD_INTERFACE:polydem_warnings>)
 
-install(TARGETS polydem polydem_scene EXPORT polydemTargets
+# polydem::analysis: fits of cooling curves (GSL, used in the .cpp only).
+find_package(GSL REQUIRED)
+add_library(polydem_analysis polydem/analysis/decay_fit.cpp)
+add_library(polydem::analysis ALIAS polydem_analysis)
+set_target_properties(polydem_analysis PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME analysis)
+target_link_libraries(polydem_analysis PUBLIC polydem PRIVATE GSL::gsl $<BUILD_INTERFACE:polydem_warnings>)
+
+install(TARGETS polydem polydem_scene polydem_analysis EXPORT polydemTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY polydem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")

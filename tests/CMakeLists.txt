@@ -11,7 +11,7 @@ function(polydem_unit_test folder name)
   set(target test_${folder}_${name})
   add_executable(${target} ${folder}/test_${name}.cpp)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${target} PRIVATE polydem::polydem polydem::scene polydem_test_main polydem_warnings)
+  target_link_libraries(${target} PRIVATE polydem::polydem polydem::scene polydem::analysis polydem_test_main polydem_warnings)
   target_compile_definitions(${target} PRIVATE POLYDEM_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                                                POLYDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME unit.${folder}.${name} COMMAND ${target})
@@ -38,6 +38,7 @@ polydem_unit_test(observe fields)
 polydem_unit_test(integrate integrator)
 polydem_unit_test(simulation system)
 polydem_unit_test(scene scene_file)
+polydem_unit_test(analysis decay_fit)
 
 # The exported package works for another project (find_package + link).
 add_test(NAME unit.install.find_package
