@@ -14,6 +14,7 @@
 // members done, 1 some member's simulation stopped (the others finish and
 // are averaged), 2 bad input.
 #include "../run/cooling_run.hpp"
+#include "claims.hpp"
 #include "ensemble.hpp"
 #include "polydem/core/error.hpp"
 #include "polydem/scene/scene_file.hpp"
@@ -194,6 +195,7 @@ int main(int argc, char** argv) {
       members_csv << "scene,seed,status,end_time_s,E_over_E0_end,wall_s\n";
       std::vector<std::pair<std::string, fs::path>> sets;
       std::map<std::string, std::size_t> common;  // ensemble file -> scenes that have it
+      std::vector<sweep::SceneResult> results;    // for the paper's claims
       summary << "polydem-sweep: " << w.name << ", " << w.scenes.size() << " scenes x " << w.seeds.size()
               << " seeds, " << ranks << " rank(s), built " << (kWithMpi ? "with" : "without") << " MPI\n";
       for (std::size_t s = 0; s < w.scenes.size(); ++s) {
@@ -223,6 +225,10 @@ int main(int argc, char** argv) {
         const Table e = sweep::ensemble(series, {1, 2, 5});  // E/E0, R/R0, R/E
         write_atomically(dir / stem / "ensemble_energy.csv", e.to_csv());
         sets.emplace_back(stem, fs::absolute(dir / stem));
+        {
+          const Scene sc = sweep_member(w, s, w.seeds.front());
+          results.push_back({stem, sc.species.front(), sc.gamma_n, sc.n, series, dir / stem});
+        }
         for (const std::string& name : average_the_rest(done_dirs, dir / stem)) common[name] += 1;
         summary << "  " << stem << ": " << series.size() << " members, E/E0 at t = " << e.rows.back()[0] << " s: "
                 << e.rows.back()[2] << " +- " << e.rows.back()[3] << " (" << e.rows.back()[1] << " members), wall "
@@ -249,6 +255,15 @@ int main(int argc, char** argv) {
           plot(dir, "fig9_Q_" + stem.substr(10), plot_script(sets, file, 5, "r [m]", "Q(r) at " + stem.substr(10), ""));
         }
       }
+      // The paper's claims, claim by claim.
+      const std::vector<sweep::Claim> claims = sweep::evaluate_claims(results);
+      write_atomically(dir / "claims.csv", sweep::claims_csv(claims));
+      write_atomically(dir / "claims.md", sweep::claims_markdown(w.name, claims));
+      std::map<std::string, int> verdicts;
+      for (const auto& c : claims) ++verdicts[c.verdict];
+      summary << "  the paper's claims (claims.md):";
+      for (const auto& [v, k] : verdicts) summary << " " << k << " " << v << ";";
+      summary << "\n";
       if (failed) summary << "  " << failed << " member(s) stopped: see their stopped.txt\n";
       write_atomically(dir / "summary.txt", summary.str());
       std::fputs(summary.str().c_str(), stdout);

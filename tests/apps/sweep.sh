@@ -39,6 +39,12 @@ for f in fig5_energy fig6_rotation fig7_speeds_t0001.500 fig8_G_t0001.500 fig9_Q
   [ -s "$work/a/$f.png" ] || fail "$f.png missing"
 done
 [ -s "$work/a/summary.txt" ] || fail "summary missing"
+# The paper's claims: a verdict for every claim row, the same rows in the CSV.
+grep -q "^| claim (Kanzaki" "$work/a/claims.md" || fail "claims.md missing or without its table"
+rows=$(grep -c '^| .* | \*\*\(reproduced\|not reproduced\|open\|depends on reading\)\*\* |' "$work/a/claims.md" || true)
+[ "$rows" -ge 4 ] || fail "claims.md has $rows judged claims, expected at least 4 (E, R, P(c) per scene)"
+[ "$(($(wc -l < "$work/a/claims.csv") - 1))" -eq "$rows" ] || fail "claims.csv and claims.md disagree"
+grep -q "the paper's claims (claims.md)" "$work/a/summary.txt" || fail "summary does not count the verdicts"
 # Again: nothing reruns.
 "$sweep" "$src/tiny.toml" --out "$work/a" --quiet > "$work/again.stdout"
 [ "$(grep -c 'done earlier' "$work/again.stdout")" -eq 6 ] || fail "a finished member ran again"
