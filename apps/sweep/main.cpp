@@ -225,6 +225,13 @@ int main(int argc, char** argv) {
         const Table e = sweep::ensemble(series, {1, 2, 5});  // E/E0, R/R0, R/E
         write_atomically(dir / stem / "ensemble_energy.csv", e.to_csv());
         sets.emplace_back(stem, fs::absolute(dir / stem));
+        // Figs. 3-4: the first finished member's snapshots (particles and velocity field) per scene.
+        for (const auto& e : fs::directory_iterator(done_dirs.front())) {
+          const std::string f = e.path().filename().string();
+          if (f.rfind("snapshot_", 0) != 0 || e.path().extension() != ".png") continue;
+          fs::create_directories(dir / "snapshots");
+          fs::copy_file(e.path(), dir / "snapshots" / (stem + "_" + f.substr(9)), fs::copy_options::overwrite_existing);
+        }
         {
           const Scene sc = sweep_member(w, s, w.seeds.front());
           results.push_back({stem, sc.species.front(), sc.gamma_n, sc.n, series, dir / stem});
@@ -237,8 +244,12 @@ int main(int argc, char** argv) {
       write_atomically(dir / "members.csv", members_csv.str());
       // The paper's figures: 5 (E), 6 (R), 7 (P(c)), 8 (G), 9 (Q), 10 (S), and the largest cluster.
       const std::string loglog = "set logscale xy", logx = "set logscale x";
-      plot(dir, "fig5_energy", plot_script(sets, "ensemble_energy.csv", 3, "t [s]", "E(t)/E0", loglog));
-      plot(dir, "fig6_rotation", plot_script(sets, "ensemble_energy.csv", 5, "t [s]", "R(t)/R0", loglog));
+      // With the paper's power laws as slope guides (through 0.1 at t = 200 s, 60 s and 150 s).
+      const std::string guides5 = ", (x > 10 ? 0.1 * (x / 200.0)**(-5.0 / 3) : 1/0) with lines dashtype 2 lc 'black' title 't^{-5/3} (viscoelastic)'"
+                                  ", (x > 5 ? 0.1 * (x / 60.0)**(-1.2) : 1/0) with lines dashtype 3 lc 'black' title 't^{-1.2} (paper, strong)'";
+      const std::string guides6 = ", (x > 10 ? 0.1 * (x / 150.0)**(-2) : 1/0) with lines dashtype 2 lc 'black' title 't^{-2} (Haff)'";
+      plot(dir, "fig5_energy", plot_script(sets, "ensemble_energy.csv", 3, "t [s]", "E(t)/E0", loglog + "\nset yrange [*:2]", guides5));
+      plot(dir, "fig6_rotation", plot_script(sets, "ensemble_energy.csv", 5, "t [s]", "R(t)/R0", loglog + "\nset yrange [*:2]", guides6));
       for (const auto& [name, scenes] : common) {
         if (scenes != sets.size()) continue;  // only what every scene has
         const std::string file = "ensemble_" + name, stem = fs::path(name).stem().string();
@@ -247,9 +258,18 @@ int main(int argc, char** argv) {
         } else if (name == "clusters.csv") {
           plot(dir, "fig_largest_cluster", plot_script(sets, file, 5, "t [s]", "largest cluster [particles]", logx));
         } else if (name.rfind("speeds_", 0) == 0) {
-          plot(dir, "fig7_" + stem, plot_script(sets, file, 3, "c = v / <v>", "P(c) at " + stem.substr(7), "set logscale y\nset format y '%g'",
-                                              ", '" + (sets.front().second / file).string() +
-                                                  "' using 1:5 with lines dashtype 2 title 'Maxwell (2D)'"));
+          // The paper's fig. 7: P(c) on linear axes, its tails (c > 1.5) on a log scale in an inset.
+          const std::string maxwell = ", '" + (sets.front().second / file).string() +
+                                      "' using 1:5 with lines dashtype 2 title 'Maxwell (2D)'";
+          std::ostringstream inset;
+          inset << "unset key\nunset title\nunset xlabel\nunset ylabel\nset logscale y\nset format y '10^{%L}'\n"
+                << "set xrange [1.5:4]\nset yrange [1e-4:*]\nplot ";
+          for (std::size_t k = 0; k < sets.size(); ++k)
+            inset << (k ? ", " : "") << "'" << (sets[k].second / file).string() << "' using 1:3 with lines";
+          inset << maxwell << "\n";
+          plot(dir, "fig7_" + stem,
+               "set multiplot\n" + plot_script(sets, file, 3, "c = v / <v>", "P(c) at " + stem.substr(7), "", maxwell) +
+                   "set origin 0.36, 0.42\nset size 0.34, 0.45\n" + inset.str() + "unset multiplot\n");
         } else if (name.rfind("structure_", 0) == 0) {
           plot(dir, "fig8_G_" + stem.substr(10), plot_script(sets, file, 3, "r [m]", "G(r) at " + stem.substr(10), ""));
           plot(dir, "fig9_Q_" + stem.substr(10), plot_script(sets, file, 5, "r [m]", "Q(r) at " + stem.substr(10), ""));
