@@ -79,14 +79,14 @@ std::string run_member(const Sweep& w, const Member& m, bool quiet) {
 // The plot of one column pair (mean, se) of every scene's ensemble file `file`.
 std::string plot_script(const std::vector<std::pair<std::string, fs::path>>& sets, const std::string& file, int column,
                         const std::string& xlabel, const std::string& title, const std::string& axes,
-                        const std::string& extra = "") {
+                        const std::string& extra = "", int x_column = 1) {
   std::ostringstream g;
   g << axes << "\nset xlabel '" << xlabel << "'\nset ylabel '" << title
     << "' noenhanced\nset key outside right\nset datafile separator ','\n"
     << "set title '" << title << ", ensemble mean +- 1 standard error' noenhanced\nplot ";
   for (std::size_t k = 0; k < sets.size(); ++k)
-    g << (k ? ", " : "") << "'" << (sets[k].second / file).string() << "' using 1:" << column << ":" << column + 1
-      << " with yerrorlines title '" << sets[k].first << "' noenhanced";
+    g << (k ? ", " : "") << "'" << (sets[k].second / file).string() << "' using " << x_column << ":" << column << ":"
+      << column + 1 << " with yerrorlines title '" << sets[k].first << "' noenhanced";
   g << extra << "\n";
   return g.str();
 }
@@ -222,7 +222,7 @@ int main(int argc, char** argv) {
                       << "," << mwall << "\n";
         }
         if (series.empty()) continue;
-        const Table e = sweep::ensemble(series, {1, 2, 5});  // E/E0, R/R0, R/E
+        const Table e = sweep::ensemble(series, {1, 2, 5, 7});  // E/E0, R/R0, R/E, collisions per particle
         write_atomically(dir / stem / "ensemble_energy.csv", e.to_csv());
         sets.emplace_back(stem, fs::absolute(dir / stem));
         // Figs. 3-4: the first finished member's snapshots (particles and velocity field) per scene.
@@ -249,6 +249,9 @@ int main(int argc, char** argv) {
                                   ", (x > 5 ? 0.1 * (x / 60.0)**(-1.2) : 1/0) with lines dashtype 3 lc 'black' title 't^{-1.2} (paper, strong)'";
       const std::string guides6 = ", (x > 10 ? 0.1 * (x / 150.0)**(-2) : 1/0) with lines dashtype 2 lc 'black' title 't^{-2} (Haff)'";
       plot(dir, "fig5_energy", plot_script(sets, "ensemble_energy.csv", 3, "t [s]", "E(t)/E0", loglog + "\nset yrange [*:2]", guides5));
+      // The time axis depends on the unstated units (REPRODUCTION.md); collisions per particle do not.
+      plot(dir, "fig5_energy_vs_collisions",
+           plot_script(sets, "ensemble_energy.csv", 3, "collisions per particle", "E/E0", loglog, "", 9));
       plot(dir, "fig6_rotation", plot_script(sets, "ensemble_energy.csv", 5, "t [s]", "R(t)/R0", loglog + "\nset yrange [*:2]", guides6));
       for (const auto& [name, scenes] : common) {
         if (scenes != sets.size()) continue;  // only what every scene has
