@@ -21,7 +21,8 @@ constexpr double kAboutSlack = 0.15;     // "about -1.2"
 constexpr double kMaxwellTv = 0.1;       // total variation distance called "near-Maxwellian"
 constexpr double kPeakWindow = 0.25;     // [m] a G(r) peak "at" a packing distance
 constexpr double kNematicNearZero = 0.05;
-constexpr double kMinPairs = 100.0;      // connected pairs per member for a G(r) comparison
+constexpr double kMinPairs = 100.0;
+constexpr double kTimescaleSame = 1.25, kTimescaleDifferent = 2.0;  // "significantly" different cooling times      // connected pairs per member for a G(r) comparison
 
 std::string fmt(const char* f, double a) {
   char b[64];
@@ -45,13 +46,14 @@ std::size_t column(const run::Table& t, const std::string& name) {
 // Mean and standard error over members (se from the fits' own error for one member).
 struct Estimate {
   double mean = NAN, se = NAN, end = NAN;  // end: mean of the members' last values
+  double tau = NAN;                        // mean fitted tau [s]
   std::size_t members = 0;
   bool ok() const { return std::isfinite(mean) && std::isfinite(se); }
 };
 
 // Each member's E (col 1) or R (col 2) fitted to y0 / (1 + t/tau)^beta over t >= t_from.
 Estimate decay_exponent(const SceneResult& s, std::size_t col, double t_from) {
-  std::vector<double> betas, errs, ends;
+  std::vector<double> betas, errs, ends, taus;
   for (const run::Table& t : s.energy) {
     Series series;
     for (const auto& row : t.rows)
@@ -71,6 +73,7 @@ Estimate decay_exponent(const SceneResult& s, std::size_t col, double t_from) {
     if (f.ok) {
       betas.push_back(f.beta);
       errs.push_back(f.beta_err);
+      taus.push_back(f.tau);
     }
   }
   Estimate e;
@@ -85,6 +88,8 @@ Estimate decay_exponent(const SceneResult& s, std::size_t col, double t_from) {
   for (double b : betas) m += b;
   m /= static_cast<double>(betas.size());
   e.mean = m;
+  e.tau = 0.0;
+  for (double t : taus) e.tau += t / static_cast<double>(taus.size());
   if (betas.size() == 1) {
     e.se = errs.front();
   } else {
@@ -394,6 +399,33 @@ std::vector<Claim> evaluate_claims(const std::vector<SceneResult>& scenes) {
                      "S <= " + fmt("%g", kNematicNearZero) +
                          " (+ 2 se). polydem's S averages over particles with contacts; the paper's eq. 9 divides by N, "
                          "which the 1/N reading (S x fraction with contacts) follows"});
+    }
+  }
+  // "Neither the dissipation nor the shape significantly modify ... the
+  // characteristic timescales": the fitted tau of E across the scenes.
+  {
+    double lo = INFINITY, hi = 0.0;
+    std::string list, lo_at, hi_at;
+    bool mixed_damping = false, any_weak = false, any_strong = false;
+    for (const SceneResult& s : scenes) {
+      const Estimate& e = be[s.stem];
+      if (!e.ok() || !(e.tau > 0.0)) continue;
+      any_weak = any_weak || weak(s);
+      any_strong = any_strong || strong(s);
+      list += (list.empty() ? "" : ", ") + s.stem + " " + fmt("%.3g s", e.tau);
+      if (e.tau < lo) lo = e.tau, lo_at = s.stem;
+      if (e.tau > hi) hi = e.tau, hi_at = s.stem;
+    }
+    mixed_damping = any_weak && any_strong;
+    if (hi > 0.0 && lo < hi) {
+      const double ratio = hi / lo;
+      out.push_back({std::string(mixed_damping ? "neither the dissipation nor the shape modifies"
+                                               : "the shape does not modify") +
+                         " the cooling time scale significantly",
+                     "all scenes", "fitted τ of E: " + list + "; largest / smallest " + fmt("%.2f", ratio),
+                     ratio <= kTimescaleSame ? "reproduced" : ratio >= kTimescaleDifferent ? "not reproduced" : "depends on reading",
+                     "largest / smallest τ: <= " + fmt("%g", kTimescaleSame) + " reproduced, >= " + fmt("%g", kTimescaleDifferent) +
+                         " not; between, it depends on what \"significantly\" means"});
     }
   }
   // Irregular polygons behave like rectangles (d = 2, the Voronoi cells' mean shape).

@@ -73,6 +73,20 @@ BOOST_AUTO_TEST_CASE(exponents_are_judged_against_the_paper) {
   BOOST_TEST(!find(cs, "strong damping: E(t)", "weak_ok"));  // a weak scene makes no strong claim
   BOOST_TEST(find(cs, "R(t)", "strong_ok")->verdict == "reproduced");
   BOOST_TEST(find(cs, "R(t)", "strong_rot_off")->verdict == "not reproduced");
+  // Every scene has tau = 5 s: the time scale does not depend on shape or damping.
+  const Claim* t = find(cs, "neither the dissipation", "all scenes");
+  BOOST_REQUIRE(t);
+  BOOST_TEST(t->verdict == "reproduced");
+}
+
+BOOST_AUTO_TEST_CASE(time_scales_that_differ_are_not_the_same) {
+  SceneResult slow = scene("slow", SpeciesShape::rectangle, 5, 1.0, 2.0, 2.0, 5000.0);
+  SceneResult fast = scene("fast", SpeciesShape::rectangle, 2, 1.0, 2.0, 2.0, 5000.0);
+  for (unsigned seed = 1; seed <= 4; ++seed) fast.energy[seed - 1] = member(2.0, 2.0, 1.0, 5000.0, seed);  // tau 1 s, not 5
+  const auto cs = evaluate_claims({slow, fast});
+  const Claim* t = find(cs, "the shape does not modify", "all scenes");
+  BOOST_REQUIRE(t);
+  BOOST_TEST(t->verdict == "not reproduced");
 }
 
 BOOST_AUTO_TEST_CASE(voronoi_is_compared_with_the_rectangle_of_its_aspect) {
