@@ -516,6 +516,11 @@ BOOST_AUTO_TEST_CASE(bad_arguments_are_refused) {
   sp.contact.normal = ap;
   BOOST_CHECK_THROW(System{sp}, InvalidArgument);
   sp.contact.normal = AreaLaw::Params{};
+  sp.energy_tolerance_area = -0.01;
+  BOOST_CHECK_THROW(System{sp}, InvalidArgument);
+  sp.energy_tolerance_area = NAN;
+  BOOST_CHECK_THROW(System{sp}, InvalidArgument);
+  sp.energy_tolerance_area = 0.05;
   System s(sp);
   BOOST_CHECK_THROW(s.add_shape(Disc(1.0), 0.0), InvalidArgument);
   BOOST_CHECK_THROW(s.add_particle(3, Pose(0, 0, 0)), InvalidArgument);

@@ -29,6 +29,8 @@ System::System(const SystemParams& params)
   require(params.reorder_every >= 0, "SystemParams", "reorder_every must be >= 0 list builds (0: never)");
   require(std::isfinite(params.energy_tolerance) && params.energy_tolerance >= 0.0, "SystemParams",
           "energy_tolerance must be finite and >= 0");
+  require(std::isfinite(params.energy_tolerance_area) && params.energy_tolerance_area >= 0.0, "SystemParams",
+          "energy_tolerance_area must be finite and >= 0");
   require(std::isfinite(params.peak_speed) && params.peak_speed > 0.0, "SystemParams",
           "peak_speed = " + format_number(params.peak_speed) + " m/s must be finite and > 0");
   auto check_params = [](const auto& np) {
@@ -641,10 +643,12 @@ void System::check_energy() {
   const double bound = e + stats_.elastic_bound;
   // Without external forces, kinetic energy can only come from elastic
   // energy already stored, which elastic force x depth bounds from above.
-  if (guard_energy_ >= 0.0 && e > (1.0 + params_.energy_tolerance) * guard_energy_ + 1e-300) {
+  const bool area = std::holds_alternative<AreaLaw::Params>(params_.contact.normal);
+  const double tolerance = area ? params_.energy_tolerance_area : params_.energy_tolerance;
+  if (guard_energy_ >= 0.0 && e > (1.0 + tolerance) * guard_energy_ + 1e-300) {
     std::ostringstream m;
-    m << "kinetic energy grew to " << e << " J at t = " << time_ << " s, above the bound " << guard_energy_
-      << " J (energy plus stored elastic energy) at t = " << guard_time_
+    m << "kinetic energy grew to " << e << " J at t = " << time_ << " s, more than " << 100.0 * tolerance
+      << "% above the bound " << guard_energy_ << " J (energy plus stored elastic energy) at t = " << guard_time_
       << " s. Likely cause: dt = " << params_.dt << " s too large (advised " << step_advice().recommended_dt
       << " s), or overlaps so deep that the contact geometry jumps";
     throw SimulationError(m.str());

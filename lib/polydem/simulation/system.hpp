@@ -54,6 +54,12 @@ struct SystemParams {
   GeometryTolerances tolerances;    ///< narrow-phase tolerances
   int guard_interval = 1000;        ///< steps between energy checks (0: never)
   double energy_tolerance = 1e-3;   ///< allowed relative growth of the energy bound between checks
+  /// The same for the area law, which has no potential and is not
+  /// conservative: contacts of spinning or glued polygons can gain a few
+  /// percent (README, Findings: 2.7% for a fast-spinning rectangle), so a
+  /// tighter bound would stop sound runs; a numerical blow-up grows far
+  /// faster and is still caught within a check or two.
+  double energy_tolerance_area = 0.05;
   int threads = 1;                  ///< OpenMP threads; any number gives bit-identical results
   /// Stop the run when an overlap's depth exceeds this fraction of the
   /// smaller body's size (square root of its area): beyond it the contact
