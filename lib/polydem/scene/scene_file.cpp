@@ -464,6 +464,8 @@ Scene sweep_member(const Sweep& w, std::size_t k, std::uint64_t seed) {
   require(k < w.scenes.size(), "sweep_member", "scene index out of range");
   Scene s = load_scene(w.scenes[k]);
   s.seed = seed;
+  // The scene's name usually states its N (pictures and summaries show it).
+  if (w.n && *w.n != s.n) s.name += " (N = " + std::to_string(*w.n) + " in this sweep)";
   if (w.n) s.n = *w.n;
   if (w.end_time) s.end_time = *w.end_time;
   if (w.end_energy_ratio) s.end_energy_ratio = *w.end_energy_ratio;
