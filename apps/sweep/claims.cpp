@@ -22,6 +22,7 @@ constexpr double kMaxwellTv = 0.1;       // total variation distance called "nea
 constexpr double kPeakWindow = 0.25;     // [m] a G(r) peak "at" a packing distance
 constexpr double kNematicNearZero = 0.05;
 constexpr double kMinPairs = 100.0;
+constexpr double kMinContactFraction = 0.01;  // particles with contacts for an S(t) comparison
 constexpr double kTimescaleSame = 1.25, kTimescaleDifferent = 2.0;  // "significantly" different cooling times      // connected pairs per member for a G(r) comparison
 
 std::string fmt(const char* f, double a) {
@@ -286,6 +287,7 @@ Claim q_claim(const SceneResult& s) {
 
 struct Nematic {
   double s = NAN, se = NAN, s_per_n = NAN;  // end of the run; s_per_n: the paper's 1/N reading
+  double with_contacts = 0.0;               // fraction of the particles with contacts
   bool ok = false;
 };
 Nematic nematic_end(const SceneResult& s) {
@@ -302,11 +304,13 @@ Nematic nematic_end(const SceneResult& s) {
     sum += t.rows[k][m];
     se2 += t.rows[k][e] * t.rows[k][e];
     per_n += t.rows[k][m] * t.rows[k][fr];
+    n.with_contacts += t.rows[k][fr];
   }
   const double k = static_cast<double>(t.rows.size() - from);
   n.s = sum / k;
   n.se = std::sqrt(se2) / k;
   n.s_per_n = per_n / k;
+  n.with_contacts /= k;
   n.ok = true;
   return n;
 }
@@ -374,9 +378,19 @@ std::vector<Claim> evaluate_claims(const std::vector<SceneResult>& scenes) {
         if (!n.ok) continue;
         ns.emplace_back(aspect(s), n);
         list += (list.empty() ? "" : "; ") + ("d = " + fmt("%g", aspect(s)) + ": " + pm(n.s, n.se) + " (1/N reading " +
-                                              fmt("%.3f", n.s_per_n) + ")");
+                                              fmt("%.3f", n.s_per_n) + ", " + fmt("%.2g", 100.0 * n.with_contacts) +
+                                              "% with contacts)");
       }
     if (ns.size() < 2) continue;
+    double fewest = INFINITY;
+    for (const auto& [d, n] : ns) fewest = std::min(fewest, n.with_contacts);
+    if (fewest < kMinContactFraction) {
+      out.push_back({is_strong ? "strong damping: S(t) grows with d" : "weak damping: S(t) stays near 0",
+                     is_strong ? "strong rectangles" : "weak rectangles", "S over the last quarter of the run: " + list, "open",
+                     "judged once at least " + fmt("%g", 100.0 * kMinContactFraction) +
+                         "% of the particles have contacts above 1e-6 m² in every scene (S of a few contacts is noise)"});
+      continue;
+    }
     std::sort(ns.begin(), ns.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     if (is_strong) {
       bool grows = true;
