@@ -3,7 +3,9 @@
 #include "polydem/core/error.hpp"
 #include "polydem/geometry/shapes.hpp"
 #include "polydem/geometry/voronoi.hpp"
+#include "polydem/simulation/impact.hpp"
 #include "polydem/simulation/initial_state.hpp"
+#include "polydem/simulation/presets.hpp"
 #include "polydem/simulation/system.hpp"
 #include "support/random_pairs.hpp"
 
@@ -504,6 +506,41 @@ BOOST_AUTO_TEST_CASE(collisions_are_counted_once_per_contact) {
   s.add_particle(d, Pose(0, 5, 0), Vec2(0, 0));
   s.run(20000);
   BOOST_TEST(s.collisions() == 1u);
+}
+
+// The area law is not conservative: a rectangle spinning at 100 rad/s that
+// lands on another gains a few percent of energy even at gamma_N = 100 1/s
+// (README, Findings). The guard must let that pass with the area law's own
+// tolerance and stop it when that tolerance is set to zero.
+BOOST_AUTO_TEST_CASE(area_law_energy_gain_passes_its_own_guard) {
+  auto spin_impact = [](double area_tolerance) {
+    ImpactSetup s;
+    AreaLaw::Params a;
+    a.gamma_n = 100.0;
+    s.params.contact.normal = a;
+    s.params.guard_interval = 100;
+    s.params.energy_tolerance = 0.0;  // not the area law's: must not matter here
+    s.params.energy_tolerance_area = area_tolerance;
+    s.params.dt = 2e-5;
+    s.shape_a = paper_rectangle(5.0);
+    s.shape_b = paper_rectangle(5.0);
+    s.density = paper::areal_density();
+    const double top = support_point(s.shape_a, Rot::from_angle(0.0), Vec2(0, 1)).y();
+    const double bottom = support_point(s.shape_b, Rot::from_angle(0.0), Vec2(0, -1)).y();
+    s.pose_a = Pose(0, 0, 0);
+    s.pose_b = Pose(0, top - bottom + 1e-4, 0);
+    s.velocity_a = Vec2(0, 0.5);
+    s.velocity_b = Vec2(0, -0.5);
+    s.omega_b = 100.0;
+    s.time_limit = 0.2;
+    return simulate_impact(s);
+  };
+  const ImpactResult loose = spin_impact(0.05);
+  BOOST_TEST(std::string(to_string(loose.outcome)) == "rebound");
+  BOOST_TEST(loose.energy_ratio > 1.0);  // the gain is real
+  const ImpactResult tight = spin_impact(0.0);
+  BOOST_TEST(std::string(to_string(tight.outcome)) == "stopped");
+  BOOST_TEST(tight.diagnostic.find("kinetic energy grew") != std::string::npos);
 }
 
 BOOST_AUTO_TEST_CASE(bad_arguments_are_refused) {
