@@ -101,6 +101,9 @@ BOOST_AUTO_TEST_CASE(shipped_sweeps_parse_and_their_members_validate) {
         BOOST_TEST(s.seed == w.seeds.back());
         if (w.n) BOOST_TEST(s.n == *w.n);
         if (w.end_time) BOOST_TEST(s.end_time == *w.end_time);
+        // A member whose N the sweep changes says so in its name (pictures, summaries).
+        if (w.n && load_scene(w.scenes[k]).n != *w.n)
+          BOOST_TEST(s.name.find("(N = " + std::to_string(*w.n) + " in this sweep)") != std::string::npos);
       }
     }
   }
