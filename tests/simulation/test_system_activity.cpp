@@ -9,6 +9,8 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include <vector>
+
 #include <cmath>
 #include <sstream>
 
@@ -86,54 +88,66 @@ Difference difference(const System& a, const System& b) {
   return d;
 }
 
-void compare_runs(const GasSpec& g, std::uint64_t steps, double tolerance) {
-  System brute = gas(g, Stepping::brute_force), active = gas(g, Stepping::activity);
-  brute.run(steps);
-  active.run(steps);
-  const Difference d = difference(brute, active);
-  BOOST_TEST_MESSAGE("n " << g.n << " steps " << steps << ": collisions " << brute.collisions() << " / "
-                          << active.collisions() << ", position diff " << d.position << " m, velocity diff "
-                          << d.velocity << ", awake share "
-                          << active.activity_stats().awake_steps / (double(steps) * g.n) << ", skipped "
-                          << active.activity_stats().skipped_steps);
-  BOOST_TEST(active.activity_stats().late_wakes == 0u);
-  BOOST_TEST(brute.collisions() == active.collisions());
-  BOOST_TEST(brute.collisions() > 0u);
-  BOOST_TEST(d.position < tolerance);
-  BOOST_TEST(d.angle < tolerance);
-  BOOST_TEST(d.velocity < tolerance);
-  BOOST_TEST(std::abs(brute.translational_energy() - active.translational_energy()) <=
-             1e-9 * brute.translational_energy());
-  // It did what it is for: most particle-steps were not integrated.
-  BOOST_TEST(active.activity_stats().awake_steps < 0.5 * double(steps) * g.n);
+// The gases that must match brute force: each with its steps.
+struct MatchCase {
+  const char* name;
+  GasSpec gas;
+  std::uint64_t steps;
+};
+
+std::vector<MatchCase> match_cases() {
+  std::vector<MatchCase> cases;
+  cases.push_back({"paper gas", GasSpec{}, 20000});
+  GasSpec bare;
+  bare.friction = false;
+  bare.rotation = false;
+  cases.push_back({"frictionless without rotation", bare, 20000});
+  GasSpec walled;
+  walled.walls = true;
+  walled.mixed = true;
+  walled.phi = 0.12;
+  cases.push_back({"mixture with walls", walled, 10000});
+  for (IntegratorKind k : {IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
+    GasSpec g;
+    g.integrator = k;
+    cases.push_back({k == IntegratorKind::velocity_verlet ? "velocity Verlet" : "semi-implicit Euler", g, 10000});
+  }
+  return cases;
 }
 
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(simulation_system_activity)
 
-BOOST_AUTO_TEST_CASE(paper_gas_matches_brute_force) { compare_runs(GasSpec{}, 20000, 1e-8); }
-
-BOOST_AUTO_TEST_CASE(frictionless_without_rotation_matches) {
-  GasSpec g;
-  g.friction = false;
-  g.rotation = false;
-  compare_runs(g, 20000, 1e-8);
-}
-
-BOOST_AUTO_TEST_CASE(mixture_with_walls_matches) {
-  GasSpec g;
-  g.walls = true;
-  g.mixed = true;
-  g.phi = 0.12;
-  compare_runs(g, 10000, 1e-8);
-}
-
-BOOST_AUTO_TEST_CASE(other_integrators_match) {
-  for (IntegratorKind k : {IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
-    GasSpec g;
-    g.integrator = k;
-    compare_runs(g, 10000, 1e-8);
+// Where free flight is exact, activity-aware stepping follows brute force to
+// round-off: the same collisions, positions, angles and velocities within
+// 1e-8, the same energy, no late wake-up, and most particle-steps skipped.
+BOOST_AUTO_TEST_CASE(matches_brute_force) {
+  for (const MatchCase& c : match_cases()) {
+    BOOST_TEST_CONTEXT(c.name) {
+      const GasSpec& g = c.gas;
+      const std::uint64_t steps = c.steps;
+      const double tolerance = 1e-8;
+      System brute = gas(g, Stepping::brute_force), active = gas(g, Stepping::activity);
+      brute.run(steps);
+      active.run(steps);
+      const Difference d = difference(brute, active);
+      BOOST_TEST_MESSAGE(c.name << ": n " << g.n << " steps " << steps << ": collisions " << brute.collisions() << " / "
+                                << active.collisions() << ", position diff " << d.position << " m, velocity diff "
+                                << d.velocity << ", awake share "
+                                << active.activity_stats().awake_steps / (double(steps) * g.n) << ", skipped "
+                                << active.activity_stats().skipped_steps);
+      BOOST_TEST(active.activity_stats().late_wakes == 0u);
+      BOOST_TEST(brute.collisions() == active.collisions());
+      BOOST_TEST(brute.collisions() > 0u);
+      BOOST_TEST(d.position < tolerance);
+      BOOST_TEST(d.angle < tolerance);
+      BOOST_TEST(d.velocity < tolerance);
+      BOOST_TEST(std::abs(brute.translational_energy() - active.translational_energy()) <=
+                 1e-9 * brute.translational_energy());
+      // It did what it is for: most particle-steps were not integrated.
+      BOOST_TEST(active.activity_stats().awake_steps < 0.5 * double(steps) * g.n);
+    }
   }
 }
 
