@@ -103,9 +103,7 @@ Estimate decay_exponent(const SceneResult& s, std::size_t col, double t_from) {
 
 // The local power law of the ensemble mean over the last decade of time.
 PowerLaw late_slope(const SceneResult& s, const char* mean_column) {
-  const fs::path f = s.dir / "ensemble_energy.csv";
-  if (!fs::exists(f)) return {};
-  const run::Table t = read_csv(f);
+  const run::Table& t = s.ensemble_energy;
   const std::size_t c = column(t, mean_column);
   if (c == t.columns.size() || t.rows.empty()) return {};
   Series series;
@@ -142,13 +140,13 @@ std::string exponent_text(const Estimate& e, const PowerLaw& late, const char* w
 Claim judge_exponent(const std::string& claim, const SceneResult& s, const Estimate& e, const PowerLaw& late,
                      double expected, double slack, const char* what) {
   Claim c{claim, s.stem, "", "", ""};
-  if (e.ok()) c.measured = exponent_text(e, late, what);
   if (!e.ok()) {
     c.measured = "no fit";
     c.verdict = "open";
     c.why = "no member's fit converged";
     return c;
   }
+  c.measured = exponent_text(e, late, what);
   const double tol = 2.0 * e.se + slack;
   const std::string rule = "|β - " + fmt("%.3g", expected) + "| <= 2 se + " + fmt("%.2g", slack) + " = " + fmt("%.3f", tol);
   if (!(e.end <= kDecidedBelow)) {
@@ -250,11 +248,10 @@ double min_near(const Profile& p, const std::vector<double>& v, double r, double
   return m;
 }
 
-Claim g_claim(const SceneResult& s) {
+Claim g_claim(const SceneResult& s, const Profile& p) {
   const double d = aspect(s), side = 1.0, cross = 0.5 * (1.0 + d);
   Claim c{"G(r): peaks at the packing distances (parallel along long faces r = 1, perpendicular r = (1 + d)/2)",
           s.stem, "", "open", "no connected pairs in any snapshot"};
-  const Profile p = richest_structure(s);
   if (p.pairs <= 0.0) return c;
   const std::vector<double> r = peaks(p);
   std::string list;
@@ -271,11 +268,10 @@ Claim g_claim(const SceneResult& s) {
   return c;
 }
 
-Claim q_claim(const SceneResult& s) {
+Claim q_claim(const SceneResult& s, const Profile& p) {
   const double d = aspect(s), cross = 0.5 * (1.0 + d);
   Claim c{"Q(r): aligned at contact (Q > 0 at r = 1), perpendicular packing (Q < 0) near r = (1 + d)/2", s.stem, "",
           "open", "no connected pairs in any snapshot"};
-  const Profile p = richest_structure(s);
   if (p.pairs <= 0.0) return c;
   const double q1 = value_near(p, p.q, 1.0), qx = min_near(p, p.q, cross, kPeakWindow);
   c.measured = "at t = " + p.when + ": Q(1) = " + fmt("%.2f", q1) + ", smallest Q within " + fmt("%.2f", kPeakWindow) +
@@ -320,9 +316,11 @@ Nematic nematic_end(const SceneResult& s) {
 std::vector<Claim> evaluate_claims(const std::vector<SceneResult>& scenes) {
   std::vector<Claim> out;
   std::map<std::string, Estimate> be, br;  // per scene
+  std::map<std::string, Profile> structure;  // per scene: the snapshot with most connected pairs
   for (const SceneResult& s : scenes) {
     be[s.stem] = decay_exponent(s, 1, 0.1);  // "after a short transient, t > 0.1 s"
     br[s.stem] = decay_exponent(s, 2, 1.0);  // "for t > 1 s"
+    structure[s.stem] = richest_structure(s);
   }
   for (const SceneResult& s : scenes) {
     if (weak(s))
@@ -338,8 +336,8 @@ std::vector<Claim> evaluate_claims(const std::vector<SceneResult>& scenes) {
   for (const SceneResult& s : scenes) out.push_back(maxwell_claim(s));
   for (const SceneResult& s : scenes)
     if (strong(s) && rectangle(s) && aspect(s) >= 2.0) {
-      out.push_back(g_claim(s));
-      out.push_back(q_claim(s));
+      out.push_back(g_claim(s, structure[s.stem]));
+      out.push_back(q_claim(s, structure[s.stem]));
     }
   // G's peak height falls with d for weak damping.
   {
@@ -348,7 +346,7 @@ std::vector<Claim> evaluate_claims(const std::vector<SceneResult>& scenes) {
     double fewest = INFINITY;
     for (const SceneResult& s : scenes)
       if (weak(s) && rectangle(s) && aspect(s) >= 2.0) {
-        const Profile p = richest_structure(s);
+        const Profile& p = structure[s.stem];
         double top = 0.0;
         for (double v : p.g) top = std::max(top, v);
         heights.emplace_back(aspect(s), top);

@@ -27,7 +27,8 @@ struct SceneResult {
   double gamma_n = 0.0;             ///< [1/s]
   std::size_t n = 0;                ///< particles
   std::vector<run::Table> energy;   ///< each finished member's energy.csv
-  fs::path dir;                     ///< the scene's folder, holding ensemble_*.csv
+  run::Table ensemble_energy;       ///< their ensemble (ensemble_energy.csv's table); empty: no local slopes
+  fs::path dir;                     ///< the scene's folder, holding the other ensemble_*.csv
 };
 
 struct Claim {

@@ -35,18 +35,6 @@ double crossing_fraction(double g0, double g1) {
 }
 
 // The steps that land the pair on its next contact end (onset or end),
-// found by trial steps from a saved copy of the state: two equal steps of
-// H/2 end where the gap has changed sign for H beyond the end and not before
-// it; H is bracketed within two steps and bisected to round-off. Returns the
-// steps to take (empty: no end within two steps; the caller tries again a
-// step later). The two equal steps stop just short of the end, so the
-// forces of their last evaluation are still those before it (its left
-// limit). Except with Gear (a tiny step would spoil its rescaled history),
-// a tiny third step then crosses the end, so that the forces carried into
-// the next step are those after it (its right limit). With both limits in
-// their places velocity Verlet keeps its second order through the jump of
-// the damping force. The system is left as it was found.
-// The steps that land the pair on its next contact end (onset or end),
 // found by trial steps from a saved copy of the state: after two equal steps
 // of H/2 the force pass sees the contact changed (begun, or ended) for H
 // beyond the end and not before it; H is bracketed within two steps and
