@@ -374,8 +374,9 @@ namespace {
 // A soft, fast, frictional gas of rectangles and discs that collides a lot.
 // reorder_every = 0 keeps slots fixed; > 0 reorders every so many builds
 // (this small system is reordered only because the minimum is lowered).
-System busy_gas(int threads, int reorder_every) {
+System busy_gas(int threads, int reorder_every, IntegratorKind integrator = IntegratorKind::gear_pc5) {
   SystemParams sp;
+  sp.integrator = integrator;
   sp.box = Box::periodic(40.0, 40.0);
   AreaLaw::Params ap;
   ap.gamma_n = 20.0;
@@ -411,21 +412,26 @@ std::vector<double> state_by_id(const System& s) {
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
-  auto final_state = [](int threads) {
-    System s = busy_gas(threads, 3);
-    std::size_t contacts = 0, sliding = 0;
-    for (int k = 0; k < 3000; ++k) {
-      s.step();
-      contacts += s.contact_stats().contacts;
-      sliding += s.contact_stats().sliding;
+  for (const IntegratorKind kind :
+       {IntegratorKind::gear_pc5, IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
+    BOOST_TEST_CONTEXT(to_string(kind)) {
+      auto final_state = [kind](int threads) {
+        System s = busy_gas(threads, 3, kind);
+        std::size_t contacts = 0, sliding = 0;
+        for (int k = 0; k < 3000; ++k) {
+          s.step();
+          contacts += s.contact_stats().contacts;
+          sliding += s.contact_stats().sliding;
+        }
+        BOOST_TEST(contacts > 1000u);
+        BOOST_TEST(sliding > 10u);
+        return state_by_id(s);
+      };
+      const auto one = final_state(1), two = final_state(2), three = final_state(3);
+      BOOST_TEST(one == two);  // exact equality of every double
+      BOOST_TEST(one == three);
     }
-    BOOST_TEST(contacts > 1000u);
-    BOOST_TEST(sliding > 10u);
-    return state_by_id(s);
-  };
-  const auto one = final_state(1), two = final_state(2), three = final_state(3);
-  BOOST_TEST(one == two);  // exact equality of every double
-  BOOST_TEST(one == three);
+  }
 }
 
 BOOST_AUTO_TEST_CASE(reordering_changes_slots_not_physics) {

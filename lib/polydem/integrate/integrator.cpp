@@ -3,6 +3,12 @@
 #include "polydem/core/binary_io.hpp"
 #include "polydem/core/error.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#else
+static int omp_in_parallel() { return 0; }  // built without OpenMP: always serial
+#endif
+
 #include <algorithm>
 #include <cmath>
 
@@ -73,7 +79,7 @@ void gear_predict(std::size_t n, double* __restrict q, double* __restrict v, dou
                   const std::uint8_t* __restrict quiet, double dt) {
   const double inv_dt = 1.0 / dt;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
   for (std::size_t b = 0; b < blocks; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     if (quiet[b]) {
@@ -98,7 +104,7 @@ void gear_correct(std::size_t n, double* __restrict q, double* __restrict v, dou
   const auto& c = GearPC5::kCorrector;
   const double inv_dt = 1.0 / dt, h2 = 0.5 * dt * dt;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
   for (std::size_t b = 0; b < blocks; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     if (quiet[b]) {
@@ -209,9 +215,15 @@ void GearPC5::rescale(double dt) {
   dt_ = dt;
 }
 
-void GearPC5::predict(Particles& p, double dt, bool rotation) {
+void GearPC5::prepare_step(const Particles& p, double dt) {
   if (d_[0][0].size() != p.size()) reset(p);
   rescale(dt);
+}
+
+// The coordinates' loops share out the same blocks and end without a
+// barrier each; the one barrier at the end waits for all of them.
+void GearPC5::predict(Particles& p, double dt, bool rotation) {
+  if (!omp_in_parallel()) prepare_step(p, dt);
   const std::size_t n = p.size();
   auto& X = d_[0];
   auto& Y = d_[1];
@@ -221,6 +233,7 @@ void GearPC5::predict(Particles& p, double dt, bool rotation) {
     auto& T = d_[2];
     gear_predict(n, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(), quiet_[2].data(), dt);
   }
+#pragma omp barrier
 }
 
 void GearPC5::correct(Particles& p, double dt, bool rotation) {
@@ -236,6 +249,7 @@ void GearPC5::correct(Particles& p, double dt, bool rotation) {
     gear_correct(n, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(),
                  p.torque.data(), p.inv_inertia.data(), quiet_[2].data(), dt);
   }
+#pragma omp barrier
 }
 
 // The listed particles only, one at a time, with the arithmetic of the
@@ -291,11 +305,17 @@ bool GearPC5::at_rest(std::size_t i) const {
 
 // Velocity Verlet: the forces of the previous step (still in fx, fy, torque)
 // give the first half kick; the forces at the new positions the second.
+void VelocityVerlet::prepare_step(const Particles& p, double) {
+  hvx_.resize(p.size());
+  hvy_.resize(p.size());
+  homega_.resize(p.size());
+}
+
 void VelocityVerlet::predict(Particles& p, double dt, bool rotation) {
+  if (!omp_in_parallel()) prepare_step(p, dt);
   const std::size_t n = p.size();
   const double h = 0.5 * dt;
-  hvx_.resize(n);
-  hvy_.resize(n);
+#pragma omp for schedule(static) nowait
   for (std::size_t i = 0; i < n; ++i) {
     const double ax = p.fx[i] * p.inv_mass[i], ay = p.fy[i] * p.inv_mass[i];
     hvx_[i] = p.vx[i] + h * ax;
@@ -306,7 +326,7 @@ void VelocityVerlet::predict(Particles& p, double dt, bool rotation) {
     p.vy[i] = hvy_[i] + h * ay;
   }
   if (rotation) {
-    homega_.resize(n);
+#pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
       const double al = p.torque[i] * p.inv_inertia[i];
       homega_[i] = p.omega[i] + h * al;
@@ -314,17 +334,22 @@ void VelocityVerlet::predict(Particles& p, double dt, bool rotation) {
       p.omega[i] = homega_[i] + h * al;
     }
   }
+#pragma omp barrier
 }
 
 void VelocityVerlet::correct(Particles& p, double dt, bool rotation) {
   const std::size_t n = p.size();
   const double h = 0.5 * dt;
+#pragma omp for schedule(static) nowait
   for (std::size_t i = 0; i < n; ++i) {
     p.vx[i] = hvx_[i] + h * p.fx[i] * p.inv_mass[i];
     p.vy[i] = hvy_[i] + h * p.fy[i] * p.inv_mass[i];
   }
-  if (rotation)
+  if (rotation) {
+#pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) p.omega[i] = homega_[i] + h * p.torque[i] * p.inv_inertia[i];
+  }
+#pragma omp barrier
 }
 
 void VelocityVerlet::predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
@@ -373,17 +398,21 @@ void SemiImplicitEuler::correct_some(Particles& p, double dt, bool rotation, std
 
 void SemiImplicitEuler::correct(Particles& p, double dt, bool rotation) {
   const std::size_t n = p.size();
+#pragma omp for schedule(static) nowait
   for (std::size_t i = 0; i < n; ++i) {
     p.vx[i] += dt * p.fx[i] * p.inv_mass[i];
     p.vy[i] += dt * p.fy[i] * p.inv_mass[i];
     p.x[i] += dt * p.vx[i];
     p.y[i] += dt * p.vy[i];
   }
-  if (rotation)
+  if (rotation) {
+#pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
       p.omega[i] += dt * p.torque[i] * p.inv_inertia[i];
       p.angle[i] += dt * p.omega[i];
     }
+  }
+#pragma omp barrier
 }
 
 }  // namespace polydem

@@ -6,7 +6,9 @@
 // predict and correct may be called by every thread of an OpenMP parallel
 // region (they share out the particles) or outside one (serially); every
 // particle is updated on its own, so the results do not depend on the
-// number of threads.
+// number of threads. Inside a region, call prepare_step() once before it
+// (serially): it sizes the scheme's scratch and rescales its history, which
+// predict() does by itself when called outside a region.
 #pragma once
 
 #include "polydem/state/particles.hpp"
@@ -31,6 +33,9 @@ const char* to_string(IntegratorKind k);
 class Integrator {
  public:
   virtual ~Integrator() = default;
+  /// The serial part of a step of dt [s]: sizing and rescaling. Must run
+  /// before predict() when that is called inside an OpenMP parallel region.
+  virtual void prepare_step(const Particles& /*p*/, double /*dt*/) {}
   /// Moves positions (and velocities) to the state the forces are evaluated at.
   virtual void predict(Particles& p, double dt, bool rotation) = 0;
   /// Uses the forces (fx, fy, torque) evaluated at the predicted state.
@@ -74,6 +79,7 @@ class GearPC5 final : public Integrator {
  public:
   static constexpr std::array<double, 6> kCorrector{3.0 / 16.0, 251.0 / 360.0, 1.0,
                                                     11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0};
+  void prepare_step(const Particles& p, double dt) override;
   void predict(Particles& p, double dt, bool rotation) override;
   void correct(Particles& p, double dt, bool rotation) override;
   void predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) override;
@@ -113,6 +119,7 @@ class GearPC5 final : public Integrator {
 /// starts again from v(t + dt/2).
 class VelocityVerlet final : public Integrator {
  public:
+  void prepare_step(const Particles& p, double dt) override;
   void predict(Particles& p, double dt, bool rotation) override;
   void correct(Particles& p, double dt, bool rotation) override;
   void predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) override;

@@ -124,11 +124,10 @@ PairList::PairList(double skin) : skin_(skin) {
 
 bool PairList::needs_rebuild(const Box& box, std::span<const double> x,
                              std::span<const double> y) const {
-  if (builds_ == 0 || x.size() != x0_.size() || skin_ == 0.0) return true;
-  const double limit = 0.25 * skin_ * skin_;  // (skin / 2)^2
+  if (!tracks(x.size())) return true;
   double worst = 0.0;  // branch-free maximum over the particles
   for (std::size_t k = 0; k < x.size(); ++k) worst = std::max(worst, moved_squared(box, k, x[k], y[k]));
-  return worst > limit;
+  return moved_beyond_skin(worst);
 }
 
 void PairList::permute(std::span<const std::uint32_t> order) {

@@ -34,6 +34,12 @@ class PairList {
 
   /// Whether some particle moved more than skin/2 since the last build.
   bool needs_rebuild(const Box& box, std::span<const double> x, std::span<const double> y) const;
+  /// The same test in two parts, for callers that find the largest move
+  /// themselves: whether the list has been built for n particles with a
+  /// skin (else it must be built), and whether a squared move [m^2] from
+  /// the build positions (moved_squared) exceeds (skin/2)^2.
+  bool tracks(std::size_t n) const { return builds_ > 0 && n == x0_.size() && skin_ > 0.0; }
+  bool moved_beyond_skin(double moved_sq) const { return moved_sq > 0.25 * skin_ * skin_; }
 
   /// Rebuilds with a cell list (brute force for tiny systems), keeping the
   /// springs of pairs that stay listed and were in contact.

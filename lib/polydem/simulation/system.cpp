@@ -9,6 +9,7 @@
 #include <omp.h>
 #else
 static int omp_get_num_threads() { return 1; }  // built without OpenMP: always serial
+static int omp_get_thread_num() { return 0; }
 #endif
 
 #include <algorithm>
@@ -46,6 +47,8 @@ System::System(const SystemParams& params)
     }
   };
   std::visit(check_params, params.contact.normal);
+  touches_.resize(static_cast<std::size_t>(params.threads));
+  moved_.resize(static_cast<std::size_t>(params.threads));
   if (params.contact.friction) {
     const auto& f = *params.contact.friction;
     require(std::isfinite(f.k_t) && f.k_t >= 0.0, "CundallStrack", "k_t must be finite and >= 0 N/m");
@@ -387,7 +390,7 @@ void System::prepare() {
 // `out`, its spring advanced; returns whether it touches.
 template <class Normal, class Tangential>
 bool System::pair_force(CandidatePair& c, PairResult& out, const typename Normal::Params& np,
-                        const typename Tangential::Params& tp) {
+                        const typename Tangential::Params& tp, bool cached) {
   const bool rotation = params_.rotation;
   const std::uint32_t i = c.i, j = c.j;
   Vec2 d(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]);
@@ -399,8 +402,10 @@ bool System::pair_force(CandidatePair& c, PairResult& out, const typename Normal
     c.spring = 0.0;
     return false;
   }
-  const Transform& xi = transform(i);
-  const Transform xj(xi.position + d, transform(j).rotation);
+  // Several threads would race on the lazy cache of transforms: each pair
+  // then computes its two rotations itself (the same values).
+  const Transform xi = cached ? transform(i) : Transform(Vec2(p_.x[i], p_.y[i]), Rot::from_angle(p_.angle[i]));
+  const Transform xj(xi.position + d, cached ? transform(j).rotation : Rot::from_angle(p_.angle[j]));
   const ContactGeometry g =
       collide(shapes_[p_.shape[i]], xi, shapes_[p_.shape[j]], xj, params_.tolerances, Normal::needs_area);
   if (!g.touching) {
@@ -455,27 +460,31 @@ void System::accumulate(ContactStats& st, const CandidatePair& c, const PairResu
   }
 }
 
-// The pair forces in two stages. A (parallel over pairs): each listed pair
-// computes its contact and writes the force on j, the two torques and its
-// energy terms into its own slot, advancing its own spring. B (serial, in
-// pair order): the touching pairs' results are added to the particles. The
-// sums therefore run in the same order whatever the thread count, so any
-// number of threads gives bit-identical results; B costs a pass over the
-// list and a few additions per contact.
+// The pair forces in two stages. A (shared out over the pairs): each listed
+// pair computes its contact, advancing its own spring; a touching pair's
+// result (force on j, torques, energy terms) goes to its thread's list. B
+// (one thread): the touching pairs' results are added to the particles in
+// the order of the pair list (the threads' static chunks are consecutive
+// and ascending, so their lists follow one another in that order). The sums
+// therefore run in the same order whatever the thread count: bit-identical
+// results; B costs a few additions per contact.
 template <class Normal, class Tangential>
 void System::force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp) {
   auto& list = pairs_.pairs();
   const std::size_t npairs = list.size();
-#pragma omp single
-  results_.resize(npairs);
+  const int team = omp_get_num_threads();
+  std::vector<Touch>& mine = touches_[static_cast<std::size_t>(omp_get_thread_num())];
+  mine.clear();
+  PairResult r;
 #pragma omp for schedule(static)
-  for (std::size_t k = 0; k < npairs; ++k) pair_force<Normal, Tangential>(list[k], results_[k], np, tp);
+  for (std::size_t k = 0; k < npairs; ++k)
+    if (pair_force<Normal, Tangential>(list[k], r, np, tp, team == 1)) mine.push_back({k, r});
 #pragma omp single
   {
   ContactStats st = no_contacts();
   st.candidates = npairs;
-  for (std::size_t k = 0; k < npairs; ++k)
-    if (list[k].in_contact) accumulate<Normal>(st, list[k], results_[k]);
+  for (std::size_t t = 0; t < static_cast<std::size_t>(team); ++t)
+    for (const Touch& x : touches_[t]) accumulate<Normal>(st, list[x.k], x.r);
   if (params_.box.kind == BoundaryKind::walls) wall_pass<Normal, Tangential>(np, tp, st, nullptr, p_.size());
   collisions_ += st.started;
   stats_ = st;
@@ -539,23 +548,17 @@ const Transform& System::transform(std::uint32_t i) {
 }
 
 // Called by every thread of step()'s parallel region, or serially.
-void System::compute_forces() {
+void System::compute_forces(bool cleared) {
   const std::size_t n = p_.size();
   const bool rotation = params_.rotation;
-#pragma omp single
-  ++xf_epoch_;  // one thread: transforms are computed on first use in this pass
-#pragma omp for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    p_.fx[i] = 0.0;
-    p_.fy[i] = 0.0;
-    if (rotation) p_.torque[i] = 0.0;
-  }
-  if (omp_get_num_threads() > 1) {
-    // Several threads would race on the lazy cache: compute them all first.
+#pragma omp single nowait
+  ++xf_epoch_;  // serial: transforms are computed on first use in this pass (with a team: only by the wall pass)
+  if (!cleared) {
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      xf_[i] = Transform(Vec2(p_.x[i], p_.y[i]), Rot::from_angle(p_.angle[i]));
-      xf_stamp_[i] = xf_epoch_;
+      p_.fx[i] = 0.0;
+      p_.fy[i] = 0.0;
+      if (rotation) p_.torque[i] = 0.0;
     }
   }
   // The one dispatch on the scene's laws: a template per combination.
@@ -666,6 +669,7 @@ void System::step() {
     // Stages 1-5 run in one OpenMP parallel region (with threads > 1) whose
     // work-sharing loops split the particles and the pairs; the guards,
     // which may throw, run after it.
+    integrator_->prepare_step(p_, params_.dt);
 #pragma omp parallel num_threads(params_.threads)
     step_stages();
   } else {
@@ -691,22 +695,37 @@ void System::after_step() {
   if (params_.guard_interval > 0 && steps_ % static_cast<std::uint64_t>(params_.guard_interval) == 0) check_energy();
 }
 
+// Four barriers with a team: after predict, after the particle loop, after
+// the pair loop and after the pair sums (plus correct's and the region's).
 void System::step_stages() {
   const double dt = params_.dt;
   const bool rotation = params_.rotation;
+  const std::size_t n = p_.size();
   // 1. predict
   integrator_->predict(p_, dt, rotation);
-  // 2. wrap
-  if (params_.box.is_periodic()) {
-    const std::size_t n = p_.size();
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) params_.box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
+  // 2. wrap, clear the forces, and find the largest move since the list was built
+  const Box& box = params_.box;
+  const bool periodic = box.is_periodic(), tracked = pairs_.tracks(n);
+  double moved = 0.0;  // [m^2]
+#pragma omp for schedule(static) nowait
+  for (std::size_t i = 0; i < n; ++i) {
+    if (periodic) box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
+    p_.fx[i] = 0.0;
+    p_.fy[i] = 0.0;
+    if (rotation) p_.torque[i] = 0.0;
+    if (tracked) moved = std::max(moved, pairs_.moved_squared(box, i, p_.x[i], p_.y[i]));
   }
-  // 3. neighbours
+  moved_[static_cast<std::size_t>(omp_get_thread_num())] = moved;
+#pragma omp barrier
+  // 3. neighbours: every thread finds the same largest move, so all or none enter
+  double worst = 0.0;
+  for (std::size_t t = 0; t < static_cast<std::size_t>(omp_get_num_threads()); ++t) worst = std::max(worst, moved_[t]);
+  if (!tracked || pairs_.moved_beyond_skin(worst)) {
 #pragma omp single
-  if (pairs_.needs_rebuild(params_.box, p_.x, p_.y)) pairs_.build(params_.box, p_.x, p_.y, radius_);
+    pairs_.build(box, p_.x, p_.y, radius_);
+  }
   // 4. forces
-  compute_forces();
+  compute_forces(true);
   // 5. correct
   integrator_->correct(p_, dt, rotation);
 }

@@ -207,12 +207,12 @@ class System {
   template <class Normal>
   void accumulate(ContactStats& st, const CandidatePair& c, const PairResult& r);
   void act_touch(std::uint32_t i);
-  void compute_forces();
+  void compute_forces(bool cleared = false);  // cleared: step_stages() has zeroed the forces
   const Transform& transform(std::uint32_t i);
   void check_finite() const;
   template <class Normal, class Tangential>
   bool pair_force(CandidatePair& c, PairResult& out, const typename Normal::Params& np,
-                  const typename Tangential::Params& tp);
+                  const typename Tangential::Params& tp, bool cached = true);
   void after_step();
   // Activity-aware stepping (system_activity.cpp).
   struct Activity;
@@ -256,7 +256,12 @@ class System {
   std::vector<std::uint64_t> xf_stamp_;
   std::uint64_t xf_epoch_ = 0;
   PairList pairs_;
-  std::vector<PairResult> results_;
+  struct Touch {  // a touching pair's result, kept by the thread that computed it
+    std::size_t k = 0;  // its place in the pair list
+    PairResult r;
+  };
+  std::vector<std::vector<Touch>> touches_;  // per thread of the team (slot 0 when serial)
+  std::vector<double> moved_;                // per thread: largest squared move since the list was built [m^2]
   std::vector<std::array<double, 4>> wall_spring_;  // springs against the four walls (walled boxes)
   std::unique_ptr<Integrator> integrator_;
   ContactStats stats_;
