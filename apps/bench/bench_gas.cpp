@@ -37,21 +37,6 @@ struct Variant {
   double gamma_n = 1.0;  // [1/s]
 };
 
-// FNV-1a over the bytes of the final positions, angles and velocities, in
-// the order of the particles' ids (slots move when the system reorders).
-std::uint64_t state_hash(const System& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  const Particles& p = s.particles();
-  for (const auto* v : {&p.x, &p.y, &p.angle, &p.vx, &p.vy, &p.omega})
-    for (std::uint32_t id = 0; id < p.size(); ++id) {
-      const double x = (*v)[s.index_of(id)];
-      unsigned char b[sizeof x];
-      std::memcpy(b, &x, sizeof x);
-      for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
-    }
-  return h;
-}
-
 System make_gas(const Variant& v, int n) {
   PaperGas g;
   g.n = n;

@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "output folder")->capture_default_str();
   app.add_flag("--force", force, "replace the results already in the output folder");
   app.add_flag("--resume", resume, "continue the stopped run whose checkpoint is in the output folder");
-  app.add_option("--threads", threads, "OpenMP threads of brute-force stepping (overrides the scene; results do not depend on it)")
+  app.add_option("--threads", threads, "OpenMP threads (brute force, and activity-aware steps with many particles awake; overrides the scene; results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   app.add_option("--stepping", stepping, "activity or brute_force (overrides the scene)")
       ->check(CLI::IsMember({"activity", "brute_force"}));

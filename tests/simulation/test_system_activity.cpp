@@ -9,6 +9,8 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <cmath>
@@ -25,6 +27,8 @@ struct GasSpec {
   IntegratorKind integrator = IntegratorKind::gear_pc5;
   double gamma_n = 1e3;
   std::uint64_t seed = 3;
+  int threads = 1;
+  std::size_t team_min_awake = 256;
 };
 
 // Rectangles 1 x 5 (or a mixture with discs and Voronoi cells) with the area
@@ -42,6 +46,8 @@ System gas(const GasSpec& g, Stepping stepping) {
   sp.dt = tc / 50.0;
   sp.skin = 0.5;
   sp.stepping = stepping;
+  sp.threads = g.threads;
+  sp.team_min_awake = g.team_min_awake;
   sp.allow_unstable_dt = true;  // vertex contacts of the mixture
   std::vector<ConvexPolygon> kinds{paper_rectangle(5.0)};
   if (g.mixed) {
@@ -147,6 +153,50 @@ BOOST_AUTO_TEST_CASE(matches_brute_force) {
                  1e-9 * brute.translational_energy());
       // It did what it is for: most particle-steps were not integrated.
       BOOST_TEST(active.activity_stats().awake_steps < 0.5 * double(steps) * g.n);
+    }
+  }
+}
+
+// With enough particles awake a team of threads steps them; any thread count
+// gives the same bits (every integrator, periodic and walled boxes).
+BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
+  std::vector<std::pair<std::string, GasSpec>> cases;
+  for (IntegratorKind k : {IntegratorKind::gear_pc5, IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
+    GasSpec g;
+    g.phi = 0.2;
+    g.team_min_awake = 8;  // so that this small gas is stepped by the team
+    g.integrator = k;
+    cases.emplace_back(to_string(k), g);
+  }
+  GasSpec walled;
+  walled.phi = 0.2;
+  walled.team_min_awake = 8;
+  walled.walls = walled.mixed = true;
+  cases.emplace_back("mixture with walls", walled);
+  for (auto& [name, spec] : cases) {
+    BOOST_TEST_CONTEXT(name) {
+      std::vector<std::vector<double>> finals;
+      for (int threads : {1, 2, 3}) {
+        GasSpec g = spec;
+        g.threads = threads;
+        System s = gas(g, Stepping::activity);
+        std::size_t team_steps = 0, contacts = 0;
+        for (int k = 0; k < 10000; ++k) {
+          s.step();
+          team_steps += s.activity_stats().awake >= g.team_min_awake;
+          contacts += s.contact_stats().contacts;
+        }
+        BOOST_TEST(team_steps > 1000u);  // the team did step them, in contact
+        BOOST_TEST(contacts > 1000u);
+        BOOST_TEST(s.activity_stats().late_wakes == 0u);
+        std::vector<double> v;
+        const Particles& p = s.particles();
+        for (const auto* q : {&p.x, &p.y, &p.angle, &p.vx, &p.vy, &p.omega})
+          for (std::uint32_t id = 0; id < p.size(); ++id) v.push_back((*q)[s.index_of(id)]);
+        finals.push_back(v);
+      }
+      BOOST_TEST(finals[0] == finals[1]);  // exact equality of every double
+      BOOST_TEST(finals[0] == finals[2]);
     }
   }
 }

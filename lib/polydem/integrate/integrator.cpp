@@ -254,15 +254,17 @@ void GearPC5::correct(Particles& p, double dt, bool rotation) {
 
 // The listed particles only, one at a time, with the arithmetic of the
 // block kernels above (a quiet particle's terms are exact zeros there too).
+// Inside a parallel region the team shares out the list.
 void GearPC5::predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
-  if (d_[0][0].size() != p.size()) reset(p);
-  rescale(dt);
+  if (!omp_in_parallel()) prepare_step(p, dt);
   const double inv_dt = 1.0 / dt;
   std::array<double*, 3> q{p.x.data(), p.y.data(), p.angle.data()}, v{p.vx.data(), p.vy.data(), p.omega.data()};
-  const std::size_t coords = rotation ? 3 : 2;
+  const std::size_t coords = rotation ? 3 : 2, count = which.size();
   for (std::size_t c = 0; c < coords; ++c) {
     double *r2 = d_[c][0].data(), *r3 = d_[c][1].data(), *r4 = d_[c][2].data(), *r5 = d_[c][3].data();
-    for (const std::uint32_t i : which) {
+#pragma omp for schedule(static) nowait
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::uint32_t i = which[k];
       q[c][i] += v[c][i] * dt + r2[i] + r3[i] + r4[i] + r5[i];
       v[c][i] += (2.0 * r2[i] + 3.0 * r3[i] + 4.0 * r4[i] + 5.0 * r5[i]) * inv_dt;
       r2[i] += 3.0 * r3[i] + 6.0 * r4[i] + 10.0 * r5[i];
@@ -270,6 +272,7 @@ void GearPC5::predict_some(Particles& p, double dt, bool rotation, std::span<con
       r4[i] += 5.0 * r5[i];
     }
   }
+#pragma omp barrier
 }
 
 void GearPC5::correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
@@ -278,10 +281,12 @@ void GearPC5::correct_some(Particles& p, double dt, bool rotation, std::span<con
   std::array<double*, 3> q{p.x.data(), p.y.data(), p.angle.data()}, v{p.vx.data(), p.vy.data(), p.omega.data()};
   std::array<const double*, 3> f{p.fx.data(), p.fy.data(), p.torque.data()},
       w{p.inv_mass.data(), p.inv_mass.data(), p.inv_inertia.data()};
-  const std::size_t coords = rotation ? 3 : 2;
+  const std::size_t coords = rotation ? 3 : 2, count = which.size();
   for (std::size_t k = 0; k < coords; ++k) {
     double *r2 = d_[k][0].data(), *r3 = d_[k][1].data(), *r4 = d_[k][2].data(), *r5 = d_[k][3].data();
-    for (const std::uint32_t i : which) {
+#pragma omp for schedule(static) nowait
+    for (std::size_t m = 0; m < count; ++m) {
+      const std::uint32_t i = which[m];
       const double delta = h2 * (f[k][i] * w[k][i]) - r2[i];
       q[k][i] += c[0] * delta;
       v[k][i] += c[1] * delta * inv_dt;
@@ -291,8 +296,10 @@ void GearPC5::correct_some(Particles& p, double dt, bool rotation, std::span<con
       r5[i] += c[5] * delta;
       flush_dead_history(r2[i], r3[i], r4[i], r5[i]);
     }
+#pragma omp single nowait
     for (const std::uint32_t i : which) quiet_[k][i / kBlock] = 0;  // refreshed by a whole correction
   }
+#pragma omp barrier
 }
 
 bool GearPC5::at_rest(std::size_t i) const {
@@ -353,11 +360,12 @@ void VelocityVerlet::correct(Particles& p, double dt, bool rotation) {
 }
 
 void VelocityVerlet::predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
+  if (!omp_in_parallel()) prepare_step(p, dt);
   const double h = 0.5 * dt;
-  hvx_.resize(p.size());
-  hvy_.resize(p.size());
-  if (rotation) homega_.resize(p.size());
-  for (const std::uint32_t i : which) {
+  const std::size_t count = which.size();
+#pragma omp for schedule(static)
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = which[k];
     const double ax = p.fx[i] * p.inv_mass[i], ay = p.fy[i] * p.inv_mass[i];
     hvx_[i] = p.vx[i] + h * ax;
     hvy_[i] = p.vy[i] + h * ay;
@@ -376,7 +384,10 @@ void VelocityVerlet::predict_some(Particles& p, double dt, bool rotation, std::s
 
 void VelocityVerlet::correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
   const double h = 0.5 * dt;
-  for (const std::uint32_t i : which) {
+  const std::size_t count = which.size();
+#pragma omp for schedule(static)
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = which[k];
     p.vx[i] = hvx_[i] + h * p.fx[i] * p.inv_mass[i];
     p.vy[i] = hvy_[i] + h * p.fy[i] * p.inv_mass[i];
     if (rotation) p.omega[i] = homega_[i] + h * p.torque[i] * p.inv_inertia[i];
@@ -384,7 +395,10 @@ void VelocityVerlet::correct_some(Particles& p, double dt, bool rotation, std::s
 }
 
 void SemiImplicitEuler::correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
-  for (const std::uint32_t i : which) {
+  const std::size_t count = which.size();
+#pragma omp for schedule(static)
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = which[k];
     p.vx[i] += dt * p.fx[i] * p.inv_mass[i];
     p.vy[i] += dt * p.fy[i] * p.inv_mass[i];
     p.x[i] += dt * p.vx[i];

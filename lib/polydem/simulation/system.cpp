@@ -47,8 +47,7 @@ System::System(const SystemParams& params)
     }
   };
   std::visit(check_params, params.contact.normal);
-  touches_.resize(static_cast<std::size_t>(params.threads));
-  moved_.resize(static_cast<std::size_t>(params.threads));
+  team_.resize(static_cast<std::size_t>(params.threads));
   if (params.contact.friction) {
     const auto& f = *params.contact.friction;
     require(std::isfinite(f.k_t) && f.k_t >= 0.0, "CundallStrack", "k_t must be finite and >= 0 N/m");
@@ -473,18 +472,18 @@ void System::force_pass(const typename Normal::Params& np, const typename Tangen
   auto& list = pairs_.pairs();
   const std::size_t npairs = list.size();
   const int team = omp_get_num_threads();
-  std::vector<Touch>& mine = touches_[static_cast<std::size_t>(omp_get_thread_num())];
+  std::vector<Touch>& mine = team_[static_cast<std::size_t>(omp_get_thread_num())].touches;
   mine.clear();
   PairResult r;
 #pragma omp for schedule(static)
   for (std::size_t k = 0; k < npairs; ++k)
-    if (pair_force<Normal, Tangential>(list[k], r, np, tp, team == 1)) mine.push_back({k, r});
+    if (pair_force<Normal, Tangential>(list[k], r, np, tp, team == 1)) mine.push_back({k, r, k});
 #pragma omp single
   {
   ContactStats st = no_contacts();
   st.candidates = npairs;
   for (std::size_t t = 0; t < static_cast<std::size_t>(team); ++t)
-    for (const Touch& x : touches_[t]) accumulate<Normal>(st, list[x.k], x.r);
+    for (const Touch& x : team_[t].touches) accumulate<Normal>(st, list[x.k], x.r);
   if (params_.box.kind == BoundaryKind::walls) wall_pass<Normal, Tangential>(np, tp, st, nullptr, p_.size());
   collisions_ += st.started;
   stats_ = st;
@@ -571,20 +570,48 @@ void System::compute_forces(bool cleared) {
 
 // Activity-aware stepping's force pass: the pairs of two awake particles,
 // visited from the lower slot in the order of the list (so each particle's
-// sum runs in the order of the brute-force pass), serially.
+// sum runs in the order of the brute-force pass). A team shares out the
+// awake particles in chunks dealt round-robin (a particle's pairs are those
+// with higher slots, so contiguous halves would leave the low slots' thread
+// with most of the work); one thread then adds the touching pairs' results
+// chunk by chunk, in the serial order.
 template <class Normal, class Tangential>
 void System::activity_force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp) {
+  constexpr std::size_t kChunk = 32;  // awake particles per chunk
   Activity& a = *act_;
   auto& list = pairs_.pairs();
-  ContactStats st = no_contacts();
+  const std::size_t count = a.active.size();
+  const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
+  std::vector<Touch>& mine = team_[me].touches;
+  mine.clear();
+  std::size_t candidates = 0;
   PairResult r;
-  for (const std::uint32_t i : a.active) {
+#pragma omp for schedule(static, kChunk) nowait
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = a.active[k];
     for (std::uint32_t e = a.adj_start[i]; e < a.adj_start[i + 1]; ++e) {
       CandidatePair& c = list[a.adj[e]];
       if (c.i != i || a.awake[c.j] != Activity::kAwake) continue;  // not one woken in this step
-      ++st.candidates;
-      if (!pair_force<Normal, Tangential>(c, r, np, tp)) continue;
-      accumulate<Normal>(st, c, r);
+      ++candidates;
+      if (pair_force<Normal, Tangential>(c, r, np, tp)) mine.push_back({a.adj[e], r, k});
+    }
+  }
+  team_[me].candidates = candidates;
+#pragma omp barrier
+#pragma omp single
+  {
+  ContactStats st = no_contacts();
+  const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+  for (std::size_t t = 0; t < team; ++t) {
+    st.candidates += team_[t].candidates;
+    team_[t].cursor = 0;
+  }
+  for (std::size_t c0 = 0, chunk = 0; c0 < count; c0 += kChunk, ++chunk) {
+    const std::vector<Touch>& theirs = team_[chunk % team].touches;  // schedule(static, kChunk) deals chunks round-robin
+    std::size_t& at = team_[chunk % team].cursor;
+    for (; at < theirs.size() && theirs[at].from < c0 + kChunk; ++at) {
+      const CandidatePair& c = list[theirs[at].k];
+      accumulate<Normal>(st, c, theirs[at].r);
       a.touching[c.i] = a.touching[c.j] = 1;
     }
   }
@@ -592,20 +619,16 @@ void System::activity_force_pass(const typename Normal::Params& np, const typena
     wall_pass<Normal, Tangential>(np, tp, st, a.active.data(), a.active.size());
   collisions_ += st.started;
   stats_ = st;
+  }
 }
 
 void System::act_touch(std::uint32_t i) {
   if (i < act_->touching.size()) act_->touching[i] = 1;  // not sized yet in prepare()'s first force pass
 }
 
+// Called by every thread of activity_stages(), after stage 2 has cleared
+// the awake particles' forces and contacts.
 void System::activity_forces() {
-  ++xf_epoch_;
-  for (const std::uint32_t i : act_->active) {
-    p_.fx[i] = 0.0;
-    p_.fy[i] = 0.0;
-    p_.torque[i] = 0.0;
-    act_->touching[i] = 0;
-  }
   std::visit([&](const auto& np) {
     using N = typename std::decay_t<decltype(np)>::Law;
     if (params_.contact.friction) activity_force_pass<N, CundallStrack>(np, *params_.contact.friction);
@@ -715,11 +738,11 @@ void System::step_stages() {
     if (rotation) p_.torque[i] = 0.0;
     if (tracked) moved = std::max(moved, pairs_.moved_squared(box, i, p_.x[i], p_.y[i]));
   }
-  moved_[static_cast<std::size_t>(omp_get_thread_num())] = moved;
+  team_[static_cast<std::size_t>(omp_get_thread_num())].moved = moved;
 #pragma omp barrier
   // 3. neighbours: every thread finds the same largest move, so all or none enter
   double worst = 0.0;
-  for (std::size_t t = 0; t < static_cast<std::size_t>(omp_get_num_threads()); ++t) worst = std::max(worst, moved_[t]);
+  for (std::size_t t = 0; t < static_cast<std::size_t>(omp_get_num_threads()); ++t) worst = std::max(worst, team_[t].moved);
   if (!tracked || pairs_.moved_beyond_skin(worst)) {
 #pragma omp single
     pairs_.build(box, p_.x, p_.y, radius_);

@@ -73,9 +73,12 @@ struct SystemParams {
   /// particle by Particles::id (System::index_of).
   int reorder_every = 16;
   std::size_t reorder_min_particles = 1024;
-  /// Activity-aware stepping (a dilute gas mostly in free flight). Serial
-  /// whatever `threads` says; never reorders.
+  /// Activity-aware stepping (a dilute gas mostly in free flight); never
+  /// reorders. With threads > 1, a step with at least `team_min_awake`
+  /// particles awake is taken by the team (fewer: serially, where the
+  /// team's barriers would cost more than it saves); bit-identical either way.
   Stepping stepping = Stepping::brute_force;
+  std::size_t team_min_awake = 256;  ///< [particles]
   /// Its neighbour-list skin [m]; 0: the largest bounding diameter.
   double activity_skin = 0.0;
   /// A sleeping particle wakes when a contact may begin within this many
@@ -221,6 +224,7 @@ class System {
   double largest_bounding_radius() const;
   ContactStats no_contacts() const;
   void activity_step();
+  void activity_stages(double t1);
   void activity_forces();
   template <class Normal, class Tangential>
   void activity_force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp);
@@ -259,9 +263,17 @@ class System {
   struct Touch {  // a touching pair's result, kept by the thread that computed it
     std::size_t k = 0;  // its place in the pair list
     PairResult r;
+    std::size_t from = 0;  // the loop iteration that found it (activity-aware: its place in the awake list)
   };
-  std::vector<std::vector<Touch>> touches_;  // per thread of the team (slot 0 when serial)
-  std::vector<double> moved_;                // per thread: largest squared move since the list was built [m^2]
+  // What each thread of a team keeps during a step (slot 0 when serial),
+  // a cache line apart so that the threads never write to the same line.
+  struct alignas(64) TeamSlot {
+    std::vector<Touch> touches;  // touching pairs found, in the order found
+    double moved = 0.0;          // largest squared move since the list was built [m^2]
+    std::size_t candidates = 0;  // pairs looked at by the activity-aware force pass
+    std::size_t cursor = 0;      // where the activity-aware sums are in `touches`
+  };
+  std::vector<TeamSlot> team_;
   std::vector<std::array<double, 4>> wall_spring_;  // springs against the four walls (walled boxes)
   std::unique_ptr<Integrator> integrator_;
   ContactStats stats_;

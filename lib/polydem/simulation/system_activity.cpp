@@ -34,6 +34,13 @@
 #include "polydem/core/binary_io.hpp"
 #include "polydem/geometry/separation.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#else
+static int omp_get_num_threads() { return 1; }  // built without OpenMP: always serial
+static int omp_get_thread_num() { return 0; }
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -329,10 +336,54 @@ void System::activity_merge_woken() {
   a.woken.clear();
 }
 
+// Stages 1-5 of an activity-aware step for the awake particles, run by a
+// team or serially (the mirror of step_stages()).
+void System::activity_stages(double t1) {
+  Activity& a = *act_;
+  const double dt = params_.dt;
+  const bool rotation = params_.rotation;
+  const std::size_t count = a.active.size();
+  const bool team = omp_get_num_threads() > 1;
+  // 1. predict
+  integrator_->predict_some(p_, dt, rotation, a.active);
+  // 2. wrap, clear forces and contacts, find the largest move since the list
+  // was built; a team computes the transforms here (its force pass cannot
+  // fill the lazy cache)
+  const Box& box = params_.box;
+  const bool periodic = box.is_periodic();
+  double moved = 0.0;  // [m^2]
+#pragma omp for schedule(static) nowait
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = a.active[k];
+    if (periodic) box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
+    p_.fx[i] = 0.0;
+    p_.fy[i] = 0.0;
+    p_.torque[i] = 0.0;
+    a.touching[i] = 0;
+    if (team) {
+      xf_[i] = Transform(Vec2(p_.x[i], p_.y[i]), Rot::from_angle(p_.angle[i]));
+      xf_stamp_[i] = xf_epoch_;
+    }
+    moved = std::max(moved, pairs_.moved_squared(box, i, p_.x[i], p_.y[i]));
+  }
+  team_[static_cast<std::size_t>(omp_get_thread_num())].moved = moved;
+#pragma omp barrier
+  // 3. neighbours: an awake particle moved skin/2, or a sleeper may have
+  double worst = 0.0;
+  for (std::size_t t = 0; t < static_cast<std::size_t>(omp_get_num_threads()); ++t) worst = std::max(worst, team_[t].moved);
+  if (t1 >= a.list_expiry || pairs_.moved_beyond_skin(worst)) {
+#pragma omp single
+    activity_rebuild(t1);
+  }
+  // 4. forces
+  activity_forces();
+  // 5. correct
+  integrator_->correct_some(p_, dt, rotation, a.active);
+}
+
 void System::activity_step() {
   Activity& a = *act_;
   const double dt = params_.dt, t0 = time_, t1 = time_ + dt;
-  const bool rotation = params_.rotation;
   // 0. wake the sleepers due in this step
   while (!a.heap.empty() && a.heap.front().time <= t1) {
     std::pop_heap(a.heap.begin(), a.heap.end(), Activity::later);
@@ -342,24 +393,14 @@ void System::activity_step() {
   }
   activity_merge_woken();
   a.stats.awake_steps += static_cast<double>(a.active.size());
-  // 1. predict
-  integrator_->predict_some(p_, dt, rotation, a.active);
-  // 2. wrap
-  const bool periodic = params_.box.is_periodic();
-  if (periodic)
-    for (const std::uint32_t i : a.active) params_.box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
-  // 3. neighbours: an awake particle moved skin/2, or a sleeper may have
-  bool rebuild = t1 >= a.list_expiry;
-  const double limit = 0.25 * pairs_.skin() * pairs_.skin();
-  for (std::size_t k = 0; k < a.active.size() && !rebuild; ++k) {
-    const std::uint32_t i = a.active[k];
-    rebuild = pairs_.moved_squared(params_.box, i, p_.x[i], p_.y[i]) > limit;
-  }
-  if (rebuild) activity_rebuild(t1);
-  // 4. forces
-  activity_forces();
-  // 5. correct
-  integrator_->correct_some(p_, dt, rotation, a.active);
+  // Stages 1-5 with a team when enough particles are awake to pay for it
+  // (the team shares out the awake particles and their pairs; the results
+  // do not depend on it), serially otherwise.
+  integrator_->prepare_step(p_, dt);
+  ++xf_epoch_;  // transforms are computed on first use in this step (with a team: all, in stage 2)
+  const bool team = params_.threads > 1 && a.active.size() >= params_.team_min_awake;
+#pragma omp parallel num_threads(params_.threads) if (team)
+  activity_stages(t1);
   // 6. schedule: checks, wake-ups, sleep
   activity_schedule(t1);
   activity_merge_woken();

@@ -1,0 +1,109 @@
+// bench_lasting: activity-aware stepping of a gas with lasting contacts, on
+// 1 and 2 threads.
+//
+// Strong damping (gamma_N = 1e3 1/s) glues colliding pairs of the paper's
+// gas (paper_gas.hpp), so that a growing share of particles stays awake
+// for good: the expensive case of activity-aware stepping. The gas cools
+// for `evolve` simulated seconds (one thread; the state is kept in
+// `state file` when one is named, and read from it on the next run), then
+// each variant continues from that state for `steps` steps, `repeats`
+// times: median simulated s per wall s, its ratio to one thread measured in
+// the same run, and a hash of the final state (equal for every thread count).
+//
+// Usage: bench_lasting [N] [evolve s] [steps] [repeats] [state file]
+//        (defaults 3000 20 2000 5, no file)
+#include "paper_gas.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace polydem;
+using namespace polydem::bench;
+
+namespace {
+PaperGas strong_gas(int n, int threads) {
+  PaperGas g;
+  g.n = n;
+  g.gamma_n = 1e3;
+  g.stepping = Stepping::activity;
+  g.threads = threads;
+  return g;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const int n = argc > 1 ? std::atoi(argv[1]) : 3000;
+    const double evolve = argc > 2 ? std::atof(argv[2]) : 20.0;
+    const int steps = argc > 3 ? std::atoi(argv[3]) : 2000;
+    const int repeats = argc > 4 ? std::atoi(argv[4]) : 5;
+    const std::string file = argc > 5 ? argv[5] : "";
+    if (n < 2 || !(evolve >= 0.0) || steps < 1 || repeats < 1) {
+      std::fprintf(stderr, "usage: bench_lasting [N >= 2] [evolve >= 0 s] [steps >= 1] [repeats >= 1] [state file]\n");
+      return 2;
+    }
+    std::string state;
+    {
+      std::ifstream in(file, std::ios::binary);
+      if (!file.empty() && in) {
+        std::ostringstream b;
+        b << in.rdbuf();
+        state = b.str();
+      }
+    }
+    if (state.empty()) {
+      System s = make_paper_gas(strong_gas(n, 1));
+      const auto t0 = std::chrono::steady_clock::now();
+      while (s.time() < evolve) s.run(1000);
+      std::ostringstream o;
+      s.save_state(o);
+      state = o.str();
+      std::printf("evolved to t = %.2f s in %.1f s of wall time\n", s.time(),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      if (!file.empty()) {
+        std::ofstream out(file, std::ios::binary);
+        out << state;
+        if (!out) throw std::runtime_error("cannot write the state file '" + file + "'");
+      }
+    }
+    double base = 0.0;
+    for (int threads : {1, 2}) {
+      std::vector<double> speed;
+      std::uint64_t hash = 0;
+      double awake = 0.0;
+      std::size_t contacts = 0;
+      for (int r = 0; r < repeats; ++r) {
+        System s = make_paper_gas(strong_gas(n, threads));
+        std::istringstream in(state);
+        s.load_state(in);
+        const double t_start = s.time();
+        const double a0 = s.activity_stats().awake_steps;
+        const auto t0 = std::chrono::steady_clock::now();
+        s.run(static_cast<std::uint64_t>(steps));
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        speed.push_back((s.time() - t_start) / wall);
+        awake = (s.activity_stats().awake_steps - a0) / (static_cast<double>(steps) * n);
+        contacts = s.contact_stats().contacts;
+        hash = state_hash(s);
+      }
+      std::sort(speed.begin(), speed.end());
+      const double med = speed[speed.size() / 2];
+      if (threads == 1) base = med;
+      std::printf("N = %d, gamma_N 1e3 1/s, from t = %.1f s, %d steps x %d: %d thread%s %.4f simulated s per wall s "
+                  "(min %.4f, max %.4f) ratio %.3f; awake %.1f%%, %zu contacts; state %016llx\n",
+                  n, evolve, steps, repeats, threads, threads > 1 ? "s" : " ", med, speed.front(), speed.back(),
+                  med / base, 100.0 * awake, contacts, static_cast<unsigned long long>(hash));
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_lasting: %s\n", e.what());
+    return 1;
+  }
+}
