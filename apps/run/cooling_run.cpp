@@ -84,7 +84,7 @@ CoolingRun::CoolingRun(const Scene& scene, fs::path out) : CoolingRun(scene, std
   write_atomically(out_ / "scene.toml", "# the scene of this run, as polydem-run read it\n" + to_toml(scene_));
 }
 
-CoolingRun CoolingRun::resume(const fs::path& out) {
+CoolingRun CoolingRun::resume(const fs::path& out, int threads) {
   const fs::path path = out / "checkpoint.bin";
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidArgument("'" + path.string() + "': no checkpoint to resume from");
@@ -93,7 +93,8 @@ CoolingRun CoolingRun::resume(const fs::path& out) {
   if (magic != kRunMagic) throw InvalidArgument("'" + path.string() + "' is not a polydem-run checkpoint");
   std::vector<char> text;
   binary::get(in, text, 1u << 24);
-  const Scene scene = parse_scene(std::string(text.begin(), text.end()), path.string() + " (stored scene)");
+  Scene scene = parse_scene(std::string(text.begin(), text.end()), path.string() + " (stored scene)");
+  if (threads > 0) scene.threads = threads;
   CoolingRun r(scene, out, build_system(scene));
   binary::get(in, r.t_offset_);
   binary::get(in, r.e0_);

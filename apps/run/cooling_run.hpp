@@ -23,8 +23,9 @@ class CoolingRun {
  public:
   /// A fresh run (builds the System and its gas).
   CoolingRun(const Scene& scene, fs::path out);
-  /// Resumes from out/checkpoint.bin (the scene is the one stored in it).
-  static CoolingRun resume(const fs::path& out);
+  /// Resumes from out/checkpoint.bin (the scene is the one stored in it;
+  /// threads > 0 replaces its thread count, which changes no result).
+  static CoolingRun resume(const fs::path& out, int threads = 0);
 
   /// Runs to the end. `progress` (may be empty) is called about twice a
   /// second with a status line.

@@ -71,6 +71,9 @@ int main(int argc, char** argv) {
     if (force && resume) throw InvalidArgument("--force and --resume exclude each other");
     if (resume && !scene_path.empty())
       throw InvalidArgument("--resume takes the scene stored in the checkpoint; give no scene file");
+    if (resume && !stepping.empty())
+      throw InvalidArgument("--stepping cannot change on --resume (the checkpoint holds the state of the run's "
+                            "own stepping); --threads can");
     Scene scene = scene_path.empty() ? default_scene() : load_scene(scene_path);
     if (threads > 0) scene.threads = threads;
     if (!stepping.empty()) scene.stepping = stepping == "activity" ? Stepping::activity : Stepping::brute_force;
@@ -80,7 +83,7 @@ int main(int argc, char** argv) {
     }
     const fs::path dir(out);
     prepare_folder(dir, force, resume);
-    CoolingRun run = resume ? CoolingRun::resume(dir) : CoolingRun(scene, dir);
+    CoolingRun run = resume ? CoolingRun::resume(dir, threads) : CoolingRun(scene, dir);
     const bool tty = !quiet && isatty(fileno(stderr));
     std::function<void(const std::string&)> progress;
     if (tty) progress = [](const std::string& line) { std::fprintf(stderr, "\r%s   ", line.c_str()); };

@@ -4,6 +4,8 @@
 # run is byte-identical to an uninterrupted run's, that no completion marker
 # (summary.txt) ever appears before the end, and that no torn result file is
 # left behind (every file present is complete or still named *.partial).
+# The resumes alternate between 1 and 2 threads (--threads on --resume),
+# which must change no result.
 # usage: kill_and_resume.sh POLYDEM_RUN SCENE WORK_DIR [KILLS]
 set -euo pipefail
 run=$1 scene=$2 work=$3 kills=${4:-20}
@@ -15,7 +17,7 @@ RANDOM=12345  # the kill moments are random but the same every time
 killed=0 fresh=0 resumed=0
 start() {
   if [ -f "$out/checkpoint.bin" ]; then
-    "$run" --resume --out "$out" --quiet > /dev/null 2>> "$work/stderr.txt" &
+    "$run" --resume --threads $((1 + resumed % 2)) --out "$out" --quiet > /dev/null 2>> "$work/stderr.txt" &
     resumed=$((resumed + 1))
   else
     "$run" "$scene" --out "$out" --force --quiet > /dev/null 2>> "$work/stderr.txt" &
