@@ -58,15 +58,21 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
-// One member to its end; returns "done", "done earlier" or "stopped: ...".
-std::string run_member(const Sweep& w, const Member& m, bool quiet) {
+// One member to its end on `threads` threads (no result depends on them);
+// returns "done", "done earlier" or "stopped: ...".
+std::string run_member(const Sweep& w, const Member& m, int threads, bool quiet) {
   if (fs::exists(m.dir / "summary.txt")) return "done earlier";
   fs::create_directories(m.dir);
   const bool resume = fs::exists(m.dir / "checkpoint.bin");
   if (!resume)  // killed before its first checkpoint: start again
     for (const auto& e : fs::directory_iterator(m.dir)) fs::remove_all(e.path());
   try {
-    CoolingRun run = resume ? CoolingRun::resume(m.dir) : CoolingRun(sweep_member(w, m.scene, m.seed), m.dir);
+    Scene scene;
+    if (!resume) {
+      scene = sweep_member(w, m.scene, m.seed);
+      scene.threads = threads;
+    }
+    CoolingRun run = resume ? CoolingRun::resume(m.dir, threads) : CoolingRun(scene, m.dir);
     run.run({});
     if (!quiet) std::fputs(run.summary().c_str(), stdout);
     return resume ? "done (resumed)" : "done";
@@ -133,9 +139,15 @@ int main(int argc, char** argv) {
   CLI::App app{"polydem-sweep: an ensemble of free-cooling runs (scenes x seeds), averaged; SI units"};
   std::string sweep_path, out = "sweep";
   bool quiet = false;
+  int threads = 1;
   app.add_option("sweep", sweep_path, "sweep file (TOML; see data/sweeps/README.md)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out, "output folder")->capture_default_str();
   app.add_flag("--quiet", quiet, "no per-member summaries");
+  app.add_option("--threads", threads,
+                 "OpenMP threads of each member, replacing its scene's (the MPI ranks already run members side by side; "
+                 "no result depends on it)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -178,7 +190,7 @@ int main(int argc, char** argv) {
     for (std::size_t k = static_cast<std::size_t>(rank); k < members.size(); k += static_cast<std::size_t>(ranks)) {
       const Member& m = members[k];
       const auto t0 = std::chrono::steady_clock::now();
-      const std::string status = run_member(w, m, quiet);
+      const std::string status = run_member(w, m, threads, quiet);
       failed += status.rfind("stopped", 0) == 0;
       std::printf("polydem-sweep [%d/%d]: %s seed %llu: %s (%.1f s)\n", rank, ranks,
                   fs::path(w.scenes[m.scene]).stem().c_str(), static_cast<unsigned long long>(m.seed), status.c_str(),
