@@ -107,6 +107,9 @@ CoolingRun CoolingRun::resume(const fs::path& out, int threads) {
   binary::get(in, r.wall_before_);
   binary::get(in, r.resumed_);
   ++r.resumed_;
+  binary::get(in, r.decade_t_, 3);
+  binary::get(in, r.decade_wall_, 3);
+  if (r.decade_t_.size() != r.decade_wall_.size()) throw InvalidArgument("checkpoint: corrupted decade times");
   get_table(in, r.energy_);
   get_table(in, r.clusters_);
   get_table(in, r.nematic_);
@@ -129,6 +132,8 @@ void CoolingRun::write_checkpoint() {
   binary::put(o, static_cast<std::uint64_t>(next_snapshot_));
   binary::put(o, wall_seconds());
   binary::put(o, resumed_);
+  binary::put(o, decade_t_);
+  binary::put(o, decade_wall_);
   put_table(o, energy_);
   put_table(o, clusters_);
   put_table(o, nematic_);
@@ -156,6 +161,11 @@ void CoolingRun::sample() {
   }
   energy_.rows.push_back({t, e0_ > 0 ? e / e0_ : 0.0, r0_ > 0 ? r / r0_ : 0.0, e / n, r / n, e > 0 ? r / e : 0.0,
                           static_cast<double>(system_.contact_stats().contacts), 2.0 * system_.collisions() / n});
+  for (double below = std::pow(10.0, -static_cast<double>(decade_t_.size() + 1));
+       decade_t_.size() < 3 && e0_ > 0 && e / e0_ <= below; below /= 10.0) {
+    decade_t_.push_back(t);
+    decade_wall_.push_back(wall_seconds());
+  }
   const bool want_clusters = scene_.observes(Observable::clusters), want_s = scene_.observes(Observable::nematic);
   if (want_clusters || want_s) {
     const auto contacts = find_contacts(system_);
@@ -312,8 +322,8 @@ std::string CoolingRun::summary() const {
     << " s after a warm-up of " << fmt(t_offset_) << " s\n"
     << "  wall time " << fmt(wall) << " s (" << fmt(p.size() * static_cast<double>(system_.steps()) / std::max(wall, 1e-9), 3)
     << " particle-steps/s, " << fmt(end / std::max(wall, 1e-9), 3) << " simulated s per wall s, "
-    << (scene_.stepping == Stepping::activity ? std::string("activity-aware stepping")
-                                              : std::to_string(scene_.threads) + " thread(s)")
+    << (scene_.stepping == Stepping::activity ? "activity-aware stepping, " : "brute force, ")
+    << scene_.threads << " thread(s)"
     << (resumed_ ? ", resumed " + std::to_string(resumed_) + " time(s)" : "") << ")\n";
   if (scene_.stepping == Stepping::activity) {
     const ActivityStats& a = system_.activity_stats();
@@ -328,6 +338,13 @@ std::string CoolingRun::summary() const {
     o << "  fitted over the last decade [" << fmt(0.1 * end) << ", " << fmt(end) << "] s: E ~ t^(" << fmt(fe.exponent)
       << " +- " << fmt(fe.error, 2) << "), R ~ t^(" << fmt(fr.exponent) << " +- " << fmt(fr.error, 2) << ")  ("
       << fe.points << " samples; paper: E -5/3 weak, about -1.2 strong damping; R -2)\n";
+  }
+  if (!decade_t_.empty()) {
+    o << "  first sample with E/E0 <= ";
+    for (std::size_t k = 0; k < decade_t_.size(); ++k)
+      o << (k ? ", " : "") << "1e-" << k + 1 << " at t = " << fmt(decade_t_[k]) << " s (" << fmt(decade_wall_[k], 3)
+        << " s of wall time)";
+    o << "\n";
   }
   if (!clusters_.rows.empty()) {
     const auto& c = clusters_.rows.back();

@@ -56,6 +56,9 @@ class CoolingRun {
   Table energy_, clusters_, nematic_;
   double wall_before_ = 0.0;      // wall time of earlier sessions (resumed runs)
   std::uint64_t resumed_ = 0;     // times this run was resumed
+  // The first sample with E/E0 <= 1e-1, 1e-2, 1e-3: its time [s] and the
+  // run's wall time then [s] (the summary reports them; no result file does).
+  std::vector<double> decade_t_, decade_wall_;
   std::chrono::steady_clock::time_point start_, last_checkpoint_;
 };
 

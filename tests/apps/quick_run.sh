@@ -38,6 +38,11 @@ phi=$(awk -F, 'NR > 1 { s += $5; n++ } END { printf "%.6f", s / n }' "$out/field
 awk -v p="$phi" 'BEGIN { if (p < 0.0699 || p > 0.0701) exit 1 }' || fail "mean area fraction $phi, scene 0.07"
 awk -F, 'NR > 1 && ($2 < 0 || $3 > 1.0000001 || $3 < -1.0000001) { print; exit 1 }' "$out/structure_t0004.000.csv" \
   || fail "G < 0 or |Q| > 1"
+# The summary's first sample below E/E0 = 1e-1 is energy.csv's (or absent with none).
+first=$(awk -F, 'NR > 1 && $2 <= 0.1 { print $1; exit }' "$out/energy.csv")
+said=$(sed -n 's/.*E\/E0 <= 1e-1 at t = \([^ ]*\) s.*/\1/p' "$out/summary.txt")
+awk -v a="$first" -v b="$said" 'BEGIN { if ((a == "") != (b == "") || (a != "" && (a - b > 1e-3 * a || b - a > 1e-3 * a))) exit 1 }' ||
+  fail "summary says E/E0 <= 1e-1 first at t = '$said' s, energy.csv at '$first' s"
 # Brute force: the same physics as activity-aware stepping (round-off
 # apart, grown by the collisions), and bit-identical on 1 and 2 threads.
 "$run" "$scene" --out "$out-brute" --stepping brute_force --quiet > /dev/null
