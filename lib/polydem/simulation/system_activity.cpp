@@ -398,7 +398,7 @@ void System::activity_step() {
   // do not depend on it), serially otherwise.
   integrator_->prepare_step(p_, dt);
   ++xf_epoch_;  // transforms are computed on first use in this step (with a team: all, in stage 2)
-  const bool team = params_.threads > 1 && a.active.size() >= params_.team_min_awake;
+  [[maybe_unused]] const bool team = params_.threads > 1 && a.active.size() >= params_.team_min_awake;  // (no OpenMP: unused)
 #pragma omp parallel num_threads(params_.threads) if (team)
   activity_stages(t1);
   // 6. schedule: checks, wake-ups, sleep
