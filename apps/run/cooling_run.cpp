@@ -18,7 +18,10 @@ namespace polydem::run {
 
 namespace {
 
-constexpr std::uint64_t kRunMagic = 0x31304e5552'4d44'50ull;  // "PDMRUN01" (little-endian)
+// "PDMRUN02" (little-endian); 02 added the decade times. Version 01's
+// checkpoints are recognised and refused by name.
+constexpr std::uint64_t kRunMagic = 0x32304e5552'4d44'50ull;
+constexpr std::uint64_t kRunMagicV1 = 0x31304e5552'4d44'50ull;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void put_table(std::ostream& o, const Table& t) {
@@ -90,6 +93,9 @@ CoolingRun CoolingRun::resume(const fs::path& out, int threads) {
   if (!in) throw InvalidArgument("'" + path.string() + "': no checkpoint to resume from");
   std::uint64_t magic = 0;
   binary::get(in, magic);
+  if (magic == kRunMagicV1)
+    throw InvalidArgument("'" + path.string() + "' was written by an earlier polydem-run (checkpoint format 1; this "
+                          "one reads format 2): finish it with that version, or start the run again");
   if (magic != kRunMagic) throw InvalidArgument("'" + path.string() + "' is not a polydem-run checkpoint");
   std::vector<char> text;
   binary::get(in, text, 1u << 24);

@@ -9,6 +9,8 @@ mkdir -p "$work/results" && echo done > "$work/results/summary.txt" && echo "tim
 printf '[gas]\nn = \n' > "$work/bad.toml"
 printf 'name = "x"\n[gas]\nparticles = 3\n' > "$work/badkey.toml"
 mkdir -p "$work/garbage" && head -c 4096 /dev/urandom > "$work/garbage/checkpoint.bin"
+# A checkpoint of the first format: its magic number, then anything.
+mkdir -p "$work/v1" && { printf 'PDMRUN01'; head -c 4096 /dev/urandom; } > "$work/v1/checkpoint.bin"
 echo "plain file" > "$work/file"
 # A real checkpoint cut in half: run the kill-test scene briefly.
 mkdir -p "$work/truncated"
@@ -28,7 +30,7 @@ while IFS= read -r line; do
   tmp="$work/row$row" && mkdir -p "$tmp"
   cmd=${cmd//\{run\}/$run}; cmd=${cmd//\{restitution\}/$restitution}; cmd=${cmd//\{tmp\}/$tmp}
   cmd=${cmd//\{results\}/$work/results}; cmd=${cmd//\{bad_toml\}/$work/bad.toml}; cmd=${cmd//\{bad_key\}/$work/badkey.toml}
-  cmd=${cmd//\{garbage\}/$work/garbage}; cmd=${cmd//\{truncated\}/$work/truncated}; cmd=${cmd//\{file\}/$work/file}
+  cmd=${cmd//\{garbage\}/$work/garbage}; cmd=${cmd//\{v1\}/$work/v1}; cmd=${cmd//\{truncated\}/$work/truncated}; cmd=${cmd//\{file\}/$work/file}
   (cd "$tmp" && eval "$cmd") > "$tmp/stdout" 2> "$tmp/stderr" < /dev/null
   got=$?
   problem=""

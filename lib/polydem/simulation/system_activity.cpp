@@ -351,6 +351,10 @@ void System::activity_stages(double t1) {
   // fill the lazy cache)
   const Box& box = params_.box;
   const bool periodic = box.is_periodic();
+  // Read before the barrier below: once past it, one thread may already be
+  // rebuilding (which moves the expiry), and the others must still take
+  // the same decision, or they would wait at different barriers.
+  const bool expired = t1 >= a.list_expiry;
   double moved = 0.0;  // [m^2]
 #pragma omp for schedule(static) nowait
   for (std::size_t k = 0; k < count; ++k) {
@@ -371,7 +375,7 @@ void System::activity_stages(double t1) {
   // 3. neighbours: an awake particle moved skin/2, or a sleeper may have
   double worst = 0.0;
   for (std::size_t t = 0; t < static_cast<std::size_t>(omp_get_num_threads()); ++t) worst = std::max(worst, team_[t].moved);
-  if (t1 >= a.list_expiry || pairs_.moved_beyond_skin(worst)) {
+  if (expired || pairs_.moved_beyond_skin(worst)) {
 #pragma omp single
     activity_rebuild(t1);
   }
