@@ -29,8 +29,10 @@ struct System::Activity {
   // The awake slots, ascending (the integrator's and the force pass's order).
   std::vector<std::uint32_t> active;
   // The pair list by particle (CSR): adj[adj_start[i] .. adj_start[i+1]) are
-  // the indices of the listed pairs that hold i.
-  std::vector<std::uint32_t> adj_start, adj;
+  // the indices of the listed pairs that hold i. The list is sorted by
+  // (i, j), so the pairs whose lower slot is i are the run
+  // [own_start[i], own_start[i+1]) of the list itself.
+  std::vector<std::uint32_t> adj_start, adj, own_start;
   // Wake-ups of sleepers, a binary min-heap on (time, slot).
   struct Wake {
     double time;  // [s]: wake at the start of the step that ends at or after it

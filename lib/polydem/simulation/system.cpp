@@ -569,8 +569,8 @@ void System::compute_forces(bool cleared) {
 }
 
 // Activity-aware stepping's force pass: the pairs of two awake particles,
-// visited from the lower slot in the order of the list (so each particle's
-// sum runs in the order of the brute-force pass). A team shares out the
+// visited from the lower slot in the order of the list (its run of pairs
+// (i, j > i), so each particle's sum runs in the order of the brute-force pass). A team shares out the
 // awake particles in chunks dealt round-robin (a particle's pairs are those
 // with higher slots, so contiguous halves would leave the low slots' thread
 // with most of the work); one thread then adds the touching pairs' results
@@ -589,11 +589,11 @@ void System::activity_force_pass(const typename Normal::Params& np, const typena
 #pragma omp for schedule(static, kChunk) nowait
   for (std::size_t k = 0; k < count; ++k) {
     const std::uint32_t i = a.active[k];
-    for (std::uint32_t e = a.adj_start[i]; e < a.adj_start[i + 1]; ++e) {
-      CandidatePair& c = list[a.adj[e]];
-      if (c.i != i || a.awake[c.j] != Activity::kAwake) continue;  // not one woken in this step
+    for (std::uint32_t e = a.own_start[i]; e < a.own_start[i + 1]; ++e) {  // the pairs (i, j > i)
+      CandidatePair& c = list[e];
+      if (a.awake[c.j] != Activity::kAwake) continue;  // asleep, or one woken in this step
       ++candidates;
-      if (pair_force<Normal, Tangential>(c, r, np, tp)) mine.push_back({a.adj[e], r, k});
+      if (pair_force<Normal, Tangential>(c, r, np, tp)) mine.push_back({e, r, k});
     }
   }
   team_[me].candidates = candidates;

@@ -52,13 +52,18 @@ namespace {
 constexpr std::uint32_t kNobody = std::numeric_limits<std::uint32_t>::max();
 
 void build_adjacency(const std::vector<CandidatePair>& list, std::size_t n, std::vector<std::uint32_t>& start,
-                     std::vector<std::uint32_t>& adj) {
+                     std::vector<std::uint32_t>& adj, std::vector<std::uint32_t>& own) {
   start.assign(n + 1, 0);
+  own.assign(n + 1, 0);
   for (const CandidatePair& c : list) {
     ++start[c.i + 1];
     ++start[c.j + 1];
+    ++own[c.i + 1];
   }
-  for (std::size_t k = 1; k <= n; ++k) start[k] += start[k - 1];
+  for (std::size_t k = 1; k <= n; ++k) {
+    start[k] += start[k - 1];
+    own[k] += own[k - 1];
+  }
   adj.resize(2 * list.size());
   std::vector<std::uint32_t> at(start.begin(), start.end() - 1);
   for (std::uint32_t k = 0; k < list.size(); ++k) {
@@ -82,7 +87,7 @@ void System::activity_prepare() {
   std::iota(a.active.begin(), a.active.end(), 0u);
   a.heap.clear();
   a.list_expiry = INFINITY;
-  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj);
+  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj, a.own_start);
   a.stats.awake = n;
   stale_ = false;
 }
@@ -249,7 +254,7 @@ void System::activity_rebuild(double t) {
   const double margin = params_.wake_margin_steps * params_.dt;
   materialize_at(t);
   pairs_.build(params_.box, p_.x, p_.y, radius_);
-  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj);
+  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj, a.own_start);
   ++a.stats.rebuilds;
   a.heap.clear();
   a.list_expiry = INFINITY;
@@ -463,7 +468,7 @@ void System::activity_load(std::istream& in) {
   }
   if (!ok) throw InvalidArgument("checkpoint: corrupted activity-aware stepping state");
   a.touching.assign(n, 0);
-  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj);
+  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj, a.own_start);
   stale_ = true;
 }
 
