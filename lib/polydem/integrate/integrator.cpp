@@ -2,12 +2,8 @@
 
 #include "polydem/core/binary_io.hpp"
 #include "polydem/core/error.hpp"
+#include "polydem/core/openmp.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#else
-static int omp_in_parallel() { return 0; }  // built without OpenMP: always serial
-#endif
 
 #include <algorithm>
 #include <cmath>

@@ -2,15 +2,10 @@
 
 #include "polydem/core/binary_io.hpp"
 #include "polydem/core/error.hpp"
+#include "polydem/core/openmp.hpp"
 #include "polydem/geometry/overlap_wall.hpp"
 #include "polydem/simulation/activity_state.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#else
-static int omp_get_num_threads() { return 1; }  // built without OpenMP: always serial
-static int omp_get_thread_num() { return 0; }
-#endif
 
 #include <algorithm>
 #include <cmath>
@@ -718,6 +713,16 @@ void System::after_step() {
   if (params_.guard_interval > 0 && steps_ % static_cast<std::uint64_t>(params_.guard_interval) == 0) check_energy();
 }
 
+// Called by every thread of a team with its own largest squared move [m^2]:
+// the team's largest, the same for every thread (after a barrier).
+double System::team_largest_move(double moved) {
+  team_[static_cast<std::size_t>(omp_get_thread_num())].moved = moved;
+#pragma omp barrier
+  double worst = 0.0;
+  for (std::size_t t = 0; t < static_cast<std::size_t>(omp_get_num_threads()); ++t) worst = std::max(worst, team_[t].moved);
+  return worst;
+}
+
 // Four barriers with a team: after predict, after the particle loop, after
 // the pair loop and after the pair sums (plus correct's and the region's).
 void System::step_stages() {
@@ -738,11 +743,8 @@ void System::step_stages() {
     if (rotation) p_.torque[i] = 0.0;
     if (tracked) moved = std::max(moved, pairs_.moved_squared(box, i, p_.x[i], p_.y[i]));
   }
-  team_[static_cast<std::size_t>(omp_get_thread_num())].moved = moved;
-#pragma omp barrier
   // 3. neighbours: every thread finds the same largest move, so all or none enter
-  double worst = 0.0;
-  for (std::size_t t = 0; t < static_cast<std::size_t>(omp_get_num_threads()); ++t) worst = std::max(worst, team_[t].moved);
+  const double worst = team_largest_move(moved);
   if (!tracked || pairs_.moved_beyond_skin(worst)) {
 #pragma omp single
     pairs_.build(box, p_.x, p_.y, radius_);

@@ -217,6 +217,7 @@ class System {
   bool pair_force(CandidatePair& c, PairResult& out, const typename Normal::Params& np,
                   const typename Tangential::Params& tp, bool cached = true);
   void after_step();
+  double team_largest_move(double moved);
   // Activity-aware stepping (system_activity.cpp).
   struct Activity;
   void activity_prepare();

@@ -32,14 +32,9 @@
 #include "polydem/simulation/activity_state.hpp"
 
 #include "polydem/core/binary_io.hpp"
+#include "polydem/core/openmp.hpp"
 #include "polydem/geometry/separation.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#else
-static int omp_get_num_threads() { return 1; }  // built without OpenMP: always serial
-static int omp_get_thread_num() { return 0; }
-#endif
 
 #include <algorithm>
 #include <cmath>
@@ -375,11 +370,8 @@ void System::activity_stages(double t1) {
     }
     moved = std::max(moved, pairs_.moved_squared(box, i, p_.x[i], p_.y[i]));
   }
-  team_[static_cast<std::size_t>(omp_get_thread_num())].moved = moved;
-#pragma omp barrier
   // 3. neighbours: an awake particle moved skin/2, or a sleeper may have
-  double worst = 0.0;
-  for (std::size_t t = 0; t < static_cast<std::size_t>(omp_get_num_threads()); ++t) worst = std::max(worst, team_[t].moved);
+  const double worst = team_largest_move(moved);
   if (expired || pairs_.moved_beyond_skin(worst)) {
 #pragma omp single
     activity_rebuild(t1);
@@ -405,9 +397,9 @@ void System::activity_step() {
   // Stages 1-5 with a team when enough particles are awake to pay for it
   // (the team shares out the awake particles and their pairs; the results
   // do not depend on it), serially otherwise.
-  integrator_->prepare_step(p_, dt);
   ++xf_epoch_;  // transforms are computed on first use in this step (with a team: all, in stage 2)
-  [[maybe_unused]] const bool team = params_.threads > 1 && a.active.size() >= params_.team_min_awake;  // (no OpenMP: unused)
+  const bool team = params_.threads > 1 && a.active.size() >= params_.team_min_awake;
+  if (team) integrator_->prepare_step(p_, dt);  // serially, predict_some() does it itself
 #pragma omp parallel num_threads(params_.threads) if (team)
   activity_stages(t1);
   // 6. schedule: checks, wake-ups, sleep
