@@ -10,9 +10,11 @@
 // is timed over 1000 steps, and the speed-up is activity-aware simulated
 // time per wall second over the preceding stretch divided by that copy's.
 //
-// Usage: bench_cooling [gamma_N 1/s] [wall budget s] [N]   (defaults 1, 600, 3000)
+// Usage: bench_cooling [gamma_N 1/s] [wall budget s] [N] [threads]
+//        (defaults 1, 600, 3000, 1; the brute-force copies run on as many)
 // Prints a line per doubling of simulated time, and the times at which
-// E/E0 first fell below 1e-1, 1e-2 and 1e-3.
+// E/E0 first fell below 1e-1, 1e-2 and 1e-3; every 5 minutes of wall time
+// a progress line (t, E/E0) goes to stderr.
 #include "paper_gas.hpp"
 
 #include <algorithm>
@@ -52,8 +54,9 @@ int main(int argc, char** argv) {
     g.gamma_n = argc > 1 ? std::atof(argv[1]) : 1.0;
     const double budget = argc > 2 ? std::atof(argv[2]) : 600.0;
     g.n = argc > 3 ? std::atoi(argv[3]) : 3000;
-    if (!(g.gamma_n >= 0.0) || !(budget > 0.0) || g.n < 2) {
-      std::fprintf(stderr, "usage: bench_cooling [gamma_N >= 0 1/s] [wall budget > 0 s] [N >= 2]\n");
+    g.threads = argc > 4 ? std::atoi(argv[4]) : 1;
+    if (!(g.gamma_n >= 0.0) || !(budget > 0.0) || g.n < 2 || g.threads < 1 || g.threads > 256) {
+      std::fprintf(stderr, "usage: bench_cooling [gamma_N >= 0 1/s] [wall budget > 0 s] [N >= 2] [threads 1..256]\n");
       return 2;
     }
     const double dt = g.tc / 50.0;
@@ -61,9 +64,9 @@ int main(int argc, char** argv) {
     System s = make_paper_gas(g);
     s.step();
     const double brute0 = brute_speed_now(s, 2000);
-    std::printf("N = %d rectangles 1 x 5, phi 0.07, t_c 1e-3 s, dt %.0e s, gamma_N %g 1/s; brute force at the start "
-                "%.3e particle-steps/s = %.4f simulated s per wall s\n",
-                g.n, dt, g.gamma_n, brute0 / dt * g.n, brute0);
+    std::printf("N = %d rectangles 1 x 5, phi 0.07, t_c 1e-3 s, dt %.0e s, gamma_N %g 1/s, %d thread(s); brute force "
+                "at the start %.3e particle-steps/s = %.4f simulated s per wall s\n",
+                g.n, dt, g.gamma_n, g.threads, brute0 / dt * g.n, brute0);
     std::printf("%10s %11s %11s %9s %9s %12s %12s %9s %8s %10s\n", "t [s]", "E/E0", "R/R0", "contacts", "awake %",
                 "sim s/wall s", "brute force", "speed-up", "wall [s]", "late wakes");
     const double e0 = s.translational_energy(), r0 = s.rotational_energy();
@@ -74,13 +77,21 @@ int main(int argc, char** argv) {
     const double targets[] = {1e-1, 1e-2, 1e-3};
     double reached[3] = {0, 0, 0}, reached_wall[3] = {0, 0, 0};
     int next_target = 0;
+    double next_progress = 300.0;  // [wall s]
     while (next_target < 3) {
       s.run(5000);
       const double e = s.translational_energy() / e0;
       const double wall = seconds_since(start) - brute_wall;
+      if (wall >= next_progress) {
+        std::fprintf(stderr, "progress: t = %.2f s, E/E0 = %.4e, wall %.0f s\n", s.time(), e, wall);
+        next_progress += 300.0;
+      }
       while (next_target < 3 && e < targets[next_target]) {
         reached[next_target] = s.time();
-        reached_wall[next_target++] = wall;
+        reached_wall[next_target] = wall;
+        std::fprintf(stderr, "reached E/E0 = %.0e at t = %.4g s after %.1f s of wall time\n", targets[next_target],
+                     s.time(), wall);
+        ++next_target;
       }
       if (s.time() >= next_report || next_target == 3 || wall > budget) {
         const double span = s.time() - last_t, wspan = wall - last_wall;

@@ -9,6 +9,13 @@
 // each variant continues from that state for `steps` steps, `repeats`
 // times: median simulated s per wall s, its ratio to one thread measured in
 // the same run, and a hash of the final state (equal for every thread count).
+// Then a census of the lasting contacts: the quantiles of their chords (the
+// overlap's area gradient, so the area law's normal stiffness is k_n times
+// the chord) and normal speeds, and over `steps` more steps, how many steps
+// held a contact stiffer than 1/25 of a face-on one (one that a step five
+// times longer would not resolve as well as dt resolves a face-on
+// collision) and how many contacts began: whether steps that grow while
+// every contact is soft would pay.
 //
 // Usage: bench_lasting [N] [evolve s] [steps] [repeats] [state file]
 //        (defaults 3000 20 2000 5, no file)
@@ -28,6 +35,36 @@ using namespace polydem;
 using namespace polydem::bench;
 
 namespace {
+// The contacts of the last force pass, seen again at the present positions.
+struct Census {
+  std::vector<double> chord, normal_speed;  // [m], [m/s]
+};
+
+Census census(const System& s) {
+  Census c;
+  const Particles& p = s.particles();
+  const Box& box = s.params().box;
+  for (const CandidatePair& q : s.pair_list().pairs()) {
+    if (!q.in_contact) continue;
+    const Vec2 d = box.minimum_image(Vec2(p.x[q.j] - p.x[q.i], p.y[q.j] - p.y[q.i]));
+    const Transform xi(Vec2(p.x[q.i], p.y[q.i]), Rot::from_angle(p.angle[q.i]));
+    const Transform xj(xi.position + d, Rot::from_angle(p.angle[q.j]));
+    const ContactGeometry g = collide(s.shape(p.shape[q.i]), xi, s.shape(p.shape[q.j]), xj, s.params().tolerances, true);
+    if (!g.touching) continue;
+    Vec2 v(p.vx[q.j] - p.vx[q.i], p.vy[q.j] - p.vy[q.i]);
+    v += p.omega[q.j] * perp_ccw(g.arm_j) - p.omega[q.i] * perp_ccw(g.arm_i);
+    c.chord.push_back(g.chord_length);
+    c.normal_speed.push_back(std::abs(v.dot(g.normal)));
+  }
+  return c;
+}
+
+double quantile(std::vector<double> v, double f) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(f * static_cast<double>(v.size() - 1))];
+}
+
 PaperGas strong_gas(int n, int threads) {
   PaperGas g;
   g.n = n;
@@ -101,6 +138,27 @@ int main(int argc, char** argv) {
                   n, evolve, steps, repeats, threads, threads > 1 ? "s" : " ", med, speed.front(), speed.back(),
                   med / base, 100.0 * awake, contacts, static_cast<unsigned long long>(hash));
     }
+    System s = make_paper_gas(strong_gas(n, 1));
+    std::istringstream in(state);
+    s.load_state(in);
+    const Census c = census(s);
+    std::printf("contacts at t = %.1f s: %zu; chord [m] quantiles 0/0.1/0.5/0.9/0.99/1: %.2e %.2e %.2e %.2e %.2e %.2e; "
+                "normal speed [m/s] median %.2e, largest %.2e\n",
+                s.time(), c.chord.size(), quantile(c.chord, 0.0), quantile(c.chord, 0.1), quantile(c.chord, 0.5),
+                quantile(c.chord, 0.9), quantile(c.chord, 0.99), quantile(c.chord, 1.0), quantile(c.normal_speed, 0.5),
+                quantile(c.normal_speed, 1.0));
+    const double soft_chord = PaperGas{}.aspect / 25.0;  // face-on: the long side [m]
+    int stiff = 0;
+    std::uint64_t onsets = 0;
+    for (int k = 0; k < steps; ++k) {
+      s.step();
+      onsets += s.contact_stats().started;
+      const Census ck = census(s);
+      stiff += quantile(ck.chord, 1.0) > soft_chord;
+    }
+    std::printf("next %d steps: %d held a contact with chord > %.2f m (stiffer than 1/25 of face-on); %llu contacts "
+                "began\n",
+                steps, stiff, soft_chord, static_cast<unsigned long long>(onsets));
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_lasting: %s\n", e.what());

@@ -29,6 +29,8 @@ struct GasSpec {
   std::uint64_t seed = 3;
   int threads = 1;
   std::size_t team_min_awake = 256;
+  bool reorder = false;  // slots in cell order at every list build (this gas is too small for the default)
+  double activity_skin = 0.0;  // [m]; 0: the default (the largest bounding diameter)
 };
 
 // Rectangles 1 x 5 (or a mixture with discs and Voronoi cells) with the area
@@ -48,6 +50,11 @@ System gas(const GasSpec& g, Stepping stepping) {
   sp.stepping = stepping;
   sp.threads = g.threads;
   sp.team_min_awake = g.team_min_awake;
+  sp.activity_skin = g.activity_skin;
+  if (g.reorder) {
+    sp.reorder_every = 1;
+    sp.reorder_min_particles = 0;
+  }
   sp.allow_unstable_dt = true;  // vertex contacts of the mixture
   std::vector<ConvexPolygon> kinds{paper_rectangle(5.0)};
   if (g.mixed) {
@@ -72,6 +79,13 @@ System gas(const GasSpec& g, Stepping stepping) {
   gp.angular_velocity_sigma = g.rotation ? 0.5 : 0.0;
   add_random_gas(s, shapes, gp);
   return s;
+}
+
+// Whether the system has moved some particle away from the slot it was added in.
+bool reordered(const System& s) {
+  for (std::uint32_t id = 0; id < s.particles().size(); ++id)
+    if (s.index_of(id) != id) return true;
+  return false;
 }
 
 // Largest difference of positions [m] (minimum image), angles and velocities between two
@@ -113,6 +127,10 @@ std::vector<MatchCase> match_cases() {
   walled.mixed = true;
   walled.phi = 0.12;
   cases.push_back({"mixture with walls", walled, 10000});
+  GasSpec sorted;
+  sorted.reorder = true;
+  sorted.activity_skin = 0.5;  // frequent list builds, so reordering happens mid-run
+  cases.push_back({"slots reordered at every list build", sorted, 20000});
   for (IntegratorKind k : {IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
     GasSpec g;
     g.integrator = k;
@@ -144,6 +162,8 @@ BOOST_AUTO_TEST_CASE(matches_brute_force) {
                                 << active.activity_stats().awake_steps / (double(steps) * g.n) << ", skipped "
                                 << active.activity_stats().skipped_steps);
       BOOST_TEST(active.activity_stats().late_wakes == 0u);
+      BOOST_TEST(reordered(active) == g.reorder);
+      if (g.reorder) BOOST_TEST(active.activity_stats().rebuilds > 2u);  // reordered mid-run, sleepers and all
       BOOST_TEST(brute.collisions() == active.collisions());
       BOOST_TEST(brute.collisions() > 0u);
       BOOST_TEST(d.position < tolerance);
@@ -173,6 +193,12 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
   walled.team_min_awake = 8;
   walled.walls = walled.mixed = true;
   cases.emplace_back("mixture with walls", walled);
+  GasSpec sorted;
+  sorted.phi = 0.2;
+  sorted.team_min_awake = 8;
+  sorted.reorder = true;
+  sorted.activity_skin = 0.5;
+  cases.emplace_back("slots reordered at every list build", sorted);
   for (auto& [name, spec] : cases) {
     BOOST_TEST_CONTEXT(name) {
       std::vector<std::vector<double>> finals;
@@ -225,7 +251,11 @@ BOOST_AUTO_TEST_CASE(free_flight_is_exact_and_costs_nothing) {
 }
 
 BOOST_AUTO_TEST_CASE(checkpoint_resumes_bit_identically) {
+  for (const bool sorted : {false, true}) {
+  BOOST_TEST_CONTEXT("reordered slots: " << sorted) {
   GasSpec g;
+  g.reorder = sorted;
+  g.activity_skin = sorted ? 0.5 : 0.0;
   System a = gas(g, Stepping::activity);
   a.run(7000);
   std::stringstream state;
@@ -240,12 +270,19 @@ BOOST_AUTO_TEST_CASE(checkpoint_resumes_bit_identically) {
   BOOST_TEST(d.angle == 0.0);
   BOOST_TEST(d.velocity == 0.0);
   BOOST_TEST(a.activity_stats().wakes == b.activity_stats().wakes);
+  BOOST_TEST(reordered(a) == sorted);
+  }
+  }
 }
 
 BOOST_AUTO_TEST_CASE(looking_does_not_change_the_run) {
   // particles() brings sleepers up to date; doing so every step must not
-  // change the trajectory.
+  // change the trajectory (nor the order reordering puts the slots in).
+  for (const bool sorted : {false, true}) {
+  BOOST_TEST_CONTEXT("reordered slots: " << sorted) {
   GasSpec g;
+  g.reorder = sorted;
+  g.activity_skin = sorted ? 0.5 : 0.0;
   System a = gas(g, Stepping::activity), b = gas(g, Stepping::activity);
   double sink = 0.0;
   for (int k = 0; k < 5000; ++k) {
@@ -257,6 +294,9 @@ BOOST_AUTO_TEST_CASE(looking_does_not_change_the_run) {
   const Difference d = difference(a, b);
   BOOST_TEST(d.position == 0.0);
   BOOST_TEST(d.velocity == 0.0);
+  for (std::uint32_t id = 0; id < a.particles().size(); ++id) BOOST_TEST(a.index_of(id) == b.index_of(id));
+  }
+  }
 }
 
 BOOST_AUTO_TEST_CASE(velocities_set_from_outside_are_followed) {

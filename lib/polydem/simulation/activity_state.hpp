@@ -41,8 +41,8 @@ struct System::Activity {
   std::vector<Wake> heap;
   double list_expiry = 0.0;  // [s]: a sleeper may have moved skin/2 since the build by then
   std::vector<std::uint32_t> woken, staying;  // scratch
-  std::vector<std::uint32_t> awake_near;
-  std::vector<PairGap> gaps;  // scratch  // scratch: awake neighbours of a particle falling asleep
+  std::vector<std::uint32_t> awake_near;      // scratch: awake neighbours of a particle falling asleep
+  std::vector<PairGap> gaps;                  // scratch: gaps of an awake particle to its sleepers
   ActivityStats stats;
 
   // The per-particle reals, for sizing and checkpoints alike.

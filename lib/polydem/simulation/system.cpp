@@ -110,15 +110,17 @@ std::size_t System::index_of(std::uint32_t id) const {
 }
 
 bool System::reorder_due() const {
-  return !act_ && params_.reorder_every > 0 && p_.size() >= params_.reorder_min_particles &&
+  return params_.reorder_every > 0 && p_.size() >= params_.reorder_min_particles &&
          pairs_.builds() >= next_reorder_build_;
 }
 
 void System::reorder() {
-  if (act_) return;  // activity-aware stepping keeps its slots
   const std::size_t n = p_.size();
   next_reorder_build_ = pairs_.builds() + static_cast<std::uint64_t>(params_.reorder_every);
   if (n < 2) return;
+  // Sleepers where they are now, so that the order depends on the state
+  // only (not on whether someone looked at the particles since).
+  if (stale_) materialize();
   // Cells of the neighbour search's size, in rows; slots follow the cells,
   // and within a cell keep their previous order (a stable counting sort), so
   // the order depends on the state only.
@@ -158,6 +160,7 @@ void System::reorder() {
   apply(radius_);
   apply(size_);
   apply(wall_spring_);
+  if (act_) activity_permute(order);  // after the pair list: its adjacency is rebuilt from it
   xf_stamp_.assign(n, 0);  // stale: recomputed on first use
   for (std::size_t k = 0; k < n; ++k) slot_of_[p_.id[k]] = static_cast<std::uint32_t>(k);
 }
@@ -472,7 +475,7 @@ void System::force_pass(const typename Normal::Params& np, const typename Tangen
   PairResult r;
 #pragma omp for schedule(static)
   for (std::size_t k = 0; k < npairs; ++k)
-    if (pair_force<Normal, Tangential>(list[k], r, np, tp, team == 1)) mine.push_back({k, r, k});
+    if (pair_force<Normal, Tangential>(list[k], r, np, tp, team == 1)) mine.push_back({k, r});
 #pragma omp single
   {
   ContactStats st = no_contacts();
@@ -565,14 +568,14 @@ void System::compute_forces(bool cleared) {
 
 // Activity-aware stepping's force pass: the pairs of two awake particles,
 // visited from the lower slot in the order of the list (its run of pairs
-// (i, j > i), so each particle's sum runs in the order of the brute-force pass). A team shares out the
-// awake particles in chunks dealt round-robin (a particle's pairs are those
-// with higher slots, so contiguous halves would leave the low slots' thread
-// with most of the work); one thread then adds the touching pairs' results
-// chunk by chunk, in the serial order.
+// (i, j > i), so each particle's sum runs in the order of the brute-force
+// pass). A team shares out the awake list in contiguous runs, the same runs
+// as the integrator's and stage 2's loops, so that each thread works on the
+// particles it has just predicted; with the slots in cell order (reorder())
+// a run is a band of the box and most neighbours are its own. One thread
+// then adds the touching pairs' results, thread by thread: the serial order.
 template <class Normal, class Tangential>
 void System::activity_force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp) {
-  constexpr std::size_t kChunk = 32;  // awake particles per chunk
   Activity& a = *act_;
   auto& list = pairs_.pairs();
   const std::size_t count = a.active.size();
@@ -581,14 +584,14 @@ void System::activity_force_pass(const typename Normal::Params& np, const typena
   mine.clear();
   std::size_t candidates = 0;
   PairResult r;
-#pragma omp for schedule(static, kChunk) nowait
+#pragma omp for schedule(static) nowait
   for (std::size_t k = 0; k < count; ++k) {
     const std::uint32_t i = a.active[k];
     for (std::uint32_t e = a.own_start[i]; e < a.own_start[i + 1]; ++e) {  // the pairs (i, j > i)
       CandidatePair& c = list[e];
       if (a.awake[c.j] != Activity::kAwake) continue;  // asleep, or one woken in this step
       ++candidates;
-      if (pair_force<Normal, Tangential>(c, r, np, tp)) mine.push_back({e, r, k});
+      if (pair_force<Normal, Tangential>(c, r, np, tp)) mine.push_back({e, r});
     }
   }
   team_[me].candidates = candidates;
@@ -597,16 +600,11 @@ void System::activity_force_pass(const typename Normal::Params& np, const typena
   {
   ContactStats st = no_contacts();
   const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
-  for (std::size_t t = 0; t < team; ++t) {
+  for (std::size_t t = 0; t < team; ++t) {  // schedule(static): thread t's run follows thread t - 1's
     st.candidates += team_[t].candidates;
-    team_[t].cursor = 0;
-  }
-  for (std::size_t c0 = 0, chunk = 0; c0 < count; c0 += kChunk, ++chunk) {
-    const std::vector<Touch>& theirs = team_[chunk % team].touches;  // schedule(static, kChunk) deals chunks round-robin
-    std::size_t& at = team_[chunk % team].cursor;
-    for (; at < theirs.size() && theirs[at].from < c0 + kChunk; ++at) {
-      const CandidatePair& c = list[theirs[at].k];
-      accumulate<Normal>(st, c, theirs[at].r);
+    for (const Touch& x : team_[t].touches) {
+      const CandidatePair& c = list[x.k];
+      accumulate<Normal>(st, c, x.r);
       a.touching[c.i] = a.touching[c.j] = 1;
     }
   }

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -70,11 +71,14 @@ struct SystemParams {
   /// so that neighbours in space are neighbours in memory (0: never).
   /// Systems of fewer than `reorder_min_particles` fit in cache and are
   /// never reordered. Reordering changes slots, not physics: follow a
-  /// particle by Particles::id (System::index_of).
+  /// particle by Particles::id (System::index_of). It also keeps a team of
+  /// threads on its own part of the box (each thread steps a contiguous run
+  /// of slots), which matters most to activity-aware stepping, whose awake
+  /// particles are otherwise scattered over memory.
   int reorder_every = 16;
   std::size_t reorder_min_particles = 1024;
-  /// Activity-aware stepping (a dilute gas mostly in free flight); never
-  /// reorders. With threads > 1, a step with at least `team_min_awake`
+  /// Activity-aware stepping (a dilute gas mostly in free flight). With
+  /// threads > 1, a step with at least `team_min_awake`
   /// particles awake is taken by the team (fewer: serially, where the
   /// team's barriers would cost more than it saves); bit-identical either way.
   Stepping stepping = Stepping::brute_force;
@@ -247,6 +251,7 @@ class System {
   void fly(std::uint32_t i, double t) const;
   Pose pose_at(std::uint32_t k, double t) const;
   void activity_merge_woken();
+  void activity_permute(std::span<const std::uint32_t> order);
 
   SystemParams params_;
   std::vector<Shape> shapes_;
@@ -264,7 +269,6 @@ class System {
   struct Touch {  // a touching pair's result, kept by the thread that computed it
     std::size_t k = 0;  // its place in the pair list
     PairResult r;
-    std::size_t from = 0;  // the loop iteration that found it (activity-aware: its place in the awake list)
   };
   // What each thread of a team keeps during a step (slot 0 when serial),
   // a cache line apart so that the threads never write to the same line.
@@ -272,7 +276,6 @@ class System {
     std::vector<Touch> touches;  // touching pairs found, in the order found
     double moved = 0.0;          // largest squared move since the list was built [m^2]
     std::size_t candidates = 0;  // pairs looked at by the activity-aware force pass
-    std::size_t cursor = 0;      // where the activity-aware sums are in `touches`
   };
   std::vector<TeamSlot> team_;
   std::vector<std::array<double, 4>> wall_spring_;  // springs against the four walls (walled boxes)

@@ -324,6 +324,36 @@ void System::activity_schedule(double t) {
   a.active.swap(a.staying);
 }
 
+// Follows a reordering of the slots (new slot k holds old slot order[k];
+// the particles, integrator and pair list are permuted already): the
+// per-slot state moves with them, the awake list and the wake-ups are
+// relabelled, and the adjacency is rebuilt from the permuted list.
+void System::activity_permute(std::span<const std::uint32_t> order) {
+  Activity& a = *act_;
+  const std::size_t n = order.size();
+  if (a.awake.size() != n) return;  // not prepared yet: activity_prepare() sizes it all
+  std::vector<std::uint32_t> slot(n);  // old slot -> new slot
+  for (std::uint32_t k = 0; k < n; ++k) slot[order[k]] = k;
+  auto apply = [&](auto& v) {
+    auto moved = v;
+    for (std::size_t k = 0; k < n; ++k) moved[k] = v[order[k]];
+    v.swap(moved);
+  };
+  apply(a.awake);
+  apply(a.touching);
+  for (std::vector<double>* v : a.reals()) apply(*v);
+  apply(a.ref_ix);
+  apply(a.ref_iy);
+  apply(a.epoch);
+  for (std::vector<std::uint32_t>* list : {&a.active, &a.woken}) {
+    for (std::uint32_t& i : *list) i = slot[i];
+    std::sort(list->begin(), list->end());
+  }
+  for (Activity::Wake& w : a.heap) w.slot = slot[w.slot];
+  std::make_heap(a.heap.begin(), a.heap.end(), Activity::later);
+  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj, a.own_start);
+}
+
 // The particles woken in this step join the awake list (kept ascending).
 void System::activity_merge_woken() {
   Activity& a = *act_;
@@ -399,9 +429,15 @@ void System::activity_step() {
   // do not depend on it), serially otherwise.
   ++xf_epoch_;  // transforms are computed on first use in this step (with a team: all, in stage 2)
   const bool team = params_.threads > 1 && a.active.size() >= params_.team_min_awake;
-  if (team) integrator_->prepare_step(p_, dt);  // serially, predict_some() does it itself
-#pragma omp parallel num_threads(params_.threads) if (team)
-  activity_stages(t1);
+  // Not `parallel if (team)`: even a team of one costs libgomp a team's
+  // set-up per step (about 9 us here: five times a dilute gas's whole step).
+  if (team) {
+    integrator_->prepare_step(p_, dt);  // serially, predict_some() does it itself
+#pragma omp parallel num_threads(params_.threads)
+    activity_stages(t1);
+  } else {
+    activity_stages(t1);
+  }
   // 6. schedule: checks, wake-ups, sleep
   activity_schedule(t1);
   activity_merge_woken();
