@@ -3,7 +3,7 @@
 #include "polydem/core/binary_io.hpp"
 #include "polydem/core/error.hpp"
 #include "polydem/core/openmp.hpp"
-
+#include "polydem/core/permute.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -154,12 +154,7 @@ double GearPC5::quiet_fraction() const {
 void GearPC5::permute(std::span<const std::uint32_t> order) {
   std::vector<double> scratch;
   for (auto& coord : d_)
-    for (auto& deriv : coord) {
-      if (deriv.size() != order.size()) continue;  // not started yet: reset() will size it
-      scratch.resize(deriv.size());
-      for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = deriv[order[k]];
-      deriv.swap(scratch);
-    }
+    for (auto& deriv : coord) permute_slots(deriv, order, scratch);  // not started yet: reset() sizes it
   refresh_quiet();
 }
 

@@ -2,6 +2,7 @@
 
 #include "polydem/core/binary_io.hpp"
 #include "polydem/core/error.hpp"
+#include "polydem/core/permute.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -131,8 +132,7 @@ bool PairList::needs_rebuild(const Box& box, std::span<const double> x,
 }
 
 void PairList::permute(std::span<const std::uint32_t> order) {
-  std::vector<std::uint32_t> slot(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) slot[order[k]] = static_cast<std::uint32_t>(k);
+  const std::vector<std::uint32_t> slot = new_slots(order);
   for (CandidatePair& p : pairs_) {
     require(p.i < slot.size() && p.j < slot.size(), "PairList::permute", "order is shorter than the listed particles");
     const std::uint32_t a = slot[p.i], b = slot[p.j];
@@ -142,14 +142,9 @@ void PairList::permute(std::span<const std::uint32_t> order) {
     p.j = std::max(a, b);
   }
   std::sort(pairs_.begin(), pairs_.end(), key_less);
-  if (x0_.size() == order.size()) {
-    std::vector<double> s(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) s[k] = x0_[order[k]];
-    x0_.swap(s);
-    s.resize(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) s[k] = y0_[order[k]];
-    y0_.swap(s);
-  }
+  std::vector<double> scratch;
+  permute_slots(x0_, order, scratch);
+  permute_slots(y0_, order, scratch);
 }
 
 void PairList::save(std::ostream& out) const {

@@ -3,9 +3,9 @@
 #include "polydem/core/binary_io.hpp"
 #include "polydem/core/error.hpp"
 #include "polydem/core/openmp.hpp"
+#include "polydem/core/permute.hpp"
 #include "polydem/geometry/overlap_wall.hpp"
 #include "polydem/simulation/activity_state.hpp"
-
 
 #include <algorithm>
 #include <cmath>
@@ -151,15 +151,9 @@ void System::reorder() {
   p_.permute(order);
   integrator_->permute(order);
   pairs_.permute(order);
-  auto apply = [&](auto& v) {
-    if (v.size() != n) return;
-    auto s = v;
-    for (std::size_t k = 0; k < n; ++k) s[k] = v[order[k]];
-    v.swap(s);
-  };
-  apply(radius_);
-  apply(size_);
-  apply(wall_spring_);
+  permute_slots(radius_, order);
+  permute_slots(size_, order);
+  permute_slots(wall_spring_, order);
   if (act_) activity_permute(order);  // after the pair list: its adjacency is rebuilt from it
   xf_stamp_.assign(n, 0);  // stale: recomputed on first use
   for (std::size_t k = 0; k < n; ++k) slot_of_[p_.id[k]] = static_cast<std::uint32_t>(k);

@@ -33,8 +33,8 @@
 
 #include "polydem/core/binary_io.hpp"
 #include "polydem/core/openmp.hpp"
+#include "polydem/core/permute.hpp"
 #include "polydem/geometry/separation.hpp"
-
 
 #include <algorithm>
 #include <cmath>
@@ -332,19 +332,13 @@ void System::activity_permute(std::span<const std::uint32_t> order) {
   Activity& a = *act_;
   const std::size_t n = order.size();
   if (a.awake.size() != n) return;  // not prepared yet: activity_prepare() sizes it all
-  std::vector<std::uint32_t> slot(n);  // old slot -> new slot
-  for (std::uint32_t k = 0; k < n; ++k) slot[order[k]] = k;
-  auto apply = [&](auto& v) {
-    auto moved = v;
-    for (std::size_t k = 0; k < n; ++k) moved[k] = v[order[k]];
-    v.swap(moved);
-  };
-  apply(a.awake);
-  apply(a.touching);
-  for (std::vector<double>* v : a.reals()) apply(*v);
-  apply(a.ref_ix);
-  apply(a.ref_iy);
-  apply(a.epoch);
+  const std::vector<std::uint32_t> slot = new_slots(order);
+  permute_slots(a.awake, order);
+  permute_slots(a.touching, order);
+  for (std::vector<double>* v : a.reals()) permute_slots(*v, order);
+  permute_slots(a.ref_ix, order);
+  permute_slots(a.ref_iy, order);
+  permute_slots(a.epoch, order);
   for (std::vector<std::uint32_t>* list : {&a.active, &a.woken}) {
     for (std::uint32_t& i : *list) i = slot[i];
     std::sort(list->begin(), list->end());
