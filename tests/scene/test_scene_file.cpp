@@ -101,6 +101,7 @@ BOOST_AUTO_TEST_CASE(shipped_sweeps_parse_and_their_members_validate) {
         BOOST_TEST(s.seed == w.seeds.back());
         if (w.n) BOOST_TEST(s.n == *w.n);
         if (w.end_time) BOOST_TEST(s.end_time == *w.end_time);
+        if (w.velocity_sigma) BOOST_TEST(s.velocity_sigma == *w.velocity_sigma);
         // A member whose N the sweep changes says so in its name (pictures, summaries).
         if (w.n && load_scene(w.scenes[k]).n != *w.n)
           BOOST_TEST(s.name.find("(N = " + std::to_string(*w.n) + " in this sweep)") != std::string::npos);
@@ -108,6 +109,43 @@ BOOST_AUTO_TEST_CASE(shipped_sweeps_parse_and_their_members_validate) {
     }
   }
   BOOST_TEST(count >= 2);
+}
+
+BOOST_AUTO_TEST_CASE(sweep_override_of_velocity_sigma) {
+  // Another reading of the units (REPRODUCTION.md): the same scenes at
+  // another speed scale. The member says so in its name; a value the scene
+  // would refuse is refused with the scene's message and the override named.
+  const fs::path dir = fs::temp_directory_path() / "polydem_test_sweep_sigma";
+  fs::create_directories(dir);
+  const std::string scene = (fs::path(POLYDEM_SOURCE_DIR) / "data" / "scenes" / "quick.toml").string();
+  auto write = [&](const std::string& name, const std::string& value) {
+    const fs::path p = dir / name;
+    std::ofstream(p) << "scenes = [\"" << scene << "\"]\nseeds = [3]\n[override]\nvelocity_sigma = " << value << "\n";
+    return p.string();
+  };
+  const Sweep w = load_sweep(write("good.toml", "100.0"));
+  BOOST_REQUIRE(w.velocity_sigma.has_value());
+  const Scene s = sweep_member(w, 0, 3);
+  BOOST_TEST(s.velocity_sigma == 100.0);
+  BOOST_TEST(s.name.find("(velocity_sigma = 100 m/s in this sweep)") != std::string::npos, s.name);
+  BOOST_TEST(load_scene(scene).velocity_sigma != 100.0);
+  for (const std::string bad : {"0.0", "-1.0", "2000.0"}) {
+    try {
+      sweep_member(load_sweep(write("bad.toml", bad)), 0, 3);
+      BOOST_ERROR("accepted velocity_sigma = " << bad);
+    } catch (const InvalidArgument& e) {
+      const std::string m = e.what();
+      BOOST_TEST(m.find("with the sweep's overrides") != std::string::npos, m);
+      BOOST_TEST(m.find("velocity_sigma") != std::string::npos, m);
+    }
+  }
+  try {
+    load_sweep(write("text.toml", "\"fast\""));
+    BOOST_ERROR("accepted a string");
+  } catch (const InvalidArgument& e) {
+    BOOST_TEST(std::string(e.what()).find("velocity_sigma") != std::string::npos, e.what());
+  }
+  fs::remove_all(dir);
 }
 
 BOOST_AUTO_TEST_CASE(round_trip_through_toml) {

@@ -374,10 +374,11 @@ namespace {
 // A soft, fast, frictional gas of rectangles and discs that collides a lot.
 // reorder_every = 0 keeps slots fixed; > 0 reorders every so many builds
 // (this small system is reordered only because the minimum is lowered).
-System busy_gas(int threads, int reorder_every, IntegratorKind integrator = IntegratorKind::gear_pc5) {
+System busy_gas(int threads, int reorder_every, IntegratorKind integrator = IntegratorKind::gear_pc5,
+               bool walls = false) {
   SystemParams sp;
   sp.integrator = integrator;
-  sp.box = Box::periodic(40.0, 40.0);
+  sp.box = walls ? Box::walls(40.0, 40.0) : Box::periodic(40.0, 40.0);
   AreaLaw::Params ap;
   ap.gamma_n = 20.0;
   sp.contact.normal = ap;
@@ -412,26 +413,38 @@ std::vector<double> state_by_id(const System& s) {
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
-  for (const IntegratorKind kind :
-       {IntegratorKind::gear_pc5, IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
-    BOOST_TEST_CONTEXT(to_string(kind)) {
-      auto final_state = [kind](int threads) {
-        System s = busy_gas(threads, 3, kind);
-        std::size_t contacts = 0, sliding = 0;
-        for (int k = 0; k < 3000; ++k) {
-          s.step();
-          contacts += s.contact_stats().contacts;
-          sliding += s.contact_stats().sliding;
-        }
-        BOOST_TEST(contacts > 1000u);
-        BOOST_TEST(sliding > 10u);
-        return state_by_id(s);
-      };
-      const auto one = final_state(1), two = final_state(2), three = final_state(3);
-      BOOST_TEST(one == two);  // exact equality of every double
-      BOOST_TEST(one == three);
+  // Each thread sums the forces of the particles it integrates, in the
+  // order of the pair list; the first thread adds up the statistics. Both
+  // must come out as one thread's, in periodic and in walled boxes (whose
+  // contacts one thread still adds).
+  for (const bool walls : {false, true})
+    for (const IntegratorKind kind :
+         {IntegratorKind::gear_pc5, IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
+      if (walls && kind != IntegratorKind::gear_pc5) continue;  // the walls' path does not depend on the scheme
+      BOOST_TEST_CONTEXT(to_string(kind) << (walls ? ", walls" : ", periodic")) {
+        auto final_state = [kind, walls](int threads) {
+          System s = busy_gas(threads, 3, kind, walls);
+          std::size_t contacts = 0, sliding = 0;
+          std::vector<double> stats;
+          for (int k = 0; k < 3000; ++k) {
+            s.step();
+            const ContactStats& c = s.contact_stats();
+            contacts += c.contacts;
+            sliding += c.sliding;
+            stats.insert(stats.end(), {double(c.contacts), double(c.started), double(c.sliding), c.max_depth_ratio,
+                                       c.elastic_bound, double(c.candidates), double(s.collisions())});
+          }
+          BOOST_TEST(contacts > 1000u);
+          BOOST_TEST(sliding > 10u);
+          std::vector<double> out = state_by_id(s);
+          out.insert(out.end(), stats.begin(), stats.end());
+          return out;
+        };
+        const auto one = final_state(1), two = final_state(2), three = final_state(3);
+        BOOST_TEST(one == two);  // exact equality of every double, the statistics of every step too
+        BOOST_TEST(one == three);
+      }
     }
-  }
 }
 
 BOOST_AUTO_TEST_CASE(reordering_changes_slots_not_physics) {

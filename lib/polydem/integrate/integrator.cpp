@@ -43,7 +43,7 @@ namespace {
 // needs no correction at all. That is the full scheme evaluated with zeros,
 // so the result is bit-identical; it only skips reading and writing the
 // history arrays, which dominate the memory traffic of a dilute gas.
-constexpr std::size_t kBlock = 8;
+constexpr std::size_t kBlock = GearPC5::kBlock;
 
 // After a contact ends, the history decays by about five orders of
 // magnitude per step, but round-off leaves a limit cycle of the smallest
@@ -211,8 +211,8 @@ void GearPC5::prepare_step(const Particles& p, double dt) {
   rescale(dt);
 }
 
-// The coordinates' loops share out the same blocks and end without a
-// barrier each; the one barrier at the end waits for all of them.
+// The coordinates' loops share out the same blocks, without a barrier
+// (see the header: the caller waits where it must).
 void GearPC5::predict(Particles& p, double dt, bool rotation) {
   if (!omp_in_parallel()) prepare_step(p, dt);
   const std::size_t n = p.size();
@@ -224,7 +224,6 @@ void GearPC5::predict(Particles& p, double dt, bool rotation) {
     auto& T = d_[2];
     gear_predict(n, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(), quiet_[2].data(), dt);
   }
-#pragma omp barrier
 }
 
 void GearPC5::correct(Particles& p, double dt, bool rotation) {
@@ -240,7 +239,6 @@ void GearPC5::correct(Particles& p, double dt, bool rotation) {
     gear_correct(n, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(),
                  p.torque.data(), p.inv_inertia.data(), quiet_[2].data(), dt);
   }
-#pragma omp barrier
 }
 
 // The listed particles only, one at a time, with the arithmetic of the
@@ -332,7 +330,6 @@ void VelocityVerlet::predict(Particles& p, double dt, bool rotation) {
       p.omega[i] = homega_[i] + h * al;
     }
   }
-#pragma omp barrier
 }
 
 void VelocityVerlet::correct(Particles& p, double dt, bool rotation) {
@@ -347,7 +344,6 @@ void VelocityVerlet::correct(Particles& p, double dt, bool rotation) {
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) p.omega[i] = homega_[i] + h * p.torque[i] * p.inv_inertia[i];
   }
-#pragma omp barrier
 }
 
 void VelocityVerlet::predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
@@ -417,7 +413,6 @@ void SemiImplicitEuler::correct(Particles& p, double dt, bool rotation) {
       p.angle[i] += dt * p.omega[i];
     }
   }
-#pragma omp barrier
 }
 
 }  // namespace polydem

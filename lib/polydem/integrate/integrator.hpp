@@ -8,7 +8,11 @@
 // particle is updated on its own, so the results do not depend on the
 // number of threads. Inside a region, call prepare_step() once before it
 // (serially): it sizes the scheme's scratch and rescales its history, which
-// predict() does by itself when called outside a region.
+// predict() does by itself when called outside a region. predict and
+// correct end without a barrier: each thread has worked on the blocks of
+// block() consecutive particles that schedule(static) gives it, so a caller
+// that then works on the same blocks needs none, and one that reads other
+// threads' particles must wait at a barrier first.
 #pragma once
 
 #include "polydem/state/particles.hpp"
@@ -40,6 +44,9 @@ class Integrator {
   virtual void predict(Particles& p, double dt, bool rotation) = 0;
   /// Uses the forces (fx, fy, torque) evaluated at the predicted state.
   virtual void correct(Particles& p, double dt, bool rotation) = 0;
+  /// predict and correct share out the particles in blocks of this many
+  /// (work-sharing loops over the blocks, schedule(static)).
+  virtual std::size_t block() const { return 1; }
   /// predict and correct for the listed particles only (activity-aware
   /// stepping: the others are in free flight and advanced exactly by the
   /// caller). Per particle, the same arithmetic as predict and correct.
@@ -90,6 +97,10 @@ class GearPC5 final : public Integrator {
   void save(std::ostream& out) const override;
   void load(std::istream& in, std::size_t particles) override;
   int order() const override { return 5; }
+  std::size_t block() const override { return kBlock; }
+  /// Particles per block of the kernels (a block whose history is all zero
+  /// is predicted by x += v dt alone).
+  static constexpr std::size_t kBlock = 8;
 
   /// Sets the scaled derivatives of one coordinate (0: x, 1: y, 2: angle) of
   /// particle i from physical ones: acceleration, jerk, 4th and 5th

@@ -448,13 +448,14 @@ Sweep load_sweep(const std::string& path) {
     if (q.has("n")) w.n = static_cast<std::size_t>(q.integer("n", 0, 2, 100000000));
     if (q.has("end_time")) w.end_time = q.number("end_time", 0.0);
     if (q.has("end_energy_ratio")) w.end_energy_ratio = q.number("end_energy_ratio", 0.0);
+    if (q.has("velocity_sigma")) w.velocity_sigma = q.number("velocity_sigma", 0.0);
     if (q.has("samples")) w.samples = static_cast<int>(q.integer("samples", 0, 2, 1000000));
     if (q.has("quantities")) w.observe = read_observables(q);
     if (q.has("times")) w.times = q.numbers("times");
     if (q.has("stepping"))
       w.stepping = q.choice("stepping", "activity", {"activity", "brute_force"}) == "activity" ? Stepping::activity
                                                                                              : Stepping::brute_force;
-    q.finish({"n", "end_time", "end_energy_ratio", "samples", "stepping", "quantities", "times"});
+    q.finish({"n", "end_time", "end_energy_ratio", "velocity_sigma", "samples", "stepping", "quantities", "times"});
   }
   r.finish({"name", "scenes", "seeds", "override"});
   return w;
@@ -467,6 +468,12 @@ Scene sweep_member(const Sweep& w, std::size_t k, std::uint64_t seed) {
   // The scene's name usually states its N (pictures and summaries show it).
   if (w.n && *w.n != s.n) s.name += " (N = " + std::to_string(*w.n) + " in this sweep)";
   if (w.n) s.n = *w.n;
+  if (w.velocity_sigma && *w.velocity_sigma != s.velocity_sigma) {
+    std::ostringstream v;
+    v << *w.velocity_sigma;
+    s.name += " (velocity_sigma = " + v.str() + " m/s in this sweep)";
+    s.velocity_sigma = *w.velocity_sigma;
+  }
   if (w.end_time) s.end_time = *w.end_time;
   if (w.end_energy_ratio) s.end_energy_ratio = *w.end_energy_ratio;
   if (w.samples) s.samples = *w.samples;

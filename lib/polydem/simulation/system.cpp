@@ -427,58 +427,94 @@ bool System::pair_force(CandidatePair& c, PairResult& out, const typename Normal
   return true;
 }
 
-// Adds a touching pair's result to the particles and the statistics.
+// A touching pair's contribution to the statistics.
 template <class Normal>
-void System::accumulate(ContactStats& st, const CandidatePair& c, const PairResult& r) {
-  const std::uint32_t i = c.i, j = c.j;
+void System::tally(ContactStats& st, const CandidatePair& c, const PairResult& r) {
   ++st.contacts;
   if (r.depth_ratio > st.max_depth_ratio) {
     st.max_depth_ratio = r.depth_ratio;
-    st.deepest_i = i;
-    st.deepest_j = j;
+    st.deepest_i = c.i;
+    st.deepest_j = c.j;
   }
   st.sliding += r.sliding;
   st.started += r.started;
   st.elastic_bound += r.elastic_bound;
   if constexpr (Normal::has_potential) st.elastic_energy += r.elastic_energy;
-  p_.fx[j] += r.force.x();
-  p_.fy[j] += r.force.y();
-  p_.fx[i] -= r.force.x();
-  p_.fy[i] -= r.force.y();
-  if (params_.rotation) {
-    p_.torque[i] += r.torque_i;
-    p_.torque[j] += r.torque_j;
+}
+
+// A touching pair's force and torques, added to those of its two particles
+// that lie in the slots [begin, end).
+void System::apply(const CandidatePair& c, const PairResult& r, std::size_t begin, std::size_t end) {
+  const std::uint32_t i = c.i, j = c.j;
+  if (j >= begin && j < end) {
+    p_.fx[j] += r.force.x();
+    p_.fy[j] += r.force.y();
+    if (params_.rotation) p_.torque[j] += r.torque_j;
   }
+  if (i >= begin && i < end) {
+    p_.fx[i] -= r.force.x();
+    p_.fy[i] -= r.force.y();
+    if (params_.rotation) p_.torque[i] += r.torque_i;
+  }
+}
+
+// Adds a touching pair's result to the particles and the statistics.
+template <class Normal>
+void System::accumulate(ContactStats& st, const CandidatePair& c, const PairResult& r) {
+  tally<Normal>(st, c, r);
+  apply(c, r, 0, p_.size());
 }
 
 // The pair forces in two stages. A (shared out over the pairs): each listed
 // pair computes its contact, advancing its own spring; a touching pair's
-// result (force on j, torques, energy terms) goes to its thread's list. B
-// (one thread): the touching pairs' results are added to the particles in
-// the order of the pair list (the threads' static chunks are consecutive
-// and ascending, so their lists follow one another in that order). The sums
-// therefore run in the same order whatever the thread count: bit-identical
-// results; B costs a few additions per contact.
+// result (force on j, torques, energy terms) goes to its thread's list. B:
+// every thread goes through all the lists, thread after thread (the static
+// chunks of the pair list are consecutive and ascending, so this is the
+// order of the pair list), and adds each result to those of the pair's
+// particles whose slots it owns (TeamSlot::own_*: the blocks it predicted
+// and will correct); the first thread also adds up the statistics. Each
+// particle's sum therefore runs in the order of the pair list whatever the
+// thread count (bit-identical results), no thread waits for another after
+// stage A, and a particle's forces stay with the thread that integrates it.
+// Walled boxes: one thread adds everything and the walls' contacts (B and
+// the wall pass serial, with a barrier after).
 template <class Normal, class Tangential>
 void System::force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp) {
   auto& list = pairs_.pairs();
   const std::size_t npairs = list.size();
-  const int team = omp_get_num_threads();
-  std::vector<Touch>& mine = team_[static_cast<std::size_t>(omp_get_thread_num())].touches;
+  const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+  const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
+  std::vector<Touch>& mine = team_[me].touches;
   mine.clear();
   PairResult r;
 #pragma omp for schedule(static)
   for (std::size_t k = 0; k < npairs; ++k)
     if (pair_force<Normal, Tangential>(list[k], r, np, tp, team == 1)) mine.push_back({k, r});
+  if (params_.box.kind == BoundaryKind::walls) {
 #pragma omp single
-  {
+    {
+    ContactStats st = no_contacts();
+    st.candidates = npairs;
+    for (std::size_t t = 0; t < team; ++t)
+      for (const Touch& x : team_[t].touches) accumulate<Normal>(st, list[x.k], x.r);
+    wall_pass<Normal, Tangential>(np, tp, st, nullptr, p_.size());
+    collisions_ += st.started;
+    stats_ = st;
+    }
+    return;
+  }
+  const std::size_t begin = team == 1 ? 0 : team_[me].own_begin, end = team == 1 ? p_.size() : team_[me].own_end;
   ContactStats st = no_contacts();
-  st.candidates = npairs;
-  for (std::size_t t = 0; t < static_cast<std::size_t>(team); ++t)
-    for (const Touch& x : team_[t].touches) accumulate<Normal>(st, list[x.k], x.r);
-  if (params_.box.kind == BoundaryKind::walls) wall_pass<Normal, Tangential>(np, tp, st, nullptr, p_.size());
-  collisions_ += st.started;
-  stats_ = st;
+  for (std::size_t t = 0; t < team; ++t)
+    for (const Touch& x : team_[t].touches) {
+      const CandidatePair& c = list[x.k];
+      if (me == 0) tally<Normal>(st, c, x.r);
+      apply(c, x.r, begin, end);
+    }
+  if (me == 0) {
+    st.candidates = npairs;
+    collisions_ += st.started;
+    stats_ = st;
   }
 }
 
@@ -545,12 +581,20 @@ void System::compute_forces(bool cleared) {
 #pragma omp single nowait
   ++xf_epoch_;  // serial: transforms are computed on first use in this pass (with a team: only by the wall pass)
   if (!cleared) {
+    const std::size_t block = integrator_->block(), blocks = (n + block - 1) / block;
+    std::size_t begin = n, end = 0;
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      p_.fx[i] = 0.0;
-      p_.fy[i] = 0.0;
-      if (rotation) p_.torque[i] = 0.0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
+      begin = std::min(begin, i0);
+      end = std::max(end, i1);
+      for (std::size_t i = i0; i < i1; ++i) {
+        p_.fx[i] = 0.0;
+        p_.fy[i] = 0.0;
+        if (rotation) p_.torque[i] = 0.0;
+      }
     }
+    own(begin, end);
   }
   // The one dispatch on the scene's laws: a template per combination.
   std::visit([&](const auto& np) {
@@ -715,8 +759,19 @@ double System::team_largest_move(double moved) {
   return worst;
 }
 
-// Four barriers with a team: after predict, after the particle loop, after
-// the pair loop and after the pair sums (plus correct's and the region's).
+// This thread's share of the integrator's blocks: the slots [begin, end)
+// (empty when it had none). In brute force's force pass it sums their forces.
+void System::own(std::size_t begin, std::size_t end) {
+  TeamSlot& t = team_[static_cast<std::size_t>(omp_get_thread_num())];
+  t.own_begin = begin;
+  t.own_end = std::max(begin, end);
+}
+
+// Two barriers with a team (plus the region's end): after the particle
+// loop (every thread needs every predicted position and the same decision
+// to rebuild the list) and after the pair loop (every thread needs every
+// touching pair). Predict, the particle loop, the force sums and correct
+// share out the same blocks of particles and need none between them.
 void System::step_stages() {
   const double dt = params_.dt;
   const bool rotation = params_.rotation;
@@ -727,14 +782,24 @@ void System::step_stages() {
   const Box& box = params_.box;
   const bool periodic = box.is_periodic(), tracked = pairs_.tracks(n);
   double moved = 0.0;  // [m^2]
+  // The integrator's blocks, shared out as predict() shared them: each
+  // thread goes on with the particles it has just predicted (no barrier).
+  const std::size_t block = integrator_->block(), blocks = (n + block - 1) / block;
+  std::size_t begin = n, end = 0;
 #pragma omp for schedule(static) nowait
-  for (std::size_t i = 0; i < n; ++i) {
-    if (periodic) box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
-    p_.fx[i] = 0.0;
-    p_.fy[i] = 0.0;
-    if (rotation) p_.torque[i] = 0.0;
-    if (tracked) moved = std::max(moved, pairs_.moved_squared(box, i, p_.x[i], p_.y[i]));
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
+    begin = std::min(begin, i0);
+    end = std::max(end, i1);
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (periodic) box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
+      p_.fx[i] = 0.0;
+      p_.fy[i] = 0.0;
+      if (rotation) p_.torque[i] = 0.0;
+      if (tracked) moved = std::max(moved, pairs_.moved_squared(box, i, p_.x[i], p_.y[i]));
+    }
   }
+  own(begin, end);
   // 3. neighbours: every thread finds the same largest move, so all or none enter
   const double worst = team_largest_move(moved);
   if (!tracked || pairs_.moved_beyond_skin(worst)) {

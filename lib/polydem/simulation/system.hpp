@@ -213,6 +213,10 @@ class System {
                  const std::uint32_t* which, std::size_t count);  // which: nullptr for all
   template <class Normal>
   void accumulate(ContactStats& st, const CandidatePair& c, const PairResult& r);
+  template <class Normal>
+  static void tally(ContactStats& st, const CandidatePair& c, const PairResult& r);
+  void apply(const CandidatePair& c, const PairResult& r, std::size_t begin, std::size_t end);
+  void own(std::size_t begin, std::size_t end);
   void act_touch(std::uint32_t i);
   void compute_forces(bool cleared = false);  // cleared: step_stages() has zeroed the forces
   const Transform& transform(std::uint32_t i);
@@ -276,6 +280,7 @@ class System {
     std::vector<Touch> touches;  // touching pairs found, in the order found
     double moved = 0.0;          // largest squared move since the list was built [m^2]
     std::size_t candidates = 0;  // pairs looked at by the activity-aware force pass
+    std::size_t own_begin = 0, own_end = 0;  // brute force: the slots whose forces this thread sums
   };
   std::vector<TeamSlot> team_;
   std::vector<std::array<double, 4>> wall_spring_;  // springs against the four walls (walled boxes)
