@@ -31,6 +31,7 @@
 #include <map>
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <unistd.h>
 
@@ -119,6 +120,22 @@ std::vector<std::string> average_the_rest(const std::vector<fs::path>& dirs, con
     write_atomically(out / ("ensemble_" + name), sweep::ensemble(tables, columns).to_csv());
   }
   return names;
+}
+
+// The median over the scenes of the first sample time [s] at which the
+// ensemble mean in column `col` of their ensemble_energy tables falls to
+// `level`; `fallback` when no scene gets there.
+double median_time_at(const std::vector<sweep::SceneResult>& results, std::size_t col, double level, double fallback) {
+  std::vector<double> t;
+  for (const auto& r : results)
+    for (const auto& row : r.ensemble_energy.rows)
+      if (row.size() > col && row[col] <= level) {
+        t.push_back(row[0]);
+        break;
+      }
+  if (t.empty()) return fallback;
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
 }
 
 }  // namespace
@@ -256,10 +273,20 @@ int main(int argc, char** argv) {
       write_atomically(dir / "members.csv", members_csv.str());
       // The paper's figures: 5 (E), 6 (R), 7 (P(c)), 8 (G), 9 (Q), 10 (S), and the largest cluster.
       const std::string loglog = "set logscale xy", logx = "set logscale x";
-      // With the paper's power laws as slope guides (through 0.1 at t = 200 s, 60 s and 150 s).
-      const std::string guides5 = ", (x > 10 ? 0.1 * (x / 200.0)**(-5.0 / 3) : 1/0) with lines dashtype 2 lc 'black' title 't^{-5/3} (viscoelastic)'"
-                                  ", (x > 5 ? 0.1 * (x / 60.0)**(-1.2) : 1/0) with lines dashtype 3 lc 'black' title 't^{-1.2} (paper, strong)'";
-      const std::string guides6 = ", (x > 10 ? 0.1 * (x / 150.0)**(-2) : 1/0) with lines dashtype 2 lc 'black' title 't^{-2} (Haff)'";
+      // With the paper's power laws as slope guides, through E/E0 (R/R0) = 0.1
+      // where the scenes' ensembles reach it (the median time: the time axis
+      // depends on the reading of the units, REPRODUCTION.md), from a
+      // twentieth of that time on.
+      const double te = median_time_at(results, 2, 0.1, 200.0), tr = median_time_at(results, 4, 0.1, 150.0);
+      auto guide = [](double t, double exponent, const std::string& style, const std::string& title) {
+        std::ostringstream g;
+        g << std::setprecision(6) << ", (x > " << t / 20.0 << " ? 0.1 * (x / " << t << ")**(" << exponent << ") : 1/0) with lines "
+          << style << " lc 'black' title '" << title << "'";
+        return g.str();
+      };
+      const std::string guides5 = guide(te, -5.0 / 3.0, "dashtype 2", "t^{-5/3} (viscoelastic)") +
+                                  guide(te, -1.2, "dashtype 3", "t^{-1.2} (paper, strong)");
+      const std::string guides6 = guide(tr, -2.0, "dashtype 2", "t^{-2} (Haff)");
       plot(dir, "fig5_energy", plot_script(sets, "ensemble_energy.csv", 3, "t [s]", "E(t)/E0", loglog + "\nset yrange [*:2]", guides5));
       // The time axis depends on the unstated units (REPRODUCTION.md); collisions per particle do not.
       plot(dir, "fig5_energy_vs_collisions",
