@@ -196,7 +196,7 @@ Claim maxwell_claim(const SceneResult& s) {
 
 // The structure snapshot with the most connected pairs (clusters are largest then).
 struct Profile {
-  std::vector<double> r, g, q;
+  std::vector<double> r, g, q, n;  // n: connected pairs per member in the bin
   std::string when;
   double pairs = 0.0;
 };
@@ -216,6 +216,7 @@ Profile richest_structure(const SceneResult& s) {
       best.r.push_back(row[0]);
       best.g.push_back(row[g]);
       best.q.push_back(row[q]);
+      best.n.push_back(row[n]);
     }
   }
   return best;
@@ -232,19 +233,25 @@ std::vector<double> peaks(const Profile& p) {
   for (std::size_t k = 0; k < found.size() && k < 4; ++k) r.push_back(found[k].second);
   return r;
 }
-double value_near(const Profile& p, const std::vector<double>& v, double r) {
-  double best = NAN, dist = INFINITY;
+// Over the bins within `window` of r that hold connected pairs: the
+// pair-weighted mean of v (NaN if there are none), and its smallest value.
+// Bins without pairs report Q = 0 by convention and are no measurement: r = 1
+// itself falls on a bin edge, and the bin below it is often empty (a pair
+// stacked face to face is offset along its length, so its centres lie
+// farther apart than 1).
+double mean_near(const Profile& p, const std::vector<double>& v, double r, double window) {
+  double sum = 0.0, weight = 0.0;
   for (std::size_t k = 0; k < p.r.size(); ++k)
-    if (std::abs(p.r[k] - r) < dist && std::isfinite(v[k])) {
-      dist = std::abs(p.r[k] - r);
-      best = v[k];
+    if (std::abs(p.r[k] - r) <= window && p.n[k] > 0.0 && std::isfinite(v[k])) {
+      sum += p.n[k] * v[k];
+      weight += p.n[k];
     }
-  return best;
+  return weight > 0.0 ? sum / weight : NAN;
 }
 double min_near(const Profile& p, const std::vector<double>& v, double r, double window) {
   double m = INFINITY;
   for (std::size_t k = 0; k < p.r.size(); ++k)
-    if (std::abs(p.r[k] - r) <= window && std::isfinite(v[k])) m = std::min(m, v[k]);
+    if (std::abs(p.r[k] - r) <= window && p.n[k] > 0.0 && std::isfinite(v[k])) m = std::min(m, v[k]);
   return m;
 }
 
@@ -273,11 +280,12 @@ Claim q_claim(const SceneResult& s, const Profile& p) {
   Claim c{"Q(r): aligned at contact (Q > 0 at r = 1), perpendicular packing (Q < 0) near r = (1 + d)/2", s.stem, "",
           "open", "no connected pairs in any snapshot"};
   if (p.pairs <= 0.0) return c;
-  const double q1 = value_near(p, p.q, 1.0), qx = min_near(p, p.q, cross, kPeakWindow);
-  c.measured = "at t = " + p.when + ": Q(1) = " + fmt("%.2f", q1) + ", smallest Q within " + fmt("%.2f", kPeakWindow) +
-               " m of r = " + fmt("%.2f", cross) + ": " + fmt("%.2f", qx);
+  const double q1 = mean_near(p, p.q, 1.0, kPeakWindow), qx = min_near(p, p.q, cross, kPeakWindow);
+  c.measured = "at t = " + p.when + ": Q within " + fmt("%.2f", kPeakWindow) + " m of r = 1 (pair-weighted) " +
+               fmt("%.2f", q1) + ", smallest Q within " + fmt("%.2f", kPeakWindow) + " m of r = " + fmt("%.2f", cross) +
+               ": " + fmt("%.2f", qx);
   c.verdict = p.pairs < kMinPairs ? "open" : q1 > 0.0 && qx < 0.0 ? "reproduced" : "not reproduced";
-  c.why = "Q(1) > 0 and min Q < 0 near (1 + d)/2";
+  c.why = "Q > 0 near r = 1 and min Q < 0 near (1 + d)/2, over bins holding connected pairs";
   return c;
 }
 

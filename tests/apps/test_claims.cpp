@@ -140,6 +140,25 @@ BOOST_AUTO_TEST_CASE(speed_distributions_and_structure) {
   BOOST_TEST(find(cs, "G(r)", "strong_d3")->verdict == "not reproduced");
   BOOST_TEST(find(cs, "Q(r)", "strong_d5")->verdict == "reproduced");
   BOOST_TEST(find(cs, "Q(r)", "strong_d3")->verdict == "not reproduced");
+  // Q at contact is read from bins that hold pairs: with none below r = 1
+  // (face-to-face pairs offset along their length) and aligned ones just
+  // above it, Q near 1 is positive, not the empty bin's conventional 0.
+  SceneResult offset = scene("strong_d4", SpeciesShape::rectangle, 4, 1e3, 1.2, 2.0, 5e4);
+  {
+    std::ofstream f(offset.dir / "ensemble_structure_t0100.000.csv");
+    f << "r_m,members,G_mean,G_se,Q_mean,Q_se,ordered_pairs_mean,ordered_pairs_se\n";
+    for (int k = 0; k < 100; ++k) {
+      const double r = 0.05 + 0.1 * k;
+      const bool aligned = r > 1.0 && r < 1.4, crossed = std::abs(r - 2.5) < 0.2;
+      const double q = aligned ? 0.95 : crossed ? -0.5 : 0.0, pairs = aligned || crossed ? 300.0 : 0.0;
+      f << r << ",4," << pairs / 300.0 << ",0," << q << ",0," << pairs << ",0\n";
+    }
+  }
+  const auto co = evaluate_claims({offset});
+  BOOST_TEST(find(co, "Q(r)", "strong_d4")->verdict == "reproduced");
+  BOOST_TEST(find(co, "Q(r)", "strong_d4")->measured.find("r = 1 (pair-weighted) 0.95") != std::string::npos,
+             find(co, "Q(r)", "strong_d4")->measured);
+  fs::remove_all(offset.dir);
   // The Markdown and CSV carry every claim.
   const std::string md = claims_markdown("test", cs), csv = claims_csv(cs);
   BOOST_TEST(md.find("**reproduced**") != std::string::npos);
