@@ -469,9 +469,7 @@ Scene sweep_member(const Sweep& w, std::size_t k, std::uint64_t seed) {
   if (w.n && *w.n != s.n) s.name += " (N = " + std::to_string(*w.n) + " in this sweep)";
   if (w.n) s.n = *w.n;
   if (w.velocity_sigma && *w.velocity_sigma != s.velocity_sigma) {
-    std::ostringstream v;
-    v << *w.velocity_sigma;
-    s.name += " (velocity_sigma = " + v.str() + " m/s in this sweep)";
+    s.name += " (velocity_sigma = " + format_number(*w.velocity_sigma) + " m/s in this sweep)";
     s.velocity_sigma = *w.velocity_sigma;
   }
   if (w.end_time) s.end_time = *w.end_time;

@@ -574,27 +574,36 @@ const Transform& System::transform(std::uint32_t i) {
   return xf_[i];
 }
 
+// Runs f(i) for this thread's share of the particles: the integrator's
+// blocks as predict() and correct() share them out (schedule(static), no
+// barrier), recorded as the slots whose forces this thread sums.
+template <class F>
+void System::for_own_particles(F&& f) {
+  const std::size_t n = p_.size(), block = integrator_->block(), blocks = (n + block - 1) / block;
+  std::size_t begin = n, end = 0;
+#pragma omp for schedule(static) nowait
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
+    begin = std::min(begin, i0);
+    end = std::max(end, i1);
+    for (std::size_t i = i0; i < i1; ++i) f(i);
+  }
+  TeamSlot& t = team_[static_cast<std::size_t>(omp_get_thread_num())];
+  t.own_begin = begin;
+  t.own_end = std::max(begin, end);
+}
+
 // Called by every thread of step()'s parallel region, or serially.
 void System::compute_forces(bool cleared) {
-  const std::size_t n = p_.size();
   const bool rotation = params_.rotation;
 #pragma omp single nowait
   ++xf_epoch_;  // serial: transforms are computed on first use in this pass (with a team: only by the wall pass)
   if (!cleared) {
-    const std::size_t block = integrator_->block(), blocks = (n + block - 1) / block;
-    std::size_t begin = n, end = 0;
-#pragma omp for schedule(static)
-    for (std::size_t b = 0; b < blocks; ++b) {
-      const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
-      begin = std::min(begin, i0);
-      end = std::max(end, i1);
-      for (std::size_t i = i0; i < i1; ++i) {
-        p_.fx[i] = 0.0;
-        p_.fy[i] = 0.0;
-        if (rotation) p_.torque[i] = 0.0;
-      }
-    }
-    own(begin, end);
+    for_own_particles([&](std::size_t i) {
+      p_.fx[i] = 0.0;
+      p_.fy[i] = 0.0;
+      if (rotation) p_.torque[i] = 0.0;
+    });
   }
   // The one dispatch on the scene's laws: a template per combination.
   std::visit([&](const auto& np) {
@@ -759,14 +768,6 @@ double System::team_largest_move(double moved) {
   return worst;
 }
 
-// This thread's share of the integrator's blocks: the slots [begin, end)
-// (empty when it had none). In brute force's force pass it sums their forces.
-void System::own(std::size_t begin, std::size_t end) {
-  TeamSlot& t = team_[static_cast<std::size_t>(omp_get_thread_num())];
-  t.own_begin = begin;
-  t.own_end = std::max(begin, end);
-}
-
 // Two barriers with a team (plus the region's end): after the particle
 // loop (every thread needs every predicted position and the same decision
 // to rebuild the list) and after the pair loop (every thread needs every
@@ -782,24 +783,14 @@ void System::step_stages() {
   const Box& box = params_.box;
   const bool periodic = box.is_periodic(), tracked = pairs_.tracks(n);
   double moved = 0.0;  // [m^2]
-  // The integrator's blocks, shared out as predict() shared them: each
-  // thread goes on with the particles it has just predicted (no barrier).
-  const std::size_t block = integrator_->block(), blocks = (n + block - 1) / block;
-  std::size_t begin = n, end = 0;
-#pragma omp for schedule(static) nowait
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
-    begin = std::min(begin, i0);
-    end = std::max(end, i1);
-    for (std::size_t i = i0; i < i1; ++i) {
-      if (periodic) box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
-      p_.fx[i] = 0.0;
-      p_.fy[i] = 0.0;
-      if (rotation) p_.torque[i] = 0.0;
-      if (tracked) moved = std::max(moved, pairs_.moved_squared(box, i, p_.x[i], p_.y[i]));
-    }
-  }
-  own(begin, end);
+  // Each thread goes on with the particles it has just predicted (no barrier).
+  for_own_particles([&](std::size_t i) {
+    if (periodic) box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
+    p_.fx[i] = 0.0;
+    p_.fy[i] = 0.0;
+    if (rotation) p_.torque[i] = 0.0;
+    if (tracked) moved = std::max(moved, pairs_.moved_squared(box, i, p_.x[i], p_.y[i]));
+  });
   // 3. neighbours: every thread finds the same largest move, so all or none enter
   const double worst = team_largest_move(moved);
   if (!tracked || pairs_.moved_beyond_skin(worst)) {

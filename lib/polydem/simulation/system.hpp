@@ -216,7 +216,8 @@ class System {
   template <class Normal>
   static void tally(ContactStats& st, const CandidatePair& c, const PairResult& r);
   void apply(const CandidatePair& c, const PairResult& r, std::size_t begin, std::size_t end);
-  void own(std::size_t begin, std::size_t end);
+  template <class F>
+  void for_own_particles(F&& f);
   void act_touch(std::uint32_t i);
   void compute_forces(bool cleared = false);  // cleared: step_stages() has zeroed the forces
   const Transform& transform(std::uint32_t i);
