@@ -6,6 +6,7 @@ include(CMakePackageConfigHelpers)
 
 add_library(polydem
   polydem/core/error.cpp
+  polydem/core/team_share.cpp
   polydem/geometry/clip.cpp
   polydem/geometry/overlap_disc.cpp
   polydem/geometry/overlap_polygon_polygon.cpp

@@ -19,6 +19,7 @@ function(polydem_unit_test folder name)
 endfunction()
 
 polydem_unit_test(core error)
+polydem_unit_test(core team_share)
 polydem_unit_test(geometry polygon)
 polydem_unit_test(geometry shapes)
 polydem_unit_test(geometry voronoi)

@@ -11,6 +11,9 @@
 // ("only:NAME": without the baseline).
 // Prints one line per variant: median particle-steps/s over the repeats
 // and the ratio to the first (baseline) variant measured in the same run.
+// The "ceiling" variant runs two one-thread copies side by side and counts
+// both: what the host's two vCPUs give to independent jobs, the bound for a
+// team of 2 (on a shared host the two vCPUs may differ in speed by half).
 #include "paper_gas.hpp"
 
 #include <algorithm>
@@ -21,6 +24,7 @@
 #include <cstring>
 #include <exception>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace polydem;
@@ -35,6 +39,8 @@ struct Variant {
   bool reorder = true;
   Stepping stepping = Stepping::brute_force;
   double gamma_n = 1.0;  // [1/s]
+  bool balance = true;   // shares of a team follow the threads' speeds
+  int copies = 1;        // > 1: that many one-thread runs side by side (the host's own ceiling for a team)
 };
 
 System make_gas(const Variant& v, int n) {
@@ -47,6 +53,7 @@ System make_gas(const Variant& v, int n) {
   g.reorder = v.reorder;
   g.stepping = v.stepping;
   g.gamma_n = v.gamma_n;
+  g.balance = v.balance;
   return make_paper_gas(g);
 }
 
@@ -69,6 +76,9 @@ int main(int argc, char** argv) {
         {"frictionless, no rotation", false, false, false},
         {"walls instead of periodic", true, true, true},
         {"2 threads", true, true, false, 2},
+        {"2 threads, equal shares", true, true, false, 2, true, Stepping::brute_force, 1.0, false},
+        {"2 threads' ceiling: 2 one-thread runs side by side", true, true, false, 1, true, Stepping::brute_force, 1.0,
+         true, 2},
         {"no spatial reordering", true, true, false, 1, false},
         {"activity-aware", true, true, false, 1, true, Stepping::activity},
         {"activity-aware, strong damping", true, true, false, 1, true, Stepping::activity, 1e3},
@@ -88,10 +98,19 @@ int main(int argc, char** argv) {
       for (int r = 0; r < repeats; ++r) {
         System s = make_gas(v, n);
         s.step();  // set-up (first neighbour build, initial forces) outside the timing
+        std::vector<System> others;
+        for (int c = 1; c < v.copies; ++c) {
+          others.push_back(make_gas(v, n));
+          others.back().step();
+        }
         const auto t0 = std::chrono::steady_clock::now();
-        s.run(static_cast<std::uint64_t>(steps));
+        {
+          std::vector<std::jthread> side;  // the copies, each on a thread of its own
+          for (System& o : others) side.emplace_back([&o, steps] { o.run(static_cast<std::uint64_t>(steps)); });
+          s.run(static_cast<std::uint64_t>(steps));
+        }  // joined: the rate counts the slowest copy
         const auto t1 = std::chrono::steady_clock::now();
-        rates.push_back(double(n) * steps / std::chrono::duration<double>(t1 - t0).count());
+        rates.push_back(double(n) * steps * v.copies / std::chrono::duration<double>(t1 - t0).count());
         contacts = s.contact_stats().contacts;
         awake = s.activity_stats().awake_steps / (double(n) * steps);
         if (v.stepping == Stepping::activity && r == 0) {
@@ -102,6 +121,12 @@ int main(int argc, char** argv) {
                       (unsigned long long)a.rebuilds, (unsigned long long)a.bound_checks);
         }
         hash = state_hash(s);
+        if (v.threads > 1 && v.stepping == Stepping::brute_force && r + 1 == repeats) {
+          const auto particles = s.particle_shares(), pairs = s.pair_shares();
+          std::printf("  [%s: shares of particles %.3f/%.3f, of pairs %.3f/%.3f at the end]\n", v.name.c_str(),
+                      particles[0], particles.size() > 1 ? particles[1] : 0.0, pairs[0],
+                      pairs.size() > 1 ? pairs[1] : 0.0);
+        }
       }
       std::sort(rates.begin(), rates.end());
       const double med = rates[rates.size() / 2];

@@ -24,6 +24,7 @@ struct PaperGas {
   double gamma_n = 1.0;   // [1/s]
   bool friction = true, rotation = true, walls = false, reorder = true;
   int threads = 1;
+  bool balance = true;  // team_balance_every: the default, or 0 (equal shares)
   Stepping stepping = Stepping::brute_force;
   std::uint64_t seed = 42;
 };
@@ -40,6 +41,7 @@ inline System make_paper_gas(const PaperGas& g) {
   if (g.friction) sp.contact.friction = CundallStrack::Params{0.1 * law.k_n * 1.0, law.gamma_n / 3.0, 0.25};
   sp.rotation = g.rotation;
   sp.threads = g.threads;
+  if (!g.balance) sp.team_balance_every = 0;
   if (!g.reorder) sp.reorder_every = 0;
   sp.stepping = g.stepping;
   sp.dt = g.tc / 50.0;

@@ -12,6 +12,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -375,7 +376,7 @@ namespace {
 // reorder_every = 0 keeps slots fixed; > 0 reorders every so many builds
 // (this small system is reordered only because the minimum is lowered).
 System busy_gas(int threads, int reorder_every, IntegratorKind integrator = IntegratorKind::gear_pc5,
-               bool walls = false) {
+               bool walls = false, const std::function<void(SystemParams&)>& tweak = {}) {
   SystemParams sp;
   sp.integrator = integrator;
   sp.box = walls ? Box::walls(40.0, 40.0) : Box::periodic(40.0, 40.0);
@@ -389,6 +390,7 @@ System busy_gas(int threads, int reorder_every, IntegratorKind integrator = Inte
   sp.reorder_every = reorder_every;
   sp.reorder_min_particles = 0;
   sp.max_overlap_fraction = 0.5;  // deep but legitimate overlaps
+  if (tweak) tweak(sp);
   System s(sp);
   std::vector<std::uint32_t> shapes;
   const auto r = s.add_shape(paper_rectangle(3.0), 0.5), d = s.add_shape(Disc(0.7), 0.5);
@@ -443,8 +445,69 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
         const auto one = final_state(1), two = final_state(2), three = final_state(3);
         BOOST_TEST(one == two);  // exact equality of every double, the statistics of every step too
         BOOST_TEST(one == three);
+        // run(n) keeps a team for many steps (one parallel region until the
+        // energy check or a reorder is due): the same bits as step() by step().
+        auto by_runs = [kind, walls](int threads) {
+          System s = busy_gas(threads, 3, kind, walls);
+          for (const std::uint64_t n : {1u, 2u, 997u, 1000u, 999u, 1u}) s.run(n);
+          const ContactStats& c = s.contact_stats();
+          std::vector<double> out = state_by_id(s);
+          out.insert(out.end(), {double(c.contacts), double(c.sliding), c.max_depth_ratio, c.elastic_bound,
+                                 double(s.collisions()), double(s.steps()), s.time()});
+          return out;
+        };
+        const auto run_one = by_runs(1);
+        BOOST_TEST(std::equal(run_one.begin(), run_one.begin() + 900, one.begin()));  // the state, as step() left it
+        BOOST_TEST(run_one == by_runs(2));
+        BOOST_TEST(run_one == by_runs(3));
+        // The threads' shares follow their timings (three threads on this
+        // machine's cores are never equally fast) and change no bit.
+        System skewed = busy_gas(3, 3, kind, walls, [](SystemParams& sp) { sp.team_balance_every = 1; });
+        skewed.run(3000);
+        const auto shares = skewed.pair_shares();
+        BOOST_TEST(shares.size() == 3u);
+        BOOST_TEST((shares[0] != shares[1] || shares[1] != shares[2]));
+        BOOST_TEST(state_by_id(skewed) == std::vector<double>(run_one.begin(), run_one.begin() + 900));
       }
     }
+}
+
+BOOST_AUTO_TEST_CASE(a_team_stops_at_the_step_where_a_guard_trips) {
+  // Inside run()'s parallel region the every-step guards (finite state,
+  // overlap depth) are checked by the team: a run must stop at the same
+  // step, with the same message, on any thread count.
+  auto stop = [](int threads, bool blow_up) {
+    System s = busy_gas(threads, 3, IntegratorKind::gear_pc5, false, [blow_up](SystemParams& sp) {
+      sp.guard_interval = 0;  // only the every-step guards
+      if (blow_up) {          // a time step far beyond the limit: the state goes non-finite
+        sp.dt = 0.3;
+        sp.allow_unstable_dt = true;
+        sp.max_overlap_fraction = 0.0;
+      } else {
+        sp.max_overlap_fraction = 0.1;
+      }
+    });
+    std::string what;
+    try {
+      s.run(3000);
+    } catch (const SimulationError& e) {
+      what = e.what();
+    }
+    return std::make_pair(what, s.steps());
+  };
+  for (const bool blow_up : {false, true}) {
+    BOOST_TEST_CONTEXT((blow_up ? "non-finite state" : "overlap depth")) {
+      const auto one = stop(1, blow_up);
+      BOOST_TEST(one.first.find(blow_up ? "non-finite" : "overlap") != std::string::npos);
+      BOOST_TEST(one.second < 3000u);
+      BOOST_TEST(one.second > 1u);
+      const auto two = stop(2, blow_up), three = stop(3, blow_up);
+      BOOST_TEST(two.first == one.first);
+      BOOST_TEST(two.second == one.second);
+      BOOST_TEST(three.first == one.first);
+      BOOST_TEST(three.second == one.second);
+    }
+  }
 }
 
 BOOST_AUTO_TEST_CASE(reordering_changes_slots_not_physics) {
@@ -475,6 +538,21 @@ BOOST_AUTO_TEST_CASE(reordering_changes_slots_not_physics) {
   BOOST_CHECK_THROW(moving.index_of(150), InvalidArgument);
   const double e = fixed.translational_energy() + fixed.rotational_energy();
   BOOST_TEST(std::abs(moving.translational_energy() + moving.rotational_energy() - e) < 1e-9 * e);
+}
+
+BOOST_AUTO_TEST_CASE(reordering_copes_with_particles_far_apart) {
+  // Two escapees a million metres out along both axes of an open box would
+  // ask the reorder for 65536^2 cells; it uses coarser ones instead.
+  SystemParams sp;
+  sp.reorder_min_particles = 0;
+  System s(sp);
+  const auto d = s.add_shape(Disc(0.5), 1.0);
+  for (int k = 0; k < 20; ++k) s.add_particle(d, Pose(3.0 * (k % 5), 3.0 * (k / 5), 0.0));
+  s.add_particle(d, Pose(1e6, 1e6, 0.0));
+  s.add_particle(d, Pose(-1e6, -1e6, 0.0));
+  BOOST_CHECK_NO_THROW(s.reorder());
+  for (std::uint32_t id = 0; id < 22; ++id) BOOST_TEST(s.particles().id[s.index_of(id)] == id);
+  BOOST_TEST(s.particles().x[s.index_of(20)] == 1e6);
 }
 
 BOOST_AUTO_TEST_CASE(a_restored_state_continues_bit_identically) {

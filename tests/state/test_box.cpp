@@ -5,6 +5,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <limits>
 
 using namespace polydem;
 
@@ -38,6 +39,24 @@ BOOST_AUTO_TEST_CASE(wrap_counts_crossings) {
   b.wrap(xe, ye, jx, jy);
   BOOST_TEST(xe == -5.0);
   BOOST_TEST(jx == 1);
+}
+
+BOOST_AUTO_TEST_CASE(a_runaway_point_becomes_nan_for_the_guard) {
+  // A million box lengths is still wrapped; beyond it (a blown-up state)
+  // the point turns NaN instead of overflowing its image count.
+  const Box b = Box::periodic(10.0, 4.0, Vec2(-5.0, -2.0));
+  double x = 1e6 * 10.0 - 5.0 + 3.0, y = 0.5;
+  std::int32_t ix = 0, iy = 0;
+  b.wrap(x, y, ix, iy);
+  BOOST_TEST(std::abs(x + 2.0) < 1e-6);
+  BOOST_TEST(ix == 1000000);
+  for (const double far : {1e300, -1e12, std::numeric_limits<double>::infinity()}) {
+    double fx = 0.0, fy = far;
+    std::int32_t jx = 7, jy = 7;
+    b.wrap(fx, fy, jx, jy);
+    BOOST_TEST((std::isnan(fx) && std::isnan(fy)));
+    BOOST_TEST((jx == 7 && jy == 7));  // counts untouched
+  }
 }
 
 BOOST_AUTO_TEST_CASE(boxes_too_small_for_minimum_image_are_refused) {

@@ -70,13 +70,11 @@ bool block_is_zero(std::size_t i0, std::size_t i1, const double* r2, const doubl
   return zero;
 }
 
-void gear_predict(std::size_t n, double* __restrict q, double* __restrict v, double* __restrict r2,
-                  double* __restrict r3, double* __restrict r4, double* __restrict r5,
-                  const std::uint8_t* __restrict quiet, double dt) {
+void gear_predict(std::size_t n, std::pair<std::size_t, std::size_t> blocks, double* __restrict q,
+                  double* __restrict v, double* __restrict r2, double* __restrict r3, double* __restrict r4,
+                  double* __restrict r5, const std::uint8_t* __restrict quiet, double dt) {
   const double inv_dt = 1.0 / dt;
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
-#pragma omp for schedule(static) nowait
-  for (std::size_t b = 0; b < blocks; ++b) {
+  for (std::size_t b = blocks.first; b < blocks.second; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     if (quiet[b]) {
       for (std::size_t i = i0; i < i1; ++i) q[i] += v[i] * dt;
@@ -93,15 +91,13 @@ void gear_predict(std::size_t n, double* __restrict q, double* __restrict v, dou
 }
 
 // Gear's corrector for one coordinate, from force f and inverse mass w.
-void gear_correct(std::size_t n, double* __restrict q, double* __restrict v, double* __restrict r2,
-                  double* __restrict r3, double* __restrict r4, double* __restrict r5,
-                  const double* __restrict f, const double* __restrict w, std::uint8_t* __restrict quiet,
-                  double dt) {
+void gear_correct(std::size_t n, std::pair<std::size_t, std::size_t> blocks, double* __restrict q,
+                  double* __restrict v, double* __restrict r2, double* __restrict r3, double* __restrict r4,
+                  double* __restrict r5, const double* __restrict f, const double* __restrict w,
+                  std::uint8_t* __restrict quiet, double dt) {
   const auto& c = GearPC5::kCorrector;
   const double inv_dt = 1.0 / dt, h2 = 0.5 * dt * dt;
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
-#pragma omp for schedule(static) nowait
-  for (std::size_t b = 0; b < blocks; ++b) {
+  for (std::size_t b = blocks.first; b < blocks.second; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     if (quiet[b]) {
       bool free = true;
@@ -216,27 +212,32 @@ void GearPC5::prepare_step(const Particles& p, double dt) {
 void GearPC5::predict(Particles& p, double dt, bool rotation) {
   if (!omp_in_parallel()) prepare_step(p, dt);
   const std::size_t n = p.size();
+  const auto blocks = my_range((n + kBlock - 1) / kBlock);
   auto& X = d_[0];
   auto& Y = d_[1];
-  gear_predict(n, p.x.data(), p.vx.data(), X[0].data(), X[1].data(), X[2].data(), X[3].data(), quiet_[0].data(), dt);
-  gear_predict(n, p.y.data(), p.vy.data(), Y[0].data(), Y[1].data(), Y[2].data(), Y[3].data(), quiet_[1].data(), dt);
+  gear_predict(n, blocks, p.x.data(), p.vx.data(), X[0].data(), X[1].data(), X[2].data(), X[3].data(),
+               quiet_[0].data(), dt);
+  gear_predict(n, blocks, p.y.data(), p.vy.data(), Y[0].data(), Y[1].data(), Y[2].data(), Y[3].data(),
+               quiet_[1].data(), dt);
   if (rotation) {
     auto& T = d_[2];
-    gear_predict(n, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(), quiet_[2].data(), dt);
+    gear_predict(n, blocks, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(),
+                 quiet_[2].data(), dt);
   }
 }
 
 void GearPC5::correct(Particles& p, double dt, bool rotation) {
   const std::size_t n = p.size();
+  const auto blocks = my_range((n + kBlock - 1) / kBlock);
   auto& X = d_[0];
   auto& Y = d_[1];
-  gear_correct(n, p.x.data(), p.vx.data(), X[0].data(), X[1].data(), X[2].data(), X[3].data(), p.fx.data(),
+  gear_correct(n, blocks, p.x.data(), p.vx.data(), X[0].data(), X[1].data(), X[2].data(), X[3].data(), p.fx.data(),
                p.inv_mass.data(), quiet_[0].data(), dt);
-  gear_correct(n, p.y.data(), p.vy.data(), Y[0].data(), Y[1].data(), Y[2].data(), Y[3].data(), p.fy.data(),
+  gear_correct(n, blocks, p.y.data(), p.vy.data(), Y[0].data(), Y[1].data(), Y[2].data(), Y[3].data(), p.fy.data(),
                p.inv_mass.data(), quiet_[1].data(), dt);
   if (rotation) {
     auto& T = d_[2];
-    gear_correct(n, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(),
+    gear_correct(n, blocks, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(),
                  p.torque.data(), p.inv_inertia.data(), quiet_[2].data(), dt);
   }
 }
@@ -309,10 +310,9 @@ void VelocityVerlet::prepare_step(const Particles& p, double) {
 
 void VelocityVerlet::predict(Particles& p, double dt, bool rotation) {
   if (!omp_in_parallel()) prepare_step(p, dt);
-  const std::size_t n = p.size();
+  const auto [i0, i1] = my_range(p.size());
   const double h = 0.5 * dt;
-#pragma omp for schedule(static) nowait
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = i0; i < i1; ++i) {
     const double ax = p.fx[i] * p.inv_mass[i], ay = p.fy[i] * p.inv_mass[i];
     hvx_[i] = p.vx[i] + h * ax;
     hvy_[i] = p.vy[i] + h * ay;
@@ -322,8 +322,7 @@ void VelocityVerlet::predict(Particles& p, double dt, bool rotation) {
     p.vy[i] = hvy_[i] + h * ay;
   }
   if (rotation) {
-#pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = i0; i < i1; ++i) {
       const double al = p.torque[i] * p.inv_inertia[i];
       homega_[i] = p.omega[i] + h * al;
       p.angle[i] += dt * homega_[i];
@@ -333,16 +332,14 @@ void VelocityVerlet::predict(Particles& p, double dt, bool rotation) {
 }
 
 void VelocityVerlet::correct(Particles& p, double dt, bool rotation) {
-  const std::size_t n = p.size();
+  const auto [i0, i1] = my_range(p.size());
   const double h = 0.5 * dt;
-#pragma omp for schedule(static) nowait
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = i0; i < i1; ++i) {
     p.vx[i] = hvx_[i] + h * p.fx[i] * p.inv_mass[i];
     p.vy[i] = hvy_[i] + h * p.fy[i] * p.inv_mass[i];
   }
   if (rotation) {
-#pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) p.omega[i] = homega_[i] + h * p.torque[i] * p.inv_inertia[i];
+    for (std::size_t i = i0; i < i1; ++i) p.omega[i] = homega_[i] + h * p.torque[i] * p.inv_inertia[i];
   }
 }
 
@@ -398,17 +395,15 @@ void SemiImplicitEuler::correct_some(Particles& p, double dt, bool rotation, std
 }
 
 void SemiImplicitEuler::correct(Particles& p, double dt, bool rotation) {
-  const std::size_t n = p.size();
-#pragma omp for schedule(static) nowait
-  for (std::size_t i = 0; i < n; ++i) {
+  const auto [i0, i1] = my_range(p.size());
+  for (std::size_t i = i0; i < i1; ++i) {
     p.vx[i] += dt * p.fx[i] * p.inv_mass[i];
     p.vy[i] += dt * p.fy[i] * p.inv_mass[i];
     p.x[i] += dt * p.vx[i];
     p.y[i] += dt * p.vy[i];
   }
   if (rotation) {
-#pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = i0; i < i1; ++i) {
       p.omega[i] += dt * p.torque[i] * p.inv_inertia[i];
       p.angle[i] += dt * p.omega[i];
     }

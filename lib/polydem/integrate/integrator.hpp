@@ -9,12 +9,14 @@
 // number of threads. Inside a region, call prepare_step() once before it
 // (serially): it sizes the scheme's scratch and rescales its history, which
 // predict() does by itself when called outside a region. predict and
-// correct end without a barrier: each thread has worked on the blocks of
-// block() consecutive particles that schedule(static) gives it, so a caller
-// that then works on the same blocks needs none, and one that reads other
-// threads' particles must wait at a barrier first.
+// correct share out blocks of block() consecutive particles, each thread a
+// contiguous run of them (equal runs, or those of the TeamShare given with
+// set_share(), which may follow the threads' speeds), and end without a
+// barrier: a caller that then works on the same runs needs none, and one
+// that reads other threads' particles must wait at a barrier first.
 #pragma once
 
+#include "polydem/core/team_share.hpp"
 #include "polydem/state/particles.hpp"
 
 #include <array>
@@ -44,9 +46,11 @@ class Integrator {
   virtual void predict(Particles& p, double dt, bool rotation) = 0;
   /// Uses the forces (fx, fy, torque) evaluated at the predicted state.
   virtual void correct(Particles& p, double dt, bool rotation) = 0;
-  /// predict and correct share out the particles in blocks of this many
-  /// (work-sharing loops over the blocks, schedule(static)).
+  /// predict and correct share out the particles in blocks of this many.
   virtual std::size_t block() const { return 1; }
+  /// The shares of a team's threads in predict and correct (nullptr: equal
+  /// runs). Kept by the caller, which must not change it during a step.
+  void set_share(const TeamShare* share) { share_ = share; }
   /// predict and correct for the listed particles only (activity-aware
   /// stepping: the others are in free flight and advanced exactly by the
   /// caller). Per particle, the same arithmetic as predict and correct.
@@ -68,6 +72,16 @@ class Integrator {
   virtual void load(std::istream&, std::size_t /*particles*/) {}
   /// Order of accuracy in dt of the trajectory.
   virtual int order() const = 0;
+
+ protected:
+  /// The calling thread's run of a loop over `count` units (blocks or particles).
+  std::pair<std::size_t, std::size_t> my_range(std::size_t count) const {
+    static const TeamShare equal;
+    return (share_ ? *share_ : equal).mine(count);
+  }
+
+ private:
+  const TeamShare* share_ = nullptr;
 };
 
 std::unique_ptr<Integrator> make_integrator(IntegratorKind kind);

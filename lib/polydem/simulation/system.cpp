@@ -8,10 +8,18 @@
 #include "polydem/simulation/activity_state.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace polydem {
+
+namespace {
+double seconds_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
 
 System::System(const SystemParams& params)
     : params_(params), integrator_(make_integrator(params.integrator)) {
@@ -42,7 +50,13 @@ System::System(const SystemParams& params)
     }
   };
   std::visit(check_params, params.contact.normal);
+  require(params.team_balance_every >= 0, "SystemParams",
+          "team_balance_every = " + std::to_string(params.team_balance_every) + " must be >= 0 steps (0: equal shares)");
   team_.resize(static_cast<std::size_t>(params.threads));
+  shares_ = std::make_unique<Shares>();
+  shares_->particles.reset(team_.size());
+  shares_->pairs.reset(team_.size());
+  integrator_->set_share(&shares_->particles);
   if (params.contact.friction) {
     const auto& f = *params.contact.friction;
     require(std::isfinite(f.k_t) && f.k_t >= 0.0, "CundallStrack", "k_t must be finite and >= 0 N/m");
@@ -133,7 +147,15 @@ void System::reorder() {
     y0 = std::min(y0, p_.y[k]); y1 = std::max(y1, p_.y[k]);
   }
   auto cells_along = [&](double len) { return static_cast<std::size_t>(std::clamp(std::floor(len / cell), 1.0, 65536.0)); };
-  const std::size_t nx = cells_along(x1 - x0), ny = cells_along(y1 - y0);
+  std::size_t nx = cells_along(x1 - x0), ny = cells_along(y1 - y0);
+  // A few particles far out (an open box) would ask for a huge grid: no
+  // more than about 4 cells per particle (coarser cells, the same order).
+  const double most = 4.0 * static_cast<double>(n) + 64.0, asked = static_cast<double>(nx) * static_cast<double>(ny);
+  if (asked > most) {
+    const double shrink = std::sqrt(most / asked);
+    nx = std::max<std::size_t>(1, static_cast<std::size_t>(static_cast<double>(nx) * shrink));
+    ny = std::max<std::size_t>(1, static_cast<std::size_t>(static_cast<double>(ny) * shrink));
+  }
   const double cx = static_cast<double>(nx) / std::max(x1 - x0, 1e-300), cy = static_cast<double>(ny) / std::max(y1 - y0, 1e-300);
   std::vector<std::size_t> key(n), start(nx * ny + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {
@@ -359,6 +381,7 @@ void System::prepare() {
   std::vector<double> springs;
   for (const CandidatePair& c : pairs_.pairs()) springs.push_back(c.spring);
   const auto wall_springs = wall_spring_;
+  ++xf_epoch_;  // transforms are computed on first use in a force pass
   compute_forces();
   for (std::size_t k = 0; k < springs.size(); ++k) pairs_.pairs()[k].spring = springs[k];
   wall_spring_ = wall_springs;
@@ -381,7 +404,7 @@ void System::prepare() {
 // `out`, its spring advanced; returns whether it touches.
 template <class Normal, class Tangential>
 bool System::pair_force(CandidatePair& c, PairResult& out, const typename Normal::Params& np,
-                        const typename Tangential::Params& tp, bool cached) {
+                        const typename Tangential::Params& tp, std::size_t cache_begin, std::size_t cache_end) {
   const bool rotation = params_.rotation;
   const std::uint32_t i = c.i, j = c.j;
   Vec2 d(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]);
@@ -393,10 +416,13 @@ bool System::pair_force(CandidatePair& c, PairResult& out, const typename Normal
     c.spring = 0.0;
     return false;
   }
-  // Several threads would race on the lazy cache of transforms: each pair
-  // then computes its two rotations itself (the same values).
-  const Transform xi = cached ? transform(i) : Transform(Vec2(p_.x[i], p_.y[i]), Rot::from_angle(p_.angle[i]));
-  const Transform xj(xi.position + d, cached ? transform(j).rotation : Rot::from_angle(p_.angle[j]));
+  // The lazy cache of transforms holds the bodies in [cache_begin,
+  // cache_end): a thread of a team caches only the particles it owns (no
+  // two threads write the same entry) and computes the others' rotations
+  // itself (the same values).
+  auto cached = [&](std::uint32_t k) { return k >= cache_begin && k < cache_end; };
+  const Transform xi = cached(i) ? transform(i) : Transform(Vec2(p_.x[i], p_.y[i]), Rot::from_angle(p_.angle[i]));
+  const Transform xj(xi.position + d, cached(j) ? transform(j).rotation : Rot::from_angle(p_.angle[j]));
   const ContactGeometry g =
       collide(shapes_[p_.shape[i]], xi, shapes_[p_.shape[j]], xj, params_.tolerances, Normal::needs_area);
   if (!g.touching) {
@@ -468,14 +494,15 @@ void System::accumulate(ContactStats& st, const CandidatePair& c, const PairResu
 // The pair forces in two stages. A (shared out over the pairs): each listed
 // pair computes its contact, advancing its own spring; a touching pair's
 // result (force on j, torques, energy terms) goes to its thread's list. B:
-// every thread goes through all the lists, thread after thread (the static
-// chunks of the pair list are consecutive and ascending, so this is the
-// order of the pair list), and adds each result to those of the pair's
+// every thread goes through all the lists, thread after thread (the
+// threads' runs of the pair list are consecutive and ascending, so this is
+// the order of the pair list), and adds each result to those of the pair's
 // particles whose slots it owns (TeamSlot::own_*: the blocks it predicted
 // and will correct); the first thread also adds up the statistics. Each
 // particle's sum therefore runs in the order of the pair list whatever the
-// thread count (bit-identical results), no thread waits for another after
-// stage A, and a particle's forces stay with the thread that integrates it.
+// thread count and the shares (bit-identical results), no thread waits for
+// another after stage A, and a particle's forces stay with the thread that
+// integrates it.
 // Walled boxes: one thread adds everything and the walls' contacts (B and
 // the wall pass serial, with a barrier after).
 template <class Normal, class Tangential>
@@ -487,9 +514,14 @@ void System::force_pass(const typename Normal::Params& np, const typename Tangen
   std::vector<Touch>& mine = team_[me].touches;
   mine.clear();
   PairResult r;
-#pragma omp for schedule(static)
-  for (std::size_t k = 0; k < npairs; ++k)
-    if (pair_force<Normal, Tangential>(list[k], r, np, tp, team == 1)) mine.push_back({k, r});
+  const std::size_t begin = team == 1 ? 0 : team_[me].own_begin, end = team == 1 ? p_.size() : team_[me].own_end;
+  const double start = timed_ ? seconds_now() : 0.0;
+  const auto [k0, k1] = shares_->pairs.mine(npairs);  // consecutive, ascending runs in thread order
+  for (std::size_t k = k0; k < k1; ++k)
+    if (pair_force<Normal, Tangential>(list[k], r, np, tp, begin, end)) mine.push_back({k, r});
+  if (timed_) team_[me].pair_busy += seconds_now() - start;
+#pragma omp barrier
+  if (timed_) team_[me].mark = seconds_now();
   if (params_.box.kind == BoundaryKind::walls) {
 #pragma omp single
     {
@@ -503,7 +535,6 @@ void System::force_pass(const typename Normal::Params& np, const typename Tangen
     }
     return;
   }
-  const std::size_t begin = team == 1 ? 0 : team_[me].own_begin, end = team == 1 ? p_.size() : team_[me].own_end;
   ContactStats st = no_contacts();
   for (std::size_t t = 0; t < team; ++t)
     for (const Touch& x : team_[t].touches) {
@@ -575,14 +606,14 @@ const Transform& System::transform(std::uint32_t i) {
 }
 
 // Runs f(i) for this thread's share of the particles: the integrator's
-// blocks as predict() and correct() share them out (schedule(static), no
-// barrier), recorded as the slots whose forces this thread sums.
+// blocks as predict() and correct() share them out (no barrier), recorded
+// as the slots whose forces this thread sums.
 template <class F>
 void System::for_own_particles(F&& f) {
   const std::size_t n = p_.size(), block = integrator_->block(), blocks = (n + block - 1) / block;
   std::size_t begin = n, end = 0;
-#pragma omp for schedule(static) nowait
-  for (std::size_t b = 0; b < blocks; ++b) {
+  const auto [b0, b1] = shares_->particles.mine(blocks);  // the integrator's runs
+  for (std::size_t b = b0; b < b1; ++b) {
     const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
     begin = std::min(begin, i0);
     end = std::max(end, i1);
@@ -596,8 +627,6 @@ void System::for_own_particles(F&& f) {
 // Called by every thread of step()'s parallel region, or serially.
 void System::compute_forces(bool cleared) {
   const bool rotation = params_.rotation;
-#pragma omp single nowait
-  ++xf_epoch_;  // serial: transforms are computed on first use in this pass (with a team: only by the wall pass)
   if (!cleared) {
     for_own_particles([&](std::size_t i) {
       p_.fx[i] = 0.0;
@@ -777,6 +806,8 @@ void System::step_stages() {
   const double dt = params_.dt;
   const bool rotation = params_.rotation;
   const std::size_t n = p_.size();
+  TeamSlot& slot = team_[static_cast<std::size_t>(omp_get_thread_num())];
+  if (timed_) slot.mark = seconds_now();
   // 1. predict
   integrator_->predict(p_, dt, rotation);
   // 2. wrap, clear the forces, and find the largest move since the list was built
@@ -791,6 +822,10 @@ void System::step_stages() {
     if (rotation) p_.torque[i] = 0.0;
     if (tracked) moved = std::max(moved, pairs_.moved_squared(box, i, p_.x[i], p_.y[i]));
   });
+  // Transforms are computed on first use in this step's force pass (by the
+  // threads owning the particles; stale from here, before the barrier).
+  if (omp_get_thread_num() == 0) ++xf_epoch_;
+  if (timed_) slot.particle_busy += seconds_now() - slot.mark;
   // 3. neighbours: every thread finds the same largest move, so all or none enter
   const double worst = team_largest_move(moved);
   if (!tracked || pairs_.moved_beyond_skin(worst)) {
@@ -811,7 +846,80 @@ void System::set_dt(double dt) {
   params_.dt = dt;
 }
 
+// Brute force with a team: many steps in one parallel region, so that the
+// team is not started and stopped at every step. Each step ends with one
+// barrier, after which every thread takes the same decision from the same
+// data: go on, or leave the region when the serial after_step() has
+// something to do (a guard tripped, the energy check is due, a reorder is
+// due). The guards that run inside the region are the every-step ones of
+// after_step(): each thread sums its own particles' state (a NaN or an
+// infinity survives the sum) and all read the overlap of the last force
+// pass. Returns the steps taken; the last of them has not been through
+// after_step().
+std::uint64_t System::team_steps(std::uint64_t n) {
+  integrator_->prepare_step(p_, params_.dt);
+  const double dt = params_.dt, limit = params_.max_overlap_fraction;
+  const auto interval = static_cast<std::uint64_t>(params_.guard_interval);
+  const std::uint64_t first = steps_;
+  std::uint64_t taken = 0;
+  // The shares follow the threads' speeds, measured over `balance` steps at
+  // a time (the measurements restart with each region).
+  const auto balance = static_cast<std::uint64_t>(params_.team_balance_every);
+  timed_ = balance > 0;
+  for (TeamSlot& t : team_) t.particle_busy = t.pair_busy = 0.0;
+#pragma omp parallel num_threads(params_.threads)
+  {
+    const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+    for (std::uint64_t k = 1;; ++k) {
+      step_stages();
+      TeamSlot& t = team_[me];
+      double sum = 0.0;
+      for (std::size_t i = t.own_begin; i < t.own_end; ++i)
+        sum += (p_.x[i] + p_.y[i]) + (p_.vx[i] + p_.vy[i]) + (p_.angle[i] + p_.omega[i]);
+      t.state_sum = sum;
+      if (me == 0) {
+        time_ += dt;
+        ++steps_;
+      }
+      if (timed_) t.particle_busy += seconds_now() - t.mark;  // since the pair loop's barrier: sums and correct
+#pragma omp barrier
+      double all = 0.0;
+      for (std::size_t u = 0; u < team; ++u) all += team_[u].state_sum;
+      const bool leave = k == n || !std::isfinite(all) || (limit > 0.0 && stats_.max_depth_ratio > limit) ||
+                         (interval > 0 && (first + k) % interval == 0) || reorder_due();
+      if (leave) {
+        if (me == 0) taken = k;
+        break;
+      }
+      if (timed_ && k % balance == 0) {
+#pragma omp single
+        {
+        std::vector<double> particle_busy(team), pair_busy(team);
+        for (std::size_t u = 0; u < team; ++u) {
+          particle_busy[u] = std::exchange(team_[u].particle_busy, 0.0);
+          pair_busy[u] = std::exchange(team_[u].pair_busy, 0.0);
+        }
+        shares_->particles.rebalance(particle_busy);
+        shares_->pairs.rebalance(pair_busy);
+        }
+      }
+    }
+  }
+  timed_ = false;
+  return taken;
+}
+
 void System::run(std::uint64_t n) {
+  if (!act_ && params_.threads > 1) {
+    for (std::uint64_t k = 0; k < n;) {
+      if (!prepared_) prepare();
+      else if (reorder_due()) reorder();
+      k += team_steps(n - k);
+      after_step();
+    }
+    return;
+  }
   for (std::uint64_t k = 0; k < n;) {
     if (act_ && prepared_ && act_->active.empty()) {
       // Nobody awake: nothing happens until the next wake-up or list

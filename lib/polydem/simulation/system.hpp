@@ -62,6 +62,11 @@ struct SystemParams {
   /// faster and is still caught within a check or two.
   double energy_tolerance_area = 0.05;
   int threads = 1;                  ///< OpenMP threads; any number gives bit-identical results
+  /// Brute force with a team: every this many steps of run() the threads'
+  /// shares of the particles and of the pair list are moved towards their
+  /// measured speeds (a shared host's vCPUs may differ by half); 0 keeps
+  /// equal shares. Results do not depend on the shares [steps].
+  int team_balance_every = 64;
   /// Stop the run when an overlap's depth exceeds this fraction of the
   /// smaller body's size (square root of its area): beyond it the contact
   /// geometry no longer describes a small deformation (0: never).
@@ -144,8 +149,15 @@ class System {
   ///  6. guards    NaN and overlap depth every step; energy bound every
   ///               guard_interval steps (referenced to the start)
   void step();
+  /// The threads' current shares of the particles and of the pairs
+  /// (brute force; fractions in thread order, see team_balance_every).
+  std::vector<double> particle_shares() const { return shares_->particles.shares(); }
+  std::vector<double> pair_shares() const { return shares_->pairs.shares(); }
   /// step() n times; with activity-aware stepping, steps in which nobody is
-  /// awake are passed over at the cost of a clock tick.
+  /// awake are passed over at the cost of a clock tick; brute force with
+  /// threads > 1 keeps its team for many steps (one parallel region until a
+  /// guard, the energy check or a reorder needs the serial code), so prefer
+  /// run(n) to a loop of step() there. Results are the same either way.
   void run(std::uint64_t steps);
   /// Changes the time step from the next step on [s] (the integrators carry
   /// their history over; the stability limit is checked as at the start).
@@ -224,8 +236,10 @@ class System {
   void check_finite() const;
   template <class Normal, class Tangential>
   bool pair_force(CandidatePair& c, PairResult& out, const typename Normal::Params& np,
-                  const typename Tangential::Params& tp, bool cached = true);
+                  const typename Tangential::Params& tp, std::size_t cache_begin = 0,
+                  std::size_t cache_end = SIZE_MAX);
   void after_step();
+  std::uint64_t team_steps(std::uint64_t n);
   double team_largest_move(double moved);
   // Activity-aware stepping (system_activity.cpp).
   struct Activity;
@@ -282,8 +296,19 @@ class System {
     double moved = 0.0;          // largest squared move since the list was built [m^2]
     std::size_t candidates = 0;  // pairs looked at by the activity-aware force pass
     std::size_t own_begin = 0, own_end = 0;  // brute force: the slots whose forces this thread sums
+    double state_sum = 0.0;      // brute force: sum of its particles' positions and velocities (finite?)
+    // Brute force in run(): seconds spent on its particles and on its pairs
+    // since the shares were last balanced, and a clock reading.
+    double particle_busy = 0.0, pair_busy = 0.0, mark = 0.0;
   };
   std::vector<TeamSlot> team_;
+  // The team's shares (brute force): of the integrator's blocks and of the
+  // pair list. On the heap, so that the integrator's pointer survives a move.
+  struct Shares {
+    TeamShare particles, pairs;
+  };
+  std::unique_ptr<Shares> shares_;
+  bool timed_ = false;  // run() is timing the team's shares
   std::vector<std::array<double, 4>> wall_spring_;  // springs against the four walls (walled boxes)
   std::unique_ptr<Integrator> integrator_;
   ContactStats stats_;

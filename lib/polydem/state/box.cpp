@@ -2,6 +2,9 @@
 
 #include "polydem/core/error.hpp"
 
+#include <cmath>
+#include <limits>
+
 namespace polydem {
 
 namespace {
@@ -25,11 +28,13 @@ Box Box::walls(double lx, double ly, const Vec2& lower) {
   return make(BoundaryKind::walls, lx, ly, lower, "Box::walls");
 }
 
-void Box::wrap(double& x, double& y, std::int32_t& ix, std::int32_t& iy) const {
-  // Most particles are inside: one comparison per axis.
-  if (x >= lower.x() && x < lower.x() + size.x() && y >= lower.y() && y < lower.y() + size.y()) return;
+void Box::wrap_outside(double& x, double& y, std::int32_t& ix, std::int32_t& iy) const {
   const double fx = std::floor((x - lower.x()) / size.x());
   const double fy = std::floor((y - lower.y()) / size.y());
+  if (!(std::abs(fx) <= 1e6 && std::abs(fy) <= 1e6)) {  // also NaN
+    x = y = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
   if (fx != 0.0) {
     x -= fx * size.x();
     ix += static_cast<std::int32_t>(fx);

@@ -39,8 +39,15 @@ struct Box {
             d.y() - size.y() * std::nearbyint(d.y() / size.y())};
   }
   /// Moves p into [lower, lower + size) and counts the crossings in ix, iy
-  /// (periodic boxes only).
-  void wrap(double& x, double& y, std::int32_t& ix, std::int32_t& iy) const;
+  /// (periodic boxes only). A point more than 10^6 box lengths out (only a
+  /// blown-up state gets there in a step) becomes NaN: its image count would
+  /// overflow and its place in the box is lost to round-off, and the step's
+  /// finiteness guard then stops the run with its diagnosis.
+  void wrap(double& x, double& y, std::int32_t& ix, std::int32_t& iy) const {
+    // Most particles are inside: one comparison per axis, inline.
+    if (x >= lower.x() && x < lower.x() + size.x() && y >= lower.y() && y < lower.y() + size.y()) return;
+    wrap_outside(x, y, ix, iy);
+  }
 
   /// dx reduced to the nearest image only when it exceeds half the side:
   /// the same as minimum_image for displacements of less than a side, and
@@ -56,6 +63,9 @@ struct Box {
   /// small for the minimum image with the given largest interaction range
   /// (sum of the two largest bounding radii) [m].
   void require_minimum_image(double interaction_range) const;
+
+  /// wrap() of a point outside the box.
+  void wrap_outside(double& x, double& y, std::int32_t& ix, std::int32_t& iy) const;
 };
 
 }  // namespace polydem
