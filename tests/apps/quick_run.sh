@@ -50,9 +50,12 @@ paste -d, "$out/energy.csv" "$out-brute/energy.csv" |
   awk -F, 'NR > 1 { n = NF / 2; for (c = 2; c <= 3; c++) { d = $c - $(n + c); if (d < 0) d = -d; if (d > m) m = d } }
            END { if (m > 1e-6) { print "activity vs brute force: largest E/E0 or R/R0 difference " m; exit 1 } }' ||
   fail "activity-aware and brute-force stepping disagree"
-"$run" "$scene" --out "$out-2threads" --stepping brute_force --threads 2 --quiet > /dev/null
+# (a team even for these 200 particles: team_min_particles = 0)
+sed '/^\[integration\]/a team_min_particles = 0' "$scene" > "$out-team.toml"
+grep -q '^team_min_particles = 0' "$out-team.toml" || fail "could not write the team's scene"
+"$run" "$out-team.toml" --out "$out-2threads" --stepping brute_force --threads 2 --quiet > /dev/null
 for f in "$out-brute"/*.csv "$out-brute"/*.vtk; do
   cmp -s "$f" "$out-2threads/$(basename "$f")" || fail "$(basename "$f") differs between 1 and 2 threads"
 done
-rm -rf "$out-2threads" "$out-brute"
+rm -rf "$out-2threads" "$out-brute" "$out-team.toml"
 echo "quick run: all files present; activity = brute force to 1e-6; 1 and 2 threads bit-identical; E + R decays; P(c) normalised; area fraction $phi"

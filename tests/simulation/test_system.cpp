@@ -390,6 +390,7 @@ System busy_gas(int threads, int reorder_every, IntegratorKind integrator = Inte
   sp.reorder_every = reorder_every;
   sp.reorder_min_particles = 0;
   sp.max_overlap_fraction = 0.5;  // deep but legitimate overlaps
+  sp.team_min_particles = 0;      // a team even for these 150 particles
   if (tweak) tweak(sp);
   System s(sp);
   std::vector<std::uint32_t> shapes;

@@ -155,6 +155,7 @@ System build_system(const Scene& s) {
   sp.integrator = s.integrator;
   sp.rotation = s.rotation;
   sp.skin = s.skin;
+  sp.team_min_particles = s.team_min_particles;
   sp.threads = s.threads;
   sp.stepping = s.stepping;
   sp.peak_speed = 4.0 * s.velocity_sigma * std::sqrt(2.0);  // a rare fast pair at the start

@@ -65,6 +65,8 @@ struct Scene {
   bool rotation = true;
   double skin = 0.5;                ///< [m]
   int threads = 1;
+  /// brute force with threads > 1: fewer particles are stepped by one thread
+  std::size_t team_min_particles = 2000;  ///< [particles]
   /// activity-aware (sleepers in exact free flight; serial) or brute force
   Stepping stepping = Stepping::activity;
   // run

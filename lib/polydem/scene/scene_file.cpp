@@ -290,10 +290,12 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
     s.rotation = r.boolean("rotation", s.rotation);
     s.skin = r.number("skin", s.skin);
     s.threads = static_cast<int>(r.integer("threads", s.threads, 1, 1024));
+    s.team_min_particles = static_cast<std::size_t>(
+        r.integer("team_min_particles", static_cast<std::int64_t>(s.team_min_particles), 0, 1000000000));
     s.stepping = r.choice("stepping", to_string(s.stepping), {"activity", "brute_force"}) == "activity"
                      ? Stepping::activity
                      : Stepping::brute_force;
-    r.finish({"integrator", "dt", "rotation", "skin", "threads", "stepping"});
+    r.finish({"integrator", "dt", "rotation", "skin", "threads", "team_min_particles", "stepping"});
   }
   if (const toml::value* rn = top.table("run")) {
     Reader r(*rn, "", origin, lines);
@@ -534,7 +536,7 @@ std::string to_toml(const Scene& s) {
   o << "\n[integration]\nintegrator = \"" << integ << "\"\ndt = ";
   if (s.dt) o << *s.dt; else o << "\"auto\"";
   o << "\nrotation = " << (s.rotation ? "true" : "false") << "\nskin = " << s.skin << "\nthreads = " << s.threads
-    << "\nstepping = \"" << to_string(s.stepping) << "\"\n";
+    << "\nteam_min_particles = " << s.team_min_particles << "\nstepping = \"" << to_string(s.stepping) << "\"\n";
   o << "\n[run]\nend_time = " << s.end_time << "\nend_energy_ratio = " << s.end_energy_ratio
     << "\nwarmup_collisions = " << s.warmup_collisions << "\nsamples = " << s.samples
     << "\ncheckpoint_every = " << s.checkpoint_every << "\n";

@@ -757,7 +757,7 @@ void System::step() {
   else if (reorder_due()) reorder();
   if (act_) {
     activity_step();
-  } else if (params_.threads > 1) {
+  } else if (team_pays()) {
     // Stages 1-5 run in one OpenMP parallel region (with threads > 1) whose
     // work-sharing loops split the particles and the pairs; the guards,
     // which may throw, run after it.
@@ -838,6 +838,10 @@ void System::step_stages() {
   integrator_->correct(p_, dt, rotation);
 }
 
+bool System::team_pays() const {
+  return params_.threads > 1 && p_.size() >= params_.team_min_particles;
+}
+
 void System::set_dt(double dt) {
   require(std::isfinite(dt) && dt > 0.0, "System::set_dt", "dt = " + format_number(dt) + " s must be finite and > 0");
   if (dt > params_.dt && !params_.allow_unstable_dt && dt > step_advice().limit_dt)
@@ -911,7 +915,7 @@ std::uint64_t System::team_steps(std::uint64_t n) {
 }
 
 void System::run(std::uint64_t n) {
-  if (!act_ && params_.threads > 1) {
+  if (!act_ && team_pays()) {
     for (std::uint64_t k = 0; k < n;) {
       if (!prepared_) prepare();
       else if (reorder_due()) reorder();

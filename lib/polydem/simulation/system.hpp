@@ -67,6 +67,11 @@ struct SystemParams {
   /// measured speeds (a shared host's vCPUs may differ by half); 0 keeps
   /// equal shares. Results do not depend on the shares [steps].
   int team_balance_every = 64;
+  /// Brute force with threads > 1: systems of fewer particles are stepped by
+  /// one thread (a team's three barriers a step cost more than it saves
+  /// there: 0.6-0.7x at N = 1000 on a 2-vCPU machine; bit-identical either
+  /// way) [particles].
+  std::size_t team_min_particles = 2000;
   /// Stop the run when an overlap's depth exceeds this fraction of the
   /// smaller body's size (square root of its area): beyond it the contact
   /// geometry no longer describes a small deformation (0: never).
@@ -240,6 +245,7 @@ class System {
                   std::size_t cache_end = SIZE_MAX);
   void after_step();
   std::uint64_t team_steps(std::uint64_t n);
+  bool team_pays() const;
   double team_largest_move(double moved);
   // Activity-aware stepping (system_activity.cpp).
   struct Activity;
