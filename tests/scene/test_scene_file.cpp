@@ -148,6 +148,46 @@ BOOST_AUTO_TEST_CASE(sweep_override_of_velocity_sigma) {
   fs::remove_all(dir);
 }
 
+BOOST_AUTO_TEST_CASE(sweep_override_of_gamma_n) {
+  // Stronger damping for every scene of a sweep (REPRODUCTION.md, beyond the
+  // paper): the member says so in its name; a value the scene would refuse
+  // is refused with the scene's message and the override named.
+  const fs::path dir = fs::temp_directory_path() / "polydem_test_sweep_gamma";
+  fs::create_directories(dir);
+  const std::string scene = (fs::path(POLYDEM_SOURCE_DIR) / "data" / "scenes" / "quick.toml").string();
+  auto write = [&](const std::string& name, const std::string& value) {
+    const fs::path p = dir / name;
+    std::ofstream(p) << "scenes = [\"" << scene << "\"]\nseeds = [3]\n[override]\ngamma_n = " << value << "\n";
+    return p.string();
+  };
+  const Sweep w = load_sweep(write("good.toml", "3000.0"));
+  BOOST_REQUIRE(w.gamma_n.has_value());
+  const Scene s = sweep_member(w, 0, 3);
+  BOOST_TEST(s.gamma_n == 3000.0);
+  // The paper preset derives gamma_T = gamma_N / 3 from it.
+  const System sys = build_system(s);
+  BOOST_TEST(sys.params().contact.friction->gamma_t == 1000.0, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(s.name.find("(gamma_N = 3000 1/s in this sweep)") != std::string::npos, s.name);
+  BOOST_TEST(load_scene(scene).gamma_n != 3000.0);
+  for (const std::string bad : {"-1.0", "2e9"}) {
+    try {
+      sweep_member(load_sweep(write("bad.toml", bad)), 0, 3);
+      BOOST_ERROR("accepted gamma_n = " << bad);
+    } catch (const InvalidArgument& e) {
+      const std::string m = e.what();
+      BOOST_TEST(m.find("with the sweep's overrides") != std::string::npos, m);
+      BOOST_TEST(m.find("gamma_n") != std::string::npos, m);
+    }
+  }
+  try {
+    load_sweep(write("text.toml", "\"fast\""));
+    BOOST_ERROR("accepted a string");
+  } catch (const InvalidArgument& e) {
+    BOOST_TEST(std::string(e.what()).find("gamma_n") != std::string::npos, e.what());
+  }
+  fs::remove_all(dir);
+}
+
 BOOST_AUTO_TEST_CASE(round_trip_through_toml) {
   Scene s = default_scene();
   s.species = {Species{}, Species{}, Species{}};

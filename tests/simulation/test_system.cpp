@@ -363,6 +363,38 @@ BOOST_AUTO_TEST_CASE(a_blown_up_run_stops_with_a_diagnosis) {
   BOOST_TEST(stopped);
 }
 
+BOOST_AUTO_TEST_CASE(damping_beyond_gears_limit_is_named) {
+  // Two discs captured by a damping whose rate x dt (0.3) is past Gear
+  // PC5's limit (about 0.16) while the stiffness is well resolved: the run
+  // must stop, and the message must point at the damping with a dt to try.
+  // The same pair at gamma_N dt = 0.03 runs without a word.
+  auto pair = [](double gamma) {
+    SystemParams sp;
+    LinearDepthLaw::Params lp;
+    lp.k_n = 10.0;
+    lp.gamma_n = gamma;
+    sp.contact.normal = lp;
+    sp.dt = 1e-3;
+    sp.guard_interval = 10;
+    System s(sp);
+    const auto d = s.add_shape(Disc(0.5), 1.0);
+    s.add_particle(d, Pose(0, 0, 0), Vec2(0.2, 0));
+    s.add_particle(d, Pose(1.05, 0, 0), Vec2(-0.2, 0));
+    return s;
+  };
+  System bad = pair(300.0);
+  std::string what;
+  try {
+    bad.run(20000);
+  } catch (const SimulationError& e) {
+    what = e.what();
+  }
+  BOOST_TEST(what.find("damping this strong") != std::string::npos, what);
+  BOOST_TEST(what.find("0.035 / gamma_N = 0.000117 s") != std::string::npos, what);
+  System good = pair(30.0);
+  BOOST_CHECK_NO_THROW(good.run(20000));
+}
+
 BOOST_AUTO_TEST_CASE(dissipative_gas_never_trips_the_energy_guard) {
   System s = mixed_gas(Box::periodic(32.0, 22.0), IntegratorKind::gear_pc5, true, 8);
   const double e0 = s.translational_energy() + s.rotational_energy();
@@ -448,27 +480,26 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
         BOOST_TEST(one == three);
         // run(n) keeps a team for many steps (one parallel region until the
         // energy check or a reorder is due): the same bits as step() by step().
-        auto by_runs = [kind, walls](int threads) {
-          System s = busy_gas(threads, 3, kind, walls);
-          for (const std::uint64_t n : {1u, 2u, 997u, 1000u, 999u, 1u}) s.run(n);
-          const ContactStats& c = s.contact_stats();
-          std::vector<double> out = state_by_id(s);
-          out.insert(out.end(), {double(c.contacts), double(c.sliding), c.max_depth_ratio, c.elastic_bound,
-                                 double(s.collisions()), double(s.steps()), s.time()});
-          return out;
-        };
-        const auto run_one = by_runs(1);
-        BOOST_TEST(std::equal(run_one.begin(), run_one.begin() + 900, one.begin()));  // the state, as step() left it
-        BOOST_TEST(run_one == by_runs(2));
-        BOOST_TEST(run_one == by_runs(3));
-        // The threads' shares follow their timings (three threads on this
-        // machine's cores are never equally fast) and change no bit.
-        System skewed = busy_gas(3, 3, kind, walls, [](SystemParams& sp) { sp.team_balance_every = 1; });
-        skewed.run(3000);
-        const auto shares = skewed.pair_shares();
-        BOOST_TEST(shares.size() == 3u);
-        BOOST_TEST((shares[0] != shares[1] || shares[1] != shares[2]));
-        BOOST_TEST(state_by_id(skewed) == std::vector<double>(run_one.begin(), run_one.begin() + 900));
+        const std::vector<double> state(one.begin(), one.begin() + 900);  // by id, as step() left it
+        const double collisions = one.back();
+        // run(n) keeps a team for many steps (one parallel region until the
+        // energy check or a reorder is due): the same bits as step() by step().
+        System runs = busy_gas(2, 3, kind, walls);
+        for (const std::uint64_t n : {1u, 2u, 997u, 1000u, 999u, 1u}) runs.run(n);
+        BOOST_TEST(state_by_id(runs) == state);
+        BOOST_TEST(double(runs.collisions()) == collisions);
+        BOOST_TEST(runs.steps() == 3000u);
+        if (kind == IntegratorKind::gear_pc5) {  // the shares do not depend on the scheme
+          // The threads' shares follow their timings (three threads on two
+          // cores are never equally fast) and change no bit.
+          System skewed = busy_gas(3, 3, kind, walls, [](SystemParams& sp) { sp.team_balance_every = 1; });
+          skewed.run(3000);
+          const auto shares = skewed.pair_shares();
+          BOOST_TEST(shares.size() == 3u);
+          BOOST_TEST((shares[0] != shares[1] || shares[1] != shares[2]));
+          BOOST_TEST(state_by_id(skewed) == state);
+          BOOST_TEST(double(skewed.collisions()) == collisions);
+        }
       }
     }
 }

@@ -451,13 +451,15 @@ Sweep load_sweep(const std::string& path) {
     if (q.has("end_time")) w.end_time = q.number("end_time", 0.0);
     if (q.has("end_energy_ratio")) w.end_energy_ratio = q.number("end_energy_ratio", 0.0);
     if (q.has("velocity_sigma")) w.velocity_sigma = q.number("velocity_sigma", 0.0);
+    if (q.has("gamma_n")) w.gamma_n = q.number("gamma_n", 0.0);
     if (q.has("samples")) w.samples = static_cast<int>(q.integer("samples", 0, 2, 1000000));
     if (q.has("quantities")) w.observe = read_observables(q);
     if (q.has("times")) w.times = q.numbers("times");
     if (q.has("stepping"))
       w.stepping = q.choice("stepping", "activity", {"activity", "brute_force"}) == "activity" ? Stepping::activity
                                                                                              : Stepping::brute_force;
-    q.finish({"n", "end_time", "end_energy_ratio", "velocity_sigma", "samples", "stepping", "quantities", "times"});
+    q.finish({"n", "end_time", "end_energy_ratio", "velocity_sigma", "gamma_n", "samples", "stepping", "quantities",
+              "times"});
   }
   r.finish({"name", "scenes", "seeds", "override"});
   return w;
@@ -473,6 +475,10 @@ Scene sweep_member(const Sweep& w, std::size_t k, std::uint64_t seed) {
   if (w.velocity_sigma && *w.velocity_sigma != s.velocity_sigma) {
     s.name += " (velocity_sigma = " + format_number(*w.velocity_sigma) + " m/s in this sweep)";
     s.velocity_sigma = *w.velocity_sigma;
+  }
+  if (w.gamma_n && *w.gamma_n != s.gamma_n) {
+    s.name += " (gamma_N = " + format_number(*w.gamma_n) + " 1/s in this sweep)";
+    s.gamma_n = *w.gamma_n;
   }
   if (w.end_time) s.end_time = *w.end_time;
   if (w.end_energy_ratio) s.end_energy_ratio = *w.end_energy_ratio;

@@ -36,6 +36,7 @@ struct Sweep {
   std::optional<double> end_time;            ///< [override] [s]
   std::optional<double> end_energy_ratio;    ///< [override] stop once E/E0 falls below
   std::optional<double> velocity_sigma;      ///< [override] gas velocity_sigma [m/s] (another reading of the units)
+  std::optional<double> gamma_n;             ///< [override] contact gamma_n [1/s] (stronger or weaker damping)
   std::optional<int> samples;                ///< [override] samples of the time series
   std::optional<Stepping> stepping;          ///< [override]
   std::optional<std::vector<Observable>> observe;  ///< [override] quantities

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <utility>
 
@@ -728,9 +729,31 @@ void System::check_finite() const {
       if (c.in_contact && (c.i == i || c.j == i)) m << ' ' << p_.id[c.i == i ? c.j : c.i];
     const StepAdvice a = step_advice();
     m << ". Likely cause: dt = " << params_.dt << " s is too large for the stiffest contact (limit " << a.limit_dt
-      << " s) or an overlap grew deep enough to turn the force law unstable";
+      << " s)" << damping_advice() << " or an overlap grew deep enough to turn the force law unstable";
     throw SimulationError(m.str());
   }
+}
+
+// Strong damping: Gear PC5 is stable for a damped mode only while its rate
+// times dt stays below about 0.16 (the scheme's linear analysis; 0.14-0.16
+// for omega0 dt = 0.3-0.05). A particle pressed by several neighbours in a
+// cluster has modes several times faster than one contact's gamma_N: in the
+// paper's gas at gamma_N = 3000 1/s, dt = 2.4e-5 s (gamma_N dt = 0.07) blew
+// up once clusters formed and 1.2e-5 s ran. Hence the hint for
+// gamma_N dt > 0.035 (empty otherwise).
+std::string System::damping_advice() const {
+  const double gamma = std::visit([](const auto& np) {
+    using P = std::decay_t<decltype(np)>;
+    if constexpr (std::is_same_v<P, HertzLaw::Params>) return 0.0;
+    else return np.gamma_n;
+  }, params_.contact.normal);
+  if (!(gamma * params_.dt > 0.035)) return "";
+  char m[320];
+  std::snprintf(m, sizeof m,
+                ", or too large for damping this strong (gamma_N dt = %.3g; in a cluster the fastest modes are several "
+                "times gamma_N and Gear PC5 needs their rate x dt below about 0.16: try dt <= 0.035 / gamma_N = %.3g s)",
+                gamma * params_.dt, 0.035 / gamma);
+  return m;
 }
 
 void System::check_energy() {
@@ -745,7 +768,7 @@ void System::check_energy() {
     m << "kinetic energy grew to " << e << " J at t = " << time_ << " s, more than " << 100.0 * tolerance
       << "% above the bound " << guard_energy_ << " J (energy plus stored elastic energy) at t = " << guard_time_
       << " s. Likely cause: dt = " << params_.dt << " s too large (advised " << step_advice().recommended_dt
-      << " s), or overlaps so deep that the contact geometry jumps";
+      << " s)" << damping_advice() << ", or overlaps so deep that the contact geometry jumps";
     throw SimulationError(m.str());
   }
   guard_energy_ = bound;

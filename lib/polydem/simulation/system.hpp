@@ -239,6 +239,7 @@ class System {
   void compute_forces(bool cleared = false);  // cleared: step_stages() has zeroed the forces
   const Transform& transform(std::uint32_t i);
   void check_finite() const;
+  std::string damping_advice() const;
   template <class Normal, class Tangential>
   bool pair_force(CandidatePair& c, PairResult& out, const typename Normal::Params& np,
                   const typename Tangential::Params& tp, std::size_t cache_begin = 0,
