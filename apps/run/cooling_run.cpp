@@ -87,7 +87,7 @@ CoolingRun::CoolingRun(const Scene& scene, fs::path out) : CoolingRun(scene, std
   write_atomically(out_ / "scene.toml", "# the scene of this run, as polydem-run read it\n" + to_toml(scene_));
 }
 
-CoolingRun CoolingRun::resume(const fs::path& out, int threads) {
+CoolingRun CoolingRun::resume(const fs::path& out, int threads, bool count_resume) {
   const fs::path path = out / "checkpoint.bin";
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidArgument("'" + path.string() + "': no checkpoint to resume from");
@@ -112,7 +112,7 @@ CoolingRun CoolingRun::resume(const fs::path& out, int threads) {
   r.next_snapshot_ = static_cast<std::size_t>(snap);
   binary::get(in, r.wall_before_);
   binary::get(in, r.resumed_);
-  ++r.resumed_;
+  if (count_resume) ++r.resumed_;  // not when only looking (polydem-run --status)
   binary::get(in, r.decade_t_, 3);
   binary::get(in, r.decade_wall_, 3);
   if (r.decade_t_.size() != r.decade_wall_.size()) throw InvalidArgument("checkpoint: corrupted decade times");

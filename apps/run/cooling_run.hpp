@@ -25,7 +25,7 @@ class CoolingRun {
   CoolingRun(const Scene& scene, fs::path out);
   /// Resumes from out/checkpoint.bin (the scene is the one stored in it;
   /// threads > 0 replaces its thread count, which changes no result).
-  static CoolingRun resume(const fs::path& out, int threads = 0);
+  static CoolingRun resume(const fs::path& out, int threads = 0, bool count_resume = true);
 
   /// Runs to the end. `progress` (may be empty) is called about twice a
   /// second with a status line.

@@ -1,7 +1,7 @@
 // polydem-run: the main job. Runs the free cooling of a scene (paper
 // section 3) and writes its observables, plots and pictures into one folder.
 //
-//   polydem-run [SCENE.toml] [--out DIR] [--force | --resume] [--threads N]
+//   polydem-run [SCENE.toml] [--out DIR] [--force | --resume | --status] [--threads N]
 //
 // Without a scene file it runs the built-in default scene (a small version
 // of the paper's gas; `--print-scene` shows it as TOML). Exit codes: 0 done,
@@ -51,7 +51,7 @@ void prepare_folder(const fs::path& dir, bool force, bool resume) {
 int main(int argc, char** argv) {
   CLI::App app{"polydem-run: free cooling of a granular gas of polygons (paper section 3); SI units"};
   std::string scene_path, out = "results";
-  bool force = false, resume = false, quiet = false, print_scene = false;
+  bool force = false, resume = false, quiet = false, print_scene = false, status = false;
   int threads = 0;
   std::string stepping;
   app.add_option("scene", scene_path, "scene file (TOML; see data/scenes/README.md); default: the built-in scene")
@@ -65,10 +65,23 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"activity", "brute_force"}));
   app.add_flag("--quiet", quiet, "no progress line (it is shown only on a terminal anyway)");
   app.add_flag("--print-scene", print_scene, "print the scene as TOML and exit");
+  app.add_flag("--status", status,
+               "print how far the stopped or running run in the output folder has got (from its last checkpoint) and "
+               "exit; writes nothing");
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (force && resume) throw InvalidArgument("--force and --resume exclude each other");
+    if (status && (force || resume || print_scene || !scene_path.empty()))
+      throw InvalidArgument("--status reads the checkpoint in --out; give no scene file, --force, --resume or --print-scene");
+    if (status) {
+      // A checkpoint is written atomically (renamed into place), so reading
+      // it while the run goes on sees one whole checkpoint.
+      const CoolingRun run = CoolingRun::resume(fs::path(out), 0, false);
+      std::printf("status of the run in %s/ at its last checkpoint (the run is not finished):\n", out.c_str());
+      std::fputs(run.summary().c_str(), stdout);
+      return 0;
+    }
     if (resume && !scene_path.empty())
       throw InvalidArgument("--resume takes the scene stored in the checkpoint; give no scene file");
     if (resume && !stepping.empty())

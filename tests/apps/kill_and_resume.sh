@@ -14,7 +14,7 @@ rm -rf "$work" && mkdir -p "$work"
 
 out="$work/interrupted"
 RANDOM=12345  # the kill moments are random but the same every time
-killed=0 fresh=0 resumed=0
+killed=0 fresh=0 resumed=0 statuses=0
 start() {
   if [ -f "$out/checkpoint.bin" ]; then
     "$run" --resume --threads $((1 + resumed % 2)) --out "$out" --quiet > /dev/null 2>> "$work/stderr.txt" &
@@ -32,6 +32,15 @@ while [ $killed -lt "$kills" ]; do
     wait "$pid" 2> /dev/null || true
     killed=$((killed + 1))
     if [ -f "$out/summary.txt" ]; then echo "FAIL: summary.txt exists after a kill"; exit 1; fi
+    # --status reads the checkpoint and writes nothing.
+    if [ -f "$out/checkpoint.bin" ] && [ $killed -le 3 ]; then
+      before=$(ls -l --time-style=+%s.%N "$out" | md5sum)
+      "$run" --status --out "$out" > "$work/status.txt" || { echo "FAIL: --status failed"; exit 1; }
+      grep -q "^status of the run in" "$work/status.txt" && grep -q " steps, t = " "$work/status.txt" ||
+        { echo "FAIL: --status printed:"; cat "$work/status.txt"; exit 1; }
+      [ "$(ls -l --time-style=+%s.%N "$out" | md5sum)" = "$before" ] || { echo "FAIL: --status changed the folder"; exit 1; }
+      statuses=$((statuses + 1))
+    fi
     # Every finished CSV ends with a newline (torn files would be *.partial).
     for f in "$out"/*.csv; do
       [ -e "$f" ] || continue
@@ -55,3 +64,5 @@ for f in "$work/reference"/*.csv; do
 done
 echo "kills survived: $killed (fresh starts $fresh, resumes $resumed); $n result files byte-identical to the uninterrupted run"
 [ $killed -ge "$kills" ] || { echo "FAIL: only $killed kills"; exit 1; }
+[ $statuses -ge 1 ] || { echo "FAIL: --status was never tried (no checkpoint after the first kills)"; exit 1; }
+echo "--status read $statuses checkpoints without changing the folder"
