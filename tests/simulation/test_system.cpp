@@ -390,7 +390,7 @@ BOOST_AUTO_TEST_CASE(damping_beyond_gears_limit_is_named) {
     what = e.what();
   }
   BOOST_TEST(what.find("damping this strong") != std::string::npos, what);
-  BOOST_TEST(what.find("0.035 / gamma_N = 0.000117 s") != std::string::npos, what);
+  BOOST_TEST(what.find("0.018 / gamma_N = 6e-05 s") != std::string::npos, what);
   System good = pair(30.0);
   BOOST_CHECK_NO_THROW(good.run(20000));
 }

@@ -739,20 +739,22 @@ void System::check_finite() const {
 // for omega0 dt = 0.3-0.05). A particle pressed by several neighbours in a
 // cluster has modes several times faster than one contact's gamma_N: in the
 // paper's gas at gamma_N = 3000 1/s, dt = 2.4e-5 s (gamma_N dt = 0.07) blew
-// up once clusters formed and 1.2e-5 s ran. Hence the hint for
-// gamma_N dt > 0.035 (empty otherwise).
+// up once clusters formed in 6 runs of 6, 1.2e-5 s (0.036) in 3 of 4, and
+// 6e-6 s (0.018) ran. Hence the hint for gamma_N dt > 0.018 (empty
+// otherwise; the paper's strong damping runs at 0.024, which is one of the
+// possible causes then, not the likely one).
 std::string System::damping_advice() const {
   const double gamma = std::visit([](const auto& np) {
     using P = std::decay_t<decltype(np)>;
     if constexpr (std::is_same_v<P, HertzLaw::Params>) return 0.0;
     else return np.gamma_n;
   }, params_.contact.normal);
-  if (!(gamma * params_.dt > 0.035)) return "";
+  if (!(gamma * params_.dt > 0.018)) return "";
   char m[320];
   std::snprintf(m, sizeof m,
                 ", or too large for damping this strong (gamma_N dt = %.3g; in a cluster the fastest modes are several "
-                "times gamma_N and Gear PC5 needs their rate x dt below about 0.16: try dt <= 0.035 / gamma_N = %.3g s)",
-                gamma * params_.dt, 0.035 / gamma);
+                "times gamma_N and Gear PC5 needs their rate x dt below about 0.16: try dt <= 0.018 / gamma_N = %.3g s)",
+                gamma * params_.dt, 0.018 / gamma);
   return m;
 }
 
