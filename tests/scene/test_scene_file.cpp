@@ -8,8 +8,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace polydem;
@@ -111,56 +113,66 @@ BOOST_AUTO_TEST_CASE(shipped_sweeps_parse_and_their_members_validate) {
   BOOST_TEST(count >= 2);
 }
 
+namespace {
+
+// Writes sweeps of quick.toml with one [override] key set to a value, into
+// a fresh folder (removed with the object).
+struct OverrideSweeps {
+  fs::path dir;
+  std::string key, scene = (fs::path(POLYDEM_SOURCE_DIR) / "data" / "scenes" / "quick.toml").string();
+  OverrideSweeps(const std::string& folder, std::string k) : dir(fs::temp_directory_path() / folder), key(std::move(k)) {
+    fs::create_directories(dir);
+  }
+  ~OverrideSweeps() { fs::remove_all(dir); }
+  std::string write(const std::string& name, const std::string& value) const {
+    const fs::path p = dir / name;
+    std::ofstream(p) << "scenes = [\"" << scene << "\"]\nseeds = [3]\n[override]\n" << key << " = " << value << "\n";
+    return p.string();
+  }
+  // Values the scene refuses are refused with the override named, and so
+  // is a string.
+  void check_refused(std::initializer_list<const char*> bad) const {
+    for (const std::string v : bad) {
+      try {
+        sweep_member(load_sweep(write("bad.toml", v)), 0, 3);
+        BOOST_ERROR("accepted " << key << " = " << v);
+      } catch (const InvalidArgument& e) {
+        const std::string m = e.what();
+        BOOST_TEST(m.find("with the sweep's overrides") != std::string::npos, m);
+        BOOST_TEST(m.find(key) != std::string::npos, m);
+      }
+    }
+    try {
+      load_sweep(write("text.toml", "\"fast\""));
+      BOOST_ERROR("accepted a string");
+    } catch (const InvalidArgument& e) {
+      BOOST_TEST(std::string(e.what()).find(key) != std::string::npos, e.what());
+    }
+  }
+};
+
+}  // namespace
+
 BOOST_AUTO_TEST_CASE(sweep_override_of_velocity_sigma) {
   // Another reading of the units (REPRODUCTION.md): the same scenes at
   // another speed scale. The member says so in its name; a value the scene
   // would refuse is refused with the scene's message and the override named.
-  const fs::path dir = fs::temp_directory_path() / "polydem_test_sweep_sigma";
-  fs::create_directories(dir);
-  const std::string scene = (fs::path(POLYDEM_SOURCE_DIR) / "data" / "scenes" / "quick.toml").string();
-  auto write = [&](const std::string& name, const std::string& value) {
-    const fs::path p = dir / name;
-    std::ofstream(p) << "scenes = [\"" << scene << "\"]\nseeds = [3]\n[override]\nvelocity_sigma = " << value << "\n";
-    return p.string();
-  };
-  const Sweep w = load_sweep(write("good.toml", "100.0"));
+  const OverrideSweeps f("polydem_test_sweep_sigma", "velocity_sigma");
+  const Sweep w = load_sweep(f.write("good.toml", "100.0"));
   BOOST_REQUIRE(w.velocity_sigma.has_value());
   const Scene s = sweep_member(w, 0, 3);
   BOOST_TEST(s.velocity_sigma == 100.0);
   BOOST_TEST(s.name.find("(velocity_sigma = 100 m/s in this sweep)") != std::string::npos, s.name);
-  BOOST_TEST(load_scene(scene).velocity_sigma != 100.0);
-  for (const std::string bad : {"0.0", "-1.0", "2000.0"}) {
-    try {
-      sweep_member(load_sweep(write("bad.toml", bad)), 0, 3);
-      BOOST_ERROR("accepted velocity_sigma = " << bad);
-    } catch (const InvalidArgument& e) {
-      const std::string m = e.what();
-      BOOST_TEST(m.find("with the sweep's overrides") != std::string::npos, m);
-      BOOST_TEST(m.find("velocity_sigma") != std::string::npos, m);
-    }
-  }
-  try {
-    load_sweep(write("text.toml", "\"fast\""));
-    BOOST_ERROR("accepted a string");
-  } catch (const InvalidArgument& e) {
-    BOOST_TEST(std::string(e.what()).find("velocity_sigma") != std::string::npos, e.what());
-  }
-  fs::remove_all(dir);
+  BOOST_TEST(load_scene(f.scene).velocity_sigma != 100.0);
+  f.check_refused({"0.0", "-1.0", "2000.0"});
 }
 
 BOOST_AUTO_TEST_CASE(sweep_override_of_gamma_n) {
   // Stronger damping for every scene of a sweep (REPRODUCTION.md, beyond the
   // paper): the member says so in its name; a value the scene would refuse
   // is refused with the scene's message and the override named.
-  const fs::path dir = fs::temp_directory_path() / "polydem_test_sweep_gamma";
-  fs::create_directories(dir);
-  const std::string scene = (fs::path(POLYDEM_SOURCE_DIR) / "data" / "scenes" / "quick.toml").string();
-  auto write = [&](const std::string& name, const std::string& value) {
-    const fs::path p = dir / name;
-    std::ofstream(p) << "scenes = [\"" << scene << "\"]\nseeds = [3]\n[override]\ngamma_n = " << value << "\n";
-    return p.string();
-  };
-  const Sweep w = load_sweep(write("good.toml", "3000.0"));
+  const OverrideSweeps f("polydem_test_sweep_gamma", "gamma_n");
+  const Sweep w = load_sweep(f.write("good.toml", "3000.0"));
   BOOST_REQUIRE(w.gamma_n.has_value());
   const Scene s = sweep_member(w, 0, 3);
   BOOST_TEST(s.gamma_n == 3000.0);
@@ -168,24 +180,8 @@ BOOST_AUTO_TEST_CASE(sweep_override_of_gamma_n) {
   const System sys = build_system(s);
   BOOST_TEST(sys.params().contact.friction->gamma_t == 1000.0, boost::test_tools::tolerance(1e-12));
   BOOST_TEST(s.name.find("(gamma_N = 3000 1/s in this sweep)") != std::string::npos, s.name);
-  BOOST_TEST(load_scene(scene).gamma_n != 3000.0);
-  for (const std::string bad : {"-1.0", "2e9"}) {
-    try {
-      sweep_member(load_sweep(write("bad.toml", bad)), 0, 3);
-      BOOST_ERROR("accepted gamma_n = " << bad);
-    } catch (const InvalidArgument& e) {
-      const std::string m = e.what();
-      BOOST_TEST(m.find("with the sweep's overrides") != std::string::npos, m);
-      BOOST_TEST(m.find("gamma_n") != std::string::npos, m);
-    }
-  }
-  try {
-    load_sweep(write("text.toml", "\"fast\""));
-    BOOST_ERROR("accepted a string");
-  } catch (const InvalidArgument& e) {
-    BOOST_TEST(std::string(e.what()).find("gamma_n") != std::string::npos, e.what());
-  }
-  fs::remove_all(dir);
+  BOOST_TEST(load_scene(f.scene).gamma_n != 3000.0);
+  f.check_refused({"-1.0", "2e9"});
 }
 
 BOOST_AUTO_TEST_CASE(round_trip_through_toml) {

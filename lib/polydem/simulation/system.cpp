@@ -17,6 +17,11 @@
 namespace polydem {
 
 namespace {
+// A particle's part of the finiteness sum: NaN and infinities survive it.
+double state_term(const Particles& p, std::size_t i) {
+  return (p.x[i] + p.y[i]) + (p.vx[i] + p.vy[i]) + (p.angle[i] + p.omega[i]);
+}
+
 double seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -712,10 +717,10 @@ void System::check_finite() const {
   double sum = 0.0;
   if (act_) {  // sleepers keep the finite values they fell asleep with
     for (const std::uint32_t i : act_->active)
-      sum += (p_.x[i] + p_.y[i]) + (p_.vx[i] + p_.vy[i]) + (p_.angle[i] + p_.omega[i]);
+      sum += state_term(p_, i);
   } else {
     for (std::size_t i = 0; i < p_.size(); ++i)
-      sum += (p_.x[i] + p_.y[i]) + (p_.vx[i] + p_.vy[i]) + (p_.angle[i] + p_.omega[i]);
+      sum += state_term(p_, i);
   }
   if (std::isfinite(sum)) return;
   for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -905,7 +910,7 @@ std::uint64_t System::team_steps(std::uint64_t n) {
       TeamSlot& t = team_[me];
       double sum = 0.0;
       for (std::size_t i = t.own_begin; i < t.own_end; ++i)
-        sum += (p_.x[i] + p_.y[i]) + (p_.vx[i] + p_.vy[i]) + (p_.angle[i] + p_.omega[i]);
+        sum += state_term(p_, i);
       t.state_sum = sum;
       if (me == 0) {
         time_ += dt;
