@@ -1,7 +1,8 @@
 // separation_bound: never above the true distance (computed here from
 // vertex-to-edge distances), positive for every separated polygon pair
 // (separating axis theorem), not positive for overlapping ones, exact for
-// discs and for faces that meet square on.
+// discs and for faces that meet square on; the narrow phase's own gap of a
+// pair it finds apart (ContactGeometry::gap) never above the distance either.
 #include "polydem/geometry/separation.hpp"
 #include "polydem/geometry/shapes.hpp"
 #include "support/random_pairs.hpp"
@@ -67,6 +68,7 @@ BOOST_AUTO_TEST_CASE(random_polygon_pairs_bound_the_distance) {
   const auto pool = polydem::testing::shape_pool(7);
   Rng rng(11);
   int apart = 0, overlapping = 0;
+  double gap_sum = 0.0;  // of the narrow phase's gap over the distance
   for (int k = 0; k < 20000; ++k) {
     const ConvexPolygon& pa = pool[static_cast<std::size_t>(rng.integer(0, int(pool.size()) - 1))];
     const ConvexPolygon& pb = pool[static_cast<std::size_t>(rng.integer(0, int(pool.size()) - 1))];
@@ -78,10 +80,12 @@ BOOST_AUTO_TEST_CASE(random_polygon_pairs_bound_the_distance) {
     BOOST_REQUIRE(std::isfinite(bound));
     // Symmetric in the roles of the two bodies.
     BOOST_TEST(std::abs(bound - separation_bound(pb, xb, pa, xa)) <= 1e-12 * reach);
-    if (collide(pa, xa, pb, xb).touching) {
+    const ContactGeometry g = collide(pa, xa, pb, xb);
+    if (g.touching) {
       ++overlapping;
       BOOST_TEST(bound <= 1e-12 * reach);
     } else {
+      BOOST_TEST(g.gap >= 0.0);  // the narrow phase's own bound (the force pass's certificates)
       const auto wa = world(pa, xa), wb = world(pb, xb);
       bool nested = false;
       for (const Vec2& v : wa) nested |= inside(v, wb);
@@ -91,10 +95,16 @@ BOOST_AUTO_TEST_CASE(random_polygon_pairs_bound_the_distance) {
       const double dist = polygon_distance(wa, wb);
       BOOST_TEST(bound <= dist + 1e-12 * reach);
       BOOST_TEST(bound > 0.0);  // a separating axis is always among the edge normals
+      BOOST_TEST(g.gap <= dist + 1e-12 * reach);
+      BOOST_TEST(g.gap > 0.0);
+      gap_sum += g.gap / dist;
     }
   }
   BOOST_TEST(apart > 2000);
   BOOST_TEST(overlapping > 2000);
+  // The narrow phase stops at the first separating axis: a weaker bound
+  // than the best axis's, but not a useless one.
+  BOOST_TEST(gap_sum / apart > 0.3);
 }
 
 BOOST_AUTO_TEST_CASE(disc_polygon_pairs_bound_the_distance) {
@@ -110,7 +120,17 @@ BOOST_AUTO_TEST_CASE(disc_polygon_pairs_bound_the_distance) {
     const double bound = separation_bound(rod, xr, disc, xd);
     BOOST_TEST(bound <= dist + 1e-12);
     if (dist == 0.0) BOOST_TEST(bound <= 1e-12);
+    for (const ContactGeometry& g : {collide(rod, xr, disc, xd), collide(disc, xd, rod, xr)}) {
+      if (!g.touching) BOOST_TEST((g.gap >= 0.0 && g.gap <= dist + 1e-12));
+      if (dist > 0.1) BOOST_TEST(g.gap > 0.0);
+    }
   }
+  // Two discs: the gap is the distance.
+  const Shape small = Disc(0.3);
+  const ContactGeometry g = collide(disc, Transform(Vec2(1, 1), Rot::from_angle(0)), small,
+                                    Transform(Vec2(4, 5), Rot::from_angle(2)));
+  BOOST_TEST(!g.touching);
+  BOOST_TEST(std::abs(g.gap - (5.0 - 1.0)) < 1e-14);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

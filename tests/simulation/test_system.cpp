@@ -482,8 +482,6 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
         // energy check or a reorder is due): the same bits as step() by step().
         const std::vector<double> state(one.begin(), one.begin() + 900);  // by id, as step() left it
         const double collisions = one.back();
-        // run(n) keeps a team for many steps (one parallel region until the
-        // energy check or a reorder is due): the same bits as step() by step().
         System runs = busy_gas(2, 3, kind, walls);
         for (const std::uint64_t n : {1u, 2u, 997u, 1000u, 999u, 1u}) runs.run(n);
         BOOST_TEST(state_by_id(runs) == state);
@@ -502,6 +500,47 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
         }
       }
     }
+}
+
+BOOST_AUTO_TEST_CASE(pairs_passed_over_are_apart) {
+  // The force pass passes over a pair while its certificate holds (the gap
+  // found at an earlier pass exceeds how far the two bodies can have moved
+  // since, rotation included). Then it must be apart, as the narrow phase
+  // would find: after every step, every listed pair's contact flag equals
+  // the narrow phase at the present poses (velocity Verlet evaluates the
+  // forces at the positions a step ends with). Fast spins and slow centres
+  // make the rotation's share of the bound the one that matters; reordering
+  // and a save and load in the middle move the bounds' origins.
+  for (const int threads : {1, 2}) {
+    BOOST_TEST_CONTEXT(threads << " thread(s)") {
+      System s = busy_gas(threads, 3, IntegratorKind::velocity_verlet, false, [](SystemParams& sp) { sp.skin = 1.0; });
+      for (std::size_t i = 0; i < s.particles().size(); ++i)  // spin fast, move slowly
+        s.set_velocity(i, 0.1 * Vec2(s.particles().vx[i], s.particles().vy[i]), 15.0 * s.particles().omega[i]);
+      std::size_t touching = 0, certified = 0, wrong = 0;
+      for (int k = 0; k < 3000; ++k) {
+        s.step();
+        if (k == 1500) {  // a checkpoint's round trip: certificates are not saved
+          std::stringstream buf;
+          s.save_state(buf);
+          s.load_state(buf);
+        }
+        const Particles& p = s.particles();
+        const Box& box = s.params().box;
+        for (const CandidatePair& c : s.pair_list().pairs()) {
+          const Transform xi(Vec2(p.x[c.i], p.y[c.i]), Rot::from_angle(p.angle[c.i]));
+          const Vec2 d = box.minimum_image(Vec2(p.x[c.j] - p.x[c.i], p.y[c.j] - p.y[c.i]));
+          const Transform xj(xi.position + d, Rot::from_angle(p.angle[c.j]));
+          const bool now = collide(s.shape(p.shape[c.i]), xi, s.shape(p.shape[c.j]), xj, s.params().tolerances, true).touching;
+          wrong += now != c.in_contact;
+          touching += now;
+          certified += c.apart > 0.0;
+        }
+      }
+      BOOST_TEST(wrong == 0u);
+      BOOST_TEST(touching > 3000u);     // contacts in plenty (pair-steps)
+      BOOST_TEST(certified > 100000u);  // and pairs passed over in plenty
+    }
+  }
 }
 
 BOOST_AUTO_TEST_CASE(a_team_stops_at_the_step_where_a_guard_trips) {

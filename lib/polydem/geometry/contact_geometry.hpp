@@ -39,6 +39,10 @@ struct ContactGeometry {
   double chord_length = 0.0;      ///< length of the chord (crossing points joined) [m]
   int crossings = 0;              ///< boundary crossing points found
   NormalSource normal_source = NormalSource::none;
+  /// Not touching: a lower bound [m] on the distance between the bodies
+  /// (0 where the narrow phase did not establish one). The force pass uses
+  /// it to pass over a pair until its bodies can have closed the gap.
+  double gap = 0.0;
 
   /// The contact point in the world [m], given centroid i's position.
   Vec2 point(const Vec2& position_i) const { return position_i + arm_i; }

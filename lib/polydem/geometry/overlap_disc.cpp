@@ -112,8 +112,8 @@ ContactGeometry overlap_disc_disc(const Disc& a, const Vec2& ca, const Disc& b, 
   const double ra = a.radius(), rb = b.radius();
   const double rsum = ra + rb;
   const double dist2 = d.squaredNorm();
-  if (dist2 >= rsum * rsum) return {};
   const double dist = std::sqrt(dist2);
+  if (dist2 >= rsum * rsum) return {.gap = dist - rsum};
   const double delta = rsum - dist;
   Vec2 n(1.0, 0.0);
   NormalSource src = NormalSource::body_axis;
@@ -133,7 +133,7 @@ ContactGeometry overlap_polygon_disc(const ConvexPolygon& a, const Transform& xa
   const Vec2 d = cb - xa.position;
   const double r = b.radius();
   const double reach = a.bounding_radius() + r;
-  if (d.squaredNorm() >= reach * reach) return {};
+  if (d.squaredNorm() >= reach * reach) return {.gap = d.norm() - reach};  // bounding circles apart
   const Rot& ra = xa.rotation;
   const Vec2 c = ra.apply_inverse(d);  // disc centre in the polygon's frame
 
@@ -149,7 +149,7 @@ ContactGeometry overlap_polygon_disc(const ConvexPolygon& a, const Transform& xa
       face = k;
     }
   }
-  if (smax >= r) return {};
+  if (smax >= r) return {.gap = smax - r};  // a face's line separates them
 
   Vec2 q = Vec2::Zero(), n = Vec2::Zero();
   double dist = 0.0;
@@ -173,7 +173,7 @@ ContactGeometry overlap_polygon_disc(const ConvexPolygon& a, const Transform& xa
       }
     }
     dist = std::sqrt(best);
-    if (dist >= r) return {};
+    if (dist >= r) return {.gap = dist - r};
     n = (c - q) / dist;
   }
   const double delta = r - dist;

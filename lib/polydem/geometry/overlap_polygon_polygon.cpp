@@ -163,7 +163,13 @@ bool overlap_local(const ConvexPolygon& a, const ConvexPolygon& b, const LocalPa
   const double scale = std::max(a.bounding_radius(), b.bounding_radius());
   const double snap = tol.line_snap * scale;
   std::uint64_t cutting = 0;
-  if (sat_gap_local(a, b, lp, true, snap, &cutting) > 0.0) return false;
+  // The first axis found separating: a lower bound on the distance (the
+  // normals are unit vectors).
+  const double gap = sat_gap_local(a, b, lp, true, snap, &cutting);
+  if (gap > 0.0) {
+    c.gap = gap;
+    return false;
+  }
   clip_convex(a.normals(), a.offsets(), lp.bx.data(), lp.by.data(), lp.nb, snap, cp, cutting);
   if (cp.count < 3) return false;
   const double area = signed_area(std::span<const Vec2>(cp.v.data(), cp.count));
@@ -230,12 +236,15 @@ ContactGeometry overlap_polygon_polygon(const ConvexPolygon& a, const Transform&
                                         const ConvexPolygon& b, const Transform& xb,
                                         const GeometryTolerances& tol) {
   ContactGeometry c;
-  if (bounding_circles_apart(a, xa.position, b, xb.position)) return c;
+  if (bounding_circles_apart(a, xa.position, b, xb.position)) {
+    c.gap = (xb.position - xa.position).norm() - a.bounding_radius() - b.bounding_radius();
+    return c;
+  }
   LocalPair lp;
   make_local(b, xa, xb, lp);
   ClipPolygon cp;
   Crossings xs;
-  if (!overlap_local(a, b, lp, tol, c, cp, xs)) return ContactGeometry{};
+  if (!overlap_local(a, b, lp, tol, c, cp, xs)) return ContactGeometry{.gap = c.gap};
   return c;
 }
 

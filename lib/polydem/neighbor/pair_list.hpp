@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -25,6 +26,12 @@ struct CandidatePair {
   std::uint32_t i = 0, j = 0;  ///< i < j
   double spring = 0.0;         ///< tangential spring xi [m] (0: no contact history)
   bool in_contact = false;     ///< touched at the last force pass
+  /// The force pass's certificate that the pair is apart [m]: it cannot
+  /// touch while the two particles' move bounds (System: how far any point
+  /// of a particle can have moved since the list was built) add up to less
+  /// than this. Set when a pass finds the pair apart; not saved (a loaded
+  /// or rebuilt list starts without certificates).
+  double apart = -std::numeric_limits<double>::infinity();
 };
 
 class PairList {
@@ -54,14 +61,18 @@ class PairList {
   void save(std::ostream& out) const;
   void load(std::istream& in, std::size_t particles);
 
-  /// Squared distance [m^2] particle k at (x, y) has moved since the last build.
-  double moved_squared(const Box& box, std::size_t k, double x, double y) const {
+  /// How far [m] particle k at (x, y) has moved since the last build (nearest image).
+  Vec2 moved(const Box& box, std::size_t k, double x, double y) const {
     double dx = x - x0_[k], dy = y - y0_[k];
     if (box.is_periodic()) {
       dx = box.near_image_x(dx);
       dy = box.near_image_y(dy);
     }
-    return dx * dx + dy * dy;
+    return Vec2(dx, dy);
+  }
+  /// Squared distance [m^2] particle k at (x, y) has moved since the last build.
+  double moved_squared(const Box& box, std::size_t k, double x, double y) const {
+    return moved(box, k, x, y).squaredNorm();
   }
 
   std::vector<CandidatePair>& pairs() { return pairs_; }

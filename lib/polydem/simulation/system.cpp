@@ -179,6 +179,8 @@ void System::reorder() {
   p_.permute(order);
   integrator_->permute(order);
   pairs_.permute(order);
+  permute_slots(angle0_, order);
+  permute_slots(moved_, order);
   permute_slots(radius_, order);
   permute_slots(size_, order);
   permute_slots(wall_spring_, order);
@@ -282,6 +284,7 @@ void System::load_state(std::istream& in) {
   xf_.resize(n);
   xf_stamp_.assign(n, 0);
   xf_epoch_ = 1;
+  reset_move_bounds();  // certificates are not saved
 }
 
 void System::set_velocity(std::size_t i, const Vec2& v, double omega) {
@@ -383,13 +386,17 @@ void System::prepare() {
   // Forces at the starting positions: Verlet's first kick and Gear's second
   // derivative need them. Springs are restored afterwards so that this extra
   // pass does not advance them.
-  if (pairs_.needs_rebuild(params_.box, p_.x, p_.y)) pairs_.build(params_.box, p_.x, p_.y, radius_);
+  reset_move_bounds();
+  if (pairs_.needs_rebuild(params_.box, p_.x, p_.y)) build_pairs();
   std::vector<double> springs;
   for (const CandidatePair& c : pairs_.pairs()) springs.push_back(c.spring);
   const auto wall_springs = wall_spring_;
   ++xf_epoch_;  // transforms are computed on first use in a force pass
   compute_forces();
   for (std::size_t k = 0; k < springs.size(); ++k) pairs_.pairs()[k].spring = springs[k];
+  // A restored spring on a pair certified apart would outlive the pair's
+  // next pass (a passed-over pair keeps its spring): no certificates yet.
+  for (CandidatePair& c : pairs_.pairs()) c.apart = -INFINITY;
   wall_spring_ = wall_springs;
   if (auto* gear = dynamic_cast<GearPC5*>(integrator_.get())) {
     for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -413,13 +420,24 @@ bool System::pair_force(CandidatePair& c, PairResult& out, const typename Normal
                         const typename Tangential::Params& tp, std::size_t cache_begin, std::size_t cache_end) {
   const bool rotation = params_.rotation;
   const std::uint32_t i = c.i, j = c.j;
+  // Certified apart at an earlier pass, and neither body can have closed
+  // the gap since: not touching, as the narrow phase would find (its
+  // spring is already 0). Exact, so results do not change.
+  const double moved = moved_[i] + moved_[j];
+  if (moved < c.apart) return false;
   Vec2 d(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]);
   if (params_.box.is_periodic()) d = params_.box.minimum_image(d);  // j's image nearest to i
   const double reach = radius_[i] + radius_[j];
   const bool was_touching = c.in_contact;
   c.in_contact = false;
-  if (d.squaredNorm() >= reach * reach) {
+  // A pair found apart by `gap` [m] (a lower bound on the distance) stays
+  // apart while its bodies' move bounds grow by less than the gap in all;
+  // the margin (1e-9 of the reach) covers the narrow phase's round-off.
+  auto certify = [&](double gap) { c.apart = gap - 1e-9 * reach - moved; };
+  const double d2 = d.squaredNorm();
+  if (d2 >= reach * reach) {
     c.spring = 0.0;
+    certify(std::sqrt(d2) - reach);
     return false;
   }
   // The lazy cache of transforms holds the bodies in [cache_begin,
@@ -433,6 +451,7 @@ bool System::pair_force(CandidatePair& c, PairResult& out, const typename Normal
       collide(shapes_[p_.shape[i]], xi, shapes_[p_.shape[j]], xj, params_.tolerances, Normal::needs_area);
   if (!g.touching) {
     c.spring = 0.0;
+    certify(g.gap);
     return false;
   }
   c.in_contact = true;
@@ -601,6 +620,25 @@ void System::wall_pass(const typename Normal::Params& np, const typename Tangent
       if (rotation) p_.torque[i] -= cross(g.arm_i, f);
     }
   }
+}
+
+// A new pair list: the build positions are the move bounds' origin (no
+// pair has a certificate yet).
+void System::build_pairs() {
+  pairs_.build(params_.box, p_.x, p_.y, radius_);
+  angle0_.assign(p_.angle.begin(), p_.angle.end());
+  moved_.assign(p_.size(), 0.0);
+}
+
+// The move bounds' rotation origin is now, and no pair keeps a
+// certificate (after a load, or before the first pass).
+void System::reset_move_bounds() {
+  const std::size_t n = p_.size();
+  angle0_.assign(p_.angle.begin(), p_.angle.end());
+  moved_.assign(n, 0.0);
+  if (pairs_.tracks(n))
+    for (std::size_t i = 0; i < n; ++i) moved_[i] = move_bound(i, pairs_.moved(params_.box, i, p_.x[i], p_.y[i]));
+  for (CandidatePair& c : pairs_.pairs()) c.apart = -INFINITY;
 }
 
 const Transform& System::transform(std::uint32_t i) {
@@ -850,7 +888,11 @@ void System::step_stages() {
     p_.fx[i] = 0.0;
     p_.fy[i] = 0.0;
     if (rotation) p_.torque[i] = 0.0;
-    if (tracked) moved = std::max(moved, pairs_.moved_squared(box, i, p_.x[i], p_.y[i]));
+    if (tracked) {
+      const Vec2 m = pairs_.moved(box, i, p_.x[i], p_.y[i]);
+      moved = std::max(moved, m.squaredNorm());
+      moved_[i] = move_bound(i, m);
+    }
   });
   // Transforms are computed on first use in this step's force pass (by the
   // threads owning the particles; stale from here, before the barrier).
@@ -860,7 +902,7 @@ void System::step_stages() {
   const double worst = team_largest_move(moved);
   if (!tracked || pairs_.moved_beyond_skin(worst)) {
 #pragma omp single
-    pairs_.build(box, p_.x, p_.y, radius_);
+    build_pairs();
   }
   // 4. forces
   compute_forces(true);

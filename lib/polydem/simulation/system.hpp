@@ -238,6 +238,14 @@ class System {
   void act_touch(std::uint32_t i);
   void compute_forces(bool cleared = false);  // cleared: step_stages() has zeroed the forces
   const Transform& transform(std::uint32_t i);
+  void build_pairs();
+  void reset_move_bounds();
+  // How far [m] any point of particle i can have moved since the list was
+  // built, given its centroid's move m: |m_x| + |m_y| (>= |m|) plus the
+  // bounding radius times the chord of its turn since angle0_ (<= min(|turn|, 2)).
+  double move_bound(std::size_t i, const Vec2& m) const {
+    return std::abs(m.x()) + std::abs(m.y()) + radius_[i] * std::min(std::abs(p_.angle[i] - angle0_[i]), 2.0);
+  }
   void check_finite() const;
   std::string damping_advice() const;
   template <class Normal, class Tangential>
@@ -292,6 +300,11 @@ class System {
   std::vector<std::uint64_t> xf_stamp_;
   std::uint64_t xf_epoch_ = 0;
   PairList pairs_;
+  // The pair list's certificates (CandidatePair::apart) compare these: per
+  // slot, a bound [m] on how far any point of the particle has moved since
+  // the list was built (move_bound(), brought up to date in each step's loop
+  // over the particles), and its angle then [rad].
+  std::vector<double> moved_, angle0_;
   struct Touch {  // a touching pair's result, kept by the thread that computed it
     std::size_t k = 0;  // its place in the pair list
     PairResult r;

@@ -248,7 +248,7 @@ void System::activity_rebuild(double t) {
   const std::size_t n = p_.size();
   const double margin = params_.wake_margin_steps * params_.dt;
   materialize_at(t);
-  pairs_.build(params_.box, p_.x, p_.y, radius_);
+  build_pairs();
   build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj, a.own_start);
   ++a.stats.rebuilds;
   a.heap.clear();
@@ -392,7 +392,9 @@ void System::activity_stages(double t1) {
       xf_[i] = Transform(Vec2(p_.x[i], p_.y[i]), Rot::from_angle(p_.angle[i]));
       xf_stamp_[i] = xf_epoch_;
     }
-    moved = std::max(moved, pairs_.moved_squared(box, i, p_.x[i], p_.y[i]));
+    const Vec2 m = pairs_.moved(box, i, p_.x[i], p_.y[i]);
+    moved = std::max(moved, m.squaredNorm());
+    moved_[i] = move_bound(i, m);
   }
   // 3. neighbours: an awake particle moved skin/2, or a sleeper may have
   const double worst = team_largest_move(moved);
