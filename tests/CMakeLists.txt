@@ -20,6 +20,7 @@ endfunction()
 
 polydem_unit_test(core error)
 polydem_unit_test(core team_share)
+polydem_unit_test(core team_barrier)
 polydem_unit_test(geometry polygon)
 polydem_unit_test(geometry shapes)
 polydem_unit_test(geometry voronoi)

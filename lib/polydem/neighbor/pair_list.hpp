@@ -78,6 +78,9 @@ class PairList {
   std::vector<CandidatePair>& pairs() { return pairs_; }
   const std::vector<CandidatePair>& pairs() const { return pairs_; }
   double skin() const { return skin_; }
+  /// The positions [m] at the last build (empty before the first).
+  std::span<const double> build_x() const { return x0_; }
+  std::span<const double> build_y() const { return y0_; }
   std::uint64_t builds() const { return builds_; }
 
  private:

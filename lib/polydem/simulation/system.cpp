@@ -60,6 +60,7 @@ System::System(const SystemParams& params)
           "team_balance_every = " + std::to_string(params.team_balance_every) + " must be >= 0 steps (0: equal shares)");
   team_.resize(static_cast<std::size_t>(params.threads));
   shares_ = std::make_unique<Shares>();
+  barrier_ = std::make_unique<TeamBarrier>();
   shares_->particles.reset(team_.size());
   shares_->pairs.reset(team_.size());
   integrator_->set_share(&shares_->particles);
@@ -545,7 +546,7 @@ void System::force_pass(const typename Normal::Params& np, const typename Tangen
   for (std::size_t k = k0; k < k1; ++k)
     if (pair_force<Normal, Tangential>(list[k], r, np, tp, begin, end)) mine.push_back({k, r});
   if (timed_) team_[me].pair_busy += seconds_now() - start;
-#pragma omp barrier
+  team_barrier(team);
   if (timed_) team_[me].mark = seconds_now();
   if (params_.box.kind == BoundaryKind::walls) {
 #pragma omp single
@@ -654,18 +655,19 @@ const Transform& System::transform(std::uint32_t i) {
 // as the slots whose forces this thread sums.
 template <class F>
 void System::for_own_particles(F&& f) {
+  const auto [begin, end] = own_particles();
+  for (std::size_t i = begin; i < end; ++i) f(i);
+}
+
+// This thread's run of slots (its run of the integrator's blocks), recorded.
+std::pair<std::size_t, std::size_t> System::own_particles() {
   const std::size_t n = p_.size(), block = integrator_->block(), blocks = (n + block - 1) / block;
-  std::size_t begin = n, end = 0;
   const auto [b0, b1] = shares_->particles.mine(blocks);  // the integrator's runs
-  for (std::size_t b = b0; b < b1; ++b) {
-    const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
-    begin = std::min(begin, i0);
-    end = std::max(end, i1);
-    for (std::size_t i = i0; i < i1; ++i) f(i);
-  }
+  const std::size_t begin = std::min(n, b0 * block), end = std::max(begin, std::min(n, b1 * block));
   TeamSlot& t = team_[static_cast<std::size_t>(omp_get_thread_num())];
   t.own_begin = begin;
-  t.own_end = std::max(begin, end);
+  t.own_end = end;
+  return {begin, end};
 }
 
 // Called by every thread of step()'s parallel region, or serially.
@@ -855,11 +857,24 @@ void System::after_step() {
   if (params_.guard_interval > 0 && steps_ % static_cast<std::uint64_t>(params_.guard_interval) == 0) check_energy();
 }
 
+// The barriers within a team's step: TeamBarrier's spinning wait while
+// the team has a core per thread (20% more steps per second than libgomp's
+// barrier for 2 threads at N = 3000), OpenMP's otherwise (a spinning
+// waiter would keep a descheduled thread of its own team off the core).
+void System::team_barrier(std::size_t team) {
+  if (team <= 1) return;
+  if (team <= static_cast<std::size_t>(omp_get_num_procs())) {
+    barrier_->wait(static_cast<unsigned>(team));
+  } else {
+#pragma omp barrier
+  }
+}
+
 // Called by every thread of a team with its own largest squared move [m^2]:
 // the team's largest, the same for every thread (after a barrier).
 double System::team_largest_move(double moved) {
   team_[static_cast<std::size_t>(omp_get_thread_num())].moved = moved;
-#pragma omp barrier
+  team_barrier(static_cast<std::size_t>(omp_get_num_threads()));
   double worst = 0.0;
   for (std::size_t t = 0; t < static_cast<std::size_t>(omp_get_num_threads()); ++t) worst = std::max(worst, team_[t].moved);
   return worst;
@@ -882,18 +897,41 @@ void System::step_stages() {
   const Box& box = params_.box;
   const bool periodic = box.is_periodic(), tracked = pairs_.tracks(n);
   double moved = 0.0;  // [m^2]
-  // Each thread goes on with the particles it has just predicted (no barrier).
-  for_own_particles([&](std::size_t i) {
-    if (periodic) box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
-    p_.fx[i] = 0.0;
-    p_.fy[i] = 0.0;
-    if (rotation) p_.torque[i] = 0.0;
-    if (tracked) {
-      const Vec2 m = pairs_.moved(box, i, p_.x[i], p_.y[i]);
-      moved = std::max(moved, m.squaredNorm());
-      moved_[i] = move_bound(i, m);
+  {
+    // Each thread goes on with the particles it has just predicted (no
+    // barrier). Raw pointers and the box's bounds in locals: the stores
+    // below could otherwise alias them, and they would be reloaded for
+    // every particle.
+    const auto [begin, end] = own_particles();
+    double *x = p_.x.data(), *y = p_.y.data(), *fx = p_.fx.data(), *fy = p_.fy.data(), *tq = p_.torque.data();
+    double* bound = moved_.data();
+    const double *angle = p_.angle.data(), *angle0 = angle0_.data(), *radius = radius_.data();
+    const double *x0 = pairs_.build_x().data(), *y0 = pairs_.build_y().data();
+    const double lx = box.lower.x(), ux = lx + box.size.x(), ly = box.lower.y(), uy = ly + box.size.y();
+    const double sx = box.size.x(), sy = box.size.y();
+    if (periodic)
+      for (std::size_t i = begin; i < end; ++i)
+        if (!(x[i] >= lx && x[i] < ux && y[i] >= ly && y[i] < uy)) box.wrap_outside(x[i], y[i], p_.image_x[i], p_.image_y[i]);
+    for (std::size_t i = begin; i < end; ++i) {
+      fx[i] = 0.0;
+      fy[i] = 0.0;
     }
-  });
+    if (rotation)
+      for (std::size_t i = begin; i < end; ++i) tq[i] = 0.0;
+    if (tracked) {
+      // move_bound() and PairList::moved(), spelled out without branches
+      // (vectorisable): between builds a particle moves less than skin/2,
+      // so its nearest image differs from its own by one side at most.
+      const double hx = periodic ? 0.5 * sx : INFINITY, hy = periodic ? 0.5 * sy : INFINITY;
+      for (std::size_t i = begin; i < end; ++i) {
+        double dx = x[i] - x0[i], dy = y[i] - y0[i];
+        dx -= std::abs(dx) > hx ? std::copysign(sx, dx) : 0.0;
+        dy -= std::abs(dy) > hy ? std::copysign(sy, dy) : 0.0;
+        moved = std::max(moved, dx * dx + dy * dy);
+        bound[i] = std::abs(dx) + std::abs(dy) + radius[i] * std::min(std::abs(angle[i] - angle0[i]), 2.0);
+      }
+    }
+  }
   // Transforms are computed on first use in this step's force pass (by the
   // threads owning the particles; stale from here, before the barrier).
   if (omp_get_thread_num() == 0) ++xf_epoch_;
@@ -959,7 +997,7 @@ std::uint64_t System::team_steps(std::uint64_t n) {
         ++steps_;
       }
       if (timed_) t.particle_busy += seconds_now() - t.mark;  // since the pair loop's barrier: sums and correct
-#pragma omp barrier
+      team_barrier(team);
       double all = 0.0;
       for (std::size_t u = 0; u < team; ++u) all += team_[u].state_sum;
       const bool leave = k == n || !std::isfinite(all) || (limit > 0.0 && stats_.max_depth_ratio > limit) ||

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "polydem/contact/contact_model.hpp"
+#include "polydem/core/team_barrier.hpp"
 #include "polydem/core/tolerances.hpp"
 #include "polydem/geometry/shape.hpp"
 #include "polydem/integrate/integrator.hpp"
@@ -235,6 +236,7 @@ class System {
   void apply(const CandidatePair& c, const PairResult& r, std::size_t begin, std::size_t end);
   template <class F>
   void for_own_particles(F&& f);
+  std::pair<std::size_t, std::size_t> own_particles();
   void act_touch(std::uint32_t i);
   void compute_forces(bool cleared = false);  // cleared: step_stages() has zeroed the forces
   const Transform& transform(std::uint32_t i);
@@ -256,6 +258,7 @@ class System {
   std::uint64_t team_steps(std::uint64_t n);
   bool team_pays() const;
   double team_largest_move(double moved);
+  void team_barrier(std::size_t team);
   // Activity-aware stepping (system_activity.cpp).
   struct Activity;
   void activity_prepare();
@@ -328,6 +331,7 @@ class System {
     TeamShare particles, pairs;
   };
   std::unique_ptr<Shares> shares_;
+  std::unique_ptr<TeamBarrier> barrier_;  // the team's barrier within a step (on the heap: movable System)
   bool timed_ = false;  // run() is timing the team's shares
   std::vector<std::array<double, 4>> wall_spring_;  // springs against the four walls (walled boxes)
   std::unique_ptr<Integrator> integrator_;

@@ -1,0 +1,60 @@
+// TeamBarrier: a barrier for the threads of one parallel region that waits
+// by spinning on one cache line, for the brute-force team's steps of a few
+// tens of microseconds (libgomp's barrier took about 1.6 us on this
+// machine's two vCPUs, against one cache line's round trip of about 0.5 us).
+//
+// A generation counter: each thread notes the generation, counts itself in,
+// and the last to arrive resets the count and opens the next generation;
+// the others wait until it changes. The count's read-modify-writes
+// (acquire-release) and the generation's release store and acquire loads
+// order every thread's writes before the barrier ahead of every thread's
+// reads after it. After a few thousand polls a waiter sleeps until woken
+// (more threads than cores, or a thread descheduled by the host).
+#pragma once
+
+#include <atomic>
+
+namespace polydem {
+
+class TeamBarrier {
+ public:
+  /// Waits until `threads` threads (the same number from each) have called
+  /// wait(); returns at once for one thread.
+  void wait(unsigned threads) {
+    if (threads <= 1) return;
+    const unsigned generation = line_.generation.load(std::memory_order_acquire);
+    if (line_.arrived.fetch_add(1, std::memory_order_acq_rel) + 1 == threads) {
+      line_.arrived.store(0, std::memory_order_relaxed);
+      line_.generation.store(generation + 1, std::memory_order_seq_cst);
+      if (line_.sleepers.load(std::memory_order_seq_cst) > 0) line_.generation.notify_all();
+      return;
+    }
+    for (unsigned polls = 0; polls < kPolls; ++polls) {
+      if (line_.generation.load(std::memory_order_acquire) != generation) return;
+      pause();
+    }
+    // Long waits sleep (a futex): a waiter announces itself before its
+    // last look at the generation, the opener looks for sleepers after
+    // opening (both sequentially consistent), so one of them sees the other.
+    line_.sleepers.fetch_add(1, std::memory_order_seq_cst);
+    while (line_.generation.load(std::memory_order_seq_cst) == generation)
+      line_.generation.wait(generation, std::memory_order_seq_cst);
+    line_.sleepers.fetch_sub(1, std::memory_order_seq_cst);
+  }
+
+ private:
+  static constexpr unsigned kPolls = 2000;  // about 20-100 us of pause
+  static void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+  struct alignas(64) Line {  // both counters on one line: a 2-thread barrier moves it twice
+    std::atomic<unsigned> arrived{0};
+    std::atomic<unsigned> generation{0};
+    std::atomic<unsigned> sleepers{0};  // waiters asleep in generation.wait()
+  };
+  Line line_;
+};
+
+}  // namespace polydem
