@@ -9,6 +9,9 @@
 // each variant continues from that state for `steps` steps, `repeats`
 // times: median simulated s per wall s, its ratio to one thread measured in
 // the same run, and a hash of the final state (equal for every thread count).
+// Then brute force on 1 and 2 threads from the same particles (Gear's
+// history and the springs restarted): the cost per step of the other
+// scheme once half the gas is awake.
 // Then a census of the lasting contacts: the quantiles of their chords (the
 // overlap's area gradient, so the area law's normal stiffness is k_n times
 // the chord) and normal speeds, and over `steps` more steps, how many steps
@@ -63,6 +66,26 @@ double quantile(std::vector<double> v, double f) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
   return v[static_cast<std::size_t>(f * static_cast<double>(v.size() - 1))];
+}
+
+// The same particles (positions, velocities, shapes) for brute force on
+// `threads` threads: Gear's history and the springs start afresh, so the
+// trajectory is not activity-aware stepping's, only its cost per step is
+// comparable.
+System brute_copy(const System& a, int threads) {
+  SystemParams sp = a.params();
+  sp.stepping = Stepping::brute_force;
+  sp.threads = threads;
+  System s(sp);
+  const Particles& p = a.particles();
+  for (std::uint32_t k = 0; k < a.shape_count(); ++k) {
+    std::size_t i = 0;
+    while (i < p.size() && p.shape[i] != k) ++i;
+    s.add_shape(a.shape(k), i < p.size() ? p.mass[i] / a.shape(k).area() : 1.0);
+  }
+  for (std::size_t i = 0; i < p.size(); ++i)
+    s.add_particle(p.shape[i], Pose(p.x[i], p.y[i], p.angle[i]), Vec2(p.vx[i], p.vy[i]), p.omega[i]);
+  return s;
 }
 
 PaperGas strong_gas(int n, int threads) {
@@ -137,6 +160,35 @@ int main(int argc, char** argv) {
                   "(min %.4f, max %.4f) ratio %.3f; awake %.1f%%, %zu contacts; state %016llx\n",
                   n, evolve, steps, repeats, threads, threads > 1 ? "s" : " ", med, speed.front(), speed.back(),
                   med / base, 100.0 * awake, contacts, static_cast<unsigned long long>(hash));
+    }
+    // Brute force from the same particles: its cost per step when half the
+    // gas is awake in lasting contacts, on 1 and 2 threads.
+    for (int threads : {1, 2}) {
+      std::vector<double> speed;
+      std::uint64_t hash = 0;
+      for (int r = 0; r < repeats; ++r) {
+        System a = make_paper_gas(strong_gas(n, 1));
+        std::istringstream in(state);
+        a.load_state(in);
+        System s = brute_copy(a, threads);
+        s.run(1);  // the first step prepares (forces at the start)
+        const double t_start = s.time();
+        const auto t0 = std::chrono::steady_clock::now();
+        s.run(static_cast<std::uint64_t>(steps));
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        speed.push_back((s.time() - t_start) / wall);
+        hash = state_hash(s);
+        if (threads > 1 && r == 0) {
+          const auto ps = s.particle_shares(), qs = s.pair_shares();
+          std::printf("  [shares of particles %.3f/%.3f, of pairs %.3f/%.3f]\n", ps[0], ps[1], qs[0], qs[1]);
+        }
+      }
+      std::sort(speed.begin(), speed.end());
+      const double med = speed[speed.size() / 2];
+      std::printf("N = %d, the same particles by brute force (Gear restarted): %d thread%s %.4f simulated s per wall s "
+                  "(min %.4f, max %.4f) ratio %.3f to activity-aware on 1 thread; state %016llx\n",
+                  n, threads, threads > 1 ? "s" : " ", med, speed.front(), speed.back(), med / base,
+                  static_cast<unsigned long long>(hash));
     }
     System s = make_paper_gas(strong_gas(n, 1));
     std::istringstream in(state);
