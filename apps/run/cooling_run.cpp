@@ -344,6 +344,18 @@ std::string CoolingRun::summary() const {
     o << "  fitted over the last decade [" << fmt(0.1 * end) << ", " << fmt(end) << "] s: E ~ t^(" << fmt(fe.exponent)
       << " +- " << fmt(fe.error, 2) << "), R ~ t^(" << fmt(fr.exponent) << " +- " << fmt(fr.error, 2) << ")  ("
       << fe.points << " samples; paper: E -5/3 weak, about -1.2 strong damping; R -2)\n";
+    // How the exponent drifts: a crossover (to t^-1, say) shows as local
+    // exponents that change from one half-decade to the next.
+    std::ostringstream local;
+    int windows = 0;
+    for (int k = 0; k < 4; ++k) {
+      const double hi = end * std::pow(10.0, -0.5 * k), lo = hi / std::sqrt(10.0);
+      const PowerLaw w = fit_power_law(energy_, 1, lo, hi);
+      if (w.points < 3) break;
+      local << (windows++ ? ", " : "") << "[" << fmt(lo, 3) << ", " << fmt(hi, 3) << "] s " << fmt(w.exponent, 3) << " +- "
+            << fmt(w.error, 1);
+    }
+    if (windows > 0) o << "  E's exponent by half-decade, latest first: " << local.str() << "\n";
   }
   if (!decade_t_.empty()) {
     o << "  first sample with E/E0 <= ";

@@ -43,6 +43,15 @@ first=$(awk -F, 'NR > 1 && $2 <= 0.1 { print $1; exit }' "$out/energy.csv")
 said=$(sed -n 's/.*E\/E0 <= 1e-1 at t = \([^ ]*\) s.*/\1/p' "$out/summary.txt")
 awk -v a="$first" -v b="$said" 'BEGIN { if ((a == "") != (b == "") || (a != "" && (a - b > 1e-3 * a || b - a > 1e-3 * a))) exit 1 }' ||
   fail "summary says E/E0 <= 1e-1 first at t = '$said' s, energy.csv at '$first' s"
+# The latest half-decade's exponent is the least-squares slope of log E on
+# log t over [t_end / sqrt(10), t_end] in energy.csv.
+said=$(sed -n 's/.*half-decade, latest first: \[[^]]*\] s \([^ ]*\) +-.*/\1/p' "$out/summary.txt")
+fit=$(awk -F, 'NR > 1 { t[NR] = $1; e[NR] = $2; end = $1 }
+  END { lo = end / sqrt(10); for (k in t) if (t[k] >= lo && t[k] <= end && t[k] > 0 && e[k] > 0) {
+          x = log(t[k]); y = log(e[k]); n++; sx += x; sy += y; sxx += x * x; sxy += x * y }
+        if (n >= 3) printf "%.6f", (n * sxy - sx * sy) / (n * sxx - sx * sx) }' "$out/energy.csv")
+awk -v a="$said" -v b="$fit" 'BEGIN { if (a == "" || b == "" || a - b > 0.006 * (b < 0 ? -b : b) + 1e-3 || b - a > 0.006 * (b < 0 ? -b : b) + 1e-3) exit 1 }' ||
+  fail "summary's latest half-decade exponent '$said', energy.csv's '$fit'"
 # Brute force: the same physics as activity-aware stepping (round-off
 # apart, grown by the collisions), and bit-identical on 1 and 2 threads.
 "$run" "$scene" --out "$out-brute" --stepping brute_force --quiet > /dev/null
