@@ -112,8 +112,8 @@ ContactGeometry overlap_disc_disc(const Disc& a, const Vec2& ca, const Disc& b, 
   const double ra = a.radius(), rb = b.radius();
   const double rsum = ra + rb;
   const double dist2 = d.squaredNorm();
+  if (dist2 >= rsum * rsum) return {.gap = std::sqrt(dist2) - rsum};
   const double dist = std::sqrt(dist2);
-  if (dist2 >= rsum * rsum) return {.gap = dist - rsum};
   const double delta = rsum - dist;
   Vec2 n(1.0, 0.0);
   NormalSource src = NormalSource::body_axis;

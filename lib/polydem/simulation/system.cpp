@@ -397,7 +397,7 @@ void System::prepare() {
   for (std::size_t k = 0; k < springs.size(); ++k) pairs_.pairs()[k].spring = springs[k];
   // A restored spring on a pair certified apart would outlive the pair's
   // next pass (a passed-over pair keeps its spring): no certificates yet.
-  for (CandidatePair& c : pairs_.pairs()) c.apart = -INFINITY;
+  drop_certificates();
   wall_spring_ = wall_springs;
   if (auto* gear = dynamic_cast<GearPC5*>(integrator_.get())) {
     for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -627,18 +627,21 @@ void System::wall_pass(const typename Normal::Params& np, const typename Tangent
 // pair has a certificate yet).
 void System::build_pairs() {
   pairs_.build(params_.box, p_.x, p_.y, radius_);
-  angle0_.assign(p_.angle.begin(), p_.angle.end());
-  moved_.assign(p_.size(), 0.0);
+  reset_move_bounds();  // every bound 0: the positions are the build's
 }
 
 // The move bounds' rotation origin is now, and no pair keeps a
-// certificate (after a load, or before the first pass).
+// certificate (after a build or a load, or before the first pass).
 void System::reset_move_bounds() {
   const std::size_t n = p_.size();
   angle0_.assign(p_.angle.begin(), p_.angle.end());
   moved_.assign(n, 0.0);
   if (pairs_.tracks(n))
     for (std::size_t i = 0; i < n; ++i) moved_[i] = move_bound(i, pairs_.moved(params_.box, i, p_.x[i], p_.y[i]));
+  drop_certificates();
+}
+
+void System::drop_certificates() {
   for (CandidatePair& c : pairs_.pairs()) c.apart = -INFINITY;
 }
 
@@ -919,16 +922,16 @@ void System::step_stages() {
     if (rotation)
       for (std::size_t i = begin; i < end; ++i) tq[i] = 0.0;
     if (tracked) {
-      // move_bound() and PairList::moved(), spelled out without branches
-      // (vectorisable): between builds a particle moves less than skin/2,
-      // so its nearest image differs from its own by one side at most.
+      // PairList::moved() without branches (vectorisable): between builds
+      // a particle moves less than skin/2, so its nearest image differs
+      // from its own by one side at most.
       const double hx = periodic ? 0.5 * sx : INFINITY, hy = periodic ? 0.5 * sy : INFINITY;
       for (std::size_t i = begin; i < end; ++i) {
         double dx = x[i] - x0[i], dy = y[i] - y0[i];
         dx -= std::abs(dx) > hx ? std::copysign(sx, dx) : 0.0;
         dy -= std::abs(dy) > hy ? std::copysign(sy, dy) : 0.0;
         moved = std::max(moved, dx * dx + dy * dy);
-        bound[i] = std::abs(dx) + std::abs(dy) + radius[i] * std::min(std::abs(angle[i] - angle0[i]), 2.0);
+        bound[i] = move_bound(dx, dy, radius[i], angle[i] - angle0[i]);
       }
     }
   }

@@ -242,11 +242,15 @@ class System {
   const Transform& transform(std::uint32_t i);
   void build_pairs();
   void reset_move_bounds();
+  void drop_certificates();
   // How far [m] any point of particle i can have moved since the list was
   // built, given its centroid's move m: |m_x| + |m_y| (>= |m|) plus the
   // bounding radius times the chord of its turn since angle0_ (<= min(|turn|, 2)).
+  static double move_bound(double dx, double dy, double radius, double turn) {
+    return std::abs(dx) + std::abs(dy) + radius * std::min(std::abs(turn), 2.0);
+  }
   double move_bound(std::size_t i, const Vec2& m) const {
-    return std::abs(m.x()) + std::abs(m.y()) + radius_[i] * std::min(std::abs(p_.angle[i] - angle0_[i]), 2.0);
+    return move_bound(m.x(), m.y(), radius_[i], p_.angle[i] - angle0_[i]);
   }
   void check_finite() const;
   std::string damping_advice() const;
