@@ -548,7 +548,10 @@ BOOST_AUTO_TEST_CASE(a_team_stops_at_the_step_where_a_guard_trips) {
   // overlap depth) are checked by the team: a run must stop at the same
   // step, with the same message, on any thread count.
   auto stop = [](int threads, bool blow_up) {
-    System s = busy_gas(threads, 3, IntegratorKind::gear_pc5, false, [blow_up](SystemParams& sp) {
+    // No reordering: a region would also end at the reorders that a list
+    // rebuilt at every step (NaN positions) brings, and hide a guard that
+    // never trips inside it.
+    System s = busy_gas(threads, 0, IntegratorKind::gear_pc5, false, [blow_up](SystemParams& sp) {
       sp.guard_interval = 0;  // only the every-step guards
       if (blow_up) {          // a time step far beyond the limit: the state goes non-finite
         sp.dt = 0.3;

@@ -559,15 +559,19 @@ void System::force_pass(const typename Normal::Params& np, const typename Tangen
     collisions_ += st.started;
     stats_ = st;
     }
+    team_[me].deepest = stats_.max_depth_ratio;  // read after the single's barrier
     return;
   }
   ContactStats st = no_contacts();
+  double deepest = 0.0;  // every thread's own copy of the pass's deepest overlap (no barrier needed to read it)
   for (std::size_t t = 0; t < team; ++t)
     for (const Touch& x : team_[t].touches) {
       const CandidatePair& c = list[x.k];
       if (me == 0) tally<Normal>(st, c, x.r);
+      deepest = std::max(deepest, x.r.depth_ratio);
       apply(c, x.r, begin, end);
     }
+  team_[me].deepest = deepest;
   if (me == 0) {
     st.candidates = npairs;
     collisions_ += st.started;
@@ -766,20 +770,30 @@ void System::check_finite() const {
       sum += state_term(p_, i);
   }
   if (std::isfinite(sum)) return;
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (std::isfinite(p_.x[i]) && std::isfinite(p_.y[i]) && std::isfinite(p_.vx[i]) &&
-        std::isfinite(p_.vy[i]) && std::isfinite(p_.angle[i]) && std::isfinite(p_.omega[i]))
-      continue;
-    std::ostringstream m;
-    m << "particle id " << p_.id[i] << " has a non-finite position or velocity at t = " << time_ << " s (step " << steps_
-      << "); its contacts:";
-    for (const CandidatePair& c : pairs_.pairs())
-      if (c.in_contact && (c.i == i || c.j == i)) m << ' ' << p_.id[c.i == i ? c.j : c.i];
-    const StepAdvice a = step_advice();
-    m << ". Likely cause: dt = " << params_.dt << " s is too large for the stiffest contact (limit " << a.limit_dt
-      << " s)" << damping_advice() << " or an overlap grew deep enough to turn the force law unstable";
-    throw SimulationError(m.str());
-  }
+  const std::size_t i = first_non_finite(0, p_.size());
+  if (i < p_.size()) throw_non_finite(i);
+}
+
+// The first slot in [begin, end) whose position or velocity is not finite
+// (end if none).
+std::size_t System::first_non_finite(std::size_t begin, std::size_t end) const {
+  for (std::size_t i = begin; i < end; ++i)
+    if (!(std::isfinite(p_.x[i]) && std::isfinite(p_.y[i]) && std::isfinite(p_.vx[i]) &&
+          std::isfinite(p_.vy[i]) && std::isfinite(p_.angle[i]) && std::isfinite(p_.omega[i])))
+      return i;
+  return end;
+}
+
+void System::throw_non_finite(std::size_t i) const {
+  std::ostringstream m;
+  m << "particle id " << p_.id[i] << " has a non-finite position or velocity at t = " << time_ << " s (step " << steps_
+    << "); its contacts:";
+  for (const CandidatePair& c : pairs_.pairs())
+    if (c.in_contact && (c.i == i || c.j == i)) m << ' ' << p_.id[c.i == i ? c.j : c.i];
+  const StepAdvice a = step_advice();
+  m << ". Likely cause: dt = " << params_.dt << " s is too large for the stiffest contact (limit " << a.limit_dt
+    << " s)" << damping_advice() << " or an overlap grew deep enough to turn the force law unstable";
+  throw SimulationError(m.str());
 }
 
 // Strong damping: Gear PC5 is stable for a damped mode only while its rate
@@ -889,6 +903,12 @@ double System::team_largest_move(double moved) {
 // touching pair). Predict, the particle loop, the force sums and correct
 // share out the same blocks of particles and need none between them.
 void System::step_stages() {
+  force_stages(team_largest_move(predict_stages()));
+}
+
+// 1-2: predict, and the particle loop; returns the calling thread's
+// largest squared move since the list was built [m^2].
+double System::predict_stages() {
   const double dt = params_.dt;
   const bool rotation = params_.rotation;
   const std::size_t n = p_.size();
@@ -939,16 +959,21 @@ void System::step_stages() {
   // threads owning the particles; stale from here, before the barrier).
   if (omp_get_thread_num() == 0) ++xf_epoch_;
   if (timed_) slot.particle_busy += seconds_now() - slot.mark;
-  // 3. neighbours: every thread finds the same largest move, so all or none enter
-  const double worst = team_largest_move(moved);
-  if (!tracked || pairs_.moved_beyond_skin(worst)) {
+  return moved;
+}
+
+// 3-5, after the barrier that follows the particle loop; worst: the
+// team's largest squared move [m^2].
+void System::force_stages(double worst) {
+  // 3. neighbours: every thread has the same largest move, so all or none enter
+  if (!pairs_.tracks(p_.size()) || pairs_.moved_beyond_skin(worst)) {
 #pragma omp single
     build_pairs();
   }
   // 4. forces
   compute_forces(true);
   // 5. correct
-  integrator_->correct(p_, dt, rotation);
+  integrator_->correct(p_, params_.dt, params_.rotation);
 }
 
 bool System::team_pays() const {
@@ -964,14 +989,21 @@ void System::set_dt(double dt) {
 }
 
 // Brute force with a team: many steps in one parallel region, so that the
-// team is not started and stopped at every step. Each step ends with one
-// barrier, after which every thread takes the same decision from the same
-// data: go on, or leave the region when the serial after_step() has
-// something to do (a guard tripped, the energy check is due, a reorder is
-// due). The guards that run inside the region are the every-step ones of
-// after_step(): each thread sums its own particles' state (a NaN or an
-// infinity survives the sum) and all read the overlap of the last force
-// pass. Returns the steps taken; the last of them has not been through
+// team is not started and stopped at every step, and two barriers a step:
+// one thread's correct of a step runs on into its predict and particle
+// loop of the next (its own blocks), so the end of a step needs no
+// barrier of its own. Every thread takes the same decision to go on or to
+// leave the region from the same data: after a step's pair loop, the
+// counts (n steps, the energy check or a reorder due) and the deepest
+// overlap of the pass (which every thread reads from all the touches);
+// at the next step's first barrier, whether the state the step left is
+// finite (each thread sums its own particles' state after correct, a NaN
+// or an infinity survives the sum, and notes its first non-finite slot
+// before it predicts on). The serial after_step() then runs for the last
+// step taken: the guards that tripped, the energy check, a reorder.
+// A non-finite state is reported from the slot noted (the state itself
+// has been predicted on), as check_finite() would have found it.
+// Returns the steps taken; the last of them has not been through
 // after_step().
 std::uint64_t System::team_steps(std::uint64_t n) {
   integrator_->prepare_step(p_, params_.dt);
@@ -979,37 +1011,57 @@ std::uint64_t System::team_steps(std::uint64_t n) {
   const auto interval = static_cast<std::uint64_t>(params_.guard_interval);
   const std::uint64_t first = steps_;
   std::uint64_t taken = 0;
+  std::size_t bad = SIZE_MAX;  // the first non-finite slot found at a step's first barrier
   // The shares follow the threads' speeds, measured over `balance` steps at
   // a time (the measurements restart with each region).
   const auto balance = static_cast<std::uint64_t>(params_.team_balance_every);
   timed_ = balance > 0;
-  for (TeamSlot& t : team_) t.particle_busy = t.pair_busy = 0.0;
+  for (TeamSlot& t : team_) {
+    t.particle_busy = t.pair_busy = 0.0;
+    t.first_bad = SIZE_MAX;  // after_step() has checked the state the region starts from
+  }
 #pragma omp parallel num_threads(params_.threads)
   {
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+    TeamSlot& t = team_[me];
     for (std::uint64_t k = 1;; ++k) {
-      step_stages();
-      TeamSlot& t = team_[me];
+      t.moved = predict_stages();
+      team_barrier(team);
+      double worst = 0.0;
+      std::size_t bad_slot = SIZE_MAX;  // of the state step k - 1 left
+      for (std::size_t u = 0; u < team; ++u) {
+        worst = std::max(worst, team_[u].moved);
+        if (bad_slot == SIZE_MAX) bad_slot = team_[u].first_bad;  // the threads' runs ascend
+      }
+      if (bad_slot != SIZE_MAX) {
+        if (me == 0) {
+          taken = k - 1;
+          bad = bad_slot;
+        }
+        break;
+      }
+      force_stages(worst);
       double sum = 0.0;
       for (std::size_t i = t.own_begin; i < t.own_end; ++i)
         sum += state_term(p_, i);
-      t.state_sum = sum;
+      if (!std::isfinite(sum)) {  // a finite state whose sum overflows goes on, as in check_finite()
+        const std::size_t i = first_non_finite(t.own_begin, t.own_end);
+        t.first_bad = i < t.own_end ? i : SIZE_MAX;
+      }
       if (me == 0) {
         time_ += dt;
         ++steps_;
       }
       if (timed_) t.particle_busy += seconds_now() - t.mark;  // since the pair loop's barrier: sums and correct
-      team_barrier(team);
-      double all = 0.0;
-      for (std::size_t u = 0; u < team; ++u) all += team_[u].state_sum;
-      const bool leave = k == n || !std::isfinite(all) || (limit > 0.0 && stats_.max_depth_ratio > limit) ||
-                         (interval > 0 && (first + k) % interval == 0) || reorder_due();
+      const bool leave = k == n || (limit > 0.0 && t.deepest > limit) || (interval > 0 && (first + k) % interval == 0) ||
+                         reorder_due();
       if (leave) {
         if (me == 0) taken = k;
         break;
       }
       if (timed_ && k % balance == 0) {
+        team_barrier(team);  // every thread is done with this step's shares
 #pragma omp single
         {
         std::vector<double> particle_busy(team), pair_busy(team);
@@ -1024,6 +1076,7 @@ std::uint64_t System::team_steps(std::uint64_t n) {
     }
   }
   timed_ = false;
+  if (bad != SIZE_MAX) throw_non_finite(bad);
   return taken;
 }
 

@@ -223,6 +223,8 @@ class System {
   };
   void prepare();
   void step_stages();
+  double predict_stages();
+  void force_stages(double worst);
   bool reorder_due() const;
   template <class Normal, class Tangential>
   void force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp);
@@ -253,6 +255,8 @@ class System {
     return move_bound(m.x(), m.y(), radius_[i], p_.angle[i] - angle0_[i]);
   }
   void check_finite() const;
+  std::size_t first_non_finite(std::size_t begin, std::size_t end) const;
+  [[noreturn]] void throw_non_finite(std::size_t i) const;
   std::string damping_advice() const;
   template <class Normal, class Tangential>
   bool pair_force(CandidatePair& c, PairResult& out, const typename Normal::Params& np,
@@ -323,7 +327,8 @@ class System {
     double moved = 0.0;          // largest squared move since the list was built [m^2]
     std::size_t candidates = 0;  // pairs looked at by the activity-aware force pass
     std::size_t own_begin = 0, own_end = 0;  // brute force: the slots whose forces this thread sums
-    double state_sum = 0.0;      // brute force: sum of its particles' positions and velocities (finite?)
+    std::size_t first_bad = SIZE_MAX;  // brute force in run(): its first non-finite slot after correct (SIZE_MAX: none)
+    double deepest = 0.0;        // brute force: the force pass's deepest overlap (each thread's own copy)
     // Brute force in run(): seconds spent on its particles and on its pairs
     // since the shares were last balanced, and a clock reading.
     double particle_busy = 0.0, pair_busy = 0.0, mark = 0.0;
