@@ -114,7 +114,11 @@ void gear_correct(std::size_t n, std::pair<std::size_t, std::size_t> blocks, dou
       r5[i] += c[5] * delta;
       flush_dead_history(r2[i], r3[i], r4[i], r5[i]);
     }
-    quiet[b] = block_is_zero(i0, i1, r2, r3, r4, r5);
+    // Written only when it changes: a team's two threads own neighbouring
+    // flags of one cache line, and a store at every step would bounce the
+    // line between their cores (1.3-1.4x slower corrections on 2 threads).
+    const std::uint8_t z = block_is_zero(i0, i1, r2, r3, r4, r5);
+    if (quiet[b] != z) quiet[b] = z;
   }
 }
 
