@@ -69,7 +69,7 @@ struct SystemParams {
   /// equal shares. Results do not depend on the shares [steps].
   int team_balance_every = 64;
   /// Brute force with threads > 1: systems of fewer particles are stepped by
-  /// one thread (a team's three barriers a step cost more than it saves
+  /// one thread (a team's barriers, two a step, cost more than it saves
   /// there: 0.6-0.7x at N = 1000 on a 2-vCPU machine; bit-identical either
   /// way) [particles].
   std::size_t team_min_particles = 2000;
