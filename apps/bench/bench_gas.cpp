@@ -14,6 +14,9 @@
 // The "ceiling" variant runs two one-thread copies side by side and counts
 // both: what the host's two vCPUs give to independent jobs, the bound for a
 // team of 2 (on a shared host the two vCPUs may differ in speed by half).
+// "2 threads" lets the System give each window of steps to the team or to
+// one thread, whichever ran faster lately (SystemParams::team_probe_every);
+// "always the team" measures the team alone.
 #include "paper_gas.hpp"
 
 #include <algorithm>
@@ -41,6 +44,7 @@ struct Variant {
   double gamma_n = 1.0;  // [1/s]
   bool balance = true;   // shares of a team follow the threads' speeds
   int copies = 1;        // > 1: that many one-thread runs side by side (the host's own ceiling for a team)
+  bool choose = true;    // the team or one thread, window by window (false: always the team)
 };
 
 System make_gas(const Variant& v, int n) {
@@ -54,6 +58,7 @@ System make_gas(const Variant& v, int n) {
   g.stepping = v.stepping;
   g.gamma_n = v.gamma_n;
   g.balance = v.balance;
+  g.choose = v.choose;
   return make_paper_gas(g);
 }
 
@@ -77,6 +82,7 @@ int main(int argc, char** argv) {
         {"walls instead of periodic", true, true, true},
         {"2 threads", true, true, false, 2},
         {"2 threads, equal shares", true, true, false, 2, true, Stepping::brute_force, 1.0, false},
+        {"2 threads, always the team", true, true, false, 2, true, Stepping::brute_force, 1.0, true, 1, false},
         {"2 threads' ceiling: 2 one-thread runs side by side", true, true, false, 1, true, Stepping::brute_force, 1.0,
          true, 2},
         {"no spatial reordering", true, true, false, 1, false},
@@ -123,9 +129,11 @@ int main(int argc, char** argv) {
         hash = state_hash(s);
         if (v.threads > 1 && v.stepping == Stepping::brute_force && r + 1 == repeats) {
           const auto particles = s.particle_shares(), pairs = s.pair_shares();
-          std::printf("  [%s: shares of particles %.3f/%.3f, of pairs %.3f/%.3f at the end]\n", v.name.c_str(),
-                      particles[0], particles.size() > 1 ? particles[1] : 0.0, pairs[0],
-                      pairs.size() > 1 ? pairs[1] : 0.0);
+          const System::TeamUse& use = s.team_use();
+          std::printf("  [%s: shares of particles %.3f/%.3f, of pairs %.3f/%.3f at the end; %.0f%% of the steps by the "
+                      "team]\n", v.name.c_str(), particles[0], particles.size() > 1 ? particles[1] : 0.0, pairs[0],
+                      pairs.size() > 1 ? pairs[1] : 0.0,
+                      100.0 * double(use.team) / std::max(1.0, double(use.team + use.one_thread)));
         }
       }
       std::sort(rates.begin(), rates.end());

@@ -9,7 +9,9 @@
 // each variant continues from that state for `steps` steps, `repeats`
 // times: median simulated s per wall s, its ratio to one thread measured in
 // the same run, and a hash of the final state (equal for every thread count).
-// Then brute force on 1 and 2 threads from the same particles (Gear's
+// Two threads run twice: as the System chooses (each window of steps to
+// the team or to one thread, whichever ran faster lately) and always the
+// team. Then brute force on 1 and 2 threads from the same particles (Gear's
 // history and the springs restarted): the cost per step of the other
 // scheme once half the gas is awake.
 // Then a census of the lasting contacts: the quantiles of their chords (the
@@ -72,10 +74,11 @@ double quantile(std::vector<double> v, double f) {
 // `threads` threads: Gear's history and the springs start afresh, so the
 // trajectory is not activity-aware stepping's, only its cost per step is
 // comparable.
-System brute_copy(const System& a, int threads) {
+System brute_copy(const System& a, int threads, bool choose) {
   SystemParams sp = a.params();
   sp.stepping = Stepping::brute_force;
   sp.threads = threads;
+  if (!choose) sp.team_probe_every = 0;
   System s(sp);
   const Particles& p = a.particles();
   for (std::uint32_t k = 0; k < a.shape_count(); ++k) {
@@ -88,13 +91,22 @@ System brute_copy(const System& a, int threads) {
   return s;
 }
 
-PaperGas strong_gas(int n, int threads) {
+PaperGas strong_gas(int n, int threads, bool choose = true) {
   PaperGas g;
   g.n = n;
   g.gamma_n = 1e3;
   g.stepping = Stepping::activity;
   g.threads = threads;
+  g.choose = choose;
   return g;
+}
+
+// A variant's threads (-2: two, always the team) and its label.
+const char* label(int code) { return code == 1 ? "1 thread " : code == 2 ? "2 threads" : "2 threads, always the team"; }
+
+double team_percent(const System& s) {
+  const System::TeamUse& u = s.team_use();
+  return 100.0 * double(u.team) / std::max(1.0, double(u.team + u.one_thread));
 }
 }  // namespace
 
@@ -134,13 +146,14 @@ int main(int argc, char** argv) {
       }
     }
     double base = 0.0;
-    for (int threads : {1, 2}) {
+    for (int code : {1, 2, -2}) {
+      const int threads = std::abs(code);
       std::vector<double> speed;
       std::uint64_t hash = 0;
-      double awake = 0.0;
+      double awake = 0.0, team = 0.0;
       std::size_t contacts = 0;
       for (int r = 0; r < repeats; ++r) {
-        System s = make_paper_gas(strong_gas(n, threads));
+        System s = make_paper_gas(strong_gas(n, threads, code > 0));
         std::istringstream in(state);
         s.load_state(in);
         const double t_start = s.time();
@@ -152,25 +165,30 @@ int main(int argc, char** argv) {
         awake = (s.activity_stats().awake_steps - a0) / (static_cast<double>(steps) * n);
         contacts = s.contact_stats().contacts;
         hash = state_hash(s);
+        team = team_percent(s);
       }
       std::sort(speed.begin(), speed.end());
       const double med = speed[speed.size() / 2];
       if (threads == 1) base = med;
-      std::printf("N = %d, gamma_N 1e3 1/s, from t = %.1f s, %d steps x %d: %d thread%s %.4f simulated s per wall s "
-                  "(min %.4f, max %.4f) ratio %.3f; awake %.1f%%, %zu contacts; state %016llx\n",
-                  n, evolve, steps, repeats, threads, threads > 1 ? "s" : " ", med, speed.front(), speed.back(),
-                  med / base, 100.0 * awake, contacts, static_cast<unsigned long long>(hash));
+      std::printf("N = %d, gamma_N 1e3 1/s, from t = %.1f s, %d steps x %d: %s %.4f simulated s per wall s "
+                  "(min %.4f, max %.4f) ratio %.3f; awake %.1f%%, %zu contacts; state %016llx",
+                  n, evolve, steps, repeats, label(code), med, speed.front(), speed.back(), med / base, 100.0 * awake,
+                  contacts, static_cast<unsigned long long>(hash));
+      if (threads > 1) std::printf("; %.0f%% of the steps by the team", team);
+      std::printf("\n");
     }
     // Brute force from the same particles: its cost per step when half the
     // gas is awake in lasting contacts, on 1 and 2 threads.
-    for (int threads : {1, 2}) {
+    for (int code : {1, 2, -2}) {
+      const int threads = std::abs(code);
       std::vector<double> speed;
       std::uint64_t hash = 0;
+      double team = 0.0;
       for (int r = 0; r < repeats; ++r) {
         System a = make_paper_gas(strong_gas(n, 1));
         std::istringstream in(state);
         a.load_state(in);
-        System s = brute_copy(a, threads);
+        System s = brute_copy(a, threads, code > 0);
         s.run(1);  // the first step prepares (forces at the start)
         const double t_start = s.time();
         const auto t0 = std::chrono::steady_clock::now();
@@ -178,6 +196,7 @@ int main(int argc, char** argv) {
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         speed.push_back((s.time() - t_start) / wall);
         hash = state_hash(s);
+        team = team_percent(s);
         if (threads > 1 && r == 0) {
           const auto ps = s.particle_shares(), qs = s.pair_shares();
           std::printf("  [shares of particles %.3f/%.3f, of pairs %.3f/%.3f]\n", ps[0], ps[1], qs[0], qs[1]);
@@ -185,10 +204,11 @@ int main(int argc, char** argv) {
       }
       std::sort(speed.begin(), speed.end());
       const double med = speed[speed.size() / 2];
-      std::printf("N = %d, the same particles by brute force (Gear restarted): %d thread%s %.4f simulated s per wall s "
-                  "(min %.4f, max %.4f) ratio %.3f to activity-aware on 1 thread; state %016llx\n",
-                  n, threads, threads > 1 ? "s" : " ", med, speed.front(), speed.back(), med / base,
-                  static_cast<unsigned long long>(hash));
+      std::printf("N = %d, the same particles by brute force (Gear restarted): %s %.4f simulated s per wall s "
+                  "(min %.4f, max %.4f) ratio %.3f to activity-aware on 1 thread; state %016llx",
+                  n, label(code), med, speed.front(), speed.back(), med / base, static_cast<unsigned long long>(hash));
+      if (threads > 1) std::printf("; %.0f%% of the steps by the team", team);
+      std::printf("\n");
     }
     System s = make_paper_gas(strong_gas(n, 1));
     std::istringstream in(state);

@@ -25,6 +25,7 @@ struct PaperGas {
   bool friction = true, rotation = true, walls = false, reorder = true;
   int threads = 1;
   bool balance = true;  // team_balance_every: the default, or 0 (equal shares)
+  bool choose = true;   // team_probe_every: the default (team or one thread, whichever is faster), or 0 (always the team)
   Stepping stepping = Stepping::brute_force;
   std::uint64_t seed = 42;
 };
@@ -42,6 +43,7 @@ inline System make_paper_gas(const PaperGas& g) {
   sp.rotation = g.rotation;
   sp.threads = g.threads;
   if (!g.balance) sp.team_balance_every = 0;
+  if (!g.choose) sp.team_probe_every = 0;
   if (!g.reorder) sp.reorder_every = 0;
   sp.stepping = g.stepping;
   sp.dt = g.tc / 50.0;

@@ -423,6 +423,7 @@ System busy_gas(int threads, int reorder_every, IntegratorKind integrator = Inte
   sp.reorder_min_particles = 0;
   sp.max_overlap_fraction = 0.5;  // deep but legitimate overlaps
   sp.team_min_particles = 0;      // a team even for these 150 particles
+  sp.team_probe_every = 0;        // and for all their steps (a team of 150 is slower than one thread)
   if (tweak) tweak(sp);
   System s(sp);
   std::vector<std::uint32_t> shapes;
@@ -487,6 +488,20 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
         BOOST_TEST(state_by_id(runs) == state);
         BOOST_TEST(double(runs.collisions()) == collisions);
         BOOST_TEST(runs.steps() == 3000u);
+        BOOST_TEST(runs.team_use().team == 3000u);
+        // The team and one thread taking turns, in windows of 7 steps (as
+        // TeamChoice does when they are about as fast): the same bits.
+        System turns = busy_gas(2, 3, kind, walls, [](SystemParams& sp) {
+          sp.team_probe_every = 1;
+          sp.team_window = 7;
+        });
+        turns.run(3000);
+        BOOST_TEST(state_by_id(turns) == state);
+        BOOST_TEST(double(turns.collisions()) == collisions);
+        BOOST_TEST(turns.team_use().team > 1000u);
+        BOOST_TEST(turns.team_use().one_thread > 1000u);
+        BOOST_TEST(turns.steps() == 3000u);
+        BOOST_TEST(turns.time() == runs.time());
         if (kind == IntegratorKind::gear_pc5) {  // the shares do not depend on the scheme
           // The threads' shares follow their timings (three threads on two
           // cores are never equally fast) and change no bit.

@@ -29,6 +29,8 @@ struct GasSpec {
   std::uint64_t seed = 3;
   int threads = 1;
   std::size_t team_min_awake = 256;
+  int team_probe_every = 0;  // 0: the team takes every step it may (1: it alternates with one thread)
+  int team_window = 256;
   bool reorder = false;  // slots in cell order at every list build (this gas is too small for the default)
   double activity_skin = 0.0;  // [m]; 0: the default (the largest bounding diameter)
 };
@@ -50,6 +52,8 @@ System gas(const GasSpec& g, Stepping stepping) {
   sp.stepping = stepping;
   sp.threads = g.threads;
   sp.team_min_awake = g.team_min_awake;
+  sp.team_probe_every = g.team_probe_every;
+  sp.team_window = g.team_window;
   sp.activity_skin = g.activity_skin;
   if (g.reorder) {
     sp.reorder_every = 1;
@@ -202,17 +206,23 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
   for (auto& [name, spec] : cases) {
     BOOST_TEST_CONTEXT(name) {
       std::vector<std::vector<double>> finals;
-      for (int threads : {1, 2, 3}) {
+      // 1, 2 and 3 threads, and 2 threads whose team alternates with one
+      // thread in windows of 7 steps (TeamChoice, as a slow team would).
+      for (int threads : {1, 2, 3, -2}) {
         GasSpec g = spec;
-        g.threads = threads;
+        g.threads = std::abs(threads);
+        if (threads < 0) {
+          g.team_probe_every = 1;
+          g.team_window = 7;
+        }
         System s = gas(g, Stepping::activity);
-        std::size_t team_steps = 0, contacts = 0;
+        std::size_t contacts = 0;
         for (int k = 0; k < 10000; ++k) {
           s.step();
-          team_steps += s.activity_stats().awake >= g.team_min_awake;
           contacts += s.contact_stats().contacts;
         }
-        BOOST_TEST(team_steps > 1000u);  // the team did step them, in contact
+        if (threads != 1) BOOST_TEST(s.team_use().team > 1000u);  // the team did step them, in contact
+        if (threads < 0) BOOST_TEST(s.team_use().one_thread > 1000u);
         BOOST_TEST(contacts > 1000u);
         BOOST_TEST(s.activity_stats().late_wakes == 0u);
         std::vector<double> v;
@@ -223,6 +233,7 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
       }
       BOOST_TEST(finals[0] == finals[1]);  // exact equality of every double
       BOOST_TEST(finals[0] == finals[2]);
+      BOOST_TEST(finals[0] == finals[3]);
     }
   }
 }

@@ -1,6 +1,7 @@
 #include "polydem/simulation/system.hpp"
 
 #include "polydem/core/binary_io.hpp"
+#include "polydem/core/clock.hpp"
 #include "polydem/core/error.hpp"
 #include "polydem/core/openmp.hpp"
 #include "polydem/core/permute.hpp"
@@ -8,7 +9,6 @@
 #include "polydem/simulation/activity_state.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -22,9 +22,6 @@ double state_term(const Particles& p, std::size_t i) {
   return (p.x[i] + p.y[i]) + (p.vx[i] + p.vy[i]) + (p.angle[i] + p.omega[i]);
 }
 
-double seconds_now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 }  // namespace
 
 System::System(const SystemParams& params)
@@ -58,6 +55,12 @@ System::System(const SystemParams& params)
   std::visit(check_params, params.contact.normal);
   require(params.team_balance_every >= 0, "SystemParams",
           "team_balance_every = " + std::to_string(params.team_balance_every) + " must be >= 0 steps (0: equal shares)");
+  require(params.team_probe_every >= 0, "SystemParams",
+          "team_probe_every = " + std::to_string(params.team_probe_every) +
+              " must be >= 0 windows (0: always the team when it is used; 1: the team and one thread alternate)");
+  require(params.team_window >= 1, "SystemParams",
+          "team_window = " + std::to_string(params.team_window) + " must be >= 1 steps");
+  choice_ = TeamChoice(params.team_probe_every);
   team_.resize(static_cast<std::size_t>(params.threads));
   shares_ = std::make_unique<Shares>();
   barrier_ = std::make_unique<TeamBarrier>();
@@ -368,6 +371,13 @@ ContactStats System::no_contacts() const {
 
 void System::prepare() {
   if (stale_) materialize();
+  if (params_.threads > 1) {
+    // Start the OpenMP threads now (the first region takes milliseconds),
+    // so that the first window TeamChoice times is not charged with it.
+#pragma omp parallel num_threads(params_.threads)
+    {
+    }
+  }
   const double rmax = largest_bounding_radius();
   if (act_ && pairs_.builds() == 0) pairs_ = PairList(activity_list_skin());
   params_.box.require_minimum_image(2.0 * rmax + pairs_.skin());
@@ -1080,13 +1090,45 @@ std::uint64_t System::team_steps(std::uint64_t n) {
   return taken;
 }
 
+// Brute force on one thread, at most n steps: the serial step() without
+// its team, stopping before a reorder (run()'s loop does it).
+std::uint64_t System::one_thread_steps(std::uint64_t n) {
+  std::uint64_t taken = 0;
+  while (taken < n) {
+    step_stages();
+    time_ += params_.dt;
+    ++steps_;
+    ++taken;
+    after_step();
+    if (reorder_due()) break;
+  }
+  return taken;
+}
+
 void System::run(std::uint64_t n) {
   if (!act_ && team_pays()) {
+    // Windows of team_window steps, each to the team or to one thread
+    // (TeamChoice: whichever was faster lately); the same bits either way.
     for (std::uint64_t k = 0; k < n;) {
       if (!prepared_) prepare();
       else if (reorder_due()) reorder();
-      k += team_steps(n - k);
-      after_step();
+      const std::uint64_t window = std::min<std::uint64_t>(n - k, static_cast<std::uint64_t>(params_.team_window));
+      const bool team = choice_.team();
+      const double start = seconds_now();
+      std::uint64_t taken = 0;
+      if (team) {
+        taken = team_steps(window);
+        after_step();
+        team_use_.team += taken;
+      } else {
+        taken = one_thread_steps(window);
+        team_use_.one_thread += taken;
+      }
+      // A window cut short (run(1), a guard, a reorder) times mostly what
+      // every window pays once: not a measure of either mode.
+      if (2 * taken >= std::min<std::uint64_t>(static_cast<std::uint64_t>(params_.team_window), 64))
+        choice_.record(team, static_cast<double>(taken), seconds_now() - start);
+      k += taken;
     }
     return;
   }

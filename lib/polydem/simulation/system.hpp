@@ -8,6 +8,7 @@
 
 #include "polydem/contact/contact_model.hpp"
 #include "polydem/core/team_barrier.hpp"
+#include "polydem/core/team_choice.hpp"
 #include "polydem/core/tolerances.hpp"
 #include "polydem/geometry/shape.hpp"
 #include "polydem/integrate/integrator.hpp"
@@ -73,6 +74,16 @@ struct SystemParams {
   /// there: 0.6-0.7x at N = 1000 on a 2-vCPU machine; bit-identical either
   /// way) [particles].
   std::size_t team_min_particles = 2000;
+  /// Whether a team pays is measured, not assumed: in run() (brute force)
+  /// and in activity-aware steps with enough particles awake, the steps go
+  /// in windows of `team_window` steps to the team or to one thread,
+  /// whichever ran faster in its latest window, and every
+  /// `team_probe_every`-th window goes to the other, so that a change of
+  /// the host is seen (0: always the team; 1: the two alternate). On a
+  /// shared 2-vCPU host the team ran 0.92x to 1.7x one thread within an
+  /// hour. Results do not depend on it [windows].
+  int team_probe_every = 16;
+  int team_window = 256;  ///< [steps]
   /// Stop the run when an overlap's depth exceeds this fraction of the
   /// smaller body's size (square root of its area): beyond it the contact
   /// geometry no longer describes a small deformation (0: never).
@@ -159,6 +170,12 @@ class System {
   /// (brute force; fractions in thread order, see team_balance_every).
   std::vector<double> particle_shares() const { return shares_->particles.shares(); }
   std::vector<double> pair_shares() const { return shares_->pairs.shares(); }
+  /// How many steps that a team could take went to the team and to one
+  /// thread (SystemParams::team_probe_every).
+  struct TeamUse {
+    std::uint64_t team = 0, one_thread = 0;
+  };
+  const TeamUse& team_use() const { return team_use_; }
   /// step() n times; with activity-aware stepping, steps in which nobody is
   /// awake are passed over at the cost of a clock tick; brute force with
   /// threads > 1 keeps its team for many steps (one parallel region until a
@@ -264,6 +281,7 @@ class System {
                   std::size_t cache_end = SIZE_MAX);
   void after_step();
   std::uint64_t team_steps(std::uint64_t n);
+  std::uint64_t one_thread_steps(std::uint64_t n);
   bool team_pays() const;
   double team_largest_move(double moved);
   void team_barrier(std::size_t team);
@@ -342,6 +360,13 @@ class System {
   std::unique_ptr<Shares> shares_;
   std::unique_ptr<TeamBarrier> barrier_;  // the team's barrier within a step (on the heap: movable System)
   bool timed_ = false;  // run() is timing the team's shares
+  TeamChoice choice_;   // team or one thread, window by window
+  TeamUse team_use_;
+  // Activity-aware stepping's current window: its mode, steps left, awake
+  // particle-steps and seconds so far.
+  bool window_team_ = true;
+  int window_left_ = 0;
+  double window_work_ = 0.0, window_seconds_ = 0.0;
   std::vector<std::array<double, 4>> wall_spring_;  // springs against the four walls (walled boxes)
   std::unique_ptr<Integrator> integrator_;
   ContactStats stats_;

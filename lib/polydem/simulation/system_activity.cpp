@@ -32,6 +32,7 @@
 #include "polydem/simulation/activity_state.hpp"
 
 #include "polydem/core/binary_io.hpp"
+#include "polydem/core/clock.hpp"
 #include "polydem/core/openmp.hpp"
 #include "polydem/core/permute.hpp"
 #include "polydem/geometry/separation.hpp"
@@ -424,7 +425,17 @@ void System::activity_step() {
   // (the team shares out the awake particles and their pairs; the results
   // do not depend on it), serially otherwise.
   ++xf_epoch_;  // transforms are computed on first use in this step (with a team: all, in stage 2)
-  const bool team = params_.threads > 1 && a.active.size() >= params_.team_min_awake;
+  // A step that a team could take goes to it or to one thread, window by
+  // window (TeamChoice: whichever was faster lately per awake particle).
+  const bool eligible = params_.threads > 1 && a.active.size() >= params_.team_min_awake;
+  if (eligible && window_left_ == 0) {
+    window_team_ = choice_.team();
+    window_left_ = params_.team_window;
+    window_work_ = window_seconds_ = 0.0;
+  }
+  const bool team = eligible && window_team_;
+  const double start = eligible ? seconds_now() : 0.0;
+  const double awake = static_cast<double>(a.active.size());
   // Not `parallel if (team)`: even a team of one costs libgomp a team's
   // set-up per step (about 9 us here: five times a dilute gas's whole step).
   if (team) {
@@ -437,6 +448,12 @@ void System::activity_step() {
   // 6. schedule: checks, wake-ups, sleep
   activity_schedule(t1);
   activity_merge_woken();
+  if (eligible) {
+    (team ? team_use_.team : team_use_.one_thread) += 1;
+    window_work_ += awake;
+    window_seconds_ += seconds_now() - start;
+    if (--window_left_ == 0) choice_.record(window_team_, window_work_, window_seconds_);
+  }
   a.stats.awake = a.active.size();
   stale_ = a.active.size() < p_.size();
 }
