@@ -77,11 +77,12 @@ struct SystemParams {
   /// Whether a team pays is measured, not assumed: in run() (brute force)
   /// and in activity-aware steps with enough particles awake, the steps go
   /// in windows of `team_window` steps to the team or to one thread,
-  /// whichever ran faster in its latest window, and every
-  /// `team_probe_every`-th window goes to the other, so that a change of
-  /// the host is seen (0: always the team; 1: the two alternate). On a
-  /// shared 2-vCPU host the team ran 0.92x to 1.7x one thread within an
-  /// hour. Results do not depend on it [windows].
+  /// whichever ran faster in its latest window; the other gets one window
+  /// after `team_probe_every` windows, then after twice as many each time
+  /// it is still slower (up to 64 times as many), so that a change of the
+  /// host is seen (0: always the team; 1: the two alternate). On a shared
+  /// 2-vCPU host the team ran 0.92x to 1.7x one thread within an hour, and
+  /// 0.6x beside another job. Results do not depend on it [windows].
   int team_probe_every = 16;
   int team_window = 256;  ///< [steps]
   /// Stop the run when an overlap's depth exceeds this fraction of the
