@@ -129,11 +129,10 @@ int main(int argc, char** argv) {
         hash = state_hash(s);
         if (v.threads > 1 && v.stepping == Stepping::brute_force && r + 1 == repeats) {
           const auto particles = s.particle_shares(), pairs = s.pair_shares();
-          const System::TeamUse& use = s.team_use();
           std::printf("  [%s: shares of particles %.3f/%.3f, of pairs %.3f/%.3f at the end; %.0f%% of the steps by the "
                       "team]\n", v.name.c_str(), particles[0], particles.size() > 1 ? particles[1] : 0.0, pairs[0],
                       pairs.size() > 1 ? pairs[1] : 0.0,
-                      100.0 * double(use.team) / std::max(1.0, double(use.team + use.one_thread)));
+                      100.0 * s.team_use().team_fraction());
         }
       }
       std::sort(rates.begin(), rates.end());

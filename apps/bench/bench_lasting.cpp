@@ -104,10 +104,6 @@ PaperGas strong_gas(int n, int threads, bool choose = true) {
 // A variant's threads (-2: two, always the team) and its label.
 const char* label(int code) { return code == 1 ? "1 thread " : code == 2 ? "2 threads" : "2 threads, always the team"; }
 
-double team_percent(const System& s) {
-  const System::TeamUse& u = s.team_use();
-  return 100.0 * double(u.team) / std::max(1.0, double(u.team + u.one_thread));
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -165,7 +161,7 @@ int main(int argc, char** argv) {
         awake = (s.activity_stats().awake_steps - a0) / (static_cast<double>(steps) * n);
         contacts = s.contact_stats().contacts;
         hash = state_hash(s);
-        team = team_percent(s);
+        team = 100.0 * s.team_use().team_fraction();
       }
       std::sort(speed.begin(), speed.end());
       const double med = speed[speed.size() / 2];
@@ -196,7 +192,7 @@ int main(int argc, char** argv) {
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         speed.push_back((s.time() - t_start) / wall);
         hash = state_hash(s);
-        team = team_percent(s);
+        team = 100.0 * s.team_use().team_fraction();
         if (threads > 1 && r == 0) {
           const auto ps = s.particle_shares(), qs = s.pair_shares();
           std::printf("  [shares of particles %.3f/%.3f, of pairs %.3f/%.3f]\n", ps[0], ps[1], qs[0], qs[1]);

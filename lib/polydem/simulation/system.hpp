@@ -175,6 +175,10 @@ class System {
   /// thread (SystemParams::team_probe_every).
   struct TeamUse {
     std::uint64_t team = 0, one_thread = 0;
+    /// The team's share of those steps (0 when there were none).
+    double team_fraction() const {
+      return team + one_thread > 0 ? static_cast<double>(team) / static_cast<double>(team + one_thread) : 0.0;
+    }
   };
   const TeamUse& team_use() const { return team_use_; }
   /// step() n times; with activity-aware stepping, steps in which nobody is
