@@ -16,7 +16,10 @@
 // team of 2 (on a shared host the two vCPUs may differ in speed by half).
 // "2 threads" lets the System give each window of steps to the team or to
 // one thread, whichever ran faster lately (SystemParams::team_probe_every);
-// "always the team" measures the team alone.
+// "always the team" measures the team alone. "1 thread on CPU k" pins the
+// baseline to each CPU the process may use in turn (Linux): on a shared host
+// the vCPUs need not be equally fast, and the ratios of a team are then
+// printed against the fastest CPU alone and against the ceiling.
 #include "paper_gas.hpp"
 
 #include <algorithm>
@@ -26,9 +29,16 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <map>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
+
+#ifdef __linux__
+#include <pthread.h>
+#include <sched.h>
+#endif
 
 using namespace polydem;
 using namespace polydem::bench;
@@ -45,6 +55,53 @@ struct Variant {
   bool balance = true;   // shares of a team follow the threads' speeds
   int copies = 1;        // > 1: that many one-thread runs side by side (the host's own ceiling for a team)
   bool choose = true;    // the team or one thread, window by window (false: always the team)
+  int cpu = -1;          // >= 0: the (one-thread) run is pinned to this CPU
+};
+
+// The CPUs this process may run on (Linux; elsewhere none, and no pinned
+// variants run).
+std::vector<int> usable_cpus() {
+  std::vector<int> cpus;
+#ifdef __linux__
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0)
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+      if (CPU_ISSET(c, &set)) cpus.push_back(c);
+#endif
+  return cpus;
+}
+
+// Pins the calling thread to one CPU for its lifetime, then gives it back
+// the CPUs it had (no-op for cpu < 0 or off Linux).
+class Pin {
+ public:
+  explicit Pin(int cpu) {
+#ifdef __linux__
+    if (cpu < 0) return;
+    pinned_ = pthread_getaffinity_np(pthread_self(), sizeof(old_), &old_) == 0;
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    if (pinned_ && pthread_setaffinity_np(pthread_self(), sizeof(one), &one) != 0)
+      throw std::runtime_error("cannot pin the benchmark to CPU " + std::to_string(cpu));
+#else
+    (void)cpu;
+#endif
+  }
+  ~Pin() {
+#ifdef __linux__
+    if (pinned_) pthread_setaffinity_np(pthread_self(), sizeof(old_), &old_);
+#endif
+  }
+  Pin(const Pin&) = delete;
+  Pin& operator=(const Pin&) = delete;
+
+ private:
+#ifdef __linux__
+  cpu_set_t old_{};
+  bool pinned_ = false;
+#endif
 };
 
 System make_gas(const Variant& v, int n) {
@@ -74,7 +131,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "usage: bench_gas [N >= 2] [steps >= 1] [repeats >= 1]\n");
       return 2;
     }
-    const std::vector<Variant> variants{
+    std::vector<Variant> variants{
         {"paper gas (1 thread)", true, true, false},
         {"frictionless", false, true, false},
         {"no rotation", true, false, false},
@@ -89,6 +146,16 @@ int main(int argc, char** argv) {
         {"activity-aware", true, true, false, 1, true, Stepping::activity},
         {"activity-aware, strong damping", true, true, false, 1, true, Stepping::activity, 1e3},
     };
+    const std::string pinned_prefix = "2 threads' context: 1 thread on CPU ";
+    if (const std::vector<int> cpus = usable_cpus(); cpus.size() > 1) {
+      auto at = variants.begin() + 9;  // after the ceiling
+      for (int c : cpus) {
+        Variant v{pinned_prefix + std::to_string(c)};
+        v.cpu = c;
+        at = variants.insert(at, v) + 1;
+      }
+    }
+    std::map<std::string, double> medians;
     std::printf("N = %d rectangles 1 x 5, phi = 0.07, t_c = 1e-3 s, dt = 2e-5 s, %d steps x %d repeats\n", n, steps,
                 repeats);
     double base = 0.0;
@@ -109,6 +176,7 @@ int main(int argc, char** argv) {
           others.push_back(make_gas(v, n));
           others.back().step();
         }
+        const Pin pin(v.cpu);
         const auto t0 = std::chrono::steady_clock::now();
         {
           std::vector<std::jthread> side;  // the copies, each on a thread of its own
@@ -138,10 +206,28 @@ int main(int argc, char** argv) {
       std::sort(rates.begin(), rates.end());
       const double med = rates[rates.size() / 2];
       if (base == 0.0) base = med;
+      medians[v.name] = med;
       std::printf("%-32s %10.3e particle-steps/s  ratio %7.3f  %8.3f simulated s per wall s  (min %.3e, max %.3e; %zu "
                   "contacts; awake %.4f; state %016llx)\n",
                   v.name.c_str(), med, med / base, med / n * 2e-5, rates.front(), rates.back(), contacts, awake,
                   static_cast<unsigned long long>(hash));
+    }
+    // A team against what the host gives: its fastest CPU alone and two
+    // independent one-thread runs side by side.
+    double fastest = 0.0, slowest = INFINITY;
+    for (const auto& [name, rate] : medians)
+      if (name.rfind(pinned_prefix, 0) == 0) {
+        fastest = std::max(fastest, rate);
+        slowest = std::min(slowest, rate);
+      }
+    const auto ceiling = medians.find("2 threads' ceiling: 2 one-thread runs side by side");
+    if (fastest > 0.0 && ceiling != medians.end()) {
+      std::printf("CPUs alone: slowest %.3e, fastest %.3e particle-steps/s (%.2fx); ceiling %.2fx the fastest\n", slowest,
+                  fastest, fastest / slowest, ceiling->second / fastest);
+      for (const char* team : {"2 threads", "2 threads, always the team"})
+        if (const auto t = medians.find(team); t != medians.end())
+          std::printf("%-32s %.3fx the fastest CPU alone, %.3fx the ceiling\n", team, t->second / fastest,
+                      t->second / ceiling->second);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_gas: %s\n", e.what());
