@@ -33,6 +33,7 @@ struct GasSpec {
   int team_window = 256;
   bool reorder = false;  // slots in cell order at every list build (this gas is too small for the default)
   double activity_skin = 0.0;  // [m]; 0: the default (the largest bounding diameter)
+  double dt = 0.0;  // [s]; 0: t_c / 50; otherwise a step beyond any limit, with only the every-step guards
 };
 
 // Rectangles 1 x 5 (or a mixture with discs and Voronoi cells) with the area
@@ -60,6 +61,11 @@ System gas(const GasSpec& g, Stepping stepping) {
     sp.reorder_min_particles = 0;
   }
   sp.allow_unstable_dt = true;  // vertex contacts of the mixture
+  if (g.dt > 0.0) {
+    sp.dt = g.dt;
+    sp.max_overlap_fraction = 0.0;
+    sp.guard_interval = 0;
+  }
   std::vector<ConvexPolygon> kinds{paper_rectangle(5.0)};
   if (g.mixed) {
     VoronoiParams vp;
@@ -235,6 +241,38 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
       BOOST_TEST(finals[0] == finals[2]);
       BOOST_TEST(finals[0] == finals[3]);
     }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_team_stops_at_the_step_where_the_state_turns_non_finite) {
+  // The finiteness guard's sum is taken by each thread of a team over its
+  // own run of the awake list after its correction: a state gone
+  // non-finite must stop the run at the same step, with the same message
+  // (the particle, the time), on any thread count.
+  auto stop = [](int threads) {
+    GasSpec g;
+    g.phi = 0.2;
+    g.team_min_awake = 8;
+    g.threads = threads;
+    g.dt = 0.3;  // 300 times t_c / 50: the contacts blow up
+    System s = gas(g, Stepping::activity);
+    std::string what;
+    try {
+      s.run(20000);
+    } catch (const SimulationError& e) {
+      what = e.what();
+    }
+    if (threads > 1) BOOST_TEST(s.team_use().team > 0u);  // the team took the steps
+    return std::make_pair(what, s.steps());
+  };
+  const auto one = stop(1);
+  BOOST_TEST(one.first.find("non-finite") != std::string::npos);
+  BOOST_TEST(one.second > 1u);
+  BOOST_TEST(one.second < 20000u);
+  for (const int threads : {2, 3}) {
+    const auto other = stop(threads);
+    BOOST_TEST(other.first == one.first);
+    BOOST_TEST(other.second == one.second);
   }
 }
 

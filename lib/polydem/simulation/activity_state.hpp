@@ -17,6 +17,7 @@ struct System::Activity {
   // Per particle slot.
   std::vector<std::uint8_t> awake;       // kAsleep, kAwake or kWaking
   std::vector<std::uint8_t> touching;    // awake: touched something in this step's force pass
+  std::vector<std::uint8_t> free;        // awake: no contact, no force and at rest after this step's correction
   std::vector<double> ref_x, ref_y, ref_angle, ref_t;  // sleepers: where they were at ref_t [m, rad, s]
   std::vector<std::int32_t> ref_ix, ref_iy;            // ... and their image counts then
   std::vector<std::uint32_t> epoch;      // counts a particle's sleeps: older wake-ups are stale

@@ -16,14 +16,6 @@
 
 namespace polydem {
 
-namespace {
-// A particle's part of the finiteness sum: NaN and infinities survive it.
-double state_term(const Particles& p, std::size_t i) {
-  return (p.x[i] + p.y[i]) + (p.vx[i] + p.vy[i]) + (p.angle[i] + p.omega[i]);
-}
-
-}  // namespace
-
 System::System(const SystemParams& params)
     : params_(params), integrator_(make_integrator(params.integrator)) {
   require(std::isfinite(params.max_overlap_fraction) && params.max_overlap_fraction >= 0.0, "SystemParams",
@@ -723,8 +715,13 @@ void System::activity_force_pass(const typename Normal::Params& np, const typena
   mine.clear();
   std::size_t candidates = 0;
   PairResult r;
+  // This thread's run of the awake list, [first, last]: a static schedule
+  // over the same count gives every loop of the step the same runs.
+  std::size_t first = SIZE_MAX, last = 0;
 #pragma omp for schedule(static) nowait
   for (std::size_t k = 0; k < count; ++k) {
+    if (first == SIZE_MAX) first = k;
+    last = k;
     const std::uint32_t i = a.active[k];
     for (std::uint32_t e = a.own_start[i]; e < a.own_start[i + 1]; ++e) {  // the pairs (i, j > i)
       CandidatePair& c = list[e];
@@ -734,23 +731,43 @@ void System::activity_force_pass(const typename Normal::Params& np, const typena
     }
   }
   team_[me].candidates = candidates;
-#pragma omp barrier
-#pragma omp single
-  {
-  ContactStats st = no_contacts();
   const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
-  for (std::size_t t = 0; t < team; ++t) {  // schedule(static): thread t's run follows thread t - 1's
-    st.candidates += team_[t].candidates;
+  if (team > 1) team_barrier(team);
+  if (params_.box.kind == BoundaryKind::walls) {
+#pragma omp single
+    {
+    ContactStats st = no_contacts();
+    for (std::size_t t = 0; t < team; ++t) {  // schedule(static): thread t's run follows thread t - 1's
+      st.candidates += team_[t].candidates;
+      for (const Touch& x : team_[t].touches) {
+        const CandidatePair& c = list[x.k];
+        accumulate<Normal>(st, c, x.r);
+        a.touching[c.i] = a.touching[c.j] = 1;
+      }
+    }
+    wall_pass<Normal, Tangential>(np, tp, st, a.active.data(), a.active.size());
+    collisions_ += st.started;
+    stats_ = st;
+    }
+    return;
+  }
+  const std::size_t begin = first == SIZE_MAX ? 0 : a.active[first];
+  const std::size_t end = first == SIZE_MAX ? 0 : std::size_t{a.active[last]} + 1;
+  auto own = [begin, end](std::uint32_t k) { return k >= begin && k < end; };
+  ContactStats st = no_contacts();
+  for (std::size_t t = 0; t < team; ++t) {
+    if (me == 0) st.candidates += team_[t].candidates;
     for (const Touch& x : team_[t].touches) {
       const CandidatePair& c = list[x.k];
-      accumulate<Normal>(st, c, x.r);
-      a.touching[c.i] = a.touching[c.j] = 1;
+      if (me == 0) tally<Normal>(st, c, x.r);
+      apply(c, x.r, begin, end);
+      if (own(c.i)) a.touching[c.i] = 1;
+      if (own(c.j)) a.touching[c.j] = 1;
     }
   }
-  if (params_.box.kind == BoundaryKind::walls)
-    wall_pass<Normal, Tangential>(np, tp, st, a.active.data(), a.active.size());
-  collisions_ += st.started;
-  stats_ = st;
+  if (me == 0) {
+    collisions_ += st.started;
+    stats_ = st;
   }
 }
 
@@ -773,11 +790,18 @@ void System::check_finite() const {
   // the particle-by-particle search only when it fails.
   double sum = 0.0;
   if (act_) {  // sleepers keep the finite values they fell asleep with
+    // Each thread summed its own run of the awake list after its
+    // correction (activity_stages(), stage 6a): the serial sum would pull
+    // every awake particle's state to this thread at every step, and the
+    // next predict would have to fetch it back.
+    bool finite = true;
+    for (const TeamSlot& t : team_) finite = finite && t.finite;
+    if (finite) return;
     for (const std::uint32_t i : act_->active)
-      sum += state_term(p_, i);
+      sum += finiteness_term(p_, i);
   } else {
     for (std::size_t i = 0; i < p_.size(); ++i)
-      sum += state_term(p_, i);
+      sum += finiteness_term(p_, i);
   }
   if (std::isfinite(sum)) return;
   const std::size_t i = first_non_finite(0, p_.size());
@@ -1054,7 +1078,7 @@ std::uint64_t System::team_steps(std::uint64_t n) {
       force_stages(worst);
       double sum = 0.0;
       for (std::size_t i = t.own_begin; i < t.own_end; ++i)
-        sum += state_term(p_, i);
+        sum += finiteness_term(p_, i);
       if (!std::isfinite(sum)) {  // a finite state whose sum overflows goes on, as in check_finite()
         const std::size_t i = first_non_finite(t.own_begin, t.own_end);
         t.first_bad = i < t.own_end ? i : SIZE_MAX;

@@ -355,6 +355,9 @@ class System {
     // Brute force in run(): seconds spent on its particles and on its pairs
     // since the shares were last balanced, and a clock reading.
     double particle_busy = 0.0, pair_busy = 0.0, mark = 0.0;
+    // Activity-aware: its run of the awake list was finite after this
+    // step's correction (stage 6a; check_finite() reads it).
+    bool finite = true;
   };
   std::vector<TeamSlot> team_;
   // The team's shares (brute force): of the integrator's blocks and of the

@@ -74,6 +74,7 @@ void System::activity_prepare() {
   const std::size_t n = p_.size();
   a.awake.assign(n, Activity::kAwake);
   a.touching.assign(n, 0);
+  a.free.assign(n, 0);
   for (std::vector<double>* v : a.reals()) v->assign(n, 0.0);
   a.next_check.assign(n, -INFINITY);  // every particle checks its neighbours after the first step
   a.ref_ix.assign(n, 0);
@@ -288,16 +289,10 @@ void System::activity_schedule(double t) {
   Activity& a = *act_;
   const double dt = params_.dt;
   const double margin = params_.wake_margin_steps * dt, horizon = t + params_.min_sleep_steps * dt;
-  const bool rotation = params_.rotation;
   const auto& list = pairs_.pairs();
   a.staying.clear();
   for (const std::uint32_t i : a.active) {
-    const bool free = !a.touching[i] && p_.fx[i] == 0.0 && p_.fy[i] == 0.0 && p_.torque[i] == 0.0 &&
-                      integrator_->at_rest(i);
-    // How far its points may have run ahead of motion at the checked velocity.
-    double deviation = std::hypot(p_.vx[i] - a.check_vx[i], p_.vy[i] - a.check_vy[i]);
-    if (rotation) deviation += std::abs(p_.omega[i] - a.check_omega[i]) * radius_[i];
-    a.drift[i] += deviation * dt;
+    const bool free = a.free[i];  // and drift[i] brought up to date: stage 6a (activity_stages())
     if (t >= a.next_check[i] || a.drift[i] > a.drift_allow[i] || (free && a.drift[i] > 0.0))
       activity_check_sleepers(i, t);
     if (free) {
@@ -407,6 +402,26 @@ void System::activity_stages(double t1) {
   activity_forces();
   // 5. correct
   integrator_->correct_some(p_, dt, rotation, a.active);
+  // 6a. the schedule's part that is each particle's own (the rest of stage
+  // 6, activity_schedule(), goes in the awake list's order): whether it is
+  // free (no contact, no force, at rest), and how far its points may have
+  // run ahead of motion at its checked velocity; and the finiteness sum of
+  // the guard (check_finite()). A team does it for the particles each
+  // thread has just corrected: done serially after the region, it pulled
+  // every awake particle's state to the first thread at every step, and
+  // the other's next predict had to fetch its own particles back (that
+  // predict ran 2.5-3.7x slower than the first thread's).
+  double sum = 0.0;  // the finiteness sum of the run (check_finite())
+#pragma omp for schedule(static) nowait
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = a.active[k];
+    sum += finiteness_term(p_, i);
+    a.free[i] = !a.touching[i] && p_.fx[i] == 0.0 && p_.fy[i] == 0.0 && p_.torque[i] == 0.0 && integrator_->at_rest(i);
+    double deviation = std::hypot(p_.vx[i] - a.check_vx[i], p_.vy[i] - a.check_vy[i]);
+    if (rotation) deviation += std::abs(p_.omega[i] - a.check_omega[i]) * radius_[i];
+    a.drift[i] += deviation * dt;
+  }
+  team_[static_cast<std::size_t>(omp_get_thread_num())].finite = std::isfinite(sum);
 }
 
 void System::activity_step() {
@@ -434,6 +449,7 @@ void System::activity_step() {
     window_work_ = window_seconds_ = 0.0;
   }
   const bool team = eligible && window_team_;
+  for (TeamSlot& t : team_) t.finite = true;  // a thread without a run of the awake list has nothing to report
   const double start = eligible ? seconds_now() : 0.0;
   const double awake = static_cast<double>(a.active.size());
   // Not `parallel if (team)`: even a team of one costs libgomp a team's
@@ -509,6 +525,7 @@ void System::activity_load(std::istream& in) {
   }
   if (!ok) throw InvalidArgument("checkpoint: corrupted activity-aware stepping state");
   a.touching.assign(n, 0);
+  a.free.assign(n, 0);
   build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj, a.own_start);
   stale_ = true;
 }

@@ -55,4 +55,10 @@ struct Particles {
   void permute(std::span<const std::uint32_t> order);
 };
 
+/// Slot i's part of a finiteness sum over particles: a NaN or an infinity
+/// in its position, angle or velocities survives any sum it enters.
+inline double finiteness_term(const Particles& p, std::size_t i) {
+  return (p.x[i] + p.y[i]) + (p.vx[i] + p.vy[i]) + (p.angle[i] + p.omega[i]);
+}
+
 }  // namespace polydem
