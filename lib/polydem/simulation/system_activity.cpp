@@ -410,7 +410,7 @@ void System::activity_stages(double t1) {
   // thread has just corrected: done serially after the region, it pulled
   // every awake particle's state to the first thread at every step, and
   // the other's next predict had to fetch its own particles back (that
-  // predict ran 2.5-3.7x slower than the first thread's).
+  // predict ran 2.3-3.6x slower than the first thread's).
   double sum = 0.0;  // the finiteness sum of the run (check_finite())
 #pragma omp for schedule(static) nowait
   for (std::size_t k = 0; k < count; ++k) {
