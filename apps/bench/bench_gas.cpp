@@ -131,6 +131,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "usage: bench_gas [N >= 2] [steps >= 1] [repeats >= 1]\n");
       return 2;
     }
+    const std::string ceiling_name = "2 threads' ceiling: 2 one-thread runs side by side";
     std::vector<Variant> variants{
         {"paper gas (1 thread)", true, true, false},
         {"frictionless", false, true, false},
@@ -140,15 +141,14 @@ int main(int argc, char** argv) {
         {"2 threads", true, true, false, 2},
         {"2 threads, equal shares", true, true, false, 2, true, Stepping::brute_force, 1.0, false},
         {"2 threads, always the team", true, true, false, 2, true, Stepping::brute_force, 1.0, true, 1, false},
-        {"2 threads' ceiling: 2 one-thread runs side by side", true, true, false, 1, true, Stepping::brute_force, 1.0,
-         true, 2},
+        {ceiling_name, true, true, false, 1, true, Stepping::brute_force, 1.0, true, 2},
         {"no spatial reordering", true, true, false, 1, false},
         {"activity-aware", true, true, false, 1, true, Stepping::activity},
         {"activity-aware, strong damping", true, true, false, 1, true, Stepping::activity, 1e3},
     };
     const std::string pinned_prefix = "2 threads' context: 1 thread on CPU ";
     if (const std::vector<int> cpus = usable_cpus(); cpus.size() > 1) {
-      auto at = variants.begin() + 9;  // after the ceiling
+      auto at = std::find_if(variants.begin(), variants.end(), [&](const Variant& v) { return v.name == ceiling_name; }) + 1;
       for (int c : cpus) {
         Variant v{pinned_prefix + std::to_string(c)};
         v.cpu = c;
@@ -220,7 +220,7 @@ int main(int argc, char** argv) {
         fastest = std::max(fastest, rate);
         slowest = std::min(slowest, rate);
       }
-    const auto ceiling = medians.find("2 threads' ceiling: 2 one-thread runs side by side");
+    const auto ceiling = medians.find(ceiling_name);
     if (fastest > 0.0 && ceiling != medians.end()) {
       std::printf("CPUs alone: slowest %.3e, fastest %.3e particle-steps/s (%.2fx); ceiling %.2fx the fastest\n", slowest,
                   fastest, fastest / slowest, ceiling->second / fastest);

@@ -733,42 +733,40 @@ void System::activity_force_pass(const typename Normal::Params& np, const typena
   team_[me].candidates = candidates;
   const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
   if (team > 1) team_barrier(team);
+  // Every touching pair's result, thread after thread (schedule(static):
+  // thread t's run follows thread t - 1's), added to its particles in the
+  // slots [begin, end); with `statistics` also to the pass's statistics.
+  auto add_touches = [&](std::size_t begin, std::size_t end, bool statistics) {
+    ContactStats st = no_contacts();
+    for (std::size_t t = 0; t < team; ++t) {
+      if (statistics) st.candidates += team_[t].candidates;
+      for (const Touch& x : team_[t].touches) {
+        const CandidatePair& c = list[x.k];
+        if (statistics) tally<Normal>(st, c, x.r);
+        apply(c, x.r, begin, end);
+        if (c.i >= begin && c.i < end) a.touching[c.i] = 1;
+        if (c.j >= begin && c.j < end) a.touching[c.j] = 1;
+      }
+    }
+    return st;
+  };
+  auto publish = [&](const ContactStats& st) {
+    collisions_ += st.started;
+    stats_ = st;
+  };
   if (params_.box.kind == BoundaryKind::walls) {
 #pragma omp single
     {
-    ContactStats st = no_contacts();
-    for (std::size_t t = 0; t < team; ++t) {  // schedule(static): thread t's run follows thread t - 1's
-      st.candidates += team_[t].candidates;
-      for (const Touch& x : team_[t].touches) {
-        const CandidatePair& c = list[x.k];
-        accumulate<Normal>(st, c, x.r);
-        a.touching[c.i] = a.touching[c.j] = 1;
-      }
-    }
+    ContactStats st = add_touches(0, p_.size(), true);
     wall_pass<Normal, Tangential>(np, tp, st, a.active.data(), a.active.size());
-    collisions_ += st.started;
-    stats_ = st;
+    publish(st);
     }
     return;
   }
   const std::size_t begin = first == SIZE_MAX ? 0 : a.active[first];
   const std::size_t end = first == SIZE_MAX ? 0 : std::size_t{a.active[last]} + 1;
-  auto own = [begin, end](std::uint32_t k) { return k >= begin && k < end; };
-  ContactStats st = no_contacts();
-  for (std::size_t t = 0; t < team; ++t) {
-    if (me == 0) st.candidates += team_[t].candidates;
-    for (const Touch& x : team_[t].touches) {
-      const CandidatePair& c = list[x.k];
-      if (me == 0) tally<Normal>(st, c, x.r);
-      apply(c, x.r, begin, end);
-      if (own(c.i)) a.touching[c.i] = 1;
-      if (own(c.j)) a.touching[c.j] = 1;
-    }
-  }
-  if (me == 0) {
-    collisions_ += st.started;
-    stats_ = st;
-  }
+  const ContactStats st = add_touches(begin, end, me == 0);
+  if (me == 0) publish(st);
 }
 
 void System::act_touch(std::uint32_t i) {
