@@ -2,14 +2,18 @@ if(POLYDEM_BUILD_APPS)
   add_executable(polydem-demo demo/main.cpp)
   target_link_libraries(polydem-demo PRIVATE polydem::polydem polydem_warnings)
   find_package(CLI11 REQUIRED)
+  # What every program needs to write files safely (atomic writes, helper
+  # programs without a shell, owned output folders).
+  add_library(polydem_app_files STATIC common/files.cpp common/output_folder.cpp)
+  target_link_libraries(polydem_app_files PUBLIC polydem::polydem PRIVATE polydem_warnings)
   add_executable(polydem-restitution restitution/main.cpp)
-  target_link_libraries(polydem-restitution PRIVATE polydem::polydem CLI11::CLI11 polydem_warnings)
+  target_link_libraries(polydem-restitution PRIVATE polydem::polydem polydem_app_files CLI11::CLI11 polydem_warnings)
   find_package(GSL REQUIRED)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg)
   # The run driver (CoolingRun, output files, pictures, VTK): polydem-run and polydem-sweep.
   add_library(polydem_run_driver STATIC run/cooling_run.cpp run/output_files.cpp run/picture.cpp run/vtk_file.cpp)
-  target_link_libraries(polydem_run_driver PUBLIC polydem::scene GSL::gsl PkgConfig::CAIRO PRIVATE polydem_warnings)
+  target_link_libraries(polydem_run_driver PUBLIC polydem::scene polydem_app_files GSL::gsl PkgConfig::CAIRO PRIVATE polydem_warnings)
   add_executable(polydem-run run/main.cpp)
   target_link_libraries(polydem-run PRIVATE polydem_run_driver CLI11::CLI11 polydem_warnings)
   # Ensembles; with Open MPI (optional) members run on the ranks of mpirun.

@@ -10,18 +10,25 @@
 #include <gsl/gsl_fit.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace polydem::run {
 
 namespace {
 
-// "PDMRUN02" (little-endian); 02 added the decade times. Version 01's
-// checkpoints are recognised and refused by name.
-constexpr std::uint64_t kRunMagic = 0x32304e5552'4d44'50ull;
+// "PDMRUN03" (little-endian): 02 added the decade times, 03 the header
+// (contents' length and checksum, scene hash, run id). Earlier formats are
+// recognised and refused by name.
+constexpr std::uint64_t kRunMagic = 0x33304e5552'4d44'50ull;
+constexpr std::uint64_t kRunMagicV2 = 0x32304e5552'4d44'50ull;
 constexpr std::uint64_t kRunMagicV1 = 0x31304e5552'4d44'50ull;
+constexpr const char* kCheckpoint = "checkpoint.bin";
+constexpr const char* kCheckpointPrev = "checkpoint.prev.bin";
+constexpr const char* kCheckpointNext = "checkpoint.next";
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void put_table(std::ostream& o, const Table& t) {
@@ -74,8 +81,8 @@ std::string fmt(double v, int prec = 4) {
 
 }  // namespace
 
-CoolingRun::CoolingRun(const Scene& scene, fs::path out, System system)
-    : scene_(scene), out_(std::move(out)), system_(std::move(system)) {
+CoolingRun::CoolingRun(const Scene& scene, files::OutputFolder folder, System system)
+    : scene_(scene), folder_(std::move(folder)), system_(std::move(system)) {
   energy_.columns = {"time_s", "E_over_E0", "R_over_R0", "E_per_particle_J", "R_per_particle_J", "R_over_E", "contacts",
                      "collisions_per_particle"};
   clusters_.columns = {"time_s", "clusters_of_2_or_more", "largest", "mean_size_of_clusters", "fraction_in_clusters"};
@@ -83,25 +90,134 @@ CoolingRun::CoolingRun(const Scene& scene, fs::path out, System system)
   start_ = last_checkpoint_ = std::chrono::steady_clock::now();
 }
 
-CoolingRun::CoolingRun(const Scene& scene, fs::path out) : CoolingRun(scene, std::move(out), build_system(scene)) {
-  write_atomically(out_ / "scene.toml", "# the scene of this run, as polydem-run read it\n" + to_toml(scene_));
+CoolingRun::CoolingRun(const Scene& scene, files::OutputFolder folder)
+    : CoolingRun(scene, std::move(folder), build_system(scene)) {
+  folder_.set_identity(scene_identity(scene_));
+  folder_.write("scene.toml", scene_file_text(scene_));
 }
 
-CoolingRun CoolingRun::resume(const fs::path& out, int threads, bool count_resume) {
-  const fs::path path = out / "checkpoint.bin";
+namespace {
+
+// A verified checkpoint file: its identity and its contents.
+struct CheckpointFile {
+  std::uint64_t scene_hash = 0, run_id = 0;
+  std::string payload;
+};
+
+// Reads and checks one checkpoint file; throws InvalidArgument with what is
+// wrong with it.
+CheckpointFile read_checkpoint_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidArgument("'" + path.string() + "': no checkpoint to resume from");
   std::uint64_t magic = 0;
   binary::get(in, magic);
-  if (magic == kRunMagicV1)
-    throw InvalidArgument("'" + path.string() + "' was written by an earlier polydem-run (checkpoint format 1; this "
-                          "one reads format 2): finish it with that version, or start the run again");
+  if (magic == kRunMagicV1 || magic == kRunMagicV2)
+    throw InvalidArgument("'" + path.string() + "' was written by an earlier polydem-run (checkpoint format " +
+                          std::string(magic == kRunMagicV1 ? "1" : "2") +
+                          "; this one reads format 3): finish it with that version, or start the run again");
   if (magic != kRunMagic) throw InvalidArgument("'" + path.string() + "' is not a polydem-run checkpoint");
+  CheckpointFile c;
+  std::uint64_t size = 0, sum = 0;
+  binary::get(in, size);
+  binary::get(in, sum);
+  binary::get(in, c.scene_hash);
+  binary::get(in, c.run_id);
+  const auto at = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto end = in.tellg();
+  in.seekg(at);
+  if (at < 0 || end < at || static_cast<std::uint64_t>(end - at) != size)
+    throw InvalidArgument("'" + path.string() + "' is damaged: " + std::to_string(end - at) + " bytes of contents where its "
+                          "header says " + std::to_string(size) + " (checkpoint: truncated data?)");
+  c.payload.resize(static_cast<std::size_t>(size));
+  if (size && !in.read(c.payload.data(), static_cast<std::streamsize>(size)))
+    throw InvalidArgument("'" + path.string() + "' is damaged (checkpoint: truncated data)");
+  if (files::fnv1a(c.payload) != sum)
+    throw InvalidArgument("'" + path.string() + "' is damaged: its checksum does not match its contents");
+  return c;
+}
+
+// Where two scene texts first differ, as "key: A in the checkpoint, B in
+// scene.toml" (section headers kept for context).
+std::string first_difference(const std::string& run, const std::string& file) {
+  std::istringstream a(run), b(file);
+  std::string la, lb, section;
+  while (true) {
+    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
+    if (!ga && !gb) return "";
+    if (ga && gb && la == lb) {
+      if (!la.empty() && la[0] == '[') section = la + " ";
+      continue;
+    }
+    return section + "'" + files::printable(ga ? la : "(nothing)") + "' in the run's checkpoint, '" +
+           files::printable(gb ? lb : "(nothing)") + "' in scene.toml";
+  }
+}
+
+}  // namespace
+
+std::uint64_t scene_identity(const Scene& scene) {
+  Scene s = scene;
+  s.threads = 1;  // threads change no result; --resume may change them
+  return files::fnv1a(to_toml(s));
+}
+
+std::string scene_file_text(const Scene& scene) {
+  return "# the scene of this run, as polydem-run read it (polydem-run --resume checks that it still says this)\n" +
+         to_toml(scene);
+}
+
+CoolingRun CoolingRun::resume(files::OutputFolder folder, int threads) {
+  const fs::path dir = folder.path();
+  // The newest checkpoint that proves itself, else the one before it.
+  std::string errors;
+  std::optional<CheckpointFile> file;
+  for (const char* name : {kCheckpoint, kCheckpointPrev}) {
+    try {
+      file = read_checkpoint_file(dir / name);
+      if (name == kCheckpointPrev)
+        std::fprintf(stderr, "polydem-run: %s; resuming from the previous checkpoint, %s\n", errors.c_str(), name);
+      break;
+    } catch (const InvalidArgument& e) {
+      if (name == kCheckpoint || !fs::exists(dir / name)) errors += (errors.empty() ? "" : "; ") + std::string(e.what());
+      else errors += std::string("; and the previous one: ") + e.what();
+    }
+  }
+  if (!file) throw InvalidArgument(errors);
+  const files::Manifest& m = folder.manifest();
+  if (file->run_id != m.run_id)
+    throw InvalidArgument("'" + (dir / kCheckpoint).string() + "' belongs to another run (run id " + files::hex(file->run_id) +
+                          "; this folder's run is " + files::hex(m.run_id) + "): it was copied in from elsewhere; "
+                          "resume that run in its own folder");
+  std::istringstream in(file->payload, std::ios::binary);
   std::vector<char> text;
   binary::get(in, text, 1u << 24);
-  Scene scene = parse_scene(std::string(text.begin(), text.end()), path.string() + " (stored scene)");
+  Scene scene = parse_scene(std::string(text.begin(), text.end()), (dir / kCheckpoint).string() + " (stored scene)");
+  if (scene_identity(scene) != file->scene_hash || (m.scene_hash && m.scene_hash != file->scene_hash))
+    throw InvalidArgument("'" + (dir / kCheckpoint).string() + "' does not describe the run of this folder (its scene's hash "
+                          "differs from the one the run started with)");
+  // The folder's scene.toml must still describe the run.
+  const fs::path toml_path = dir / "scene.toml";
+  if (fs::exists(toml_path)) {
+    Scene on_disk;
+    try {
+      on_disk = load_scene(toml_path.string());
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument(std::string(e.what()) + "; scene.toml was edited after the run started: a resumed run "
+                            "continues the scene it started with, so undo the edit (or start a new run from the edited "
+                            "file into another folder)");
+    }
+    if (scene_identity(on_disk) != file->scene_hash) {
+      Scene a = scene, b = on_disk;
+      a.threads = b.threads = 1;
+      throw InvalidArgument("'" + toml_path.string() + "' was changed after the run started (" +
+                            first_difference(to_toml(a), to_toml(b)) + "): a resumed run continues the scene it "
+                            "started with. Undo the change to resume, or start a new run from the edited file: "
+                            "polydem-run " + toml_path.string() + " --out ANOTHER_FOLDER");
+    }
+  }
   if (threads > 0) scene.threads = threads;
-  CoolingRun r(scene, out, build_system(scene));
+  CoolingRun r(scene, std::move(folder), build_system(scene));
   binary::get(in, r.t_offset_);
   binary::get(in, r.e0_);
   binary::get(in, r.r0_);
@@ -112,7 +228,7 @@ CoolingRun CoolingRun::resume(const fs::path& out, int threads, bool count_resum
   r.next_snapshot_ = static_cast<std::size_t>(snap);
   binary::get(in, r.wall_before_);
   binary::get(in, r.resumed_);
-  if (count_resume) ++r.resumed_;  // not when only looking (polydem-run --status)
+  ++r.resumed_;
   binary::get(in, r.decade_t_, 3);
   binary::get(in, r.decade_wall_, 3);
   if (r.decade_t_.size() != r.decade_wall_.size()) throw InvalidArgument("checkpoint: corrupted decade times");
@@ -120,14 +236,20 @@ CoolingRun CoolingRun::resume(const fs::path& out, int threads, bool count_resum
   get_table(in, r.clusters_);
   get_table(in, r.nematic_);
   r.system_.load_state(in);
+  std::uint64_t magic = 0;
   binary::get(in, magic);
-  if (magic != kRunMagic) throw InvalidArgument("'" + path.string() + "' is corrupted (bad end marker)");
+  if (magic != kRunMagic) throw InvalidArgument("'" + (dir / kCheckpoint).string() + "' is corrupted (bad end marker)");
+  if (r.next_sample_ < 0 || r.next_sample_ > r.scene_.samples + 1 || r.next_snapshot_ > r.scene_.snapshot_times.size())
+    throw InvalidArgument("'" + (dir / kCheckpoint).string() + "' is corrupted (sample counters out of range)");
+  if (!r.folder_.read_only()) {
+    r.folder_.set_identity(file->scene_hash);
+    if (!fs::exists(toml_path) || threads > 0) r.folder_.write("scene.toml", scene_file_text(r.scene_));
+  }
   return r;
 }
 
 void CoolingRun::write_checkpoint() {
   std::ostringstream o(std::ios::binary);
-  binary::put(o, kRunMagic);
   const std::string text = to_toml(scene_);
   binary::put(o, std::vector<char>(text.begin(), text.end()));
   binary::put(o, t_offset_);
@@ -145,7 +267,21 @@ void CoolingRun::write_checkpoint() {
   put_table(o, nematic_);
   system_.save_state(o);
   binary::put(o, kRunMagic);
-  write_atomically(out_ / "checkpoint.bin", o.str());
+  const std::string payload = o.str();
+  std::ostringstream head(std::ios::binary);
+  binary::put(head, kRunMagic);
+  binary::put(head, static_cast<std::uint64_t>(payload.size()));
+  binary::put(head, files::fnv1a(payload));
+  binary::put(head, scene_identity(scene_));
+  binary::put(head, folder_.manifest().run_id);
+  // Two generations: the new one is whole before the old one steps back.
+  for (const char* name : {kCheckpointNext, kCheckpoint, kCheckpointPrev}) folder_.record(name);
+  const fs::path dir = folder_.path();
+  write_atomically(dir / kCheckpointNext, head.str() + payload);
+  std::error_code ec;
+  if (fs::exists(dir / kCheckpoint)) fs::rename(dir / kCheckpoint, dir / kCheckpointPrev, ec);
+  if (!ec) fs::rename(dir / kCheckpointNext, dir / kCheckpoint, ec);
+  if (ec) throw std::runtime_error("cannot rename the new checkpoint into place in '" + dir.string() + "': " + ec.message());
   last_checkpoint_ = std::chrono::steady_clock::now();
 }
 
@@ -199,7 +335,7 @@ void CoolingRun::snapshot(double t) {
     Table tb;
     tb.columns = {"c", "P", "maxwell_2d"};
     for (std::size_t k = 0; k < d.density.size(); ++k) tb.rows.push_back({d.centre(k), d.density[k], maxwell_2d(d.centre(k))});
-    write_atomically(out_ / ("speeds_" + tag + ".csv"), tb.to_csv());
+    folder_.write("speeds_" + tag + ".csv", tb.to_csv());
   }
   const bool want_structure = scene_.observes(Observable::structure), want_pictures = scene_.observes(Observable::snapshots);
   std::vector<Contact> contacts;
@@ -219,7 +355,7 @@ void CoolingRun::snapshot(double t) {
       const auto i = static_cast<std::size_t>(k);
       tb.rows.push_back({bins.centre(k), prof.g[i], prof.pairs[i] ? prof.q[i] : 0.0, static_cast<double>(prof.pairs[i])});
     }
-    write_atomically(out_ / ("structure_" + tag + ".csv"), tb.to_csv());
+    folder_.write("structure_" + tag + ".csv", tb.to_csv());
   }
   const bool want_fields = scene_.observes(Observable::fields);
   if (want_fields || want_pictures) {
@@ -236,14 +372,16 @@ void CoolingRun::snapshot(double t) {
           tb.rows.push_back({double(ix), double(iy), x.x(), x.y(), f.area_fraction[c], f.velocity[c].x(), f.velocity[c].y(),
                              double(f.count[c])});
         }
-      write_atomically(out_ / ("fields_" + tag + ".csv"), tb.to_csv());
+      folder_.write("fields_" + tag + ".csv", tb.to_csv());
     }
     if (want_pictures) {
       PictureStyle style;
-      style.title = scene_.name + "   t = " + fmt(t) + " s   E/E0 = " +
+      style.title = files::printable(scene_.name) + "   t = " + fmt(t) + " s   E/E0 = " +
                     fmt(e0_ > 0 ? system_.translational_energy() / e0_ : 1.0, 3) + "   (lighter: faster; arrows: velocity field)";
-      draw_snapshot(system_, f, out_ / ("snapshot_" + tag), style);
-      write_vtk(system_, &clusters, t, out_ / ("particles_" + tag + ".vtk"));
+      for (const char* ext : {".png", ".svg"}) folder_.record("snapshot_" + tag + ext);
+      folder_.record("particles_" + tag + ".vtk");
+      draw_snapshot(system_, f, folder_.path() / ("snapshot_" + tag), style);
+      write_vtk(system_, &clusters, t, folder_.path() / ("particles_" + tag + ".vtk"));
     }
   }
 }
@@ -320,7 +458,7 @@ std::string CoolingRun::summary() const {
   const double wall = wall_seconds();
   const double end = energy_.rows.empty() ? 0.0 : energy_.rows.back()[0];
   const PowerLaw fe = fit_power_law(energy_, 1, 0.1 * end, end), fr = fit_power_law(energy_, 2, 0.1 * end, end);
-  o << "polydem-run: " << scene_.name << "\n"
+  o << "polydem-run: " << files::printable(scene_.name) << "\n"
     << "  " << p.size() << " particles, box " << fmt(system_.params().box.size.x()) << " x "
     << fmt(system_.params().box.size.y()) << " m (" << (scene_.periodic ? "periodic" : "walls") << "), area fraction "
     << scene_.area_fraction << ", seed " << scene_.seed << "\n"
@@ -373,16 +511,57 @@ std::string CoolingRun::summary() const {
   if (done_ && next_snapshot_ < scene_.snapshot_times.size())
     o << "  stopped at E/E0 < " << scene_.end_energy_ratio << " before " << scene_.snapshot_times.size() - next_snapshot_
       << " snapshot time(s)\n";
+  if (!missing_.empty()) {
+    o << "  INCOMPLETE: " << missing_.size() << " output(s) could not be written:\n";
+    for (const std::string& m : missing_) o << "    " << m << "\n";
+  }
   return o.str();
 }
 
+void CoolingRun::mark_stopped(const std::string& why) {
+  folder_.write("stopped.txt", why + "\n");
+  folder_.set_state("stopped");
+}
+
+std::string CoolingRun::status(const fs::path& out) {
+  const auto m = files::Manifest::read(out);
+  if (!m) {
+    if (fs::exists(out / kCheckpoint))
+      throw InvalidArgument("--out '" + out.string() + "' has a checkpoint.bin but no " + files::kManifestName +
+                            ": it was not written by this polydem-run");
+    throw InvalidArgument("--out '" + out.string() + "': no run there (no " + files::kManifestName + ")");
+  }
+  if (m->kind != files::FolderKind::run) throw InvalidArgument("--out '" + out.string() + "' holds a sweep, not a run");
+  if (m->state == "finished" || m->state == "incomplete") {
+    std::ifstream f(out / "summary.txt");
+    std::ostringstream o;
+    o << "the run in " << out.string() << "/ is finished" << (m->state == "incomplete" ? " (some outputs are missing)" : "")
+      << "; its summary.txt:\n"
+      << f.rdbuf();
+    return o.str();
+  }
+  const bool running = files::folder_locked(out);
+  // Read-only: no lock taken, nothing written. A checkpoint is renamed into
+  // place whole, so a running run's latest one is read whole.
+  const CoolingRun r = resume(files::OutputFolder::read_only(out), 0);
+  return std::string("status of the run in ") + out.string() + "/ (" +
+         (running ? "running now" : m->state == "stopped" ? "stopped by its guard" : "not running: stopped or killed") +
+         "), at its last checkpoint:\n" + r.summary();
+}
+
 void CoolingRun::finish() {
-  write_atomically(out_ / "energy.csv", energy_.to_csv());
-  if (scene_.observes(Observable::clusters)) write_atomically(out_ / "clusters.csv", clusters_.to_csv());
-  if (scene_.observes(Observable::nematic)) write_atomically(out_ / "nematic.csv", nematic_.to_csv());
+  folder_.write("energy.csv", energy_.to_csv());
+  if (scene_.observes(Observable::clusters)) folder_.write("clusters.csv", clusters_.to_csv());
+  if (scene_.observes(Observable::nematic)) folder_.write("nematic.csv", nematic_.to_csv());
+  missing_.clear();
+  auto plot = [&](const std::string& file, const std::string& script) {
+    const std::string why = folder_.plot(file, script);
+    if (!why.empty()) missing_.push_back(file + ".png: " + why);
+  };
   const double end = energy_.rows.empty() ? 1.0 : energy_.rows.back()[0];
   const PowerLaw fe = fit_power_law(energy_, 1, 0.1 * end, end), fr = fit_power_law(energy_, 2, 0.1 * end, end);
-  const std::string title = "set title \"" + scene_.name + "\" noenhanced\n";
+  const std::string name = files::gnuplot_string(scene_.name);
+  const std::string title = "set title " + name + " noenhanced\n";
   const std::string csv = "set datafile separator ','\n";
   {
     std::ostringstream g;
@@ -395,11 +574,11 @@ void CoolingRun::finish() {
     line("fe", fe);
     line("fr", fr);
     g
-      << "plot '" << (out_ / "energy.csv").string() << "' every ::2 using 1:2 with linespoints pt 7 ps 0.5 title 'E/E_0 (translation)', "
+      << "plot 'energy.csv' every ::2 using 1:2 with linespoints pt 7 ps 0.5 title 'E/E_0 (translation)', "
       << "'' every ::2 using 1:3 with linespoints pt 5 ps 0.5 title 'R/R_0 (rotation)', "
       << "fe(x) lw 2 lc rgb 'black' title 'fit t^{" << fmt(fe.exponent, 3) << "}', "
       << "fr(x) lw 2 dt 2 lc rgb 'black' title 'fit t^{" << fmt(fr.exponent, 3) << "}'\n";
-    plot(out_, "energy", g.str());
+    plot("energy", g.str());
   }
   std::vector<std::string> tags;
   for (std::size_t k = 0; k < next_snapshot_; ++k) tags.push_back(time_tag(scene_.snapshot_times[k]));
@@ -407,40 +586,42 @@ void CoolingRun::finish() {
     std::ostringstream g;
     g << csv << title << "set xlabel 'c = v / <v>'\nset ylabel 'P(c)'\nset key top right\nset multiplot\n"
       << "plot ";
-    for (const std::string& t : tags) g << "'" << (out_ / ("speeds_" + t + ".csv")).string() << "' every ::1 using 1:2 with linespoints pt 7 ps 0.5 title '" << t << "', ";
+    for (const std::string& t : tags) g << "'speeds_" << t << ".csv' every ::1 using 1:2 with linespoints pt 7 ps 0.5 title '" << t << "', ";
     g << "(pi/2)*x*exp(-pi*x*x/4) lw 2 lc rgb 'black' title '2D Maxwellian'\n"
       << "set origin 0.45,0.35\nset size 0.5,0.45\nset logscale y\nset xrange [1.5:4]\nunset title\nunset key\nset xlabel ''\nset ylabel ''\nplot ";
-    for (const std::string& t : tags) g << "'" << (out_ / ("speeds_" + t + ".csv")).string() << "' every ::1 using 1:($2 > 0 ? $2 : 1/0) with points pt 7 ps 0.5, ";
+    for (const std::string& t : tags) g << "'speeds_" << t << ".csv' every ::1 using 1:($2 > 0 ? $2 : 1/0) with points pt 7 ps 0.5, ";
     g << "(pi/2)*x*exp(-pi*x*x/4) lw 2 lc rgb 'black'\nunset multiplot\n";
-    plot(out_, "speeds", g.str());
+    plot("speeds", g.str());
   }
   if (scene_.observes(Observable::structure) && !tags.empty()) {
     std::ostringstream g;
-    g << csv << "set multiplot layout 2,1 title \"" << scene_.name << "\" noenhanced\nset xlabel 'r [m]'\nset ylabel 'G(r)'\nplot ";
-    for (const std::string& t : tags) g << "'" << (out_ / ("structure_" + t + ".csv")).string() << "' every ::1 using 1:2 with lines title '" << t << "', ";
+    g << csv << "set multiplot layout 2,1 title " << name << " noenhanced\nset xlabel 'r [m]'\nset ylabel 'G(r)'\nplot ";
+    for (const std::string& t : tags) g << "'structure_" << t << ".csv' every ::1 using 1:2 with lines title '" << t << "', ";
     g << "\nset ylabel 'Q(r)'\nset yrange [-1.05:1.05]\nplot ";
-    for (const std::string& t : tags) g << "'" << (out_ / ("structure_" + t + ".csv")).string() << "' every ::1 using 1:($4 > 0 ? $3 : 1/0) with linespoints pt 7 ps 0.3 title '" << t << "', ";
+    for (const std::string& t : tags) g << "'structure_" << t << ".csv' every ::1 using 1:($4 > 0 ? $3 : 1/0) with linespoints pt 7 ps 0.3 title '" << t << "', ";
     g << "\nunset multiplot\n";
-    plot(out_, "structure", g.str());
+    plot("structure", g.str());
   }
   if (scene_.observes(Observable::nematic)) {
     std::ostringstream g;
     g << csv << title << "set logscale x\nset xlabel 't [s]'\nset ylabel 'S(t)'\nset yrange [-0.1:1.05]\n"
-      << "plot '" << (out_ / "nematic.csv").string() << "' every ::2 using 1:2 with linespoints pt 7 ps 0.5 title 'S (nematic order at contact)', "
+      << "plot 'nematic.csv' every ::2 using 1:2 with linespoints pt 7 ps 0.5 title 'S (nematic order at contact)', "
       << "'' every ::2 using 1:3 with lines title 'fraction of particles in contact'\n";
-    plot(out_, "nematic", g.str());
+    plot("nematic", g.str());
   }
   if (scene_.observes(Observable::clusters)) {
     std::ostringstream g;
     g << csv << title << "set logscale x\nset xlabel 't [s]'\nset ylabel 'particles'\nset y2label 'fraction in clusters'\nset y2tics\nset ytics nomirror\n"
-      << "plot '" << (out_ / "clusters.csv").string() << "' every ::2 using 1:3 with linespoints pt 7 ps 0.5 title 'largest cluster', "
+      << "plot 'clusters.csv' every ::2 using 1:3 with linespoints pt 7 ps 0.5 title 'largest cluster', "
       << "'' every ::2 using 1:2 with linespoints pt 5 ps 0.5 title 'clusters of 2 or more', "
       << "'' every ::2 using 1:5 axes x1y2 with lines title 'fraction in clusters'\n";
-    plot(out_, "clusters", g.str());
+    plot("clusters", g.str());
   }
-  write_atomically(out_ / "summary.txt", summary());
-  std::error_code ec;
-  fs::remove(out_ / "checkpoint.bin", ec);
+  // The summary marks a finished run; it names what could not be written.
+  folder_.write("summary.txt", summary());
+  folder_.set_state(missing_.empty() ? "finished" : "incomplete");
+  for (const char* name : {kCheckpoint, kCheckpointPrev, kCheckpointNext, "stopped.txt"}) folder_.remove(name);
+  folder_.drop_replaced();
 }
 
 }  // namespace polydem::run

@@ -6,9 +6,14 @@
 // the scene's `times`. The run stops at end_time or once E/E0 falls below
 // end_energy_ratio (checked at samples). A checkpoint (checkpoint.bin) holds
 // the scene, the series so far and the System state: resuming it continues
-// bit-identically to an uninterrupted run.
+// bit-identically to an uninterrupted run. The checkpoint proves what it
+// is: a header with its format, the length and checksum of its contents and
+// the identity of its run (the folder's run id, the hash of the resolved
+// scene); the previous one is kept as checkpoint.prev.bin, so one bad write
+// loses nothing.
 #pragma once
 
+#include "../common/output_folder.hpp"
 #include "output_files.hpp"
 #include "polydem/scene/scene.hpp"
 
@@ -16,22 +21,43 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace polydem::run {
 
+/// The hash that identifies a run's scene (threads left out: they change no
+/// result), stored in its checkpoints and manifest.
+std::uint64_t scene_identity(const Scene& scene);
+/// The text of a run folder's scene.toml.
+std::string scene_file_text(const Scene& scene);
+
 class CoolingRun {
  public:
-  /// A fresh run (builds the System and its gas).
-  CoolingRun(const Scene& scene, fs::path out);
-  /// Resumes from out/checkpoint.bin (the scene is the one stored in it;
-  /// threads > 0 replaces its thread count, which changes no result).
-  static CoolingRun resume(const fs::path& out, int threads = 0, bool count_resume = true);
+  /// A fresh run into a claimed folder (builds the System and its gas).
+  CoolingRun(const Scene& scene, files::OutputFolder folder);
+  /// Resumes from the folder's checkpoint (checkpoint.bin, or the previous
+  /// one when that is damaged; the scene is the one stored in it, and the
+  /// folder's scene.toml must still say the same; threads > 0 replaces its
+  /// thread count, which changes no result). Throws InvalidArgument saying
+  /// what is wrong with a damaged, foreign or contradicted checkpoint.
+  static CoolingRun resume(files::OutputFolder folder, int threads = 0);
+  /// What `polydem-run --status` prints for the folder: the state, and how
+  /// far the run got from its last checkpoint; reads only.
+  static std::string status(const fs::path& out);
 
   /// Runs to the end. `progress` (may be empty) is called about twice a
   /// second with a status line.
   void run(const std::function<void(const std::string&)>& progress);
+  /// Outputs that could not be written at the end (plots): empty when the
+  /// results are complete. summary.txt lists them too.
+  const std::vector<std::string>& missing() const { return missing_; }
+  /// Marks the folder's run as stopped by its guard and writes the reason to
+  /// stopped.txt (a resumed run that finishes removes it).
+  void mark_stopped(const std::string& why);
 
   const Scene& scene() const { return scene_; }
+  /// The folder the run writes into.
+  const files::OutputFolder& folder() const { return folder_; }
   const System& system() const { return system_; }
   double time() const { return system_.time() - t_offset_; }
   double wall_seconds() const { return wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
@@ -39,7 +65,7 @@ class CoolingRun {
   std::string summary() const;
 
  private:
-  CoolingRun(const Scene& scene, fs::path out, System system);
+  CoolingRun(const Scene& scene, files::OutputFolder folder, System system);
   void sample();
   void snapshot(double t);
   void write_checkpoint();
@@ -47,7 +73,7 @@ class CoolingRun {
   double sample_time(int k) const;
 
   Scene scene_;
-  fs::path out_;
+  files::OutputFolder folder_;
   System system_;
   double t_offset_ = 0.0, e0_ = 0.0, r0_ = 0.0;
   bool warmed_ = false, done_ = false;
@@ -59,6 +85,7 @@ class CoolingRun {
   // The first sample with E/E0 <= 1e-1, 1e-2, 1e-3: its time [s] and the
   // run's wall time then [s] (the summary reports them; no result file does).
   std::vector<double> decade_t_, decade_wall_;
+  std::vector<std::string> missing_;  // outputs that failed at the end
   std::chrono::steady_clock::time_point start_, last_checkpoint_;
 };
 

@@ -5,7 +5,10 @@
 //
 // Without a scene file it runs the built-in default scene (a small version
 // of the paper's gas; `--print-scene` shows it as TOML). Exit codes: 0 done,
-// 1 the simulation stopped (its guard says why), 2 bad input.
+// 1 the simulation stopped (its guard says why) or an output failed mid-run,
+// 2 bad input (nothing written), 3 the run finished but some outputs could
+// not be written (summary.txt names them). The output folder's rules are in
+// ../common/output_folder.hpp and docs/OUTPUT_FOLDERS.md.
 #include "cooling_run.hpp"
 #include "polydem/core/error.hpp"
 #include "polydem/scene/scene_file.hpp"
@@ -13,40 +16,11 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <optional>
 #include <unistd.h>
 
 using namespace polydem;
 using namespace polydem::run;
-
-namespace {
-
-// Files a run writes; --force removes these (and only these) first.
-bool is_run_output(const fs::path& p) {
-  const std::string name = p.filename().string(), ext = p.extension().string();
-  if (name == "summary.txt" || name == "checkpoint.bin" || name == "scene.toml") return true;
-  if (name.ends_with(".partial") || name.ends_with(".gp.log")) return true;
-  return ext == ".csv" || ext == ".png" || ext == ".svg" || ext == ".vtk" || ext == ".gp";
-}
-
-void prepare_folder(const fs::path& dir, bool force, bool resume) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw InvalidArgument("--out '" + dir.string() + "': cannot create the folder (" + ec.message() + ")");
-  if (::access(dir.c_str(), W_OK) != 0) throw InvalidArgument("--out '" + dir.string() + "': the folder is not writable");
-  if (resume) return;
-  bool has_results = false;
-  for (const auto& e : fs::directory_iterator(dir)) has_results |= is_run_output(e.path());
-  if (has_results && !force)
-    throw InvalidArgument("--out '" + dir.string() +
-                          "' already holds results of a run; use --force to replace them, --resume to continue a "
-                          "stopped run, or another --out");
-  if (has_results)
-    for (const auto& e : fs::directory_iterator(dir))
-      if (is_run_output(e.path())) fs::remove(e.path());
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"polydem-run: free cooling of a granular gas of polygons (paper section 3); SI units"};
@@ -57,7 +31,9 @@ int main(int argc, char** argv) {
   app.add_option("scene", scene_path, "scene file (TOML; see data/scenes/README.md); default: the built-in scene")
       ->check(CLI::ExistingFile);
   app.add_option("--out", out, "output folder")->capture_default_str();
-  app.add_flag("--force", force, "replace the results already in the output folder");
+  app.add_flag("--force", force,
+               "replace the results of an earlier run in the output folder (only the files its manifest names; they are "
+               "moved aside until the new run has finished)");
   app.add_flag("--resume", resume, "continue the stopped run whose checkpoint is in the output folder");
   app.add_option("--threads", threads, "OpenMP threads (brute force, and activity-aware steps with many particles awake; overrides the scene; results do not depend on it)")
       ->check(CLI::Range(1, 1024));
@@ -75,11 +51,7 @@ int main(int argc, char** argv) {
     if (status && (force || resume || print_scene || !scene_path.empty()))
       throw InvalidArgument("--status reads the checkpoint in --out; give no scene file, --force, --resume or --print-scene");
     if (status) {
-      // A checkpoint is written atomically (renamed into place), so reading
-      // it while the run goes on sees one whole checkpoint.
-      const CoolingRun run = CoolingRun::resume(fs::path(out), 0, false);
-      std::printf("status of the run in %s/ at its last checkpoint (the run is not finished):\n", out.c_str());
-      std::fputs(run.summary().c_str(), stdout);
+      std::fputs(CoolingRun::status(fs::path(out)).c_str(), stdout);
       return 0;
     }
     if (resume && !scene_path.empty())
@@ -95,15 +67,30 @@ int main(int argc, char** argv) {
       return 0;
     }
     const fs::path dir(out);
-    prepare_folder(dir, force, resume);
-    CoolingRun run = resume ? CoolingRun::resume(dir, threads) : CoolingRun(scene, dir);
+    using Claim = files::OutputFolder::Claim;
+    files::OutputFolder folder = files::OutputFolder::claim(dir, files::FolderKind::run,
+                                                            resume ? Claim::resume : force ? Claim::replace : Claim::fresh,
+                                                            "polydem-run");
+    std::optional<CoolingRun> run;
+    if (resume) run.emplace(CoolingRun::resume(std::move(folder), threads));
+    else run.emplace(scene, std::move(folder));
     const bool tty = !quiet && isatty(fileno(stderr));
     std::function<void(const std::string&)> progress;
     if (tty) progress = [](const std::string& line) { std::fprintf(stderr, "\r%s   ", line.c_str()); };
-    run.run(progress);
+    try {
+      run->run(progress);
+    } catch (const SimulationError& e) {
+      if (tty) std::fputc('\n', stderr);
+      run->mark_stopped(e.what());
+      throw;
+    }
     if (tty) std::fputc('\n', stderr);
-    std::fputs(run.summary().c_str(), stdout);
-    std::printf("  results in %s/\n", dir.c_str());
+    std::fputs(run->summary().c_str(), stdout);
+    std::printf("  results in %s/\n", files::printable(dir.string()).c_str());
+    if (!run->missing().empty()) {
+      for (const std::string& m : run->missing()) std::fprintf(stderr, "polydem-run: not written: %s\n", m.c_str());
+      return 3;
+    }
   } catch (const InvalidArgument& e) {
     std::fprintf(stderr, "polydem-run: %s\n", e.what());
     return 2;

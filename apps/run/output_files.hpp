@@ -1,6 +1,9 @@
-// Output files of a run: every file is written to NAME.partial and renamed
-// when complete, so a crash never leaves a torn file that looks finished.
+// Output tables of a run, and the time tags of snapshot file names. Files are
+// written through an OutputFolder (../common/output_folder.hpp): atomically,
+// and named in the folder's manifest.
 #pragma once
+
+#include "../common/files.hpp"
 
 #include <filesystem>
 #include <string>
@@ -9,10 +12,7 @@
 namespace polydem::run {
 
 namespace fs = std::filesystem;
-
-/// Writes text to path atomically; throws std::runtime_error naming the
-/// file on failure (disk full, folder gone), leaving the old file intact.
-void write_atomically(const fs::path& path, const std::string& text);
+using files::write_atomically;
 
 /// A CSV table: a header and rows of numbers, written with full precision.
 struct Table {
@@ -21,12 +21,8 @@ struct Table {
   std::string to_csv() const;
 };
 
-/// "t0045.000": the time tag of snapshot file names.
+/// "t0045.000": the time tag of snapshot file names (millisecond resolution;
+/// validate() refuses snapshot times that share a tag).
 std::string time_tag(double t);
-
-/// Runs gnuplot on a script (written as NAME.gp beside the plot); the PNG
-/// appears only when gnuplot succeeded. Returns false (and says why on
-/// stderr) when gnuplot is missing or fails.
-bool plot(const fs::path& dir, const std::string& name, const std::string& script);
 
 }  // namespace polydem::run

@@ -29,6 +29,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -60,40 +61,72 @@ std::string read_text(const fs::path& p) {
 }
 
 // One member to its end on `threads` threads (no result depends on them);
-// returns "done", "done earlier" or "stopped: ...".
+// returns "done", "done earlier", "done (resumed)", "stopped: ..." (its guard
+// stopped it; stopped.txt says why) or "failed: ..." (it could not run: its
+// gas could not be placed, its folder could not be written, ...). Nothing a
+// member does ends the sweep: the others run, and the summary names it.
 std::string run_member(const Sweep& w, const Member& m, int threads, bool quiet) {
-  if (fs::exists(m.dir / "summary.txt")) return "done earlier";
-  fs::create_directories(m.dir);
-  const bool resume = fs::exists(m.dir / "checkpoint.bin");
-  if (!resume)  // killed before its first checkpoint: start again
-    for (const auto& e : fs::directory_iterator(m.dir)) fs::remove_all(e.path());
   try {
-    Scene scene;
-    if (!resume) {
-      scene = sweep_member(w, m.scene, m.seed);
-      scene.threads = threads;
+    files::OutputFolder folder = files::OutputFolder::claim(m.dir, files::FolderKind::run,
+                                                            files::OutputFolder::Claim::member, "polydem-sweep", "member folder");
+    const std::string state = folder.manifest().state;
+    if (state == "finished" || state == "incomplete") return "done earlier";
+    std::optional<CoolingRun> run;
+    bool resumed = false;
+    if (fs::exists(m.dir / "checkpoint.bin") || fs::exists(m.dir / "checkpoint.prev.bin")) {
+      try {
+        run.emplace(CoolingRun::resume(std::move(folder), threads));
+        resumed = true;
+      } catch (const InvalidArgument& e) {
+        // A damaged checkpoint: the member starts again (its results will be
+        // the same), in the folder claimed again.
+        std::fprintf(stderr, "polydem-sweep: %s: %s; the member starts again\n", m.dir.c_str(), e.what());
+        folder = files::OutputFolder::claim(m.dir, files::FolderKind::run, files::OutputFolder::Claim::member,
+                                            "polydem-sweep", "member folder");
+      }
     }
-    CoolingRun run = resume ? CoolingRun::resume(m.dir, threads) : CoolingRun(scene, m.dir);
-    run.run({});
-    if (!quiet) std::fputs(run.summary().c_str(), stdout);
-    return resume ? "done (resumed)" : "done";
-  } catch (const SimulationError& e) {
-    std::ofstream(m.dir / "stopped.txt") << e.what() << "\n";
-    return std::string("stopped: ") + e.what();
+    if (!run) {
+      folder.clear_results();  // killed before its first checkpoint: start again
+      folder.set_state("running");
+      Scene scene = sweep_member(w, m.scene, m.seed);
+      scene.threads = threads;
+      run.emplace(scene, std::move(folder));
+    }
+    try {
+      run->run({});
+    } catch (const SimulationError& e) {
+      run->mark_stopped(e.what());
+      return std::string("stopped: ") + e.what();
+    }
+    if (!quiet) std::fputs(run->summary().c_str(), stdout);
+    if (!run->missing().empty()) return "done, but incomplete: " + run->missing().front();
+    return resumed ? "done (resumed)" : "done";
+  } catch (const std::exception& e) {
+    return std::string("failed: ") + e.what();
+  }
+}
+
+// The state a member's folder records (finished members are averaged).
+bool member_finished(const fs::path& dir) {
+  try {
+    const auto m = files::Manifest::read(dir);
+    return m && (m->state == "finished" || m->state == "incomplete") && fs::exists(dir / "energy.csv");
+  } catch (const InvalidArgument&) {
+    return false;
   }
 }
 
 // The plot of one column pair (mean, se) of every scene's ensemble file `file`.
-std::string plot_script(const std::vector<std::pair<std::string, fs::path>>& sets, const std::string& file, int column,
+std::string plot_script(const std::vector<std::string>& stems, const std::string& file, int column,
                         const std::string& xlabel, const std::string& title, const std::string& axes,
                         const std::string& extra = "", int x_column = 1) {
   std::ostringstream g;
-  g << axes << "\nset xlabel '" << xlabel << "'\nset ylabel '" << title
-    << "' noenhanced\nset key outside right\nset datafile separator ','\n"
-    << "set title '" << title << ", ensemble mean +- 1 standard error' noenhanced\nplot ";
-  for (std::size_t k = 0; k < sets.size(); ++k)
-    g << (k ? ", " : "") << "'" << (sets[k].second / file).string() << "' using " << x_column << ":" << column << ":"
-      << column + 1 << " with yerrorlines title '" << sets[k].first << "' noenhanced";
+  g << axes << "\nset xlabel " << files::gnuplot_string(xlabel) << "\nset ylabel " << files::gnuplot_string(title)
+    << " noenhanced\nset key outside right\nset datafile separator ','\n"
+    << "set title " << files::gnuplot_string(title + ", ensemble mean +- 1 standard error") << " noenhanced\nplot ";
+  for (std::size_t k = 0; k < stems.size(); ++k)
+    g << (k ? ", " : "") << files::gnuplot_string(stems[k] + "/" + file) << " using " << x_column << ":" << column << ":"
+      << column + 1 << " with yerrorlines title " << files::gnuplot_string(stems[k]) << " noenhanced";
   g << extra << "\n";
   return g.str();
 }
@@ -101,7 +134,7 @@ std::string plot_script(const std::vector<std::pair<std::string, fs::path>>& set
 // Every CSV the members of a scene have in common (but energy.csv, done
 // apart, and the spatial fields, which seeds do not share), averaged column
 // by column into ensemble_NAME.csv; returns the names.
-std::vector<std::string> average_the_rest(const std::vector<fs::path>& dirs, const fs::path& out) {
+std::vector<std::string> average_the_rest(const std::vector<fs::path>& dirs, files::OutputFolder& out, const std::string& stem) {
   std::vector<std::string> names;
   if (dirs.empty()) return names;
   for (const auto& e : fs::directory_iterator(dirs.front())) {
@@ -117,7 +150,7 @@ std::vector<std::string> average_the_rest(const std::vector<fs::path>& dirs, con
     for (const fs::path& d : dirs) tables.push_back(sweep::read_csv(d / name));
     std::vector<std::size_t> columns;
     for (std::size_t c = 1; c < tables.front().columns.size(); ++c) columns.push_back(c);
-    write_atomically(out / ("ensemble_" + name), sweep::ensemble(tables, columns).to_csv());
+    out.write(stem + "/ensemble_" + name, sweep::ensemble(tables, columns).to_csv());
   }
   return names;
 }
@@ -137,6 +170,23 @@ double median_time_at(const std::vector<sweep::SceneResult>& results, std::size_
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
 }
+
+#ifdef POLYDEM_HAVE_MPI
+// Every rank's text, concatenated on rank 0 (the others get their own back).
+std::string gather_text(const std::string& mine, int rank, int ranks) {
+  int length = static_cast<int>(mine.size());
+  std::vector<int> lengths(static_cast<std::size_t>(ranks)), offsets(static_cast<std::size_t>(ranks));
+  MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  int total = 0;
+  for (int r = 0; r < ranks; ++r) {
+    offsets[static_cast<std::size_t>(r)] = total;
+    total += lengths[static_cast<std::size_t>(r)];
+  }
+  std::string all(rank == 0 ? static_cast<std::size_t>(total) : 0, '\0');
+  MPI_Gatherv(mine.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+  return rank == 0 ? all : mine;
+}
+#endif
 
 }  // namespace
 
@@ -171,7 +221,18 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return finish(code == 0 ? 0 : 2);
   }
-  int failed = 0;
+  int failed = 0;           // members that stopped or failed
+  bool incomplete = false;  // figures that could not be drawn
+  // An error ends the whole job at once: under mpirun the other ranks may be
+  // waiting for this one, so it aborts them rather than leaving them waiting.
+  auto fatal = [&](int code, const char* what) {
+    std::fprintf(stderr, "polydem-sweep: %s\n", what);
+    std::fflush(stderr);
+#ifdef POLYDEM_HAVE_MPI
+    if (ranks > 1) MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+    return finish(code);
+  };
   try {
 #ifndef POLYDEM_HAVE_MPI
     // Started by mpirun without MPI inside, the copies would all run every
@@ -191,41 +252,57 @@ int main(int argc, char** argv) {
         members.push_back({k, seed, fs::path(out) / fs::path(w.scenes[k]).stem() / ("seed_" + std::to_string(seed))});
       }
     const fs::path dir(out);
+    // Rank 0 owns the sweep's folder (its lock is held to the end); each
+    // member's folder is claimed by the rank that runs it.
+    std::optional<files::OutputFolder> folder;
     if (rank == 0) {
-      std::error_code ec;
-      fs::create_directories(dir, ec);
-      if (ec || ::access(dir.c_str(), W_OK) != 0)
-        throw InvalidArgument("--out '" + dir.string() + "': cannot create or write the folder");
+      folder.emplace(files::OutputFolder::claim(dir, files::FolderKind::sweep, files::OutputFolder::Claim::reuse,
+                                                "polydem-sweep"));
       const std::string text = read_text(sweep_path);
-      if (fs::exists(dir / "sweep.toml") && read_text(dir / "sweep.toml") != text)
+      const std::uint64_t id = files::fnv1a(text);
+      if (folder->manifest().scene_hash != 0 && folder->manifest().scene_hash != id)
         throw InvalidArgument("--out '" + dir.string() + "' holds another sweep (its sweep.toml differs); use another --out");
-      write_atomically(dir / "sweep.toml", text);
+      folder->set_identity(id);
+      folder->write("sweep.toml", text);
     }
 #ifdef POLYDEM_HAVE_MPI
     MPI_Barrier(MPI_COMM_WORLD);
 #endif
+    std::string statuses;  // "k<TAB>status" lines of this rank's members
     for (std::size_t k = static_cast<std::size_t>(rank); k < members.size(); k += static_cast<std::size_t>(ranks)) {
       const Member& m = members[k];
       const auto t0 = std::chrono::steady_clock::now();
-      const std::string status = run_member(w, m, threads, quiet);
-      failed += status.rfind("stopped", 0) == 0;
+      const std::string status = files::printable(run_member(w, m, threads, quiet));
+      statuses += std::to_string(k) + "\t" + status + "\n";
       std::printf("polydem-sweep [%d/%d]: %s seed %llu: %s (%.1f s)\n", rank, ranks,
-                  fs::path(w.scenes[m.scene]).stem().c_str(), static_cast<unsigned long long>(m.seed), status.c_str(),
+                  files::printable(fs::path(w.scenes[m.scene]).stem().string()).c_str(),
+                  static_cast<unsigned long long>(m.seed), status.c_str(),
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       std::fflush(stdout);
     }
 #ifdef POLYDEM_HAVE_MPI
-    MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+    statuses = gather_text(statuses, rank, ranks);
 #endif
+    std::vector<std::string> status_of(members.size(), "failed: not run");
+    {
+      std::istringstream in(statuses);
+      for (std::string line; std::getline(in, line);) {
+        const std::size_t tab = line.find('\t');
+        const std::size_t k = std::stoul(line.substr(0, tab));
+        if (k < members.size()) status_of[k] = line.substr(tab + 1);
+      }
+    }
+    if (rank == 0)
+      for (const std::string& st : status_of) failed += st.rfind("stopped", 0) == 0 || st.rfind("failed", 0) == 0;
     if (rank == 0) {
       // Per member: its end and wall time; per scene: the ensemble.
       std::ostringstream members_csv, summary;
       members_csv.precision(10);
       members_csv << "scene,seed,status,end_time_s,E_over_E0_end,wall_s\n";
-      std::vector<std::pair<std::string, fs::path>> sets;
+      std::vector<std::string> sets;  // the scenes with finished members
       std::map<std::string, std::size_t> common;  // ensemble file -> scenes that have it
       std::vector<sweep::SceneResult> results;    // for the paper's claims
-      summary << "polydem-sweep: " << w.name << ", " << w.scenes.size() << " scenes x " << w.seeds.size()
+      summary << "polydem-sweep: " << files::printable(w.name) << ", " << w.scenes.size() << " scenes x " << w.seeds.size()
               << " seeds, " << ranks << " rank(s), built " << (kWithMpi ? "with" : "without") << " MPI\n";
       for (std::size_t s = 0; s < w.scenes.size(); ++s) {
         const std::string stem = fs::path(w.scenes[s]).stem().string();
@@ -234,7 +311,7 @@ int main(int argc, char** argv) {
         double wall = 0.0;
         for (const Member& m : members) {
           if (m.scene != s) continue;
-          const bool done = fs::exists(m.dir / "summary.txt");
+          const bool done = member_finished(m.dir);
           double end_t = NAN, end_e = NAN, mwall = NAN;
           if (done) {
             series.push_back(sweep::read_csv(m.dir / "energy.csv"));
@@ -247,30 +324,39 @@ int main(int argc, char** argv) {
             if (at != std::string::npos) mwall = std::strtod(text.c_str() + at + 10, nullptr);
             wall += mwall;
           }
-          members_csv << stem << "," << m.seed << "," << (done ? "done" : "stopped") << "," << end_t << "," << end_e
+          const std::string& st = status_of[static_cast<std::size_t>(&m - members.data())];
+          members_csv << stem << "," << m.seed << "," << (done ? "done" : st.rfind("stopped", 0) == 0 ? "stopped" : "failed")
+                      << "," << end_t << "," << end_e
                       << "," << mwall << "\n";
         }
         if (series.empty()) continue;
         const Table e = sweep::ensemble(series, {1, 2, 5, 7});  // E/E0, R/R0, R/E, collisions per particle
-        write_atomically(dir / stem / "ensemble_energy.csv", e.to_csv());
-        sets.emplace_back(stem, fs::absolute(dir / stem));
+        folder->write(stem + "/ensemble_energy.csv", e.to_csv());
+        sets.push_back(stem);
         // Figs. 3-4: the first finished member's snapshots (particles and velocity field) per scene.
         for (const auto& e : fs::directory_iterator(done_dirs.front())) {
           const std::string f = e.path().filename().string();
           if (f.rfind("snapshot_", 0) != 0 || e.path().extension() != ".png") continue;
+          const std::string copy = "snapshots/" + stem + "_" + f.substr(9);
+          folder->record(copy);
           fs::create_directories(dir / "snapshots");
-          fs::copy_file(e.path(), dir / "snapshots" / (stem + "_" + f.substr(9)), fs::copy_options::overwrite_existing);
+          fs::copy_file(e.path(), dir / copy, fs::copy_options::overwrite_existing);
         }
         {
           const Scene sc = sweep_member(w, s, w.seeds.front());
           results.push_back({stem, sc.species.front(), sc.gamma_n, sc.n, series, e, dir / stem});
         }
-        for (const std::string& name : average_the_rest(done_dirs, dir / stem)) common[name] += 1;
+        for (const std::string& name : average_the_rest(done_dirs, *folder, stem)) common[name] += 1;
         summary << "  " << stem << ": " << series.size() << " members, E/E0 at t = " << e.rows.back()[0] << " s: "
                 << e.rows.back()[2] << " +- " << e.rows.back()[3] << " (" << e.rows.back()[1] << " members), wall "
                 << wall << " s in all\n";
       }
-      write_atomically(dir / "members.csv", members_csv.str());
+      folder->write("members.csv", members_csv.str());
+      std::vector<std::string> missing;  // figures that could not be drawn
+      auto plot = [&](const std::string& name, const std::string& script) {
+        const std::string why = folder->plot(name, script);
+        if (!why.empty()) missing.push_back(name + ".png: " + why);
+      };
       // The paper's figures: 5 (E), 6 (R), 7 (P(c)), 8 (G), 9 (Q), 10 (S), and the largest cluster.
       const std::string loglog = "set logscale xy", logx = "set logscale x";
       // With the paper's power laws as slope guides, through E/E0 (R/R0) = 0.1
@@ -287,55 +373,72 @@ int main(int argc, char** argv) {
       const std::string guides5 = guide(te, -5.0 / 3.0, "dashtype 2", "t^{-5/3} (viscoelastic)") +
                                   guide(te, -1.2, "dashtype 3", "t^{-1.2} (paper, strong)");
       const std::string guides6 = guide(tr, -2.0, "dashtype 2", "t^{-2} (Haff)");
-      plot(dir, "fig5_energy", plot_script(sets, "ensemble_energy.csv", 3, "t [s]", "E(t)/E0", loglog + "\nset yrange [*:2]", guides5));
+      plot("fig5_energy", plot_script(sets, "ensemble_energy.csv", 3, "t [s]", "E(t)/E0", loglog + "\nset yrange [*:2]", guides5));
       // The time axis depends on the unstated units (REPRODUCTION.md); collisions per particle do not.
-      plot(dir, "fig5_energy_vs_collisions",
+      plot("fig5_energy_vs_collisions",
            plot_script(sets, "ensemble_energy.csv", 3, "collisions per particle", "E/E0", loglog, "", 9));
-      plot(dir, "fig6_rotation", plot_script(sets, "ensemble_energy.csv", 5, "t [s]", "R(t)/R0", loglog + "\nset yrange [*:2]", guides6));
+      plot("fig6_rotation", plot_script(sets, "ensemble_energy.csv", 5, "t [s]", "R(t)/R0", loglog + "\nset yrange [*:2]", guides6));
       for (const auto& [name, scenes] : common) {
         if (scenes != sets.size()) continue;  // only what every scene has
         const std::string file = "ensemble_" + name, stem = fs::path(name).stem().string();
         if (name == "nematic.csv") {
-          plot(dir, "fig10_nematic", plot_script(sets, file, 3, "t [s]", "S(t), nematic order at contact", logx));
+          plot("fig10_nematic", plot_script(sets, file, 3, "t [s]", "S(t), nematic order at contact", logx));
         } else if (name == "clusters.csv") {
-          plot(dir, "fig_largest_cluster", plot_script(sets, file, 5, "t [s]", "largest cluster [particles]", logx));
+          plot("fig_largest_cluster", plot_script(sets, file, 5, "t [s]", "largest cluster [particles]", logx));
         } else if (name.rfind("speeds_", 0) == 0) {
           // The paper's fig. 7: P(c) on linear axes, its tails (c > 1.5) on a log scale in an inset.
-          const std::string maxwell = ", '" + (sets.front().second / file).string() +
-                                      "' using 1:5 with lines dashtype 2 title 'Maxwell (2D)'";
+          const std::string maxwell = ", " + files::gnuplot_string(sets.front() + "/" + file) +
+                                      " using 1:5 with lines dashtype 2 title 'Maxwell (2D)'";
           std::ostringstream inset;
           inset << "unset key\nunset title\nunset xlabel\nunset ylabel\nset logscale y\nset format y '10^{%L}'\n"
                 << "set xrange [1.5:4]\nset yrange [1e-4:*]\nplot ";
           for (std::size_t k = 0; k < sets.size(); ++k)
-            inset << (k ? ", " : "") << "'" << (sets[k].second / file).string() << "' using 1:3 with lines";
+            inset << (k ? ", " : "") << files::gnuplot_string(sets[k] + "/" + file) << " using 1:3 with lines";
           inset << maxwell << "\n";
-          plot(dir, "fig7_" + stem,
+          plot("fig7_" + stem,
                "set multiplot\n" + plot_script(sets, file, 3, "c = v / <v>", "P(c) at " + stem.substr(7), "", maxwell) +
                    "set origin 0.36, 0.42\nset size 0.34, 0.45\n" + inset.str() + "unset multiplot\n");
         } else if (name.rfind("structure_", 0) == 0) {
-          plot(dir, "fig8_G_" + stem.substr(10), plot_script(sets, file, 3, "r [m]", "G(r) at " + stem.substr(10), ""));
-          plot(dir, "fig9_Q_" + stem.substr(10), plot_script(sets, file, 5, "r [m]", "Q(r) at " + stem.substr(10), ""));
+          plot("fig8_G_" + stem.substr(10), plot_script(sets, file, 3, "r [m]", "G(r) at " + stem.substr(10), ""));
+          plot("fig9_Q_" + stem.substr(10), plot_script(sets, file, 5, "r [m]", "Q(r) at " + stem.substr(10), ""));
         }
       }
       // The paper's claims, claim by claim.
       const std::vector<sweep::Claim> claims = sweep::evaluate_claims(results);
-      write_atomically(dir / "claims.csv", sweep::claims_csv(claims));
-      write_atomically(dir / "claims.md", sweep::claims_markdown(w.name, claims));
+      folder->write("claims.csv", sweep::claims_csv(claims));
+      folder->write("claims.md", sweep::claims_markdown(w.name, claims));
       std::map<std::string, int> verdicts;
       for (const auto& c : claims) ++verdicts[c.verdict];
       summary << "  the paper's claims (claims.md):";
       for (const auto& [v, k] : verdicts) summary << " " << k << " " << v << ";";
       summary << "\n";
-      if (failed) summary << "  " << failed << " member(s) stopped: see their stopped.txt\n";
-      write_atomically(dir / "summary.txt", summary.str());
+      if (failed) {
+        summary << "  " << failed << " member(s) did not finish (their results are not in the ensembles):\n";
+        for (std::size_t k = 0; k < members.size(); ++k)
+          if (status_of[k].rfind("stopped", 0) == 0 || status_of[k].rfind("failed", 0) == 0)
+            summary << "    " << files::printable(fs::path(w.scenes[members[k].scene]).stem().string()) << " seed "
+                    << members[k].seed << ": " << status_of[k] << "\n";
+      }
+      if (!missing.empty()) {
+        summary << "  INCOMPLETE: " << missing.size() << " figure(s) could not be drawn:\n";
+        for (const std::string& m : missing) summary << "    " << m << "\n";
+      }
+      folder->write("summary.txt", summary.str());
+      folder->set_state(failed || !missing.empty() ? "incomplete" : "finished");
+      incomplete = !missing.empty();
       std::fputs(summary.str().c_str(), stdout);
     }
   } catch (const InvalidArgument& e) {
-    std::fprintf(stderr, "polydem-sweep: %s\n", e.what());
-    return finish(2);
+    return fatal(2, e.what());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "polydem-sweep: %s\n", e.what());
-    return finish(1);
+    return fatal(1, e.what());
   }
-  return finish(failed ? 1 : 0);
+#ifdef POLYDEM_HAVE_MPI
+  // Every rank ends with rank 0's verdict.
+  int verdict[2] = {failed, incomplete ? 1 : 0};
+  MPI_Bcast(verdict, 2, MPI_INT, 0, MPI_COMM_WORLD);
+  failed = verdict[0];
+  incomplete = verdict[1] != 0;
+#endif
+  return finish(failed ? 1 : incomplete ? 3 : 0);
 }
