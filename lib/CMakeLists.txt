@@ -6,6 +6,7 @@ include(CMakePackageConfigHelpers)
 
 add_library(polydem
   polydem/core/error.cpp
+  polydem/core/text.cpp
   polydem/core/team_share.cpp
   polydem/geometry/clip.cpp
   polydem/geometry/overlap_disc.cpp

@@ -21,7 +21,7 @@ void write_atomically(const fs::path& path, const std::string& text) {
     throw std::runtime_error("writing '" + path.string() + "' failed (disk full? [POLYDEM_FAIL_OUTPUT]); the previous version is kept");
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write '" + tmp.string() + "' (folder missing or not writable?)");
+    if (!f) throw std::runtime_error("cannot write '" + path.string() + "' (folder missing or not writable?)");
     f << text;
     f.flush();
     if (!f) {
@@ -63,13 +63,6 @@ int run_program(const std::vector<std::string>& argv, const fs::path& cwd, const
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return 127;
-}
-
-std::string printable(std::string_view text) {
-  std::string out(text);
-  for (char& c : out)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
-  return out;
 }
 
 std::string gnuplot_string(std::string_view text) {

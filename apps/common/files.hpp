@@ -4,6 +4,8 @@
 // fail (for the fault tests).
 #pragma once
 
+#include "polydem/core/text.hpp"
+
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -29,12 +31,12 @@ int run_program(const std::vector<std::string>& argv, const fs::path& cwd, const
 /// `text` as a gnuplot single-quoted string: gnuplot substitutes nothing
 /// inside single quotes (no backquote commands, no macros, no escapes), and a
 /// quote is written twice. Control characters (which would end the command)
-/// become spaces.
+/// become '?'.
 std::string gnuplot_string(std::string_view text);
 
-/// `text` with every control character replaced by a space: for one-line
-/// messages, titles and terminals.
-std::string printable(std::string_view text);
+/// `text` with every control character replaced by '?': for one-line
+/// messages, titles and terminals (polydem/core/text.hpp).
+using polydem::printable;
 
 /// True when the fault tests ask this output to fail: the environment
 /// variable POLYDEM_FAIL_OUTPUT holds a comma-separated list of file-name

@@ -13,7 +13,11 @@
 // Units: SI. Defaults: the `paper` preset (area law, k_n = 400 N/m^2,
 // k_t = 0.1 k_n x 1 m, gamma_T = gamma_N / 3, mu = 0.25, calibrated areal
 // density), two 1 x 5 rectangles, 1 m/s, Gear PC5 at dt = 1e-6 s.
+// Numbers are printed to 10 decimals and written to CSV and Markdown with 17
+// significant digits (every bit). Exit codes: 0 done, 1 a file could not be
+// written, 2 bad input, 3 the table was written but the --curve plot not.
 #include "polydem/core/error.hpp"
+#include "polydem/core/text.hpp"
 #include "polydem/geometry/shapes.hpp"
 #include "polydem/geometry/voronoi.hpp"
 #include "polydem/simulation/impact.hpp"
@@ -22,6 +26,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../common/cli_checks.hpp"
+#include "../common/files.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -37,30 +42,44 @@ using namespace polydem;
 
 namespace {
 
-// "rect:D" (1 x D rectangle), "disc:R", "ngon:N:R", "voronoi:A[:seed]".
-Shape parse_shape(const std::string& text) {
+// "rect:D" (1 x D rectangle), "disc:R", "ngon:N:R", "voronoi:A[:seed]",
+// with the scene file's ranges.
+Shape parse_shape(const std::string& option, const std::string& text) {
+  const std::string forms = "rect:D (D 1 to 100), disc:R (R 1e-3 to 1000 m), ngon:N:R (N 3 to 32), voronoi:A[:seed] (A 0 to < 1)";
   std::vector<std::string> f;
   std::stringstream ss(text);
   for (std::string item; std::getline(ss, item, ':');) f.push_back(item);
-  auto num = [&](std::size_t k) {
-    if (k >= f.size()) throw InvalidArgument("shape '" + text + "': missing a number");
+  auto num = [&](std::size_t k, double lo, double hi, const char* what) {
+    if (k >= f.size()) throw InvalidArgument(option + ": shape '" + printable(text) + "': missing a number; expected " + forms);
     bool ok = false;
     const double v = cli::parse_finite(f[k], ok);
     if (!ok)
-      throw InvalidArgument("shape '" + text + "': '" + f[k] + "' is not a finite number (expected rect:D, disc:R, ngon:N:R or voronoi:A[:seed])");
+      throw InvalidArgument(option + ": shape '" + printable(text) + "': '" + printable(f[k]) +
+                            "' is not a finite number (expected " + forms + ")");
+    if (!(v >= lo && v <= hi))
+      throw InvalidArgument(option + ": shape '" + printable(text) + "': " + what + " = " + format_number(v) +
+                            " is out of range; allowed: " + format_number(lo) + " to " + format_number(hi));
     return v;
   };
-  if (f.empty()) throw InvalidArgument("empty shape");
-  if (f[0] == "rect" && f.size() == 2) return paper_rectangle(num(1));
-  if (f[0] == "disc" && f.size() == 2) return Disc(num(1));
-  if (f[0] == "ngon" && f.size() == 3) return regular_polygon(static_cast<int>(num(1)), num(2));
+  auto whole = [&](std::size_t k, double lo, double hi, const char* what) {
+    const double v = num(k, lo, hi, what);
+    if (v != std::floor(v))
+      throw InvalidArgument(option + ": shape '" + printable(text) + "': " + what + " = " + format_number(v) +
+                            " must be a whole number");
+    return v;
+  };
+  if (f.empty()) throw InvalidArgument(option + ": empty shape; expected " + forms);
+  if (f[0] == "rect" && f.size() == 2) return paper_rectangle(num(1, 1.0, 100.0, "D"));
+  if (f[0] == "disc" && f.size() == 2) return Disc(num(1, 1e-3, 1e3, "R"));
+  if (f[0] == "ngon" && f.size() == 3)
+    return regular_polygon(static_cast<int>(whole(1, 3, 32, "N")), num(2, 1e-3, 1e3, "R"));
   if (f[0] == "voronoi" && (f.size() == 2 || f.size() == 3)) {
     VoronoiParams vp;
-    vp.irregularity = num(1);
-    vp.seed = f.size() == 3 ? static_cast<std::uint64_t>(num(2)) : 1;
+    vp.irregularity = num(1, 0.0, 0.999, "A");
+    vp.seed = f.size() == 3 ? static_cast<std::uint64_t>(whole(2, 0.0, 9007199254740992.0, "seed")) : 1;
     return voronoi_polygons(vp)[0];
   }
-  throw InvalidArgument("shape '" + text + "' is not one of rect:D, disc:R, ngon:N:R, voronoi:A[:seed]");
+  throw InvalidArgument(option + ": shape '" + printable(text) + "' is not one of " + forms);
 }
 
 // A collision the guards stopped: a refused dt is the user's input, anything
@@ -75,7 +94,7 @@ IntegratorKind parse_integrator(const std::string& s) {
   if (s == "gear") return IntegratorKind::gear_pc5;
   if (s == "verlet") return IntegratorKind::velocity_verlet;
   if (s == "euler") return IntegratorKind::semi_implicit_euler;
-  throw InvalidArgument("integrator '" + s + "' is not one of gear, verlet, euler");
+  throw InvalidArgument("--integrator: '" + printable(s) + "' is not one of gear, verlet, euler");
 }
 
 struct Config {
@@ -91,7 +110,7 @@ Config named(const std::string& name) {
   if (name == "face-short") return {name, M_PI / 2, M_PI / 2, 0.0};  // short faces meet
   if (name == "vertex-face") return {name, 0.0, M_PI / 4, 0.0};      // b's corner into a's long face
   if (name == "vertex-vertex") return {name, M_PI / 4, M_PI / 4, 0.0, true};
-  throw InvalidArgument("configuration '" + name +
+  throw InvalidArgument("--config: configuration '" + printable(name) +
                         "' is not one of face-long, face-short, vertex-face, vertex-vertex, random");
 }
 
@@ -134,15 +153,18 @@ double quantile(std::vector<double> v, double q) {
   return k + 1 < v.size() ? v[k] + (pos - k) * (v[k + 1] - v[k]) : v.back();
 }
 
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw std::runtime_error("cannot write '" + path + "'");
-    f << text;
-    if (!f) throw std::runtime_error("writing '" + path + "' failed");
-  }
-  std::filesystem::rename(tmp, path);
+std::string approx(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+// Numbers in tables: enough digits to read a 1e-9 agreement (text), and
+// every bit (CSV, Markdown).
+std::string exact(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
 }
 
 }  // namespace
@@ -182,7 +204,30 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    const Shape a = parse_shape(shape_a), b = parse_shape(shape_b);
+    // Ranges with physical sense (the scene file's, where it has them).
+    auto within = [](const std::string& option, double v, double lo, double hi, const std::string& unit) {
+      if (!(v >= lo && v <= hi))
+        throw InvalidArgument(option + " " + format_number(v) + " is out of range; allowed: " + format_number(lo) + " to " +
+                              format_number(hi) + unit);
+    };
+    within("--density", density, 1e-6, 1e9, " kg/m^2");
+    within("--kn", k_n, 1e-6, 1e12, " N/m^2");
+    within("--kt-ratio", kt_ratio, 0.0, 1e3, "");
+    within("--gamma-ratio", gamma_ratio, 1e-3, 1e3, "");
+    within("--mu", mu, 0.0, 100.0, "");
+    within("--time-limit", g_time_limit, 1e-9, 1e3, " s");
+    for (double g : gammas) within("--gamma", g, 0.0, 1e9, " 1/s");
+    for (double v : speeds) within("--speed", v, 1e-6, 1e3, " m/s");
+    // Every collision is integrated step by step up to --time-limit.
+    if (g_time_limit / dt > 1e8)
+      throw InvalidArgument("--dt " + format_number(dt) + " s with --time-limit " + format_number(g_time_limit) + " s is " +
+                            approx(g_time_limit / dt) + " steps per collision; allowed: at most 1e8: raise --dt "
+                            "or lower --time-limit");
+    for (const auto& [option, path] : {std::pair<const char*, std::string>{"--csv", csv}, {"--md", md},
+                                       {"--thresholds", thresholds}, {"--curve", curve}})
+      if (!path.empty() && (std::filesystem::is_directory(path) || path.back() == '/'))
+        throw InvalidArgument(std::string(option) + " '" + printable(path) + "' is a folder; give a file name");
+    const Shape a = parse_shape("--shape-a", shape_a), b = parse_shape("--shape-b", shape_b);
     const IntegratorKind integ = parse_integrator(integrator);
     const double size = std::min(a.bounding_radius(), b.bounding_radius());
     std::vector<Row> rows;
@@ -241,7 +286,7 @@ int main(int argc, char** argv) {
     // Aligned text, CSV, Markdown.
     std::ostringstream text, csvs, mds;
     char line[512];
-    std::snprintf(line, sizeof line, "%10s %7s %-14s %10s %10s %10s %11s %8s %10s  %s\n", "gamma_N", "v [m/s]",
+    std::snprintf(line, sizeof line, "%10s %7s %-14s %12s %12s %12s %11s %8s %10s  %s\n", "gamma_N", "v [m/s]",
                   "configuration", "e_n", "e_t", "E_T/E_T0", "t_c [s]", "steps", "depth/r", "outcome");
     text << line;
     csvs << "gamma_n_per_s,speed_m_per_s,configuration,e_n,e_t,energy_ratio,collision_time_s,steps,depth_over_radius,"
@@ -249,7 +294,7 @@ int main(int argc, char** argv) {
     mds << "| gamma_N [1/s] | v [m/s] | configuration | e_n | e_t | E_T/E_T0 | t_c [s] | steps | depth/r | outcome |\n"
            "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Row& r : rows) {
-      std::snprintf(line, sizeof line, "%10g %7g %-14s %10.6f %10.6f %10.6f %11.5e %8.0f %10.3e  %s\n", r.gamma, r.speed,
+      std::snprintf(line, sizeof line, "%10g %7g %-14s %12.10f %12.10f %12.10f %11.5e %8.0f %10.3e  %s\n", r.gamma, r.speed,
                     r.config.c_str(), r.e_n, r.e_t, r.energy, r.duration, r.steps, r.depth_rel, r.outcome.c_str());
       text << line;
       if (std::isfinite(r.e_sd)) {
@@ -257,15 +302,17 @@ int main(int argc, char** argv) {
                       "", "", "", r.en_sd, r.en_lo, r.en_hi, r.e_sd, r.e_lo, r.e_hi);
         text << line;
       }
-      csvs << r.gamma << ',' << r.speed << ',' << r.config << ',' << r.e_n << ',' << r.e_t << ',' << r.energy << ','
-           << r.duration << ',' << r.steps << ',' << r.depth_rel << ",\"" << r.outcome << "\"," << r.e_sd << ','
-           << r.e_lo << ',' << r.e_hi << ',' << r.en_sd << ',' << r.en_lo << ',' << r.en_hi << '\n';
-      mds << "| " << r.gamma << " | " << r.speed << " | " << r.config << " | " << r.e_n << " | " << r.e_t << " | "
-          << r.energy << " | " << r.duration << " | " << r.steps << " | " << r.depth_rel << " | " << r.outcome << " |\n";
+      csvs << exact(r.gamma) << ',' << exact(r.speed) << ',' << r.config << ',' << exact(r.e_n) << ',' << exact(r.e_t) << ','
+           << exact(r.energy) << ',' << exact(r.duration) << ',' << exact(r.steps) << ',' << exact(r.depth_rel) << ",\""
+           << r.outcome << "\"," << exact(r.e_sd) << ',' << exact(r.e_lo) << ',' << exact(r.e_hi) << ',' << exact(r.en_sd)
+           << ',' << exact(r.en_lo) << ',' << exact(r.en_hi) << '\n';
+      mds << "| " << exact(r.gamma) << " | " << exact(r.speed) << " | " << r.config << " | " << exact(r.e_n) << " | "
+          << exact(r.e_t) << " | " << exact(r.energy) << " | " << exact(r.duration) << " | " << exact(r.steps) << " | "
+          << exact(r.depth_rel) << " | " << r.outcome << " |\n";
     }
     std::fputs(text.str().c_str(), stdout);
-    if (!csv.empty()) write_atomically(csv, csvs.str());
-    if (!md.empty()) write_atomically(md, mds.str());
+    if (!csv.empty()) files::write_atomically(csv, csvs.str());
+    if (!md.empty()) files::write_atomically(md, mds.str());
 
     if (!thresholds.empty()) {
       // The capture threshold: bisection in log gamma between a rebound and a
@@ -311,10 +358,10 @@ int main(int argc, char** argv) {
           std::snprintf(line, sizeof line, "%7g %-14s %16.5g  %s\n", v, cname.c_str(), gstar,
                         note.empty() ? "yes" : note.c_str());
           tx << line;
-          tc << v << ',' << cname << ',' << (note.empty() ? gstar : NAN) << ',' << lo << ',' << hi << '\n';
+          tc << exact(v) << ',' << cname << ',' << exact(note.empty() ? gstar : NAN) << ',' << exact(lo) << ',' << exact(hi) << '\n';
         }
       std::fputs(tx.str().c_str(), stdout);
-      write_atomically(thresholds + ".csv", tc.str());
+      files::write_atomically(thresholds + ".csv", tc.str());
     }
 
     if (!curve.empty()) {
@@ -329,20 +376,31 @@ int main(int argc, char** argv) {
         for (std::size_t k = 0; k < r.trace_time.size(); ++k) c << g << ',' << r.trace_time[k] << ',' << r.trace_energy[k] << '\n';
         c << "\n\n";  // gnuplot data blocks
       }
-      write_atomically(curve + ".csv", c.str());
+      files::write_atomically(curve + ".csv", c.str());
+      // The plot: gnuplot started in the curve's folder with the file names
+      // relative to it (no shell; every name quoted for gnuplot).
+      const std::filesystem::path where(curve);
+      const std::filesystem::path dir = where.has_parent_path() ? where.parent_path() : std::filesystem::path(".");
+      const std::string stem = where.filename().string();
       std::ostringstream gp;
-      gp << "set terminal pngcairo size 900,600\nset output '" << curve << ".png.partial'\nset datafile separator ','\n"
-         << "set xlabel 't - t_0 [s]'\nset ylabel 'E_T / E_{T0}'\nset title 'Energy through one face-on collision at "
-         << speeds.front() << " m/s (paper fig. 1b)'\nset key bottom left\nplot ";
+      gp << "set datafile separator ','\nset xlabel 't - t_0 [s]'\nset ylabel 'E_T / E_{T0}'\nset title "
+         << files::gnuplot_string("Energy through one face-on collision at " + format_number(speeds.front()) +
+                                  " m/s (paper fig. 1b)")
+         << "\nset key bottom left\nplot ";
       for (std::size_t k = 0; k < gammas.size(); ++k)
-        gp << (k ? ", " : "") << "'" << curve << ".csv' index " << k << " every ::1 using 2:3 with lines lw 2 title 'gamma_N = "
-           << gammas[k] << " 1/s'";
+        gp << (k ? ", " : "") << files::gnuplot_string(stem + ".csv") << " index " << k
+           << " every ::1 using 2:3 with lines lw 2 title 'gamma_N = " << format_number(gammas[k]) << " 1/s'";
       gp << "\n";
-      write_atomically(curve + ".gp", gp.str());
-      const std::string cmd = "gnuplot '" + curve + ".gp' 2>/dev/null";
-      if (std::system(cmd.c_str()) == 0) std::filesystem::rename(curve + ".png.partial", curve + ".png");
-      else std::fprintf(stderr, "polydem-restitution: gnuplot not available or failed; wrote %s.csv only\n", curve.c_str());
+      const std::string why = files::plot(dir, stem, gp.str());
+      if (!why.empty()) {
+        std::fprintf(stderr, "polydem-restitution: %s.png not written: %s (%s.csv is)\n", printable(curve).c_str(),
+                     why.c_str(), printable(curve).c_str());
+        return 3;
+      }
     }
+  } catch (const InvalidArgument& e) {
+    std::fprintf(stderr, "polydem-restitution: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "polydem-restitution: %s\n", e.what());
     return 1;

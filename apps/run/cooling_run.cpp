@@ -81,7 +81,7 @@ std::string fmt(double v, int prec = 4) {
 
 }  // namespace
 
-CoolingRun::CoolingRun(const Scene& scene, files::OutputFolder folder, System system)
+CoolingRun::CoolingRun(const Scene& scene, files::OutputFolder folder, System system, Restored)
     : scene_(scene), folder_(std::move(folder)), system_(std::move(system)) {
   energy_.columns = {"time_s", "E_over_E0", "R_over_R0", "E_per_particle_J", "R_per_particle_J", "R_over_E", "contacts",
                      "collisions_per_particle"};
@@ -90,8 +90,8 @@ CoolingRun::CoolingRun(const Scene& scene, files::OutputFolder folder, System sy
   start_ = last_checkpoint_ = std::chrono::steady_clock::now();
 }
 
-CoolingRun::CoolingRun(const Scene& scene, files::OutputFolder folder)
-    : CoolingRun(scene, std::move(folder), build_system(scene)) {
+CoolingRun::CoolingRun(const Scene& scene, files::OutputFolder folder, System system)
+    : CoolingRun(scene, std::move(folder), std::move(system), Restored{}) {
   folder_.set_identity(scene_identity(scene_));
   folder_.write("scene.toml", scene_file_text(scene_));
 }
@@ -217,7 +217,7 @@ CoolingRun CoolingRun::resume(files::OutputFolder folder, int threads) {
     }
   }
   if (threads > 0) scene.threads = threads;
-  CoolingRun r(scene, std::move(folder), build_system(scene));
+  CoolingRun r(scene, std::move(folder), build_system(scene), Restored{});
   binary::get(in, r.t_offset_);
   binary::get(in, r.e0_);
   binary::get(in, r.r0_);

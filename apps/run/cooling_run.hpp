@@ -33,8 +33,10 @@ std::string scene_file_text(const Scene& scene);
 
 class CoolingRun {
  public:
-  /// A fresh run into a claimed folder (builds the System and its gas).
-  CoolingRun(const Scene& scene, files::OutputFolder folder);
+  /// A fresh run into a claimed folder, of the scene's System as
+  /// build_system(scene) made it (built first, so that a scene that cannot
+  /// be built is refused before any folder is touched).
+  CoolingRun(const Scene& scene, files::OutputFolder folder, System system);
   /// Resumes from the folder's checkpoint (checkpoint.bin, or the previous
   /// one when that is damaged; the scene is the one stored in it, and the
   /// folder's scene.toml must still say the same; threads > 0 replaces its
@@ -65,7 +67,8 @@ class CoolingRun {
   std::string summary() const;
 
  private:
-  CoolingRun(const Scene& scene, files::OutputFolder folder, System system);
+  struct Restored {};  // the state comes next, from a checkpoint
+  CoolingRun(const Scene& scene, files::OutputFolder folder, System system, Restored);
   void sample();
   void snapshot(double t);
   void write_checkpoint();

@@ -67,13 +67,17 @@ int main(int argc, char** argv) {
       return 0;
     }
     const fs::path dir(out);
+    // A new run's System is built before the folder is touched: a scene that
+    // cannot run leaves nothing behind.
+    std::optional<System> system;
+    if (!resume) system.emplace(build_system(scene));
     using Claim = files::OutputFolder::Claim;
     files::OutputFolder folder = files::OutputFolder::claim(dir, files::FolderKind::run,
                                                             resume ? Claim::resume : force ? Claim::replace : Claim::fresh,
                                                             "polydem-run");
     std::optional<CoolingRun> run;
     if (resume) run.emplace(CoolingRun::resume(std::move(folder), threads));
-    else run.emplace(scene, std::move(folder));
+    else run.emplace(scene, std::move(folder), std::move(*system));
     const bool tty = !quiet && isatty(fileno(stderr));
     std::function<void(const std::string&)> progress;
     if (tty) progress = [](const std::string& line) { std::fprintf(stderr, "\r%s   ", line.c_str()); };

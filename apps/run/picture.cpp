@@ -99,6 +99,8 @@ void draw(cairo_t* cr, const System& s, const CoarseField& field, const PictureS
 
 // A failed write leaves no .partial file behind and says what to suspect.
 void check(cairo_status_t st, const std::string& path) {
+  if (st == CAIRO_STATUS_SUCCESS && files::fault_injected(std::filesystem::path(path).filename().string()))
+    st = CAIRO_STATUS_WRITE_ERROR;  // the fault tests' full disk
   if (st == CAIRO_STATUS_SUCCESS) return;
   std::error_code ec;
   std::filesystem::remove(path + ".partial", ec);

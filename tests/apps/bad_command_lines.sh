@@ -27,6 +27,30 @@ for g in checkpoint.bin checkpoint.prev.bin; do
   size=$(stat -c %s "$work/truncated/$g")
   head -c $((size / 2)) "$work/truncated/$g" > "$work/half" && mv "$work/half" "$work/truncated/$g"
 done
+# A folder of another run with that run's checkpoint copied in.
+cp -a "$work/killed" "$work/foreign_ckpt"
+"$run" "$work/ck.toml" --out "$work/other" --quiet > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 200); do [ -f "$work/other/checkpoint.bin" ] && break; sleep 0.05; done
+kill -9 $pid 2> /dev/null; wait $pid 2> /dev/null
+cp "$work/other/checkpoint.bin" "$work/foreign_ckpt/checkpoint.bin"
+cp "$work/other/checkpoint.bin" "$work/foreign_ckpt/checkpoint.prev.bin"
+# A stopped run whose scene.toml was edited afterwards.
+cp -a "$work/killed" "$work/edited" && sed -i 's/^n = 50$/n = 60/' "$work/edited/scene.toml"
+# Folders of a sweep, of a sweep's member, with a damaged manifest, and with a
+# manifest that names a file outside the folder.
+mkdir -p "$work/sweepdir" && printf 'format = 1\nkind = sweep\nstate = finished\n' > "$work/sweepdir/polydem-manifest.txt"
+cp -a "$work/killed" "$work/member" && sed -i 's/^sweep_member = no$/sweep_member = yes/' "$work/member/polydem-manifest.txt"
+cp -a "$work/results" "$work/damaged" && sed -i 's/^state = finished$/state = happy/' "$work/damaged/polydem-manifest.txt"
+cp -a "$work/results" "$work/evil" && echo "file = ../victim.txt" >> "$work/evil/polydem-manifest.txt"
+echo "not polydem's" > "$work/victim.txt"
+# A scene nested 50000 deep, and a folder another process holds locked.
+{ printf 'x = '; head -c 50000 /dev/zero | tr '\0' '['; } > "$work/deep.toml"
+cp -a "$work/killed" "$work/locked"
+flock "$work/locked/.polydem.lock" sleep 120 &
+holder=$!
+trap 'kill $holder 2> /dev/null' EXIT
+sleep 0.2
 
 failures=0 rows=0
 while IFS= read -r line; do
@@ -37,16 +61,21 @@ while IFS= read -r line; do
   cmd=${cmd//\{run\}/$run}; cmd=${cmd//\{restitution\}/$restitution}; cmd=${cmd//\{tmp\}/$tmp}
   cmd=${cmd//\{results\}/$work/results}; cmd=${cmd//\{foreign\}/$work/foreign}; cmd=${cmd//\{bad_toml\}/$work/bad.toml}; cmd=${cmd//\{bad_key\}/$work/badkey.toml}
   cmd=${cmd//\{garbage\}/$work/garbage}; cmd=${cmd//\{v1\}/$work/v1}; cmd=${cmd//\{truncated\}/$work/truncated}; cmd=${cmd//\{file\}/$work/file}
-  (cd "$tmp" && eval "$cmd") > "$tmp/stdout" 2> "$tmp/stderr" < /dev/null
+  for f in killed foreign_ckpt edited sweepdir member damaged evil locked; do cmd=${cmd//\{$f\}/$work/$f}; done
+  cmd=${cmd//\{deep\}/$work/deep.toml}
+  (cd "$tmp" && eval "$cmd") > "$work/row$row.stdout" 2> "$work/row$row.stderr" < /dev/null
   got=$?
   problem=""
   [ "$got" -eq "$code" ] || problem="exit $got, expected $code"
-  grep -qF -- "$want" "$tmp/stderr" || problem="$problem; stderr lacks '$want'"
+  grep -qF -- "$want" "$work/row$row.stderr" || problem="$problem; stderr lacks '$want'"
   [ ! -f "$tmp/summary.txt" ] || problem="$problem; left a summary.txt"
   if [ -n "$problem" ]; then
     failures=$((failures + 1))
-    echo "row $row FAILED ($cmd): $problem"; sed 's/^/    stderr: /' "$tmp/stderr" | head -5
+    echo "row $row FAILED ($cmd): $problem"; sed 's/^/    stderr: /' "$work/row$row.stderr" | head -5
   fi
 done < "$table"
+# Nothing outside polydem's own files was touched.
+[ "$(cat "$work/victim.txt")" = "not polydem's" ] || { echo "victim.txt was changed"; failures=$((failures + 1)); }
+[ -f "$work/foreign/summary.txt" ] && [ -f "$work/foreign/energy.csv" ] || { echo "a foreign folder was changed"; failures=$((failures + 1)); }
 echo "$rows command lines tried, $failures failed"
-[ "$rows" -ge 28 ] && [ "$failures" -eq 0 ]
+[ "$rows" -ge 50 ] && [ "$failures" -eq 0 ]

@@ -46,6 +46,31 @@ ConvexPolygon::ConvexPolygon(std::span<const Vec2> in) {
             vertex_name(k) + " and " + vertex_name((k + 1) % n) +
                 " coincide; vertices must be distinct");
   }
+  // A convex loop turns once: reject star-shaped self-crossing loops (their
+  // turning angles sum to a multiple of 2 pi above 2 pi).
+  double turning = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 e0 = in[k] - in[(k + n - 1) % n];
+    const Vec2 e1 = in[(k + 1) % n] - in[k];
+    turning += std::atan2(cross(e0, e1), e0.dot(e1));
+  }
+  require(std::abs(turning) < 2.0 * M_PI + 1e-6, kWhere,
+          "the boundary winds around more than once; a convex polygon winds exactly once");
+
+  // A boundary that crosses itself (a bow tie) is neither orientation:
+  // say so before the orientation test would call it clockwise.
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 2; b < n; ++b) {
+      if (a == 0 && b == n - 1) continue;  // neighbours through vertex 0
+      const Vec2 p = in[a], r = in[(a + 1) % n] - p, q = in[b], t = in[(b + 1) % n] - q;
+      const double d = cross(r, t);
+      if (d == 0.0) continue;
+      const double u = cross(q - p, t) / d, w = cross(q - p, r) / d;
+      require(!(u > 0.0 && u < 1.0 && w > 0.0 && w < 1.0), kWhere,
+              "the edges " + vertex_name(a) + "-" + std::to_string((a + 1) % n) + " and " + vertex_name(b) + "-" +
+                  std::to_string((b + 1) % n) + " cross: the boundary crosses itself, so it is not a convex polygon "
+                  "(list the vertices in order around it, counter-clockwise)");
+    }
   const double area_in = signed_area(in);
   require(area_in > 0.0, kWhere,
           "the vertices run clockwise (signed area " + format_number(area_in) +
@@ -60,17 +85,6 @@ ConvexPolygon::ConvexPolygon(std::span<const Vec2> in) {
                 ? vertex_name(k) + " is collinear with its neighbours; remove it"
                 : vertex_name(k) + " is a reflex (inward) corner; the polygon must be convex");
   }
-  // A convex loop turns once: reject star-shaped self-crossing loops whose
-  // turns are all left (their turning angles sum to a multiple of 2 pi > 2 pi).
-  double turning = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec2 e0 = in[k] - in[(k + n - 1) % n];
-    const Vec2 e1 = in[(k + 1) % n] - in[k];
-    turning += std::atan2(cross(e0, e1), e0.dot(e1));
-  }
-  require(std::abs(turning - 2.0 * M_PI) < 1e-6, kWhere,
-          "the boundary winds around more than once; a convex polygon winds exactly once");
-
   // Centroid (area-weighted), computed about vertex 0 for accuracy.
   const Vec2 o = in[0];
   Vec2 c = Vec2::Zero();

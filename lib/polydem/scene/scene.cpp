@@ -1,13 +1,17 @@
 #include "polydem/scene/scene.hpp"
 
 #include "polydem/core/error.hpp"
+#include "polydem/core/text.hpp"
 #include "polydem/geometry/shapes.hpp"
 #include "polydem/geometry/voronoi.hpp"
 #include "polydem/simulation/initial_state.hpp"
 #include "polydem/simulation/presets.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 namespace polydem {
@@ -35,14 +39,47 @@ Scene default_scene() {
 
 namespace {
 
+// Caps that keep a run's cost and output within reason (the messages give
+// the estimate and the key to change).
+constexpr double kMaxFieldCells = 1e6;     // cells per snapshot
+constexpr double kMaxSteps = 1e10;         // steps of one run
+constexpr double kMaxParticleSteps = 1e15; // about half a year of one core
+constexpr double kBytesPerParticle = 1000.0;  // the System's state, checkpoints included (measured 350-550)
+constexpr double kMaxDepthFraction = 0.25;    // the fastest pair's overlap / the thinner particle's width
+
+// An estimate, to three digits (format_number gives every digit of a value a
+// user typed).
+std::string approx(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+std::string millisecond_tag(double t) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.3f", t);
+  return b;
+}
+
 void check(bool ok, const std::string& field, const std::string& allowed, double value) {
   if (!ok) throw InvalidArgument("scene: " + field + " = " + format_number(value) + " is out of range; allowed: " + allowed);
 }
 
 }  // namespace
 
+std::string name_problem(const std::string& name) {
+  if (name.empty()) return "must not be empty";
+  if (name.size() > 256) return "is " + std::to_string(name.size()) + " bytes long; allowed: at most 256";
+  const std::string why = text_problem(name, false);
+  if (!why.empty()) return why + "; a name must be one line of UTF-8 text (no line breaks, tabs or other control characters)";
+  return "";
+}
+
 void validate(const Scene& s) {
+  if (const std::string why = name_problem(s.name); !why.empty())
+    throw InvalidArgument("scene: name " + why);
   require(!s.species.empty(), "scene", "particles: at least one species is needed");
+  require(s.species.size() <= 64, "scene", "particles: " + std::to_string(s.species.size()) + " species; allowed: at most 64");
   for (std::size_t k = 0; k < s.species.size(); ++k) {
     const Species& sp = s.species[k];
     const std::string at = "particles[" + std::to_string(k) + "].";
@@ -58,23 +95,29 @@ void validate(const Scene& s) {
         check(sp.variants >= 1 && sp.variants <= 1024, at + "variants", "1 to 1024", sp.variants);
         break;
       case SpeciesShape::disc:
-        check(std::isfinite(sp.radius) && sp.radius > 0.0 && sp.radius <= 1e3, at + "radius", "> 0 and <= 1000 m", sp.radius);
+        check(std::isfinite(sp.radius) && sp.radius >= 1e-3 && sp.radius <= 1e3, at + "radius", "1e-3 to 1000 m",
+              sp.radius);
         break;
-      case SpeciesShape::polygon:
-        ConvexPolygon{sp.vertices};  // throws with the polygon's own diagnosis
+      case SpeciesShape::polygon: {
+        const ConvexPolygon poly{sp.vertices};  // throws with the polygon's own diagnosis
+        check(poly.bounding_radius() >= 1e-3 && poly.bounding_radius() <= 1e3, at + "vertices",
+              "a polygon whose bounding radius is 1e-3 to 1000 m (this one's)", poly.bounding_radius());
         break;
+      }
     }
   }
   check(s.n >= 2 && s.n <= 100000000, "gas.n", "2 to 1e8", static_cast<double>(s.n));
-  check(std::isfinite(s.area_fraction) && s.area_fraction > 0.0 && s.area_fraction <= 0.5, "gas.area_fraction",
-        "> 0 and <= 0.5 (random placement jams beyond)", s.area_fraction);
+  check(std::isfinite(s.area_fraction) && s.area_fraction >= 1e-6 && s.area_fraction <= 0.5, "gas.area_fraction",
+        "1e-6 to 0.5 (random placement jams beyond)", s.area_fraction);
   check(std::isfinite(s.box_aspect) && s.box_aspect >= 0.01 && s.box_aspect <= 100.0, "gas.box_aspect", "0.01 to 100",
         s.box_aspect);
-  check(std::isfinite(s.velocity_sigma) && s.velocity_sigma > 0.0 && s.velocity_sigma <= 1e3, "gas.velocity_sigma",
-        "> 0 and <= 1000 m/s", s.velocity_sigma);
+  // Below 1 micrometre per second nothing moves within any run, and the
+  // energies (of order sigma^2) would reach the denormal range.
+  check(std::isfinite(s.velocity_sigma) && s.velocity_sigma >= 1e-6 && s.velocity_sigma <= 1e3, "gas.velocity_sigma",
+        "1e-6 to 1000 m/s", s.velocity_sigma);
   if (s.spin_sigma)
-    check(std::isfinite(*s.spin_sigma) && *s.spin_sigma >= 0.0 && *s.spin_sigma <= 1e4, "gas.spin_sigma",
-          ">= 0 and <= 1e4 rad/s, or \"equipartition\"", *s.spin_sigma);
+    check(std::isfinite(*s.spin_sigma) && (*s.spin_sigma == 0.0 || (*s.spin_sigma >= 1e-6 && *s.spin_sigma <= 1e4)),
+          "gas.spin_sigma", "0, or 1e-6 to 1e4 rad/s, or \"equipartition\"", *s.spin_sigma);
   check(std::isfinite(s.gamma_n) && s.gamma_n >= 0.0 && s.gamma_n <= 1e9, "contact.gamma_n", "0 to 1e9 1/s", s.gamma_n);
   if (!s.paper_preset) {
     check(std::isfinite(s.k_n) && s.k_n > 0.0, "contact.k_n", "finite and > 0", s.k_n);
@@ -84,8 +127,8 @@ void validate(const Scene& s) {
     check(std::isfinite(s.k_t) && s.k_t >= 0.0, "contact.k_t", "finite and >= 0 N/m", s.k_t);
     check(std::isfinite(s.gamma_t) && s.gamma_t >= 0.0, "contact.gamma_t", "finite and >= 0 1/s", s.gamma_t);
     check(std::isfinite(s.mu) && s.mu >= 0.0 && s.mu <= 100.0, "contact.mu", "0 to 100", s.mu);
-    check(std::isfinite(s.areal_density) && s.areal_density > 0.0, "contact.areal_density",
-          "finite and > 0 kg/m^2 (required without a preset)", s.areal_density);
+    check(std::isfinite(s.areal_density) && s.areal_density >= 1e-6 && s.areal_density <= 1e9, "contact.areal_density",
+          "1e-6 to 1e9 kg/m^2 (required without a preset)", s.areal_density);
     if (s.law != NormalLawKind::area)
       for (const Species& sp : s.species)
         require(sp.shape == SpeciesShape::disc, "scene",
@@ -101,9 +144,18 @@ void validate(const Scene& s) {
   check(std::isfinite(s.warmup_collisions) && s.warmup_collisions >= 0.0 && s.warmup_collisions <= 1000.0,
         "run.warmup_collisions", "0 to 1000 per particle", s.warmup_collisions);
   check(s.samples >= 2 && s.samples <= 1000000, "run.samples", "2 to 1e6", s.samples);
-  check(std::isfinite(s.checkpoint_every) && s.checkpoint_every >= 0.0, "run.checkpoint_every",
-        ">= 0 s of wall time (0: none)", s.checkpoint_every);
+  check(std::isfinite(s.checkpoint_every) && (s.checkpoint_every == 0.0 || (s.checkpoint_every >= 0.01 && s.checkpoint_every <= 1e6)),
+        "run.checkpoint_every", "0 (none), or 0.01 to 1e6 s of wall time", s.checkpoint_every);
   check(s.field_cells >= 1 && s.field_cells <= 4096, "observe.field_cells", "1 to 4096", s.field_cells);
+  {
+    // The fields' CSV holds one row per cell (about 80 bytes) at each snapshot.
+    const double cells = static_cast<double>(s.field_cells) * std::max(1.0, std::round(s.field_cells / s.box_aspect));
+    if (cells > kMaxFieldCells && (s.observes(Observable::fields) || s.observes(Observable::snapshots)))
+      throw InvalidArgument("scene: observe.field_cells = " + std::to_string(s.field_cells) + " gives " +
+                            format_number(cells) + " cells per snapshot (about " + approx(cells * 80e-6) +
+                            " MB of fields_*.csv each) in a box of aspect " + format_number(s.box_aspect) +
+                            "; allowed: at most " + format_number(kMaxFieldCells) + " cells: lower observe.field_cells");
+  }
   check(std::isfinite(s.r_max) && s.r_max > 0.0 && s.r_max <= 1e6, "observe.r_max", "> 0 and <= 1e6 m", s.r_max);
   check(s.r_bins >= 1 && s.r_bins <= 100000, "observe.r_bins", "1 to 1e5", s.r_bins);
   for (std::size_t k = 0; k < s.snapshot_times.size(); ++k) {
@@ -111,18 +163,35 @@ void validate(const Scene& s) {
     check(std::isfinite(t) && t >= 0.0 && t <= s.end_time, "observe.times[" + std::to_string(k) + "]",
           "0 to run.end_time = " + format_number(s.end_time) + " s", t);
     if (k > 0) check(t > s.snapshot_times[k - 1], "observe.times[" + std::to_string(k) + "]", "increasing times", t);
+    // Snapshot files are named by the time to the millisecond.
+    if (k > 0 && millisecond_tag(t) == millisecond_tag(s.snapshot_times[k - 1]))
+      throw InvalidArgument("scene: observe.times[" + std::to_string(k) + "] = " + format_number(t) + " is within 1 ms of observe.times[" +
+                            std::to_string(k - 1) + "] = " + format_number(s.snapshot_times[k - 1]) +
+                            " s; snapshot files are named by the time in ms, so times must differ by at least 1 ms");
   }
 }
 
-System build_system(const Scene& s) {
-  validate(s);
-  SystemParams sp;
-  double density = s.areal_density;
+namespace {
+
+// Everything of a scene's System but its particles.
+struct Plan {
+  SystemParams params;
+  double density = 0.0;
+  std::vector<Shape> shapes;
+  std::vector<std::vector<std::uint32_t>> of_species;  // shape indices of each species
+  std::vector<std::size_t> counts;                     // particles of each species
+  double solid = 0.0;                                  // their total area [m^2]
+};
+
+Plan plan(const Scene& s) {
+  Plan p;
+  SystemParams& sp = p.params;
+  p.density = s.areal_density;
   if (s.paper_preset) {
     sp.contact = paper::contact_model(s.gamma_n);
     std::get<AreaLaw::Params>(sp.contact.normal).clamp_repulsive = s.clamp_repulsive;
     if (!s.friction) sp.contact.friction.reset();
-    if (density == 0.0) density = paper::areal_density();
+    if (p.density == 0.0) p.density = paper::areal_density();
   } else {
     switch (s.law) {
       case NormalLawKind::area: {
@@ -159,16 +228,15 @@ System build_system(const Scene& s) {
   sp.threads = s.threads;
   sp.stepping = s.stepping;
   sp.peak_speed = 4.0 * s.velocity_sigma * std::sqrt(2.0);  // a rare fast pair at the start
-  sp.dt = s.dt.value_or(1e-9);  // replaced by the advice below when "auto"
+  sp.dt = s.dt.value_or(1e-9);  // replaced by the advice when "auto"
 
   // Shapes of each species (Voronoi species: several cells of one pattern).
-  std::vector<Shape> shapes;
-  std::vector<std::vector<std::uint32_t>> of_species(s.species.size());
+  p.of_species.resize(s.species.size());
   for (std::size_t k = 0; k < s.species.size(); ++k) {
     const Species& spc = s.species[k];
     auto add = [&](const Shape& sh) {
-      of_species[k].push_back(static_cast<std::uint32_t>(shapes.size()));
-      shapes.push_back(sh);
+      p.of_species[k].push_back(static_cast<std::uint32_t>(p.shapes.size()));
+      p.shapes.push_back(sh);
     };
     switch (spc.shape) {
       case SpeciesShape::rectangle: add(paper_rectangle(spc.aspect)); break;
@@ -186,30 +254,134 @@ System build_system(const Scene& s) {
       }
     }
   }
-  // Particle counts by share; the last species takes the remainder.
-  double total_share = 0.0;
-  for (const Species& spc : s.species) total_share += spc.fraction;
-  std::vector<std::uint32_t> list;
-  double solid = 0.0;
-  for (std::size_t k = 0; k < s.species.size(); ++k) {
-    const std::size_t count = k + 1 == s.species.size() ? s.n - list.size()
-                                                        : static_cast<std::size_t>(std::llround(s.species[k].fraction / total_share * static_cast<double>(s.n)));
-    for (std::size_t m = 0; m < count && list.size() < s.n; ++m) {
-      const std::uint32_t shape = of_species[k][m % of_species[k].size()];
-      list.push_back(shape);
-      solid += shapes[shape].area();
-    }
+  // Particle counts by share; the last species takes the remainder. Shares
+  // whose sum overflows are scaled by the largest first.
+  double largest = 0.0, total = 0.0;
+  for (const Species& spc : s.species) largest = std::max(largest, spc.fraction);
+  for (const Species& spc : s.species) total += spc.fraction;
+  const double scale = std::isfinite(total) ? 1.0 : 1.0 / largest;
+  if (scale != 1.0) {
+    total = 0.0;
+    for (const Species& spc : s.species) total += spc.fraction * scale;
   }
+  std::size_t assigned = 0;
+  for (std::size_t k = 0; k < s.species.size(); ++k) {
+    std::size_t count = s.n - assigned;
+    if (k + 1 < s.species.size())
+      count = std::min(count, static_cast<std::size_t>(std::llround(s.species[k].fraction * scale / total * static_cast<double>(s.n))));
+    if (count == 0)
+      throw InvalidArgument("scene: particles[" + std::to_string(k) + "].fraction = " + format_number(s.species[k].fraction) +
+                            " gives this species no particle of gas.n = " + std::to_string(s.n) +
+                            "; allowed: shares that give every species at least one particle (raise its fraction or gas.n)");
+    p.counts.push_back(count);
+    assigned += count;
+    // The solid area, summed particle by particle in the order the list is
+    // built (the box's size, to the last bit, depends on the order).
+    const auto& own = p.of_species[k];
+    for (std::size_t m = 0; m < count; ++m) p.solid += p.shapes[own[m % own.size()]].area();
+  }
+  const double box_area = p.solid / s.area_fraction;
+  const double lx = std::sqrt(box_area * s.box_aspect), ly = box_area / lx;
+  if (!std::isfinite(lx) || !std::isfinite(ly) || !(lx > 0.0) || !(ly > 0.0) || lx > 1e12 || ly > 1e12)
+    throw InvalidArgument("scene: the box would be " + format_number(lx) + " x " + format_number(ly) +
+                          " m (gas.n, gas.area_fraction and gas.box_aspect); allowed: sides up to 1e12 m");
+  sp.box = s.periodic ? Box::periodic(lx, ly) : Box::walls(lx, ly);
+  return p;
+}
+
+// The thinnest width of a shape [m] (a polygon's least distance between
+// two parallel support lines, attained at an edge; a disc's diameter).
+double thinnest(const Shape& sh) {
+  if (sh.kind() == ShapeKind::disc) return 2.0 * sh.disc().radius();
+  const ConvexPolygon& poly = sh.polygon();
+  double w = std::numeric_limits<double>::infinity();
+  for (int e = 0; e < poly.size(); ++e) {
+    const Vec2 a = poly.vertex(e), d = (poly.vertex((e + 1) % poly.size()) - a).normalized();
+    double far = 0.0;
+    for (int v = 0; v < poly.size(); ++v) far = std::max(far, std::abs(cross(d, poly.vertex(v) - a)));
+    w = std::min(w, far);
+  }
+  return w;
+}
+
+System empty_system(const Scene& s, const Plan& p) {
+  System system(p.params);
+  for (const Shape& sh : p.shapes) system.add_shape(sh, p.density);
+  if (!s.dt) {
+    const double advised = system.step_advice().recommended_dt;
+    if (!(advised > 1e-15) || !std::isfinite(advised))
+      throw InvalidArgument("scene: integration.dt = \"auto\" gives dt = " + approx(advised) +
+                            " s from the stiffest contact (" + system.step_advice().stiffest +
+                            "); allowed: dt >= 1e-15 s: the contact parameters (contact.k_n, k_t, rho, gamma_n) are "
+                            "beyond what an explicit step can integrate");
+    system.set_dt(advised);
+  }
+  return system;
+}
+
+RunEstimate estimate(const Scene& s, const Plan& p, const System& system) {
+  RunEstimate e;
+  e.dt = system.params().dt;
+  e.steps = s.end_time / e.dt;
+  e.particle_steps = e.steps * static_cast<double>(s.n);
+  e.memory_bytes = kBytesPerParticle * static_cast<double>(s.n);
+  const StepAdvice a = system.step_advice();
+  double width = std::numeric_limits<double>::infinity();
+  for (const Shape& sh : p.shapes) width = std::min(width, thinnest(sh));
+  const double w0 = std::sqrt(a.stiffness / a.effective_mass);
+  e.deepest_fraction = p.params.peak_speed / w0 / width;
+  e.snapshot_cells = static_cast<double>(s.field_cells) * std::max(1.0, std::round(s.field_cells / s.box_aspect));
+  return e;
+}
+
+void check_estimate(const Scene& s, const RunEstimate& e) {
+  const std::string dt = "dt = " + approx(e.dt) + " s" + (s.dt ? "" : " (integration.dt = \"auto\")");
+  if (!(e.steps <= kMaxSteps))
+    throw InvalidArgument("scene: run.end_time = " + format_number(s.end_time) + " s at " + dt + " is " +
+                          approx(e.steps) + " steps; allowed: at most " + format_number(kMaxSteps) +
+                          ": shorten run.end_time, raise integration.dt, or soften the contacts (contact.k_n, k_t, "
+                          "gamma_n set how small the advised dt is)");
+  if (!(e.particle_steps <= kMaxParticleSteps))
+    throw InvalidArgument("scene: gas.n = " + std::to_string(s.n) + " particles for " + approx(e.steps) +
+                          " steps is " + approx(e.particle_steps) + " particle-steps (months of computing); "
+                          "allowed: at most " + format_number(kMaxParticleSteps) + ": lower gas.n or run.end_time");
+  const double pages = static_cast<double>(::sysconf(_SC_PHYS_PAGES)), page = static_cast<double>(::sysconf(_SC_PAGESIZE));
+  const double memory = pages > 0 && page > 0 ? pages * page : 0.0;
+  if (memory > 0.0 && e.memory_bytes > 0.8 * memory)
+    throw InvalidArgument("scene: gas.n = " + std::to_string(s.n) + " particles need about " +
+                          approx(e.memory_bytes / 1e9) + " GB (about " +
+                          format_number(kBytesPerParticle) + " bytes each); this machine has " +
+                          approx(memory / 1e9) + " GB: lower gas.n");
+  if (!(e.deepest_fraction <= kMaxDepthFraction))
+    throw InvalidArgument("scene: the contacts are too soft for the gas's speeds: a pair meeting at " +
+                          approx(4.0 * std::sqrt(2.0) * s.velocity_sigma) + " m/s (4 sqrt(2) gas.velocity_sigma) "
+                          "would overlap by about " + approx(e.deepest_fraction * 100) +
+                          "% of the thinnest particle's width; allowed: at most " +
+                          format_number(kMaxDepthFraction * 100) + "%: stiffen the contacts (contact.k_n or rho) or lower "
+                          "gas.velocity_sigma");
+}
+
+}  // namespace
+
+RunEstimate estimate_run(const Scene& s) {
+  validate(s);
+  const Plan p = plan(s);
+  return estimate(s, p, empty_system(s, p));
+}
+
+System build_system(const Scene& s) {
+  validate(s);
+  const Plan p = plan(s);
+  System system = empty_system(s, p);
+  check_estimate(s, estimate(s, p, system));
+  std::vector<std::uint32_t> list;
+  list.reserve(s.n);
+  for (std::size_t k = 0; k < s.species.size(); ++k)
+    for (std::size_t m = 0; m < p.counts[k]; ++m) list.push_back(p.of_species[k][m % p.of_species[k].size()]);
   // Mix the species (deterministic Fisher-Yates on the standard mt19937_64).
   std::mt19937_64 rng(s.seed ^ 0x9e3779b97f4a7c15ull);
   for (std::size_t k = list.size(); k > 1; --k) std::swap(list[k - 1], list[rng() % k]);
 
-  const double box_area = solid / s.area_fraction;
-  const double lx = std::sqrt(box_area * s.box_aspect), ly = box_area / lx;
-  sp.box = s.periodic ? Box::periodic(lx, ly) : Box::walls(lx, ly);
-  System system(sp);
-  for (const Shape& sh : shapes) system.add_shape(sh, density);
-  if (!s.dt) system.set_dt(system.step_advice().recommended_dt);
   GasParams gp;
   gp.seed = s.seed;
   gp.velocity_sigma = s.velocity_sigma;
@@ -218,8 +390,8 @@ System build_system(const Scene& s) {
   } else {
     double area = 0.0, moment = 0.0;
     for (std::uint32_t k : list) {
-      area += shapes[k].area();
-      moment += shapes[k].second_moment();
+      area += p.shapes[k].area();
+      moment += p.shapes[k].second_moment();
     }
     gp.angular_velocity_sigma = s.velocity_sigma * std::sqrt(area / moment);
   }

@@ -94,6 +94,24 @@ Scene default_scene();
 /// the field and its allowed range.
 void validate(const Scene& scene);
 
+/// Why `name` cannot name a scene or sweep ("" when it can): 1 to 256 bytes
+/// of UTF-8 with no control characters (no line breaks or tabs), so that it
+/// can be written into every file and title as it is.
+std::string name_problem(const std::string& name);
+
+/// What a run of the scene would cost, estimated before anything is
+/// allocated; build_system refuses a scene whose estimate is absurd, with the estimate and the key to change.
+struct RunEstimate {
+  double dt = 0.0;              ///< the step the run will take [s]
+  double steps = 0.0;           ///< end_time / dt
+  double particle_steps = 0.0;  ///< n x steps
+  double memory_bytes = 0.0;    ///< the System's state, estimated
+  double deepest_fraction = 0.0;  ///< the fastest pair's overlap depth / the smaller size (linear contact estimate)
+  double snapshot_cells = 0.0;  ///< coarse-grained cells per snapshot
+};
+/// The estimate (builds the shapes and a System without particles).
+RunEstimate estimate_run(const Scene& scene);
+
 /// The System of the scene with its initial gas (and nothing stepped yet).
 System build_system(const Scene& scene);
 

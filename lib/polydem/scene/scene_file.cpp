@@ -1,9 +1,11 @@
 #include "polydem/scene/scene_file.hpp"
 
 #include "polydem/core/error.hpp"
+#include "polydem/core/text.hpp"
 
 #include <toml.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -217,6 +219,7 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
     const toml::value& v = top.at("name");
     if (!v.is_string()) top.fail(v, "name", "expected a string");
     s.name = v.as_string();
+    if (const std::string why = name_problem(s.name); !why.empty()) top.fail(v, "name", why);
   }
   if (top.has("particles")) {
     const toml::value& ps = top.at("particles");
@@ -343,81 +346,99 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
 // (toml11 issue #199, fixed upstream by pull request #208), which the scene
 // fuzzer found.
 void require_clean_utf8(const std::string& text, const std::string& origin) {
+  std::size_t at = 0;
+  const std::string why = text_problem(text, true, &at);
+  if (why.empty()) return;
+  const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  throw InvalidArgument(origin + ":" + std::to_string(line) + ": " + why + " (scene files are UTF-8 text)");
+}
+
+// toml11 parses nested arrays and inline tables by recursion, so text nested
+// thousands deep overflows the stack. No scene or sweep needs more than 3
+// levels (vertices = [[x, y], ...]); deeper text is refused before parsing.
+// Brackets inside strings and comments do not count.
+constexpr int kMaxNesting = 8;
+constexpr std::size_t kMaxFileBytes = std::size_t{4} << 20;
+
+void require_shallow(const std::string& text, const std::string& origin) {
+  if (text.size() > kMaxFileBytes)
+    throw InvalidArgument(origin + ": " + std::to_string(text.size()) + " bytes; scene and sweep files are refused above " +
+                          std::to_string(kMaxFileBytes >> 20) + " MiB");
+  int depth = 0;
   std::size_t line = 1;
-  auto bad = [&](std::size_t at, const char* what) {
-    char hex[8];
-    std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(text[at]));
-    throw InvalidArgument(origin + ":" + std::to_string(line) + ": byte " + hex + " at offset " + std::to_string(at) + " " +
-                          what + " (scene files are UTF-8 text)");
-  };
-  for (std::size_t k = 0; k < text.size();) {
-    const auto c = static_cast<unsigned char>(text[k]);
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
     if (c == '\n') ++line;
-    if (c < 0x80) {
-      if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) bad(k, "is a control character");
-      ++k;
-      continue;
+    if (c == '#') {  // a comment, to the end of the line
+      while (k + 1 < text.size() && text[k + 1] != '\n') ++k;
+    } else if (c == '"' || c == '\'') {
+      const bool multi = text.compare(k, 3, std::string(3, c)) == 0;
+      const bool escapes = c == '"';
+      k += multi ? 3 : 1;
+      for (; k < text.size(); ++k) {
+        if (text[k] == '\n') {
+          ++line;
+          if (!multi) break;  // an unterminated string: the parser says so
+        }
+        if (escapes && text[k] == '\\') {
+          if (k + 1 < text.size() && text[k + 1] == '\n') ++line;
+          ++k;
+          continue;
+        }
+        if (text[k] == c && (!multi || text.compare(k, 3, std::string(3, c)) == 0)) {
+          if (multi) {
+            k += 2;
+            while (k + 1 < text.size() && text[k + 1] == c) ++k;  // """"" ends with quotes inside
+          }
+          break;
+        }
+      }
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxNesting)
+        throw InvalidArgument(origin + ":" + std::to_string(line) + ": arrays and inline tables are nested more than " +
+                              std::to_string(kMaxNesting) + " deep; a scene needs at most 3 (vertices = [[x, y], ...])");
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
     }
-    int len = 0;
-    std::uint32_t cp = 0;
-    if ((c & 0xe0) == 0xc0) { len = 2; cp = c & 0x1f; }
-    else if ((c & 0xf0) == 0xe0) { len = 3; cp = c & 0x0f; }
-    else if ((c & 0xf8) == 0xf0) { len = 4; cp = c & 0x07; }
-    else bad(k, "is not valid UTF-8");
-    if (k + static_cast<std::size_t>(len) > text.size()) bad(k, "starts a truncated UTF-8 sequence");
-    for (int m = 1; m < len; ++m) {
-      const auto d = static_cast<unsigned char>(text[k + static_cast<std::size_t>(m)]);
-      if ((d & 0xc0) != 0x80) bad(k, "starts an invalid UTF-8 sequence");
-      cp = (cp << 6) | (d & 0x3f);
-    }
-    const std::uint32_t min[5] = {0, 0, 0x80, 0x800, 0x10000};
-    if (cp < min[len] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) bad(k, "starts an overlong or invalid code point");
-    k += static_cast<std::size_t>(len);
   }
+}
+
+// Both checks, then toml11.
+toml::value parse_toml(const std::string& text, const std::string& origin) {
+  require_clean_utf8(text, origin);
+  require_shallow(text, origin);
+  try {
+    std::istringstream in(text);
+    return toml::parse(in, origin);
+  } catch (const std::exception& e) {
+    throw InvalidArgument(origin + ": not valid TOML: " + e.what());
+  }
+}
+
+std::string read_file(const std::string& path, const char* kind) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InvalidArgument(path + ": is a folder, not a " + std::string(kind) + " file");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InvalidArgument(path + ": cannot open the " + std::string(kind) + " file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxFileBytes)
+    throw InvalidArgument(path + ": " + std::to_string(size) + " bytes; " + kind + " files are refused above " +
+                          std::to_string(kMaxFileBytes >> 20) + " MiB");
+  std::ostringstream text;
+  text << f.rdbuf();
+  return text.str();
 }
 
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& origin) {
-  require_clean_utf8(text, origin);
-  toml::value root;
-  try {
-    std::istringstream in(text);
-    root = toml::parse(in, origin);
-  } catch (const std::exception& e) {
-    throw InvalidArgument(origin + ": not valid TOML: " + e.what());
-  }
-  return read_scene(root, origin);
+  return read_scene(parse_toml(text, origin), origin);
 }
 
-Scene load_scene(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InvalidArgument(path + ": cannot open the scene file");
-  std::ostringstream text;
-  text << f.rdbuf();
-  return parse_scene(text.str(), path);
-}
-
-namespace {
-
-toml::value parse_checked(const std::string& path, const char* kind) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InvalidArgument(path + ": cannot open the " + kind + " file");
-  std::ostringstream text;
-  text << f.rdbuf();
-  require_clean_utf8(text.str(), path);
-  try {
-    std::istringstream in(text.str());
-    return toml::parse(in, path);
-  } catch (const std::exception& e) {
-    throw InvalidArgument(path + ": not valid TOML: " + e.what());
-  }
-}
-
-}  // namespace
+Scene load_scene(const std::string& path) { return parse_scene(read_file(path, "scene"), path); }
 
 Sweep load_sweep(const std::string& path) {
-  const toml::value root = parse_checked(path, "sweep");
+  const toml::value root = parse_toml(read_file(path, "sweep"), path);
   Lines lines;
   Reader r(root, path, path, lines);
   Sweep w;
@@ -425,11 +446,17 @@ Sweep load_sweep(const std::string& path) {
     const toml::value& v = r.at("name");
     if (!v.is_string()) r.fail(v, "name", "expected a string, got " + Reader::type_name(v));
     w.name = v.as_string();
+    if (const std::string why = name_problem(w.name); !why.empty()) r.fail(v, "name", why);
   }
   if (!r.has("scenes")) r.fail_here("scenes: missing; a sweep needs scenes = [\"a.toml\", ...] (paths relative to the sweep file)");
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   for (const std::string& s : r.strings("scenes")) {
     const std::filesystem::path p(s);
+    // Each scene's results go into a folder named after its file.
+    const std::string stem = p.stem().string();
+    if (stem.empty() || stem == "." || stem == ".." || !text_problem(stem, false).empty() || stem.size() > 200)
+      r.fail(r.at("scenes"), "scenes", "the file name \"" + printable(s) + "\" cannot name a results folder: it must "
+             "have a name of 1 to 200 printable characters before .toml");
     w.scenes.push_back((p.is_absolute() ? p : folder / p).lexically_normal().string());
   }
   if (w.scenes.empty()) r.fail(r.at("scenes"), "scenes", "is empty; give at least one scene file");
@@ -497,11 +524,23 @@ Scene sweep_member(const Sweep& w, std::size_t k, std::uint64_t seed) {
 std::string to_toml(const Scene& s) {
   std::ostringstream o;
   o << std::setprecision(17);
+  // A TOML basic string: quote and backslash escaped, control characters as
+  // \uXXXX (validate() refuses them in names; a scene built in code may
+  // still hold them, and its TOML must parse back all the same).
   auto str = [](const std::string& x) {
     std::string q = "\"";
-    for (char c : x) {
-      if (c == '"' || c == '\\') q += '\\';
-      q += c;
+    for (const char c : x) {
+      const auto u = static_cast<unsigned char>(c);
+      if (c == '"' || c == '\\') {
+        q += '\\';
+        q += c;
+      } else if (u < 0x20 || u == 0x7f) {
+        char b[8];
+        std::snprintf(b, sizeof b, "\\u%04X", u);
+        q += b;
+      } else {
+        q += c;
+      }
     }
     return q + "\"";
   };

@@ -863,8 +863,11 @@ void System::check_energy() {
     std::ostringstream m;
     m << "kinetic energy grew to " << e << " J at t = " << time_ << " s, more than " << 100.0 * tolerance
       << "% above the bound " << guard_energy_ << " J (energy plus stored elastic energy) at t = " << guard_time_
-      << " s. Likely cause: dt = " << params_.dt << " s too large (advised " << step_advice().recommended_dt
-      << " s)" << damping_advice() << ", or overlaps so deep that the contact geometry jumps";
+      << " s. Likely cause: dt = " << params_.dt << " s too large ";
+    const double advised = step_advice().recommended_dt;
+    if (params_.dt > advised * (1.0 + 1e-12)) m << "(advised " << advised << " s)";
+    else m << "for this state, though it is the step advised for one contact (" << advised << " s): set a smaller dt";
+    m << damping_advice() << ", or overlaps so deep that the contact geometry jumps";
     throw SimulationError(m.str());
   }
   guard_energy_ = bound;
