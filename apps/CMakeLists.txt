@@ -49,6 +49,8 @@ if(POLYDEM_BUILD_APPS)
              COMMAND bash ${app_tests}/disk_faults.sh $<TARGET_FILE:polydem-run> ${app_tests}/kill_scene.toml
                      ${PROJECT_SOURCE_DIR}/data/scenes/quick.toml ${CMAKE_CURRENT_BINARY_DIR}/test-disk-faults)
     set_tests_properties(app.run.disk_faults PROPERTIES SKIP_RETURN_CODE 77)
+    add_test(NAME app.run.faults
+             COMMAND bash ${app_tests}/faults.sh $<TARGET_FILE:polydem-run> ${CMAKE_CURRENT_BINARY_DIR}/test-faults)
     add_test(NAME app.sweep
              COMMAND bash ${app_tests}/sweep.sh $<TARGET_FILE:polydem-sweep> ${app_tests}/sweep
                      ${CMAKE_CURRENT_BINARY_DIR}/test-sweep)
@@ -58,7 +60,7 @@ if(POLYDEM_BUILD_APPS)
     target_link_libraries(test_apps_claims PRIVATE polydem_run_driver polydem::analysis polydem_test_main polydem_warnings)
     add_test(NAME unit.apps.claims COMMAND test_apps_claims)
     set_tests_properties(unit.apps.claims PROPERTIES LABELS unit TIMEOUT 120)
-    set_tests_properties(app.example app.sweep app.run.quick app.run.disk_faults app.bad_command_lines app.run.kill_and_resume PROPERTIES LABELS app TIMEOUT 600)
+    set_tests_properties(app.example app.sweep app.run.quick app.run.disk_faults app.run.faults app.bad_command_lines app.run.kill_and_resume PROPERTIES LABELS app TIMEOUT 600)
   endif()
 endif()
 

@@ -104,6 +104,12 @@ struct CheckpointFile {
   std::string payload;
 };
 
+// The checksum covers the header's other fields and the contents.
+std::uint64_t checkpoint_sum(std::uint64_t size, std::uint64_t scene_hash, std::uint64_t run_id, const std::string& payload) {
+  const std::uint64_t fields[3] = {size, scene_hash, run_id};
+  return files::fnv1a(payload.data(), payload.size(), files::fnv1a(fields, sizeof fields));
+}
+
 // Reads and checks one checkpoint file; throws InvalidArgument with what is
 // wrong with it.
 CheckpointFile read_checkpoint_file(const fs::path& path) {
@@ -132,7 +138,7 @@ CheckpointFile read_checkpoint_file(const fs::path& path) {
   c.payload.resize(static_cast<std::size_t>(size));
   if (size && !in.read(c.payload.data(), static_cast<std::streamsize>(size)))
     throw InvalidArgument("'" + path.string() + "' is damaged (checkpoint: truncated data)");
-  if (files::fnv1a(c.payload) != sum)
+  if (checkpoint_sum(size, c.scene_hash, c.run_id, c.payload) != sum)
     throw InvalidArgument("'" + path.string() + "' is damaged: its checksum does not match its contents");
   return c;
 }
@@ -270,10 +276,11 @@ void CoolingRun::write_checkpoint() {
   const std::string payload = o.str();
   std::ostringstream head(std::ios::binary);
   binary::put(head, kRunMagic);
-  binary::put(head, static_cast<std::uint64_t>(payload.size()));
-  binary::put(head, files::fnv1a(payload));
-  binary::put(head, scene_identity(scene_));
-  binary::put(head, folder_.manifest().run_id);
+  const std::uint64_t size = payload.size(), scene_hash = scene_identity(scene_), run_id = folder_.manifest().run_id;
+  binary::put(head, size);
+  binary::put(head, checkpoint_sum(size, scene_hash, run_id, payload));
+  binary::put(head, scene_hash);
+  binary::put(head, run_id);
   // Two generations: the new one is whole before the old one steps back.
   for (const char* name : {kCheckpointNext, kCheckpoint, kCheckpointPrev}) folder_.record(name);
   const fs::path dir = folder_.path();

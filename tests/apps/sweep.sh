@@ -104,4 +104,49 @@ colour = 3' "unknown key"
 cp "$src/tiny.toml" "$work/other.toml"; echo '# changed' >> "$work/other.toml"; cp "$src"/tiny_?.toml "$work/"
 set +e; "$sweep" "$work/other.toml" --out "$work/a" --quiet > "$work/other.out" 2>&1; code=$?; set -e
 [ $code -eq 2 ] && grep -q "holds another sweep" "$work/other.out" || fail "another sweep into the same folder was not refused"
-echo "sweep: 6 members averaged correctly; nothing rerun; killed and resumed identical; MPI 2 ranks identical: $mpi; 8 bad inputs refused"
+# Failures of members and ranks: every member that can run does, the summary
+# and the exit status name the others, and no rank is left waiting.
+cp "$src"/tiny_?.toml "$work/"
+printf 'name = "jams"\n[[particles]]\naspect = 5.0\n[gas]\nn = 2000\narea_fraction = 0.5\n' > "$work/jams.toml"
+printf 'name = "one member cannot run"\nscenes = ["tiny_a.toml", "jams.toml"]\nseeds = [3, 4]\n' > "$work/jam_sweep.toml"
+check_jam() {  # folder output-file
+  [ "$(grep -c ',done,' "$1/members.csv")" -eq 2 ] || fail "jammed sweep: the good members did not all finish"
+  [ "$(grep -c ',failed,' "$1/members.csv")" -eq 2 ] || fail "jammed sweep: members.csv does not mark the failed members"
+  grep -q "jams seed 3: failed: .*gas.area_fraction = 0.5" "$1/summary.txt" || fail "jammed sweep: the summary does not say why: $(cat "$1/summary.txt")"
+  [ -s "$1/tiny_a/ensemble_energy.csv" ] || fail "jammed sweep: the good scene was not averaged"
+}
+set +e
+timeout 120 "$sweep" "$work/jam_sweep.toml" --out "$work/jam" --quiet > "$work/jam.out" 2>&1
+code=$?
+set -e
+[ $code -eq 1 ] || fail "jammed sweep: exit $code, expected 1: $(tail -3 "$work/jam.out")"
+check_jam "$work/jam"
+mkdir -p "$work/foreign" && echo "mine" > "$work/foreign/notes.txt"
+mpi_faults=no
+if [ "$mpi" = yes ]; then
+  mpirun_2() { timeout 120 mpirun --allow-run-as-root --oversubscribe -np 2 "$@"; }
+  set +e
+  mpirun_2 "$sweep" "$work/jam_sweep.toml" --out "$work/mjam" --quiet > "$work/mjam.out" 2>&1
+  code=$?
+  set -e
+  [ $code -eq 1 ] || fail "jammed sweep on 2 ranks: exit $code, expected 1: $(tail -3 "$work/mjam.out")"
+  check_jam "$work/mjam"
+  # Rank 0 refuses the folder before any member runs: both ranks end.
+  set +e
+  mpirun_2 "$sweep" "$src/tiny.toml" --out "$work/foreign" --quiet > "$work/mforeign.out" 2>&1
+  code=$?
+  set -e
+  [ $code -ne 0 ] && [ $code -ne 124 ] || fail "a refused folder on 2 ranks: exit $code (124: a rank was left waiting)"
+  grep -q "is not empty and has no polydem-manifest.txt" "$work/mforeign.out" || fail "a refused folder on 2 ranks: no message"
+  [ "$(cat "$work/foreign/notes.txt")" = mine ] && [ "$(ls "$work/foreign")" = notes.txt ] || fail "the refused folder was changed"
+  # Rank 0 fails in the last phase (a full disk at members.csv) while rank 1 waits.
+  set +e
+  POLYDEM_FAIL_OUTPUT=members.csv mpirun_2 -x POLYDEM_FAIL_OUTPUT "$sweep" "$src/tiny.toml" --out "$work/mlast" --quiet > "$work/mlast.out" 2>&1
+  code=$?
+  set -e
+  [ $code -ne 0 ] && [ $code -ne 124 ] || fail "a failure in the last phase on 2 ranks: exit $code (124: a rank was left waiting)"
+  grep -q "members.csv' failed (disk full" "$work/mlast.out" || fail "a failure in the last phase on 2 ranks: no message"
+  [ ! -f "$work/mlast/summary.txt" ] || fail "a failure in the last phase left a summary"
+  mpi_faults=yes
+fi
+echo "sweep: 6 members averaged correctly; nothing rerun; killed and resumed identical; MPI 2 ranks identical: $mpi; 8 bad inputs refused; a member that cannot run reported (1 rank; 2 ranks, with a refused folder and a failure in the last phase: $mpi_faults)"

@@ -395,7 +395,16 @@ System build_system(const Scene& s) {
     }
     gp.angular_velocity_sigma = s.velocity_sigma * std::sqrt(area / moment);
   }
-  add_random_gas(system, list, gp);
+  try {
+    add_random_gas(system, list, gp);
+  } catch (const InvalidArgument& e) {
+    // The library names its function; a scene's user needs the keys.
+    const std::string what = e.what();
+    const std::size_t at = what.find(": ");
+    throw InvalidArgument("scene: gas.area_fraction = " + format_number(s.area_fraction) + " with gas.n = " +
+                          std::to_string(s.n) + ": the random placement failed (" +
+                          (at == std::string::npos ? what : what.substr(at + 2)) + ")");
+  }
   return system;
 }
 
