@@ -19,6 +19,16 @@ void write_atomically(const fs::path& path, const std::string& text) {
   const fs::path tmp = path.string() + ".partial";
   if (fault_injected(path.filename().string()))
     throw std::runtime_error("writing '" + path.string() + "' failed (disk full? [POLYDEM_FAIL_OUTPUT]); the previous version is kept");
+  // Only regular files are replaced (renaming over /dev/full would replace
+  // the device), and a stale NAME.partial, a link included, is removed
+  // rather than written through.
+  std::error_code st;
+  const auto status = fs::symlink_status(path, st);
+  if (!st && fs::exists(status) && !fs::is_regular_file(status) && !fs::is_symlink(status))
+    throw std::runtime_error("cannot write '" + path.string() + "': it is not a regular file (a folder or device)");
+  if (!st && fs::is_symlink(status) && !fs::is_regular_file(fs::status(path, st)))
+    throw std::runtime_error("cannot write '" + path.string() + "': it is a link to something other than a regular file");
+  fs::remove(tmp, st);
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) throw std::runtime_error("cannot write '" + path.string() + "' (folder missing or not writable?)");

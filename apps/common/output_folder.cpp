@@ -7,7 +7,9 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cstdlib>
 #include <fstream>
 #include <random>
@@ -201,8 +203,10 @@ OutputFolder OutputFolder::claim(const fs::path& dir, FolderKind kind, Claim how
 
   OutputFolder f;
   f.dir_ = dir;
-  f.lock_fd_ = ::open((dir / kLockName).c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (f.lock_fd_ < 0) throw InvalidArgument(where + ": cannot create its lock file " + std::string(kLockName));
+  f.lock_fd_ = ::open((dir / kLockName).c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (f.lock_fd_ < 0)
+    throw InvalidArgument(where + ": cannot create its lock file " + std::string(kLockName) + " (" + std::strerror(errno) +
+                          (errno == ELOOP ? ": it is a link, and polydem does not follow links for its lock" : "") + ")");
   if (::flock(f.lock_fd_, LOCK_EX | LOCK_NB) != 0)
     throw InvalidArgument(where + ": another polydem program is writing into this folder now (it holds " +
                           std::string(kLockName) + "); wait for it to end, or give another folder");
@@ -236,29 +240,47 @@ OutputFolder OutputFolder::claim(const fs::path& dir, FolderKind kind, Claim how
         f.manifest_ = m;
         break;
       case Claim::replace: {
-        // The old results go aside (renamed, not deleted) until the new run
-        // has written its own; an older aside set from an earlier --force goes.
+        // The newest complete results go aside (renamed, not deleted) until
+        // the new run has written its own. If the folder holds an unfinished
+        // run and an aside set already, the aside set is the newest complete
+        // one: it stays, and the unfinished run's files go.
         const fs::path aside = dir / kAsideName;
-        empty_aside(aside);
-        if (fs::exists(aside, ec))
-          throw InvalidArgument(where + ": " + std::string(kAsideName) + " holds files polydem did not put there; move them "
-                                "out of it first");
-        fs::create_directory(aside, ec);
-        if (ec) throw InvalidArgument(where + ": cannot make " + std::string(kAsideName) + " (" + ec.message() + ")");
-        Manifest moved = m;
-        moved.files.clear();
+        const bool complete = m.state == "finished" || m.state == "incomplete";
+        const bool keep_aside = !complete && m.files.count(kAsideName) && Manifest::read(aside);
+        std::set<std::string> listed;
         for (const std::string& name : m.files) {
-          if (name == kManifestName || name == kLockName) continue;
+          if (name == kManifestName || name == kLockName || name == kAsideName) continue;
           for (const std::string& file : {name, name + ".partial"}) {
             if (!fs::exists(dir / file, ec) && !fs::is_symlink(dir / file, ec)) continue;
             if (fs::is_directory(fs::symlink_status(dir / file, ec))) continue;
+            listed.insert(file);
+          }
+        }
+        // An aside set of this very run: an earlier --force was stopped while
+        // moving it; the rest joins it.
+        const auto prior = Manifest::read(aside);
+        const bool same_run = complete && prior && prior->run_id == m.run_id;
+        if (keep_aside) {
+          for (const std::string& file : listed) fs::remove(dir / file, ec);
+        } else {
+          if (!same_run) empty_aside(aside);
+          if (fs::exists(aside, ec) && !same_run)
+            throw InvalidArgument(where + ": " + std::string(kAsideName) + " holds files polydem did not put there; move "
+                                  "them out of it first");
+          if (!same_run) fs::create_directory(aside, ec);
+          if (ec) throw InvalidArgument(where + ": cannot make " + std::string(kAsideName) + " (" + ec.message() + ")");
+          // What goes aside is listed there before it moves, so that a kill
+          // half way leaves a set the next --force can complete.
+          Manifest moved = m;
+          moved.files = listed;
+          if (same_run) moved.files.insert(prior->files.begin(), prior->files.end());
+          write_atomically(aside / kManifestName, moved.text());
+          for (const std::string& file : listed) {
             fs::create_directories((aside / file).parent_path(), ec);
             fs::rename(dir / file, aside / file, ec);
             if (ec) throw InvalidArgument(where + ": cannot move '" + printable(file) + "' aside (" + ec.message() + ")");
-            moved.files.insert(file);
           }
         }
-        write_atomically(aside / kManifestName, moved.text());
         f.manifest_.kind = kind;
         f.manifest_.run_id = fresh_id();
         f.manifest_.files = {kAsideName};

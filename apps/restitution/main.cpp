@@ -249,13 +249,14 @@ int main(int argc, char** argv) {
           std::mt19937_64 rng(seed);
           auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
           std::vector<double> en, er, et, du, st, de;  // e_t only where defined
-          int captured = 0;
+          int captured = 0, stopped = 0;
           for (int k = 0; k < samples; ++k) {
             const double ra = a.bounding_radius(), rb = b.bounding_radius();
             Config c{"random", 2 * M_PI * u(), 2 * M_PI * u(), (2 * u() - 1) * 0.9 * (ra + rb)};
             const ImpactResult r = simulate_impact(make_setup(a, b, density, model, integ, dt, v, c));
             check_stopped(r, "random sample " + std::to_string(k));
-            if (r.outcome == ImpactOutcome::missed) continue;
+            stopped += r.outcome == ImpactOutcome::stopped;  // a guard's stop says nothing of restitution
+            if (r.outcome == ImpactOutcome::missed || r.outcome == ImpactOutcome::stopped) continue;
             captured += r.outcome == ImpactOutcome::captured;
             en.push_back(r.e_n);
             er.push_back(r.energy_ratio);
@@ -272,7 +273,9 @@ int main(int argc, char** argv) {
             for (double y : x) s += (y - m) * (y - m);
             return std::sqrt(s / (x.size() - 1));
           };
-          Row row{g, v, "random", std::to_string(en.size()) + " hits, " + std::to_string(captured) + " captured",
+          Row row{g, v, "random",
+                  std::to_string(en.size()) + " hits, " + std::to_string(captured) + " captured" +
+                      (stopped ? ", " + std::to_string(stopped) + " stopped by the guards (left out)" : ""),
                   mean(en), et.empty() ? NAN : mean(et), mean(er), mean(du), mean(st), *std::max_element(de.begin(), de.end())};
           row.e_sd = sd(er);
           row.e_lo = quantile(er, 0.025);

@@ -113,11 +113,14 @@ void draw_snapshot(const System& system, const CoarseField& field, const std::fi
                    const PictureStyle& style) {
   const Box& box = system.params().box;
   if (box.kind == BoundaryKind::open) throw std::runtime_error("draw_snapshot: needs a box");
-  const double scale = style.width_px / box.size.x();
+  // width_px across, unless the box is tall: then at most 2 width_px high
+  // (a box of aspect 0.01 would ask cairo for 100000 pixels).
+  const double scale = std::min(style.width_px / box.size.x(), 2.0 * style.width_px / box.size.y());
+  const int width = std::max(1, static_cast<int>(std::ceil(box.size.x() * scale)));
   const int height = static_cast<int>(std::ceil(box.size.y() * scale)) + 28;
   const std::string png = stem.string() + ".png", svg = stem.string() + ".svg";
   {
-    cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, style.width_px, height);
+    cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
     cairo_t* cr = cairo_create(surface);
     draw(cr, system, field, style, scale);
     cairo_destroy(cr);
@@ -127,7 +130,7 @@ void draw_snapshot(const System& system, const CoarseField& field, const std::fi
     std::filesystem::rename(png + ".partial", png);
   }
   {
-    cairo_surface_t* surface = cairo_svg_surface_create((svg + ".partial").c_str(), style.width_px, height);
+    cairo_surface_t* surface = cairo_svg_surface_create((svg + ".partial").c_str(), width, height);
     cairo_t* cr = cairo_create(surface);
     draw(cr, system, field, style, scale);
     cairo_destroy(cr);

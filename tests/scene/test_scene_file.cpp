@@ -6,6 +6,7 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -229,6 +230,97 @@ BOOST_AUTO_TEST_CASE(text_that_is_not_utf8_is_refused) {
   }
   // Valid UTF-8 beyond ASCII is fine.
   BOOST_TEST(parse_scene("name = \"Kanzaki \xc3\xa9t al. \xe2\x80\x94 \xf0\x9f\x98\x80\"", "utf8").name.size() == 24u);
+}
+
+BOOST_AUTO_TEST_CASE(names_round_trip_or_are_refused) {
+  // Quotes, backslashes, TOML's own syntax, shell and gnuplot syntax and
+  // non-ASCII text are kept as they are, through scene.toml and back.
+  const std::vector<std::string> good{"q'\" `touch x` $(rm -rf y); \\ \\n", "[gas]\\u0041 = 1 # not a comment",
+                                      "Gr\xc3\xb6\xc3\x9f" "e \xe2\x98\x83 \xf0\x9f\x98\x80", "''' \"\"\"",
+                                      std::string(256, 'n')};
+  for (const std::string& name : good) {
+    Scene s = default_scene();
+    s.name = name;
+    const Scene back = parse_scene(to_toml(s), "names");
+    BOOST_TEST(back.name == name);
+    BOOST_TEST(to_toml(back) == to_toml(s));
+  }
+  // Control characters are refused by validate() in code and in files, and
+  // a scene built in code that holds one still writes TOML that parses (to
+  // the same refusal, not a syntax error).
+  const std::vector<std::string> bad{"a\nb", "tab\t", "\x1b[2J", "x\x7f", "c1 \xc2\x85", std::string(257, 'n'), ""};
+  for (const std::string& name : bad) {
+    Scene s = default_scene();
+    s.name = name;
+    BOOST_CHECK_THROW(validate(s), InvalidArgument);
+    try {
+      parse_scene(to_toml(s), "bad name");
+      BOOST_ERROR("accepted a name of " << name.size() << " bytes");
+    } catch (const InvalidArgument& e) {
+      BOOST_TEST(std::string(e.what()).find("bad name:1: name: ") != std::string::npos, e.what());
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(deep_nesting_is_refused_before_the_parser_recurses) {
+  // toml11 parses nesting by recursion: 100000 levels overflowed its stack.
+  for (const std::string open : {"[", "{a = ", "[{a = "}) {
+    std::string text = "x = ";
+    for (int k = 0; k < 100000; ++k) text += open;
+    try {
+      parse_scene(text, "deep.toml");
+      BOOST_ERROR("accepted " << open);
+    } catch (const InvalidArgument& e) {
+      BOOST_TEST(std::string(e.what()).find("deep.toml:1: arrays and inline tables are nested more than 8 deep") !=
+                     std::string::npos,
+                 e.what());
+    }
+  }
+  // Eight levels pass the scanner (the scene then refuses the key).
+  try {
+    parse_scene("x = [[[[[[[[1]]]]]]]]", "eight.toml");
+    BOOST_ERROR("accepted an unknown key");
+  } catch (const InvalidArgument& e) {
+    BOOST_TEST(std::string(e.what()).find("x: unknown key") != std::string::npos, e.what());
+  }
+  // Brackets inside strings of every kind and in comments do not count.
+  const std::string quoted = "name = \"[[[[[[[[[[\"\n# [[[[[[[[[[\n[gas]\nseed = 3 # {{{{{{{{{{\n"
+                             "[[particles]]\naspect = 2.0\n";
+  BOOST_TEST(parse_scene(quoted, "quoted").seed == 3u);
+  BOOST_TEST(parse_scene("name = '''[[[[[[[[[ [[[[[['''", "literal").name == "[[[[[[[[[ [[[[[[");
+  BOOST_TEST(parse_scene("name = \"\"\"a\\\"[[[[[[[[[[\"\"\"", "multi").name == "a\"[[[[[[[[[[");
+  // And a file too large to be a scene is refused unread.
+  BOOST_CHECK_THROW(parse_scene(std::string(5u << 20, ' '), "huge.toml"), InvalidArgument);
+}
+
+BOOST_AUTO_TEST_CASE(species_shares_are_normalised_without_overflow) {
+  Scene s = default_scene();
+  s.n = 200;
+  s.observe = {Observable::energy};
+  s.snapshot_times.clear();
+  s.species = {Species{}, Species{}};
+  s.species[1].shape = SpeciesShape::disc;
+  for (const double f : {1e308, 1.0, 1e-300}) {
+    s.species[0].fraction = s.species[1].fraction = f;
+    const System sys = build_system(s);
+    std::size_t discs = 0;
+    for (std::size_t k = 0; k < sys.particles().size(); ++k)
+      discs += sys.shape(sys.particles().shape[k]).kind() == ShapeKind::disc;
+    BOOST_TEST(discs == 100u, "fraction " << f);
+    BOOST_TEST(std::isfinite(sys.params().box.size.x()));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_advised_step_is_within_the_damping_limit) {
+  // dt = "auto" keeps gamma_N dt <= 0.025 at every accepted damping; at the
+  // paper's damping (1e3 1/s) and below it is still t_c / 50.
+  Scene s = default_scene();
+  for (const double gamma : {1.0, 1e3, 3e3, 1e5, 1e9}) {
+    s.gamma_n = gamma;
+    const RunEstimate e = estimate_run(s);
+    BOOST_TEST(gamma * e.dt <= 0.025 * (1 + 1e-12), "gamma " << gamma << ": dt " << e.dt);
+    if (gamma <= 1e3) BOOST_TEST(gamma * e.dt < 0.0237, "gamma " << gamma << ": dt " << e.dt);
+  }
 }
 
 BOOST_AUTO_TEST_CASE(missing_file_is_named) {

@@ -307,6 +307,27 @@ double thinnest(const Shape& sh) {
 System empty_system(const Scene& s, const Plan& p) {
   System system(p.params);
   for (const Shape& sh : p.shapes) system.add_shape(sh, p.density);
+  // What System::prepare() would refuse at the first step, refused here in
+  // the scene's words.
+  if (s.periodic) {
+    double rmax = 0.0;
+    for (const Shape& sh : p.shapes) rmax = std::max(rmax, sh.bounding_radius());
+    const double need = 2.0 * (2.0 * rmax + s.skin);
+    const Vec2 side = p.params.box.size;
+    if (side.x() < need || side.y() < need)
+      throw InvalidArgument("scene: the periodic box would be " + approx(side.x()) + " x " + approx(side.y()) +
+                            " m (from gas.n, gas.area_fraction and gas.box_aspect); each side must be at least " +
+                            approx(need) + " m (twice the reach of the largest particle plus integration.skin) so that "
+                            "a particle touches only the nearest image of another: raise gas.n, lower "
+                            "gas.area_fraction, or bring gas.box_aspect nearer 1");
+  }
+  if (s.dt && *s.dt > system.step_advice().limit_dt) {
+    const StepAdvice a = system.step_advice();
+    throw InvalidArgument("scene: integration.dt = " + format_number(*s.dt) + " s exceeds the stability limit " +
+                          approx(a.limit_dt) + " s of the stiffest contact (" + a.stiffest + ", collision time " +
+                          approx(a.collision_time) + " s); allowed: dt <= " + approx(a.limit_dt) + " s (advised " +
+                          approx(a.recommended_dt) + " s, or \"auto\")");
+  }
   if (!s.dt) {
     const double advised = system.step_advice().recommended_dt;
     if (!(advised > 1e-15) || !std::isfinite(advised))
@@ -341,6 +362,9 @@ void check_estimate(const Scene& s, const RunEstimate& e) {
                           approx(e.steps) + " steps; allowed: at most " + format_number(kMaxSteps) +
                           ": shorten run.end_time, raise integration.dt, or soften the contacts (contact.k_n, k_t, "
                           "gamma_n set how small the advised dt is)");
+  if (!(e.steps >= 10.0))
+    throw InvalidArgument("scene: run.end_time = " + format_number(s.end_time) + " s is " + approx(e.steps) +
+                          " steps of " + dt + "; allowed: at least 10 steps: lengthen run.end_time");
   if (!(e.particle_steps <= kMaxParticleSteps))
     throw InvalidArgument("scene: gas.n = " + std::to_string(s.n) + " particles for " + approx(e.steps) +
                           " steps is " + approx(e.particle_steps) + " particle-steps (months of computing); "

@@ -379,7 +379,7 @@ void System::prepare() {
     m << "dt = " << params_.dt << " s exceeds the stability limit " << a.limit_dt << " s for the stiffest contact ("
       << a.stiffest << ", k = " << a.stiffness << " N/m, m_eff = " << a.effective_mass
       << " kg, collision time " << a.collision_time << " s); use dt <= " << a.limit_dt << " s (advised "
-      << a.recommended_dt << " s) or set allow_unstable_dt";
+      << a.recommended_dt << " s; a program may set SystemParams::allow_unstable_dt to run it anyway)";
     throw InvalidArgument(m.str());
   }
   integrator_->reset(p_);
