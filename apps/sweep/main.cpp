@@ -245,11 +245,12 @@ int main(int argc, char** argv) {
                               "rebuild with Open MPI installed (libopenmpi-dev) and -DPOLYDEM_MPI=ON");
 #endif
     const Sweep w = load_sweep(sweep_path);
-    // Every member's scene is checked before any runs.
+    // Every member's scene is checked before any runs (all but the random
+    // placement, which only placing the gas can tell).
     std::vector<Member> members;
     for (std::size_t k = 0; k < w.scenes.size(); ++k)
       for (const std::uint64_t seed : w.seeds) {
-        sweep_member(w, k, seed);
+        check_run(sweep_member(w, k, seed));
         members.push_back({k, seed, fs::path(out) / fs::path(w.scenes[k]).stem() / ("seed_" + std::to_string(seed))});
       }
     const fs::path dir(out);

@@ -160,6 +160,9 @@ for f in energy.png speeds.png structure.png clusters.png nematic.png summary.tx
 done
 "$run" "$hostile/scene.toml" --print-scene > "$work/again.toml" || fail "the hostile scene.toml does not parse back"
 grep -qF 'Größe ☃' "$work/again.toml" || fail "the hostile name did not round-trip"
-cases=$((cases + 1))
+# A folder named like an option reaches no helper program as one.
+(cd "$work" && "$run" "$scene" --out=-q --quiet > /dev/null 2> "$work/dash.err") || fail "--out=-q failed: $(cat "$work/dash.err")"
+[ -s "$work/-q/energy.png" ] || fail "--out=-q: no energy.png"
+cases=$((cases + 2))
 echo "hostile names: no command ran, every plot drawn, the name round-trips"
 echo "$cases passed, 0 failed"

@@ -122,6 +122,21 @@ set -e
 [ $code -eq 1 ] || fail "jammed sweep: exit $code, expected 1: $(tail -3 "$work/jam.out")"
 check_jam "$work/jam"
 mkdir -p "$work/foreign" && echo "mine" > "$work/foreign/notes.txt"
+# A scene file named with quotes and shell syntax: its folder and its
+# figures' titles are written as they are, and nothing runs.
+hostile="q'\`touch PWNED1\` \$(touch PWNED2)"
+cp "$src/tiny_a.toml" "$work/$hostile.toml"
+printf 'scenes = ["%s.toml"]\nseeds = [3]\n[override]\nend_time = 0.3\ntimes = [0.3]\n' "$hostile" > "$work/hostile_sweep.toml"
+(cd "$work" && "$sweep" hostile_sweep.toml --out "$work/hostile" --quiet > "$work/hostile.out" 2>&1) ||
+  fail "the hostile sweep failed: $(tail -3 "$work/hostile.out")"
+[ -z "$(find "$work" -name 'PWNED*')" ] || fail "a hostile scene file name ran a command"
+[ -s "$work/hostile/fig5_energy.png" ] && [ -s "$work/hostile/$hostile/ensemble_energy.csv" ] || fail "the hostile sweep lacks its figures"
+# A sweep into a run's folder, and a run into a sweep's, are refused.
+set +e
+"$sweep" "$src/tiny.toml" --out "$work/a/tiny_a/seed_3" --quiet > "$work/into_run.out" 2>&1
+code=$?
+set -e
+[ $code -eq 2 ] && grep -q "holds a run (polydem-run), not a sweep" "$work/into_run.out" || fail "a sweep into a run's folder: exit $code"
 mpi_faults=no
 if [ "$mpi" = yes ]; then
   mpirun_2() { timeout 120 mpirun --allow-run-as-root --oversubscribe -np 2 "$@"; }

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 
 namespace polydem {
@@ -67,6 +68,11 @@ void check(bool ok, const std::string& field, const std::string& allowed, double
 
 }  // namespace
 
+std::string polygon_problem(const InvalidArgument& e) {
+  const std::string what = e.what(), prefix = "ConvexPolygon: ";
+  return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
+}
+
 std::string name_problem(const std::string& name) {
   if (name.empty()) return "must not be empty";
   if (name.size() > 256) return "is " + std::to_string(name.size()) + " bytes long; allowed: at most 256";
@@ -99,7 +105,13 @@ void validate(const Scene& s) {
               sp.radius);
         break;
       case SpeciesShape::polygon: {
-        const ConvexPolygon poly{sp.vertices};  // throws with the polygon's own diagnosis
+        std::optional<ConvexPolygon> made;
+        try {
+          made.emplace(sp.vertices);
+        } catch (const InvalidArgument& e) {
+          throw InvalidArgument("scene: " + at + "vertices: " + polygon_problem(e));
+        }
+        const ConvexPolygon& poly = *made;
         check(poly.bounding_radius() >= 1e-3 && poly.bounding_radius() <= 1e3, at + "vertices",
               "a polygon whose bounding radius is 1e-3 to 1000 m (this one's)", poly.bounding_radius());
         break;
@@ -391,6 +403,13 @@ RunEstimate estimate_run(const Scene& s) {
   validate(s);
   const Plan p = plan(s);
   return estimate(s, p, empty_system(s, p));
+}
+
+void check_run(const Scene& s) {
+  validate(s);
+  const Plan p = plan(s);
+  const System system = empty_system(s, p);
+  check_estimate(s, estimate(s, p, system));
 }
 
 System build_system(const Scene& s) {

@@ -4,6 +4,7 @@
 // its initial gas.
 #pragma once
 
+#include "polydem/core/error.hpp"
 #include "polydem/simulation/system.hpp"
 
 #include <cstdint>
@@ -98,6 +99,15 @@ void validate(const Scene& scene);
 /// of UTF-8 with no control characters (no line breaks or tabs), so that it
 /// can be written into every file and title as it is.
 std::string name_problem(const std::string& name);
+
+/// A polygon's refusal (ConvexPolygon's InvalidArgument) in a scene's words.
+std::string polygon_problem(const InvalidArgument& e);
+
+/// validate(), and the checks of the whole scene that build_system() makes
+/// before it places the gas (run length, memory, softness, box, dt): for a
+/// program that wants to refuse a scene before it runs anything (a sweep
+/// checks every member so). Throws InvalidArgument.
+void check_run(const Scene& scene);
 
 /// What a run of the scene would cost, estimated before anything is
 /// allocated; build_system refuses a scene whose estimate is absurd, with the estimate and the key to change.

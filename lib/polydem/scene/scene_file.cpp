@@ -190,7 +190,7 @@ Species read_species(const toml::value& v, std::size_t index, const std::string&
     try {
       ConvexPolygon{s.vertices};
     } catch (const InvalidArgument& e) {
-      r.fail(vs, "vertices", e.what());
+      r.fail(vs, "vertices", polygon_problem(e));
     }
     r.finish({"shape", "fraction", "vertices"});
   }
