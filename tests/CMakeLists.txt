@@ -40,6 +40,7 @@ polydem_unit_test(observe speeds)
 polydem_unit_test(observe fields)
 polydem_unit_test(integrate integrator)
 polydem_unit_test(simulation system)
+polydem_unit_test(simulation impact)
 # Teams of 2 and 3 threads under the sanitizers take 15 s alone, several times that on a loaded machine.
 set_tests_properties(unit.simulation.system PROPERTIES TIMEOUT 400)
 polydem_unit_test(scene scene_file)

@@ -3,7 +3,9 @@
 // For every damping gamma_N, impact speed and impact configuration it runs
 // one collision of two bodies (or, for "random", a sample of them) and
 // reports: normal and tangential restitution, the kinetic energy ratio
-// E_T/E_T0 (translation + rotation, as the paper's fig. 1b), the collision
+// E_T/E_T0 (translation + rotation, as the paper's fig. 1b; in the lab frame,
+// where the two bodies meet at +-v/2, and in the centre-of-mass frame, which
+// differs for bodies of unequal mass), the collision
 // time, steps per collision, the largest overlap depth relative to the
 // smaller body's size, and the outcome (rebound, captured, missed). Random
 // configurations give mean, standard deviation and the 2.5-97.5% interval.
@@ -144,6 +146,7 @@ struct Row {
   std::string config, outcome;
   double e_n, e_t, energy, duration, steps, depth_rel;
   double e_sd = NAN, e_lo = NAN, e_hi = NAN, en_sd = NAN, en_lo = NAN, en_hi = NAN;
+  double energy_cm = NAN;  // the energy ratio in the centre-of-mass frame
 };
 
 double quantile(std::vector<double> v, double q) {
@@ -244,11 +247,12 @@ int main(int argc, char** argv) {
             check_stopped(r, cname);
             rows.push_back({g, v, cname, to_string(r.outcome), r.e_n, r.e_t, r.energy_ratio, r.duration,
                             static_cast<double>(r.steps_in_contact), r.max_depth / size});
+            rows.back().energy_cm = r.energy_ratio_cm;
             continue;
           }
           std::mt19937_64 rng(seed);
           auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
-          std::vector<double> en, er, et, du, st, de;  // e_t only where defined
+          std::vector<double> en, er, ecm, et, du, st, de;  // e_t only where defined
           int captured = 0, stopped = 0;
           for (int k = 0; k < samples; ++k) {
             const double ra = a.bounding_radius(), rb = b.bounding_radius();
@@ -260,6 +264,7 @@ int main(int argc, char** argv) {
             captured += r.outcome == ImpactOutcome::captured;
             en.push_back(r.e_n);
             er.push_back(r.energy_ratio);
+            ecm.push_back(r.energy_ratio_cm);
             if (std::isfinite(r.e_t)) et.push_back(r.e_t);
             du.push_back(r.duration);
             st.push_back(static_cast<double>(r.steps_in_contact));
@@ -277,6 +282,7 @@ int main(int argc, char** argv) {
                   std::to_string(en.size()) + " hits, " + std::to_string(captured) + " captured" +
                       (stopped ? ", " + std::to_string(stopped) + " stopped by the guards (left out)" : ""),
                   mean(en), et.empty() ? NAN : mean(et), mean(er), mean(du), mean(st), *std::max_element(de.begin(), de.end())};
+          row.energy_cm = mean(ecm);
           row.e_sd = sd(er);
           row.e_lo = quantile(er, 0.025);
           row.e_hi = quantile(er, 0.975);
@@ -289,16 +295,17 @@ int main(int argc, char** argv) {
     // Aligned text, CSV, Markdown.
     std::ostringstream text, csvs, mds;
     char line[512];
-    std::snprintf(line, sizeof line, "%10s %7s %-14s %12s %12s %12s %11s %8s %10s  %s\n", "gamma_N", "v [m/s]",
-                  "configuration", "e_n", "e_t", "E_T/E_T0", "t_c [s]", "steps", "depth/r", "outcome");
+    std::snprintf(line, sizeof line, "%10s %7s %-14s %12s %12s %12s %12s %11s %8s %10s  %s\n", "gamma_N", "v [m/s]",
+                  "configuration", "e_n", "e_t", "E_T/E_T0", "(cm frame)", "t_c [s]", "steps", "depth/r", "outcome");
     text << line;
     csvs << "gamma_n_per_s,speed_m_per_s,configuration,e_n,e_t,energy_ratio,collision_time_s,steps,depth_over_radius,"
-            "outcome,energy_ratio_sd,energy_ratio_p2.5,energy_ratio_p97.5,e_n_sd,e_n_p2.5,e_n_p97.5\n";
-    mds << "| gamma_N [1/s] | v [m/s] | configuration | e_n | e_t | E_T/E_T0 | t_c [s] | steps | depth/r | outcome |\n"
-           "|---|---|---|---|---|---|---|---|---|---|\n";
+            "outcome,energy_ratio_sd,energy_ratio_p2.5,energy_ratio_p97.5,e_n_sd,e_n_p2.5,e_n_p97.5,energy_ratio_cm\n";
+    mds << "| gamma_N [1/s] | v [m/s] | configuration | e_n | e_t | E_T/E_T0 | E_T/E_T0 (cm frame) | t_c [s] | steps | depth/r | outcome |\n"
+           "|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Row& r : rows) {
-      std::snprintf(line, sizeof line, "%10g %7g %-14s %12.10f %12.10f %12.10f %11.5e %8.0f %10.3e  %s\n", r.gamma, r.speed,
-                    r.config.c_str(), r.e_n, r.e_t, r.energy, r.duration, r.steps, r.depth_rel, r.outcome.c_str());
+      std::snprintf(line, sizeof line, "%10g %7g %-14s %12.10f %12.10f %12.10f %12.10f %11.5e %8.0f %10.3e  %s\n", r.gamma,
+                    r.speed, r.config.c_str(), r.e_n, r.e_t, r.energy, r.energy_cm, r.duration, r.steps, r.depth_rel,
+                    r.outcome.c_str());
       text << line;
       if (std::isfinite(r.e_sd)) {
         std::snprintf(line, sizeof line, "%10s %7s %-14s   e_n sd %.4f, 95%% [%.4f, %.4f]; E_T/E_T0 sd %.4f, 95%% [%.4f, %.4f]\n",
@@ -308,9 +315,9 @@ int main(int argc, char** argv) {
       csvs << exact(r.gamma) << ',' << exact(r.speed) << ',' << r.config << ',' << exact(r.e_n) << ',' << exact(r.e_t) << ','
            << exact(r.energy) << ',' << exact(r.duration) << ',' << exact(r.steps) << ',' << exact(r.depth_rel) << ",\""
            << r.outcome << "\"," << exact(r.e_sd) << ',' << exact(r.e_lo) << ',' << exact(r.e_hi) << ',' << exact(r.en_sd)
-           << ',' << exact(r.en_lo) << ',' << exact(r.en_hi) << '\n';
+           << ',' << exact(r.en_lo) << ',' << exact(r.en_hi) << ',' << exact(r.energy_cm) << '\n';
       mds << "| " << exact(r.gamma) << " | " << exact(r.speed) << " | " << r.config << " | " << exact(r.e_n) << " | "
-          << exact(r.e_t) << " | " << exact(r.energy) << " | " << exact(r.duration) << " | " << exact(r.steps) << " | "
+          << exact(r.e_t) << " | " << exact(r.energy) << " | " << exact(r.energy_cm) << " | " << exact(r.duration) << " | " << exact(r.steps) << " | "
           << exact(r.depth_rel) << " | " << r.outcome << " |\n";
     }
     std::fputs(text.str().c_str(), stdout);

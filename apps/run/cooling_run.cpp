@@ -294,6 +294,7 @@ void CoolingRun::write_checkpoint() {
 
 double CoolingRun::sample_time(int k) const {
   if (k == 0) return 0.0;
+  if (scene_.sampling == Sampling::linear) return scene_.end_time * k / scene_.samples;
   const double dt = system_.params().dt;
   const double t_first = std::max(10.0 * dt, scene_.end_time * 1e-3);
   if (t_first >= scene_.end_time) return scene_.end_time * k / scene_.samples;

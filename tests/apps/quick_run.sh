@@ -67,4 +67,11 @@ for f in "$out-brute"/*.csv "$out-brute"/*.vtk; do
   cmp -s "$f" "$out-2threads/$(basename "$f")" || fail "$(basename "$f") differs between 1 and 2 threads"
 done
 rm -rf "$out-2threads" "$out-brute" "$out-team.toml"
-echo "quick run: all files present; activity = brute force to 1e-6; 1 and 2 threads bit-identical; E + R decays; P(c) normalised; area fraction $phi"
+# Linear sampling: samples at k end_time / samples, each on the step nearest.
+printf '[gas]\nn = 40\n[run]\nend_time = 2.0\nsamples = 8\nsampling = "linear"\n' > "$out-linear.toml"
+"$run" "$out-linear.toml" --out "$out-linear" --quiet > /dev/null || fail "the linearly sampled run failed"
+dt=$(grep -o 'dt = [0-9.e+-]*' "$out-linear/summary.txt" | awk '{print $3}')
+awk -F, -v dt="$dt" 'NR > 1 { want = 0.25 * (NR - 2); d = $1 - want; if (d < 0) d = -d; if (d > 0.51 * dt) bad = 1; rows++ }
+     END { exit bad || rows != 9 }' "$out-linear/energy.csv" || fail "linear sampling: times are not k * 0.25 s ($(cut -d, -f1 "$out-linear/energy.csv" | tr '\n' ' '))"
+rm -rf "$out-linear" "$out-linear.toml"
+echo "quick run: all files present; activity = brute force to 1e-6; 1 and 2 threads bit-identical; linear sampling on its times; E + R decays; P(c) normalised; area fraction $phi"

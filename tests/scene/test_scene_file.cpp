@@ -323,6 +323,37 @@ BOOST_AUTO_TEST_CASE(the_advised_step_is_within_the_damping_limit) {
   }
 }
 
+BOOST_AUTO_TEST_CASE(initial_energy_is_set_exactly) {
+  // gas.energy_per_particle: the translational energy per particle to
+  // round-off, zero momentum kept, and the spins scaled with the speeds.
+  Scene s = parse_scene("[gas]\nn = 120\nenergy_per_particle = 0.0025\n[[particles]]\naspect = 2.0\n", "energy");
+  BOOST_TEST(*s.energy_per_particle == 0.0025);
+  BOOST_TEST(to_toml(parse_scene(to_toml(s), "again")) == to_toml(s));
+  const System sys = build_system(s);
+  BOOST_TEST(std::abs(sys.translational_energy() / 120.0 - 0.0025) < 1e-15);
+  double px = 0.0, py = 0.0, scale = 0.0;
+  const Particles& p = sys.particles();
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    px += p.mass[k] * p.vx[k];
+    py += p.mass[k] * p.vy[k];
+    scale += p.mass[k] * std::hypot(p.vx[k], p.vy[k]);
+  }
+  BOOST_TEST(std::abs(px) < 1e-12 * scale);
+  BOOST_TEST(std::abs(py) < 1e-12 * scale);
+  // The same draw as velocity_sigma = sqrt(E / mean mass), scaled: the
+  // ratio of rotational to translational energy is the draw's.
+  Scene plain = s;
+  plain.energy_per_particle.reset();
+  double mass = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) mass += p.mass[k];
+  plain.velocity_sigma = std::sqrt(0.0025 / (mass / 120.0));
+  const System ref = build_system(plain);
+  BOOST_TEST(std::abs(sys.rotational_energy() / sys.translational_energy() -
+                      ref.rotational_energy() / ref.translational_energy()) < 1e-12);
+  // Both keys at once are refused.
+  BOOST_CHECK_THROW(parse_scene("[gas]\nvelocity_sigma = 1.0\nenergy_per_particle = 1.0\n", "both"), InvalidArgument);
+}
+
 BOOST_AUTO_TEST_CASE(missing_file_is_named) {
   try {
     load_scene("/nonexistent/scene.toml");

@@ -127,6 +127,9 @@ void validate(const Scene& s) {
   // energies (of order sigma^2) would reach the denormal range.
   check(std::isfinite(s.velocity_sigma) && s.velocity_sigma >= 1e-6 && s.velocity_sigma <= 1e3, "gas.velocity_sigma",
         "1e-6 to 1000 m/s", s.velocity_sigma);
+  if (s.energy_per_particle)
+    check(std::isfinite(*s.energy_per_particle) && *s.energy_per_particle > 0.0 && *s.energy_per_particle <= 1e12,
+          "gas.energy_per_particle", "> 0 and <= 1e12 J (or velocity_sigma instead)", *s.energy_per_particle);
   if (s.spin_sigma)
     check(std::isfinite(*s.spin_sigma) && (*s.spin_sigma == 0.0 || (*s.spin_sigma >= 1e-6 && *s.spin_sigma <= 1e4)),
           "gas.spin_sigma", "0, or 1e-6 to 1e4 rad/s, or \"equipartition\"", *s.spin_sigma);
@@ -188,6 +191,7 @@ namespace {
 // Everything of a scene's System but its particles.
 struct Plan {
   SystemParams params;
+  double sigma = 0.0;  // the velocities' standard deviation per component [m/s]
   double density = 0.0;
   std::vector<Shape> shapes;
   std::vector<std::vector<std::uint32_t>> of_species;  // shape indices of each species
@@ -239,7 +243,6 @@ Plan plan(const Scene& s) {
   sp.team_min_particles = s.team_min_particles;
   sp.threads = s.threads;
   sp.stepping = s.stepping;
-  sp.peak_speed = 4.0 * s.velocity_sigma * std::sqrt(2.0);  // a rare fast pair at the start
   sp.dt = s.dt.value_or(1e-9);  // replaced by the advice when "auto"
 
   // Shapes of each species (Voronoi species: several cells of one pattern).
@@ -292,6 +295,16 @@ Plan plan(const Scene& s) {
     const auto& own = p.of_species[k];
     for (std::size_t m = 0; m < count; ++m) p.solid += p.shapes[own[m % own.size()]].area();
   }
+  // The speeds: from velocity_sigma, or from the energy per particle
+  // (E = m sigma^2 for two components, m the mean mass).
+  p.sigma = s.velocity_sigma;
+  if (s.energy_per_particle) {
+    p.sigma = std::sqrt(*s.energy_per_particle / (p.density * p.solid / static_cast<double>(s.n)));
+    if (!(p.sigma >= 1e-6 && p.sigma <= 1e3))
+      throw InvalidArgument("scene: gas.energy_per_particle = " + format_number(*s.energy_per_particle) + " J gives " +
+                            approx(p.sigma) + " m/s per velocity component for these particles; allowed: 1e-6 to 1000 m/s");
+  }
+  sp.peak_speed = 4.0 * p.sigma * std::sqrt(2.0);  // a rare fast pair at the start
   const double box_area = p.solid / s.area_fraction;
   const double lx = std::sqrt(box_area * s.box_aspect), ly = box_area / lx;
   if (!std::isfinite(lx) || !std::isfinite(ly) || !(lx > 0.0) || !(ly > 0.0) || lx > 1e12 || ly > 1e12)
@@ -362,6 +375,7 @@ RunEstimate estimate(const Scene& s, const Plan& p, const System& system) {
   double width = std::numeric_limits<double>::infinity();
   for (const Shape& sh : p.shapes) width = std::min(width, thinnest(sh));
   const double w0 = std::sqrt(a.stiffness / a.effective_mass);
+  e.peak_speed = p.params.peak_speed;
   e.deepest_fraction = p.params.peak_speed / w0 / width;
   e.snapshot_cells = static_cast<double>(s.field_cells) * std::max(1.0, std::round(s.field_cells / s.box_aspect));
   return e;
@@ -390,11 +404,11 @@ void check_estimate(const Scene& s, const RunEstimate& e) {
                           approx(memory / 1e9) + " GB: lower gas.n");
   if (!(e.deepest_fraction <= kMaxDepthFraction))
     throw InvalidArgument("scene: the contacts are too soft for the gas's speeds: a pair meeting at " +
-                          approx(4.0 * std::sqrt(2.0) * s.velocity_sigma) + " m/s (4 sqrt(2) gas.velocity_sigma) "
+                          approx(e.peak_speed) + " m/s (4 sqrt(2) times the velocities' sigma) "
                           "would overlap by about " + approx(e.deepest_fraction * 100) +
                           "% of the thinnest particle's width; allowed: at most " +
                           format_number(kMaxDepthFraction * 100) + "%: stiffen the contacts (contact.k_n or rho) or lower "
-                          "gas.velocity_sigma");
+                          "gas.velocity_sigma (or gas.energy_per_particle)");
 }
 
 }  // namespace
@@ -427,7 +441,7 @@ System build_system(const Scene& s) {
 
   GasParams gp;
   gp.seed = s.seed;
-  gp.velocity_sigma = s.velocity_sigma;
+  gp.velocity_sigma = p.sigma;
   if (s.spin_sigma) {
     gp.angular_velocity_sigma = *s.spin_sigma;
   } else {
@@ -436,7 +450,7 @@ System build_system(const Scene& s) {
       area += p.shapes[k].area();
       moment += p.shapes[k].second_moment();
     }
-    gp.angular_velocity_sigma = s.velocity_sigma * std::sqrt(area / moment);
+    gp.angular_velocity_sigma = p.sigma * std::sqrt(area / moment);
   }
   try {
     add_random_gas(system, list, gp);
@@ -447,6 +461,13 @@ System build_system(const Scene& s) {
     throw InvalidArgument("scene: gas.area_fraction = " + format_number(s.area_fraction) + " with gas.n = " +
                           std::to_string(s.n) + ": the random placement failed (" +
                           (at == std::string::npos ? what : what.substr(at + 2)) + ")");
+  }
+  if (s.energy_per_particle) {
+    // The draw's energy, scaled to the asked one exactly (to round-off).
+    const double scale = std::sqrt(*s.energy_per_particle * static_cast<double>(s.n) / system.translational_energy());
+    const Particles& q = system.particles();
+    for (std::size_t k = 0; k < q.size(); ++k)
+      system.set_velocity(k, scale * Vec2(q.vx[k], q.vy[k]), scale * q.omega[k]);
   }
   return system;
 }

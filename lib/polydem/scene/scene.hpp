@@ -30,6 +30,7 @@ struct Species {
 };
 
 enum class NormalLawKind : std::uint8_t { area, linear, hertz };
+enum class Sampling : std::uint8_t { log, linear };
 enum class Observable : std::uint8_t { energy, speeds, clusters, structure, nematic, fields, snapshots };
 
 struct Scene {
@@ -41,7 +42,12 @@ struct Scene {
   double box_aspect = 1.0;          ///< Lx / Ly
   bool periodic = true;             ///< periodic box (paper) or walls
   std::uint64_t seed = 1;
-  double velocity_sigma = 0.5;      ///< per component [m/s]
+  double velocity_sigma = 0.5;      ///< per component [m/s] (not used when energy_per_particle is set)
+  /// The initial translational kinetic energy per particle, exactly [J]:
+  /// velocities are drawn with sigma = sqrt(E / mean mass) per component
+  /// and then scaled (spins too, by the same factor) so that the gas's
+  /// translational energy is n E to round-off. Empty: velocity_sigma.
+  std::optional<double> energy_per_particle;
   /// Std. deviation of the angular velocity [rad/s]; empty: equipartition,
   /// sigma_v sqrt(m / I) of the mean particle (mean area over mean polar
   /// second moment), so that spin and each velocity component start with
@@ -74,7 +80,10 @@ struct Scene {
   double end_time = 45.0;           ///< [s] after the warm-up
   double end_energy_ratio = 0.0;    ///< stop once E/E0 falls below (0: never)
   double warmup_collisions = 0.0;   ///< collisions per particle before t = 0
-  int samples = 60;                 ///< log-spaced samples of the time series
+  int samples = 60;                 ///< samples of the time series after t = 0
+  /// Their spacing: log (from max(10 dt, end_time / 1000) to end_time) or
+  /// linear (end_time / samples apart).
+  Sampling sampling = Sampling::log;
   double checkpoint_every = 30.0;   ///< wall-clock seconds between checkpoints (0: none)
   // observables: time series at every sample, snapshot kinds at `snapshot_times`
   std::vector<Observable> observe{Observable::energy};
@@ -116,7 +125,8 @@ struct RunEstimate {
   double steps = 0.0;           ///< end_time / dt
   double particle_steps = 0.0;  ///< n x steps
   double memory_bytes = 0.0;    ///< the System's state, estimated
-  double deepest_fraction = 0.0;  ///< the fastest pair's overlap depth / the smaller size (linear contact estimate)
+  double peak_speed = 0.0;      ///< a rare fast pair's impact speed, 4 sqrt(2) sigma [m/s]
+  double deepest_fraction = 0.0;  ///< its overlap depth / the thinnest width (from the stiffest contact)
   double snapshot_cells = 0.0;  ///< coarse-grained cells per snapshot
 };
 /// The estimate (builds the shapes and a System without particles).

@@ -241,13 +241,19 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
     s.periodic = r.choice("boundary", "periodic", {"periodic", "walls"}) == "periodic";
     s.seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<std::int64_t>(s.seed), 0, std::numeric_limits<std::int64_t>::max()));
     s.velocity_sigma = r.number("velocity_sigma", s.velocity_sigma);
+    if (r.has("energy_per_particle")) {
+      if (r.has("velocity_sigma"))
+        r.fail(g->as_table().at("energy_per_particle"), "energy_per_particle",
+               "give gas.velocity_sigma or gas.energy_per_particle, not both (the energy sets the speeds)");
+      s.energy_per_particle = r.number("energy_per_particle", 0.0);
+    }
     if (r.has("spin_sigma") && g->as_table().at("spin_sigma").is_string()) {
       r.choice("spin_sigma", "equipartition", {"equipartition"});
       s.spin_sigma.reset();
     } else if (r.has("spin_sigma")) {
       s.spin_sigma = r.number("spin_sigma", 0.0);
     }
-    r.finish({"n", "area_fraction", "box_aspect", "boundary", "seed", "velocity_sigma", "spin_sigma"});
+    r.finish({"n", "area_fraction", "box_aspect", "boundary", "seed", "velocity_sigma", "energy_per_particle", "spin_sigma"});
   }
   if (const toml::value* c = top.table("contact")) {
     Reader r(*c, "", origin, lines);
@@ -307,8 +313,9 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
     s.end_energy_ratio = r.number("end_energy_ratio", s.end_energy_ratio);
     s.warmup_collisions = r.number("warmup_collisions", s.warmup_collisions);
     s.samples = static_cast<int>(r.integer("samples", s.samples, 2, 1000000));
+    s.sampling = r.choice("sampling", "log", {"log", "linear"}) == "log" ? Sampling::log : Sampling::linear;
     s.checkpoint_every = r.number("checkpoint_every", s.checkpoint_every);
-    r.finish({"end_time", "end_energy_ratio", "warmup_collisions", "samples", "checkpoint_every"});
+    r.finish({"end_time", "end_energy_ratio", "warmup_collisions", "samples", "sampling", "checkpoint_every"});
   }
   if (const toml::value* ob = top.table("observe")) {
     Reader r(*ob, "", origin, lines);
@@ -504,6 +511,9 @@ Scene sweep_member(const Sweep& w, std::size_t k, std::uint64_t seed) {
   // The scene's name usually states its N (pictures and summaries show it).
   if (w.n && *w.n != s.n) s.name += " (N = " + std::to_string(*w.n) + " in this sweep)";
   if (w.n) s.n = *w.n;
+  if (w.velocity_sigma && s.energy_per_particle)
+    throw InvalidArgument(w.scenes[k] + " sets gas.energy_per_particle, which the sweep's override of velocity_sigma "
+                          "would contradict: remove one of them");
   if (w.velocity_sigma && *w.velocity_sigma != s.velocity_sigma) {
     s.name += " (velocity_sigma = " + format_number(*w.velocity_sigma) + " m/s in this sweep)";
     s.velocity_sigma = *w.velocity_sigma;
@@ -569,7 +579,10 @@ std::string to_toml(const Scene& s) {
   }
   o << "\n[gas]\nn = " << s.n << "\narea_fraction = " << s.area_fraction << "\nbox_aspect = " << s.box_aspect
     << "\nboundary = \"" << (s.periodic ? "periodic" : "walls") << "\"\nseed = " << s.seed
-    << "\nvelocity_sigma = " << s.velocity_sigma << "\nspin_sigma = ";
+    << "\n";
+  if (s.energy_per_particle) o << "energy_per_particle = " << *s.energy_per_particle;
+  else o << "velocity_sigma = " << s.velocity_sigma;
+  o << "\nspin_sigma = ";
   if (s.spin_sigma) o << *s.spin_sigma; else o << "\"equipartition\"";
   o << "\n";
   o << "\n[contact]\npreset = \"" << (s.paper_preset ? "paper" : "none") << "\"\ngamma_n = " << s.gamma_n
@@ -588,7 +601,8 @@ std::string to_toml(const Scene& s) {
   o << "\nrotation = " << (s.rotation ? "true" : "false") << "\nskin = " << s.skin << "\nthreads = " << s.threads
     << "\nteam_min_particles = " << s.team_min_particles << "\nstepping = \"" << to_string(s.stepping) << "\"\n";
   o << "\n[run]\nend_time = " << s.end_time << "\nend_energy_ratio = " << s.end_energy_ratio
-    << "\nwarmup_collisions = " << s.warmup_collisions << "\nsamples = " << s.samples
+    << "\nwarmup_collisions = " << s.warmup_collisions << "\nsamples = " << s.samples << "\nsampling = \""
+    << (s.sampling == Sampling::log ? "log" : "linear") << "\""
     << "\ncheckpoint_every = " << s.checkpoint_every << "\n";
   const char* names[] = {"energy", "speeds", "clusters", "structure", "nematic", "fields", "snapshots"};
   o << "\n[observe]\nquantities = [";

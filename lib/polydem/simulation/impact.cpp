@@ -152,7 +152,13 @@ ImpactResult run_impact(const ImpactSetup& s) {
   ImpactResult r;
   const Particles& p = sys.particles();
   auto energy = [&] { return sys.translational_energy() + sys.rotational_energy(); };
-  const double e0 = energy();
+  // Kinetic energy in the centre-of-mass frame: less M |V|^2 / 2.
+  auto energy_cm = [&] {
+    const double m0 = p.mass[0], m1 = p.mass[1];
+    const Vec2 momentum = m0 * Vec2(p.vx[0], p.vy[0]) + m1 * Vec2(p.vx[1], p.vy[1]);
+    return energy() - 0.5 * momentum.squaredNorm() / (m0 + m1);
+  };
+  const double e0 = energy(), e0_cm = energy_cm();
   Vec2 vn_before = Vec2::Zero(), arm_a = Vec2::Zero(), arm_b = Vec2::Zero();
   Vec2 t = Vec2(0, 1);
   double un_before = 0.0, ut_before = 0.0;
@@ -251,6 +257,7 @@ ImpactResult run_impact(const ImpactSetup& s) {
   // Undefined for an impact with (almost) no tangential motion: below 1e-3 of the speed.
   r.e_t = std::abs(ut_before) > 1e-3 * speed_before ? -u.dot(t) / ut_before : std::nan("");
   r.energy_ratio = energy() / e0;
+  r.energy_ratio_cm = e0_cm > 0.0 ? energy_cm() / e0_cm : 1.0;
   return r;
 }
 

@@ -9,7 +9,8 @@
 //   e_n = -(u . n after) / (u . n before);
 //   e_t = -(u . t after) / (u . t before), NaN for impacts without
 //         tangential motion;
-//   energy ratio = total kinetic energy (translation + rotation) after / before.
+//   energy ratio = total kinetic energy (translation + rotation) after / before,
+//         in the lab frame and in the centre-of-mass frame.
 // Outcomes: rebound; captured (still touching at the time limit: overdamped
 // contacts, or a vertex contact creeping apart ever more slowly); missed (no
 // contact at all); stopped (a guard of System stopped the run or refused its
@@ -53,7 +54,12 @@ const char* to_string(ImpactOutcome o);
 struct ImpactResult {
   ImpactOutcome outcome = ImpactOutcome::missed;
   double e_n = 0.0, e_t = 0.0;   ///< normal and tangential restitution
-  double energy_ratio = 1.0;     ///< E_T after / E_T before
+  double energy_ratio = 1.0;     ///< E_T after / E_T before, in the frame of the setup (the lab)
+  /// The same in the centre-of-mass frame (the pair's kinetic energy less
+  /// that of its centre of mass): what the collision can dissipate. A pair
+  /// that sticks ends near 0 here, not at the lab frame's share of the
+  /// centre of mass' motion.
+  double energy_ratio_cm = 1.0;
   double duration = 0.0;         ///< time in contact [s], ends located within the step by interpolating the gap
   std::uint64_t steps_in_contact = 0;
   double max_depth = 0.0;        ///< largest overlap depth [m]
