@@ -156,19 +156,11 @@ double quantile(std::vector<double> v, double q) {
   return k + 1 < v.size() ? v[k] + (pos - k) * (v[k + 1] - v[k]) : v.back();
 }
 
-std::string approx(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+std::string approx(double v) { return format_significant(v, 3); }
 
 // Numbers in tables: enough digits to read a 1e-9 agreement (text), and
 // every bit (CSV, Markdown).
-std::string exact(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
+std::string exact(double v) { return format_significant(v, 17); }
 
 }  // namespace
 

@@ -182,7 +182,8 @@ CoolingRun CoolingRun::resume(files::OutputFolder folder, int threads) {
     try {
       file = read_checkpoint_file(dir / name);
       if (name == kCheckpointPrev)
-        std::fprintf(stderr, "polydem-run: %s; resuming from the previous checkpoint, %s\n", errors.c_str(), name);
+        std::fprintf(stderr, "polydem-run: %s; %s from the previous checkpoint, %s\n", errors.c_str(),
+                     folder.read_only() ? "reading" : "resuming", name);
       break;
     } catch (const InvalidArgument& e) {
       if (name == kCheckpoint || !fs::exists(dir / name)) errors += (errors.empty() ? "" : "; ") + std::string(e.what());
@@ -549,6 +550,13 @@ std::string CoolingRun::status(const fs::path& out) {
     return o.str();
   }
   const bool running = files::folder_locked(out);
+  if (!fs::exists(out / kCheckpoint) && !fs::exists(out / kCheckpointPrev)) {
+    if (running)
+      return "the run in " + out.string() + "/ is running now and has written no checkpoint yet (the first comes after "
+             "run.checkpoint_every seconds of wall time)\n";
+    throw InvalidArgument("--out '" + out.string() + "': the run there stopped before its first checkpoint: nothing to "
+                          "resume; --force starts it again");
+  }
   // Read-only: no lock taken, nothing written. A checkpoint is renamed into
   // place whole, so a running run's latest one is read whole.
   const CoolingRun r = resume(files::OutputFolder::read_only(out), 0);

@@ -1,6 +1,5 @@
 #include "output_files.hpp"
 
-#include <cstdio>
 #include <iomanip>
 #include <sstream>
 
@@ -15,12 +14,6 @@ std::string Table::to_csv() const {
     o << '\n';
   }
   return o.str();
-}
-
-std::string time_tag(double t) {
-  char b[32];
-  std::snprintf(b, sizeof b, "t%08.3f", t);
-  return b;
 }
 
 }  // namespace polydem::run

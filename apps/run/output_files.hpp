@@ -4,6 +4,7 @@
 #pragma once
 
 #include "../common/files.hpp"
+#include "polydem/scene/scene.hpp"
 
 #include <filesystem>
 #include <string>
@@ -21,8 +22,7 @@ struct Table {
   std::string to_csv() const;
 };
 
-/// "t0045.000": the time tag of snapshot file names (millisecond resolution;
-/// validate() refuses snapshot times that share a tag).
-std::string time_tag(double t);
+/// "t0045.000": the time tag of snapshot file names (polydem::snapshot_tag).
+inline std::string time_tag(double t) { return snapshot_tag(t); }
 
 }  // namespace polydem::run

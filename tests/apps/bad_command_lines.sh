@@ -16,7 +16,12 @@ printf '[gas]\nn = 20\n[run]\nend_time = 0.2\n[observe]\nquantities = ["energy"]
 printf '[gas]\nn = 50\n[run]\nend_time = 50.0\ncheckpoint_every = 0.01\n[observe]\nquantities = ["energy"]\n' > "$work/ck.toml"
 "$run" "$work/ck.toml" --out "$work/killed" --quiet > /dev/null 2>&1 &
 pid=$!
-for _ in $(seq 200); do [ -f "$work/killed/checkpoint.prev.bin" ] && break; sleep 0.05; done
+for _ in $(seq 200); do  # held still for the check: the kill cannot fall between two renames
+  kill -STOP $pid 2> /dev/null
+  [ -f "$work/killed/checkpoint.prev.bin" ] && [ -f "$work/killed/checkpoint.bin" ] && break
+  kill -CONT $pid 2> /dev/null
+  sleep 0.05
+done
 kill -9 $pid 2> /dev/null; wait $pid 2> /dev/null
 [ -f "$work/killed/checkpoint.prev.bin" ] || { echo "fixture: no second checkpoint"; exit 1; }
 # Copies of it whose checkpoints are random bytes, of the first format, cut in half.
@@ -31,7 +36,12 @@ done
 cp -a "$work/killed" "$work/foreign_ckpt"
 "$run" "$work/ck.toml" --out "$work/other" --quiet > /dev/null 2>&1 &
 pid=$!
-for _ in $(seq 200); do [ -f "$work/other/checkpoint.bin" ] && break; sleep 0.05; done
+for _ in $(seq 200); do
+  kill -STOP $pid 2> /dev/null
+  [ -f "$work/other/checkpoint.bin" ] && break
+  kill -CONT $pid 2> /dev/null
+  sleep 0.05
+done
 kill -9 $pid 2> /dev/null; wait $pid 2> /dev/null
 cp "$work/other/checkpoint.bin" "$work/foreign_ckpt/checkpoint.bin"
 cp "$work/other/checkpoint.bin" "$work/foreign_ckpt/checkpoint.prev.bin"

@@ -45,7 +45,14 @@ EOF
 stopped="$work/stopped"
 "$run" "$scene" --out "$stopped" --quiet > /dev/null 2>&1 &
 pid=$!
-for _ in $(seq 400); do [ -f "$stopped/checkpoint.prev.bin" ] && [ -f "$stopped/checkpoint.bin" ] && break; sleep 0.01; done
+# (held still before the check, so that the kill cannot fall between the
+# two renames of a new checkpoint)
+for _ in $(seq 400); do
+  kill -STOP $pid 2> /dev/null
+  [ -f "$stopped/checkpoint.prev.bin" ] && [ -f "$stopped/checkpoint.bin" ] && break
+  kill -CONT $pid 2> /dev/null
+  sleep 0.01
+done
 kill -9 $pid 2> /dev/null; wait $pid 2> /dev/null
 [ -f "$stopped/checkpoint.prev.bin" ] && [ -f "$stopped/checkpoint.bin" ] || fail "no two checkpoint generations"
 size=$(stat -c %s "$stopped/checkpoint.bin")
@@ -89,7 +96,10 @@ echo "checkpoints: $((cases - 1)) single flips resumed from the previous generat
 busy="$work/busy"
 "$run" "$scene" --out "$busy" --quiet > /dev/null 2> "$work/busy.err" &
 pid=$!
-for _ in $(seq 400); do [ -f "$busy/polydem-manifest.txt" ] && break; sleep 0.01; done
+for _ in $(seq 400); do [ -f "$busy/checkpoint.bin" ] && break; sleep 0.01; done
+# Held still (its lock held) while the others try, so that it cannot finish
+# first on a loaded machine.
+kill -STOP $pid
 for args in "$scene --out $busy" "$scene --force --out $busy" "--resume --out $busy"; do
   # shellcheck disable=SC2086
   "$run" $args --quiet > /dev/null 2> "$work/second.err"
@@ -99,6 +109,7 @@ for args in "$scene --out $busy" "$scene --force --out $busy" "--resume --out $b
   cases=$((cases + 1))
 done
 "$run" --status --out "$busy" > "$work/status.txt" 2>&1 || true
+kill -CONT $pid
 wait $pid || fail "the first run failed beside a second writer: $(cat "$work/busy.err")"
 cmp -s "$work/reference/energy.csv" "$busy/energy.csv" || fail "the first run's results changed beside a second writer"
 echo "two writers: 3 second writers refused, the first run identical"

@@ -21,4 +21,8 @@ inline void require(bool ok, const std::string& where, const std::string& what) 
 /// Shortest round-trip text of a double, for messages.
 std::string format_number(double x);
 
+/// A double to `digits` significant digits (printf's %g): 3 for an estimate
+/// in a message, 17 for every bit in a table.
+std::string format_significant(double x, int digits);
+
 }  // namespace polydem

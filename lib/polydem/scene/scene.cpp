@@ -50,23 +50,20 @@ constexpr double kMaxDepthFraction = 0.25;    // the fastest pair's overlap / th
 
 // An estimate, to three digits (format_number gives every digit of a value a
 // user typed).
-std::string approx(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+std::string approx(double v) { return format_significant(v, 3); }
 
-std::string millisecond_tag(double t) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.3f", t);
-  return b;
-}
 
 void check(bool ok, const std::string& field, const std::string& allowed, double value) {
   if (!ok) throw InvalidArgument("scene: " + field + " = " + format_number(value) + " is out of range; allowed: " + allowed);
 }
 
 }  // namespace
+
+std::string snapshot_tag(double t) {
+  char b[40];
+  std::snprintf(b, sizeof b, "t%08.3f", t);
+  return b;
+}
 
 std::string polygon_problem(const InvalidArgument& e) {
   const std::string what = e.what(), prefix = "ConvexPolygon: ";
@@ -179,7 +176,7 @@ void validate(const Scene& s) {
           "0 to run.end_time = " + format_number(s.end_time) + " s", t);
     if (k > 0) check(t > s.snapshot_times[k - 1], "observe.times[" + std::to_string(k) + "]", "increasing times", t);
     // Snapshot files are named by the time to the millisecond.
-    if (k > 0 && millisecond_tag(t) == millisecond_tag(s.snapshot_times[k - 1]))
+    if (k > 0 && snapshot_tag(t) == snapshot_tag(s.snapshot_times[k - 1]))
       throw InvalidArgument("scene: observe.times[" + std::to_string(k) + "] = " + format_number(t) + " is within 1 ms of observe.times[" +
                             std::to_string(k - 1) + "] = " + format_number(s.snapshot_times[k - 1]) +
                             " s; snapshot files are named by the time in ms, so times must differ by at least 1 ms");

@@ -109,6 +109,10 @@ void validate(const Scene& scene);
 /// can be written into every file and title as it is.
 std::string name_problem(const std::string& name);
 
+/// "t0045.000": the time [s] in the names of snapshot files, to the
+/// millisecond (validate() refuses snapshot times that share one).
+std::string snapshot_tag(double t);
+
 /// A polygon's refusal (ConvexPolygon's InvalidArgument) in a scene's words.
 std::string polygon_problem(const InvalidArgument& e);
 
