@@ -56,7 +56,7 @@ find_path(TOML11_INCLUDE_DIR toml.hpp PATH_SUFFIXES toml11)
 if(NOT TOML11_INCLUDE_DIR)
   message(FATAL_ERROR "toml11 not found: install the Debian package libtoml11-dev")
 endif()
-add_library(polydem_scene polydem/scene/scene_file.cpp)
+add_library(polydem_scene polydem/scene/scene_file.cpp polydem/scene/toml_text.cpp)
 add_library(polydem::scene ALIAS polydem_scene)
 set_target_properties(polydem_scene PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME scene)
 target_include_directories(polydem_scene SYSTEM PRIVATE ${TOML11_INCLUDE_DIR})
@@ -72,7 +72,8 @@ target_link_libraries(polydem_analysis PUBLIC polydem PRIVATE GSL::gsl $<BUILD_I
 install(TARGETS polydem polydem_scene polydem_analysis EXPORT polydemTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY polydem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY polydem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp"
+        PATTERN "toml_text.hpp" EXCLUDE)  # internal: needs toml11
 set(polydem_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/polydem)
 install(EXPORT polydemTargets NAMESPACE polydem:: DESTINATION ${polydem_cmake_dir})
 configure_package_config_file(cmake/polydemConfig.cmake.in

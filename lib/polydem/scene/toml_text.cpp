@@ -1,0 +1,112 @@
+#include "polydem/scene/toml_text.hpp"
+
+#include "polydem/core/error.hpp"
+#include "polydem/core/text.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace polydem::detail {
+
+namespace {
+
+// TOML files must be UTF-8 (TOML 1.0) without control characters other than
+// tab and line ends. Checked before toml11 sees the text: Debian's toml11
+// 3.7.1 reads past its buffer on invalid UTF-8 in a literal string
+// (toml11 issue #199, fixed upstream by pull request #208), which the scene
+// fuzzer found.
+void require_clean_utf8(const std::string& text, const std::string& origin) {
+  std::size_t at = 0;
+  const std::string why = text_problem(text, true, &at);
+  if (why.empty()) return;
+  const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  throw InvalidArgument(origin + ":" + std::to_string(line) + ": " + why + " (scene files are UTF-8 text)");
+}
+
+// toml11 parses nested arrays and inline tables by recursion, so text nested
+// thousands deep overflows the stack. No scene or sweep needs more than 3
+// levels (vertices = [[x, y], ...]); deeper text is refused before parsing.
+// Brackets inside strings and comments do not count.
+constexpr int kMaxNesting = 8;
+constexpr std::size_t kMaxFileBytes = std::size_t{4} << 20;
+
+void require_shallow(const std::string& text, const std::string& origin) {
+  if (text.size() > kMaxFileBytes)
+    throw InvalidArgument(origin + ": " + std::to_string(text.size()) + " bytes; scene and sweep files are refused above " +
+                          std::to_string(kMaxFileBytes >> 20) + " MiB");
+  int depth = 0;
+  std::size_t line = 1;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (c == '\n') ++line;
+    if (c == '#') {  // a comment, to the end of the line
+      while (k + 1 < text.size() && text[k + 1] != '\n') ++k;
+    } else if (c == '"' || c == '\'') {
+      const bool multi = text.compare(k, 3, std::string(3, c)) == 0;
+      const bool escapes = c == '"';
+      k += multi ? 3 : 1;
+      for (; k < text.size(); ++k) {
+        if (text[k] == '\n') {
+          ++line;
+          if (!multi) break;  // an unterminated string: the parser says so
+        }
+        if (escapes && text[k] == '\\') {
+          if (k + 1 < text.size() && text[k + 1] == '\n') ++line;
+          ++k;
+          continue;
+        }
+        if (text[k] == c && (!multi || text.compare(k, 3, std::string(3, c)) == 0)) {
+          if (multi) {
+            k += 2;
+            while (k + 1 < text.size() && text[k + 1] == c) ++k;  // """"" ends with quotes inside
+          }
+          break;
+        }
+      }
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxNesting)
+        throw InvalidArgument(origin + ":" + std::to_string(line) + ": arrays and inline tables are nested more than " +
+                              std::to_string(kMaxNesting) + " deep; a scene needs at most 3 (vertices = [[x, y], ...])");
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+}  // namespace
+
+// Both checks, then toml11.
+toml::value parse_toml(const std::string& text, const std::string& origin) {
+  require_clean_utf8(text, origin);
+  require_shallow(text, origin);
+  try {
+    std::istringstream in(text);
+    return toml::parse(in, origin);
+  } catch (const std::exception& e) {
+    throw InvalidArgument(origin + ": not valid TOML: " + e.what());
+  }
+}
+
+// Reads a regular file of at most kMaxFileBytes (a device, a pipe or a
+// folder is refused: /dev/zero would never end).
+std::string read_file(const std::string& path, const char* kind) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InvalidArgument(path + ": cannot open the " + std::string(kind) + " file");
+  if (!std::filesystem::is_regular_file(status))
+    throw InvalidArgument(path + ": is not a regular file (a folder, device or pipe); give a " + std::string(kind) + " file");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InvalidArgument(path + ": cannot open the " + std::string(kind) + " file");
+  std::string text(kMaxFileBytes + 1, '\0');
+  f.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(f.gcount()));
+  if (text.size() > kMaxFileBytes)
+    throw InvalidArgument(path + ": more than " + std::to_string(kMaxFileBytes >> 20) + " MiB; " + kind +
+                          " files are refused above that");
+  return text;
+}
+
+
+}  // namespace polydem::detail
