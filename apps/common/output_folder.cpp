@@ -223,7 +223,6 @@ OutputFolder OutputFolder::claim(const fs::path& dir, FolderKind kind, Claim how
     if (m.sweep_member && how != Claim::member)
       throw InvalidArgument(where + " is a member of a sweep (the folder above it): polydem-sweep resumes it; " + program +
                             " does not write into it (--status can read it)");
-    f.had_results_ = true;
     switch (how) {
       case Claim::fresh:
         throw InvalidArgument(where + " already holds results of a " + what + " (state: " + m.state + "); use --force to "
@@ -281,14 +280,12 @@ OutputFolder OutputFolder::claim(const fs::path& dir, FolderKind kind, Claim how
             if (ec) throw InvalidArgument(where + ": cannot move '" + printable(file) + "' aside (" + ec.message() + ")");
           }
         }
-        f.manifest_.kind = kind;
         f.manifest_.run_id = fresh_id();
         f.manifest_.files = {kAsideName};
         break;
       }
     }
   } else {
-    f.manifest_.kind = kind;
     f.manifest_.run_id = fresh_id();
     if (how == Claim::resume)
       throw InvalidArgument(where + ": no " + what + " to resume there (no " + std::string(kManifestName) + ")");
@@ -297,8 +294,9 @@ OutputFolder OutputFolder::claim(const fs::path& dir, FolderKind kind, Claim how
   f.manifest_.sweep_member = how == Claim::member;
   f.manifest_.files.insert(kManifestName);
   f.manifest_.files.insert(kLockName);
-  const bool continued = how == Claim::resume || how == Claim::reuse || how == Claim::member;
-  if (!continued || how == Claim::resume || !f.had_results_) f.manifest_.state = "running";
+  // A sweep's folder and its members keep the state they were found in
+  // (finished members are not rerun); everything else runs now.
+  if (!found || (how != Claim::reuse && how != Claim::member)) f.manifest_.state = "running";
   f.save();
   return f;
 }
@@ -309,14 +307,12 @@ OutputFolder OutputFolder::read_only(const fs::path& dir) {
   const auto m = Manifest::read(dir);
   if (!m) throw InvalidArgument("'" + dir.string() + "': no " + std::string(kManifestName) + ", not a polydem folder");
   f.manifest_ = *m;
-  f.had_results_ = true;
   f.read_only_ = true;
   return f;
 }
 
 OutputFolder::OutputFolder(OutputFolder&& o) noexcept
-    : dir_(std::move(o.dir_)), manifest_(std::move(o.manifest_)), lock_fd_(o.lock_fd_), had_results_(o.had_results_),
-      read_only_(o.read_only_) {
+    : dir_(std::move(o.dir_)), manifest_(std::move(o.manifest_)), lock_fd_(o.lock_fd_), read_only_(o.read_only_) {
   o.lock_fd_ = -1;
 }
 
@@ -326,7 +322,6 @@ OutputFolder& OutputFolder::operator=(OutputFolder&& o) noexcept {
     dir_ = std::move(o.dir_);
     manifest_ = std::move(o.manifest_);
     lock_fd_ = o.lock_fd_;
-    had_results_ = o.had_results_;
     read_only_ = o.read_only_;
     o.lock_fd_ = -1;
   }

@@ -72,8 +72,6 @@ class OutputFolder {
 
   const fs::path& path() const { return dir_; }
   const Manifest& manifest() const { return manifest_; }
-  /// What the claim found: an unfinished run to continue (resume, member).
-  bool had_results() const { return had_results_; }
 
   /// Names `name` (relative) as written by polydem, before it is written.
   void record(const std::string& name);
@@ -98,7 +96,6 @@ class OutputFolder {
   fs::path dir_;
   Manifest manifest_;
   int lock_fd_ = -1;
-  bool had_results_ = false;
   bool read_only_ = false;
 };
 

@@ -2,6 +2,7 @@
 # Runs every row of bad_command_lines.md and checks exit code, message and
 # that no complete-looking output was left. usage: bad_command_lines.sh RUN RESTITUTION TABLE WORK_DIR
 set -uo pipefail
+source "$(dirname "$0")/common.sh"
 run=$1 restitution=$2 table=$3 work=$4
 rm -rf "$work" && mkdir -p "$work"
 # Fixtures.
@@ -16,13 +17,7 @@ printf '[gas]\nn = 20\n[run]\nend_time = 0.2\n[observe]\nquantities = ["energy"]
 printf '[gas]\nn = 50\n[run]\nend_time = 50.0\ncheckpoint_every = 0.01\n[observe]\nquantities = ["energy"]\n' > "$work/ck.toml"
 "$run" "$work/ck.toml" --out "$work/killed" --quiet > /dev/null 2>&1 &
 pid=$!
-for _ in $(seq 200); do  # held still for the check: the kill cannot fall between two renames
-  kill -STOP $pid 2> /dev/null
-  [ -f "$work/killed/checkpoint.prev.bin" ] && [ -f "$work/killed/checkpoint.bin" ] && break
-  kill -CONT $pid 2> /dev/null
-  sleep 0.05
-done
-kill -9 $pid 2> /dev/null; wait $pid 2> /dev/null
+stop_and_kill $pid has_checkpoints "$work/killed" 2
 [ -f "$work/killed/checkpoint.prev.bin" ] || { echo "fixture: no second checkpoint"; exit 1; }
 # Copies of it whose checkpoints are random bytes, of the first format, cut in half.
 for f in garbage v1 truncated; do cp -a "$work/killed" "$work/$f"; done
@@ -36,13 +31,7 @@ done
 cp -a "$work/killed" "$work/foreign_ckpt"
 "$run" "$work/ck.toml" --out "$work/other" --quiet > /dev/null 2>&1 &
 pid=$!
-for _ in $(seq 200); do
-  kill -STOP $pid 2> /dev/null
-  [ -f "$work/other/checkpoint.bin" ] && break
-  kill -CONT $pid 2> /dev/null
-  sleep 0.05
-done
-kill -9 $pid 2> /dev/null; wait $pid 2> /dev/null
+stop_and_kill $pid has_checkpoints "$work/other"
 cp "$work/other/checkpoint.bin" "$work/foreign_ckpt/checkpoint.bin"
 cp "$work/other/checkpoint.bin" "$work/foreign_ckpt/checkpoint.prev.bin"
 # A stopped run whose scene.toml was edited afterwards.

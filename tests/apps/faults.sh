@@ -17,6 +17,7 @@
 #     shell-ish scene name and output folder run no command and round-trip.
 # usage: faults.sh POLYDEM_RUN WORK_DIR
 set -uo pipefail
+source "$(dirname "$0")/common.sh"
 run=$1 work=$2
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
@@ -45,15 +46,7 @@ EOF
 stopped="$work/stopped"
 "$run" "$scene" --out "$stopped" --quiet > /dev/null 2>&1 &
 pid=$!
-# (held still before the check, so that the kill cannot fall between the
-# two renames of a new checkpoint)
-for _ in $(seq 400); do
-  kill -STOP $pid 2> /dev/null
-  [ -f "$stopped/checkpoint.prev.bin" ] && [ -f "$stopped/checkpoint.bin" ] && break
-  kill -CONT $pid 2> /dev/null
-  sleep 0.01
-done
-kill -9 $pid 2> /dev/null; wait $pid 2> /dev/null
+stop_and_kill $pid has_checkpoints "$stopped" 2
 [ -f "$stopped/checkpoint.prev.bin" ] && [ -f "$stopped/checkpoint.bin" ] || fail "no two checkpoint generations"
 size=$(stat -c %s "$stopped/checkpoint.bin")
 
