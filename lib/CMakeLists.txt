@@ -29,6 +29,7 @@ add_library(polydem
   polydem/simulation/impact.cpp
   polydem/simulation/initial_state.cpp
   polydem/simulation/presets.cpp
+  polydem/simulation/state_hash.cpp
   polydem/simulation/system.cpp
   polydem/simulation/system_activity.cpp
   polydem/state/box.cpp

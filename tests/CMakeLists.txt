@@ -1,6 +1,6 @@
 # Unit tests (Boost.Test), one executable per source file, mirroring lib/.
 # Each registers as ctest "unit.<folder>.<name>" with label "unit": they run
-# in well under a second each.
+# in seconds each (time limits scaled by POLYDEM_TIME_FACTOR, top level).
 find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 
 add_library(polydem_test_main OBJECT support/main.cpp)
@@ -15,7 +15,7 @@ function(polydem_unit_test folder name)
   target_compile_definitions(${target} PRIVATE POLYDEM_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                                                POLYDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME unit.${folder}.${name} COMMAND ${target})
-  set_tests_properties(unit.${folder}.${name} PROPERTIES LABELS unit TIMEOUT 120)
+  set_tests_properties(unit.${folder}.${name} PROPERTIES LABELS unit TIMEOUT ${polydem_unit_timeout})
 endfunction()
 
 polydem_unit_test(core error)
@@ -41,8 +41,9 @@ polydem_unit_test(observe fields)
 polydem_unit_test(integrate integrator)
 polydem_unit_test(simulation system)
 polydem_unit_test(simulation impact)
+polydem_unit_test(simulation determinism)
 # Teams of 2 and 3 threads under the sanitizers take 15 s alone, several times that on a loaded machine.
-set_tests_properties(unit.simulation.system PROPERTIES TIMEOUT 400)
+set_tests_properties(unit.simulation.system PROPERTIES TIMEOUT ${polydem_team_timeout})
 polydem_unit_test(scene scene_file)
 polydem_unit_test(analysis decay_fit)
 
@@ -54,3 +55,5 @@ add_test(NAME unit.install.find_package
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(unit.install.find_package PROPERTIES LABELS unit TIMEOUT 300)
 polydem_unit_test(simulation system_activity)
+# The activity tests run teams too (a sanitized CI run once took over 120 s).
+set_tests_properties(unit.simulation.system_activity PROPERTIES TIMEOUT ${polydem_team_timeout})

@@ -8,11 +8,11 @@
 
 #include "polydem/geometry/shapes.hpp"
 #include "polydem/simulation/initial_state.hpp"
+#include "polydem/simulation/state_hash.hpp"
 #include "polydem/simulation/system.hpp"
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <vector>
 
 namespace polydem::bench {
@@ -61,21 +61,6 @@ inline System make_paper_gas(const PaperGas& g) {
   gp.angular_velocity_sigma = 0.5;
   add_random_gas(s, shapes, gp);
   return s;
-}
-
-// FNV-1a over the bytes of the final positions, angles and velocities, in
-// the order of the particles' ids (slots move when the system reorders).
-inline std::uint64_t state_hash(const System& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  const Particles& p = s.particles();
-  for (const auto* v : {&p.x, &p.y, &p.angle, &p.vx, &p.vy, &p.omega})
-    for (std::uint32_t id = 0; id < p.size(); ++id) {
-      const double x = (*v)[s.index_of(id)];
-      unsigned char b[sizeof x];
-      std::memcpy(b, &x, sizeof x);
-      for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
-    }
-  return h;
 }
 
 }  // namespace polydem::bench
