@@ -249,6 +249,52 @@ BOOST_AUTO_TEST_CASE(wall_restitution_matches_closed_form) {
   }
 }
 
+// The overlap guard watches walls as it watches pairs (the wall contacts
+// once had their own copy of the force code, which skipped it: a disc
+// driven into a wall at 5 m/s with k_n = 10 N/m reached a depth of 1.58
+// times its size without a word). Each stepping stops at the step where the
+// depth first passes the limit, with the wall named, and the pair of discs
+// in the same impact stops the same way.
+BOOST_AUTO_TEST_CASE(the_overlap_guard_stops_a_disc_driven_into_a_wall) {
+  for (const Stepping stepping : {Stepping::brute_force, Stepping::activity}) {
+    for (const bool wall : {true, false}) {
+      SystemParams sp;
+      sp.box = Box::walls(20.0, 20.0);
+      sp.stepping = stepping;
+      LinearDepthLaw::Params lp;
+      lp.k_n = 10.0;
+      sp.contact.normal = lp;
+      sp.dt = 1e-3;
+      System s(sp);
+      s.add_shape(Disc(0.5), 1.0);
+      if (wall) {
+        s.add_particle(0, Pose(10.0, 0.6, 0), Vec2(0.0, -5.0));  // towards the floor y = 0
+      } else {
+        s.add_particle(0, Pose(8.9, 10.0, 0), Vec2(2.5, 0.0));  // head on, the same closing speed
+        s.add_particle(0, Pose(11.1, 10.0, 0), Vec2(-2.5, 0.0));
+      }
+      BOOST_TEST_CONTEXT(to_string(stepping) << (wall ? ", wall" : ", pair")) {
+        bool stopped = false;
+        double depth_before = 0.0;
+        try {
+          for (int k = 0; k < 2000; ++k) {
+            depth_before = s.contact_stats().max_depth_ratio;
+            s.step();
+          }
+        } catch (const SimulationError& e) {
+          stopped = true;
+          const std::string m = e.what();
+          BOOST_TEST_MESSAGE(m);
+          BOOST_TEST((m.find(wall ? "and a wall reached" : "and 1 reached") != std::string::npos));
+          BOOST_TEST(s.contact_stats().max_depth_ratio > sp.max_overlap_fraction);
+          BOOST_TEST(depth_before <= sp.max_overlap_fraction);  // the first step past the limit
+        }
+        BOOST_TEST(stopped);
+      }
+    }
+  }
+}
+
 BOOST_AUTO_TEST_CASE(walls_confine_an_elastic_gas_without_adding_energy) {
   // Elastic discs (a law with a potential) in a walled box: kinetic plus
   // stored elastic energy is conserved to the integrator's accuracy, and no

@@ -5,6 +5,7 @@
 #include "polydem/core/error.hpp"
 #include "polydem/core/openmp.hpp"
 #include "polydem/core/permute.hpp"
+#include "polydem/contact/contact_force.hpp"
 #include "polydem/geometry/overlap_wall.hpp"
 #include "polydem/simulation/activity_state.hpp"
 
@@ -419,7 +420,7 @@ void System::prepare() {
 // One listed pair: its contact, force on j, torques and energy terms into
 // `out`, its spring advanced; returns whether it touches.
 template <class Normal, class Tangential>
-bool System::pair_force(CandidatePair& c, PairResult& out, const typename Normal::Params& np,
+bool System::pair_force(CandidatePair& c, ContactResult& out, const typename Normal::Params& np,
                         const typename Tangential::Params& tp, std::size_t cache_begin, std::size_t cache_end) {
   const bool rotation = params_.rotation;
   const std::uint32_t i = c.i, j = c.j;
@@ -458,32 +459,20 @@ bool System::pair_force(CandidatePair& c, PairResult& out, const typename Normal
     return false;
   }
   c.in_contact = true;
-  out.started = !was_touching;
   const double mi = p_.mass[i], mj = p_.mass[j];
   const double m_eff = mi * mj / (mi + mj);
   // Velocity of each body's material point at the contact: v + omega x arm.
   Vec2 vrel(p_.vx[j] - p_.vx[i], p_.vy[j] - p_.vy[i]);
   if (rotation) vrel += p_.omega[j] * perp_ccw(g.arm_j) - p_.omega[i] * perp_ccw(g.arm_i);
-  const double fn = Normal::force(np, g, m_eff, vrel.dot(g.normal));
-  out.elastic_bound = std::abs(Normal::elastic(np, g)) * g.depth;
-  out.depth_ratio = g.depth / std::min(size_[i], size_[j]);
-  if constexpr (Normal::has_potential) out.elastic_energy = Normal::potential(np, g);
-  Vec2 f = fn * g.normal;  // on j
-  out.sliding = false;
-  if constexpr (Tangential::needs_history) {
-    f += Tangential::force(tp, c.spring, vrel.dot(g.tangent), params_.dt, m_eff, fn, out.sliding) * g.tangent;
-  }
-  out.force = f;
-  if (rotation) {
-    out.torque_i = -cross(g.arm_i, f);
-    out.torque_j = cross(g.arm_j, f);
-  }
+  out = contact_force<Normal, Tangential>(np, tp, g, m_eff, vrel, c.spring, params_.dt, rotation,
+                                          std::min(size_[i], size_[j]));
+  out.started = !was_touching;
   return true;
 }
 
 // A touching pair's contribution to the statistics.
 template <class Normal>
-void System::tally(ContactStats& st, const CandidatePair& c, const PairResult& r) {
+void System::tally(ContactStats& st, const CandidatePair& c, const ContactResult& r) {
   ++st.contacts;
   if (r.depth_ratio > st.max_depth_ratio) {
     st.max_depth_ratio = r.depth_ratio;
@@ -498,7 +487,7 @@ void System::tally(ContactStats& st, const CandidatePair& c, const PairResult& r
 
 // A touching pair's force and torques, added to those of its two particles
 // that lie in the slots [begin, end).
-void System::apply(const CandidatePair& c, const PairResult& r, std::size_t begin, std::size_t end) {
+void System::apply(const CandidatePair& c, const ContactResult& r, std::size_t begin, std::size_t end) {
   const std::uint32_t i = c.i, j = c.j;
   if (j >= begin && j < end) {
     p_.fx[j] += r.force.x();
@@ -514,7 +503,7 @@ void System::apply(const CandidatePair& c, const PairResult& r, std::size_t begi
 
 // Adds a touching pair's result to the particles and the statistics.
 template <class Normal>
-void System::accumulate(ContactStats& st, const CandidatePair& c, const PairResult& r) {
+void System::accumulate(ContactStats& st, const CandidatePair& c, const ContactResult& r) {
   tally<Normal>(st, c, r);
   apply(c, r, 0, p_.size());
 }
@@ -541,7 +530,7 @@ void System::force_pass(const typename Normal::Params& np, const typename Tangen
   const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
   std::vector<Touch>& mine = team_[me].touches;
   mine.clear();
-  PairResult r;
+  ContactResult r;
   const std::size_t begin = team == 1 ? 0 : team_[me].own_begin, end = team == 1 ? p_.size() : team_[me].own_end;
   const double start = timed_ ? seconds_now() : 0.0;
   const auto [k0, k1] = shares_->pairs.mine(npairs);  // consecutive, ascending runs in thread order
@@ -607,24 +596,19 @@ void System::wall_pass(const typename Normal::Params& np, const typename Tangent
         wall_spring_[i][static_cast<std::size_t>(w)] = 0.0;
         continue;
       }
-      ++st.contacts;
       if (act_) act_touch(i);
-      const double m_eff = p_.mass[i];
-      Vec2 vrel(-p_.vx[i], -p_.vy[i]);
+      Vec2 vrel(-p_.vx[i], -p_.vy[i]);  // the wall's contact point is at rest
       if (rotation) vrel -= p_.omega[i] * perp_ccw(g.arm_i);
-      const double fn = Normal::force(np, g, m_eff, vrel.dot(g.normal));
-      st.elastic_bound += std::abs(Normal::elastic(np, g)) * g.depth;
-      if constexpr (Normal::has_potential) st.elastic_energy += Normal::potential(np, g);
-      Vec2 f = fn * g.normal;  // on the wall
-      if constexpr (Tangential::needs_history) {
-        bool sliding = false;
-        f += Tangential::force(tp, wall_spring_[i][static_cast<std::size_t>(w)], vrel.dot(g.tangent), params_.dt,
-                               m_eff, fn, sliding) * g.tangent;
-        st.sliding += sliding;
-      }
-      p_.fx[i] -= f.x();
-      p_.fy[i] -= f.y();
-      if (rotation) p_.torque[i] -= cross(g.arm_i, f);
+      const ContactResult r = contact_force<Normal, Tangential>(np, tp, g, p_.mass[i], vrel,
+                                                                wall_spring_[i][static_cast<std::size_t>(w)],
+                                                                params_.dt, rotation, size_[i]);
+      CandidatePair wall;  // the statistics' view: particle i against the wall
+      wall.i = i;
+      wall.j = ContactStats::kWall;
+      tally<Normal>(st, wall, r);
+      p_.fx[i] -= r.force.x();
+      p_.fy[i] -= r.force.y();
+      if (rotation) p_.torque[i] += r.torque_i;
     }
   }
 }
@@ -714,7 +698,7 @@ void System::activity_force_pass(const typename Normal::Params& np, const typena
   std::vector<Touch>& mine = team_[me].touches;
   mine.clear();
   std::size_t candidates = 0;
-  PairResult r;
+  ContactResult r;
   // This thread's run of the awake list, [first, last]: a static schedule
   // over the same count gives every loop of the step the same runs.
   std::size_t first = SIZE_MAX, last = 0;
@@ -899,9 +883,13 @@ void System::after_step() {
   check_finite();
   if (params_.max_overlap_fraction > 0.0 && stats_.max_depth_ratio > params_.max_overlap_fraction) {
     std::ostringstream m;
-    m << "the overlap of particles (ids) " << p_.id[stats_.deepest_i] << " and " << p_.id[stats_.deepest_j] << " reached "
-      << 100.0 * stats_.max_depth_ratio << "% of the smaller one's size at t = " << time_ << " s (limit "
-      << 100.0 * params_.max_overlap_fraction
+    if (stats_.deepest_j == ContactStats::kWall)
+      m << "the overlap of particle (id) " << p_.id[stats_.deepest_i] << " and a wall reached "
+        << 100.0 * stats_.max_depth_ratio << "% of the particle's size";
+    else
+      m << "the overlap of particles (ids) " << p_.id[stats_.deepest_i] << " and " << p_.id[stats_.deepest_j]
+        << " reached " << 100.0 * stats_.max_depth_ratio << "% of the smaller one's size";
+    m << " at t = " << time_ << " s (limit " << 100.0 * params_.max_overlap_fraction
       << "%). Likely cause: an impact too fast for k_n (or k_n too soft for the speeds); raise k_n or "
          "max_overlap_fraction";
     throw SimulationError(m.str());

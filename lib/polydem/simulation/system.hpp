@@ -6,6 +6,7 @@
 // defaults are the paper's where it gives one.
 #pragma once
 
+#include "polydem/contact/contact_force.hpp"
 #include "polydem/contact/contact_model.hpp"
 #include "polydem/core/team_barrier.hpp"
 #include "polydem/core/team_choice.hpp"
@@ -140,8 +141,10 @@ struct ContactStats {
   /// Stored elastic energy [J] where the normal law has a potential (depth
   /// laws between discs and against walls); NaN for the area law.
   double elastic_energy = 0.0;
-  double max_depth_ratio = 0.0;  ///< largest depth / size of the smaller body of a pair
-  std::uint32_t deepest_i = 0, deepest_j = 0;  ///< that pair
+  double max_depth_ratio = 0.0;  ///< largest depth / size of the smaller body of a contact
+  /// That contact's particles (slots); deepest_j is kWall for a wall.
+  std::uint32_t deepest_i = 0, deepest_j = 0;
+  static constexpr std::uint32_t kWall = 0xffffffffu;
 };
 
 class System {
@@ -238,11 +241,6 @@ class System {
   double angular_momentum() const;
 
  private:
-  struct PairResult {  // what stage A of the force pass leaves per pair
-    Vec2 force = Vec2::Zero();  // on j [N]
-    double torque_i = 0.0, torque_j = 0.0, elastic_bound = 0.0, elastic_energy = 0.0, depth_ratio = 0.0;
-    bool sliding = false, started = false;
-  };
   void prepare();
   void step_stages();
   double predict_stages();
@@ -254,10 +252,10 @@ class System {
   void wall_pass(const typename Normal::Params& np, const typename Tangential::Params& tp, ContactStats& st,
                  const std::uint32_t* which, std::size_t count);  // which: nullptr for all
   template <class Normal>
-  void accumulate(ContactStats& st, const CandidatePair& c, const PairResult& r);
+  void accumulate(ContactStats& st, const CandidatePair& c, const ContactResult& r);
   template <class Normal>
-  static void tally(ContactStats& st, const CandidatePair& c, const PairResult& r);
-  void apply(const CandidatePair& c, const PairResult& r, std::size_t begin, std::size_t end);
+  static void tally(ContactStats& st, const CandidatePair& c, const ContactResult& r);
+  void apply(const CandidatePair& c, const ContactResult& r, std::size_t begin, std::size_t end);
   template <class F>
   void for_own_particles(F&& f);
   std::pair<std::size_t, std::size_t> own_particles();
@@ -281,7 +279,7 @@ class System {
   [[noreturn]] void throw_non_finite(std::size_t i) const;
   std::string damping_advice() const;
   template <class Normal, class Tangential>
-  bool pair_force(CandidatePair& c, PairResult& out, const typename Normal::Params& np,
+  bool pair_force(CandidatePair& c, ContactResult& out, const typename Normal::Params& np,
                   const typename Tangential::Params& tp, std::size_t cache_begin = 0,
                   std::size_t cache_end = SIZE_MAX);
   void after_step();
@@ -341,7 +339,7 @@ class System {
   std::vector<double> moved_, angle0_;
   struct Touch {  // a touching pair's result, kept by the thread that computed it
     std::size_t k = 0;  // its place in the pair list
-    PairResult r;
+    ContactResult r;
   };
   // What each thread of a team keeps during a step (slot 0 when serial),
   // a cache line apart so that the threads never write to the same line.
