@@ -5,6 +5,8 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 add_library(polydem
+  polydem/contact/contact_model.cpp
+  polydem/contact/law_parameter.cpp
   polydem/core/error.cpp
   polydem/core/text.cpp
   polydem/core/team_share.cpp

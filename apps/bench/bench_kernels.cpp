@@ -96,7 +96,7 @@ void BM_force_pass(benchmark::State& state) {
   law.k_n = 4e2;
   law.gamma_n = 1e3;
   sp.contact.normal = law;
-  sp.contact.friction = CundallStrack::Params{40.0, 1e3 / 3.0, 0.25};
+  sp.contact.tangential = CundallStrack::Params{40.0, 1e3 / 3.0, 0.25};
   sp.dt = 2e-5;
   sp.skin = 0.5;
   sp.allow_unstable_dt = true;

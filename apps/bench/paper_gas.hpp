@@ -39,7 +39,7 @@ inline System make_paper_gas(const PaperGas& g) {
   // Face-on stiffness k_n d; m_eff = rho d / 2; omega0 = pi / t_c.
   const double omega0 = M_PI / g.tc;
   const double rho = 2.0 * law.k_n / (omega0 * omega0);
-  if (g.friction) sp.contact.friction = CundallStrack::Params{0.1 * law.k_n * 1.0, law.gamma_n / 3.0, 0.25};
+  if (g.friction) sp.contact.tangential = CundallStrack::Params{0.1 * law.k_n * 1.0, law.gamma_n / 3.0, 0.25};
   sp.rotation = g.rotation;
   sp.threads = g.threads;
   if (!g.balance) sp.team_balance_every = 0;

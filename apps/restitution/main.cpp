@@ -229,9 +229,9 @@ int main(int argc, char** argv) {
     for (double g : gammas) {
       ContactModel model = paper::contact_model(g);
       std::get<AreaLaw::Params>(model.normal).k_n = k_n;
-      model.friction->k_t = kt_ratio * k_n * 1.0;
-      model.friction->gamma_t = g / gamma_ratio;
-      model.friction->mu = mu;
+      model.cundall_strack()->k_t = kt_ratio * k_n * 1.0;
+      model.cundall_strack()->gamma_t = g / gamma_ratio;
+      model.cundall_strack()->mu = mu;
       for (double v : speeds)
         for (const std::string& cname : configs) {
           if (cname != "random") {
@@ -328,9 +328,9 @@ int main(int argc, char** argv) {
       auto captured_at = [&](double g, double v, const std::string& cname) {
         ContactModel model = paper::contact_model(g);
         std::get<AreaLaw::Params>(model.normal).k_n = k_n;
-        model.friction->k_t = kt_ratio * k_n * 1.0;
-        model.friction->gamma_t = g / gamma_ratio;
-        model.friction->mu = mu;
+        model.cundall_strack()->k_t = kt_ratio * k_n * 1.0;
+        model.cundall_strack()->gamma_t = g / gamma_ratio;
+        model.cundall_strack()->mu = mu;
         const ImpactResult r = simulate_impact(make_setup(a, b, density, model, integ, dt, v, named(cname)));
         check_stopped(r, cname + " threshold search");
         return r.outcome == ImpactOutcome::captured;

@@ -111,8 +111,8 @@ BOOST_AUTO_TEST_CASE(cundall_strack_slips_at_the_cap_and_resets) {
 }
 
 BOOST_AUTO_TEST_CASE(frictionless_keeps_no_history) {
-  BOOST_TEST(!Frictionless::needs_history);
-  BOOST_TEST(CundallStrack::needs_history);
+  BOOST_TEST(Frictionless::history_doubles == 0);
+  BOOST_TEST(CundallStrack::history_doubles == 1);
   BOOST_TEST(AreaLaw::needs_area);
   BOOST_TEST(!LinearDepthLaw::needs_area);
   BOOST_TEST(!HertzLaw::needs_area);

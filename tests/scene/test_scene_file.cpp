@@ -179,7 +179,7 @@ BOOST_AUTO_TEST_CASE(sweep_override_of_gamma_n) {
   BOOST_TEST(s.gamma_n == 3000.0);
   // The paper preset derives gamma_T = gamma_N / 3 from it.
   const System sys = build_system(s);
-  BOOST_TEST(sys.params().contact.friction->gamma_t == 1000.0, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(sys.params().contact.cundall_strack()->gamma_t == 1000.0, boost::test_tools::tolerance(1e-12));
   BOOST_TEST(s.name.find("(gamma_N = 3000 1/s in this sweep)") != std::string::npos, s.name);
   BOOST_TEST(load_scene(f.scene).gamma_n != 3000.0);
   f.check_refused({"-1.0", "2e9"});

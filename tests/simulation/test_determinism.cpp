@@ -74,7 +74,7 @@ System make(Scene scene, IntegratorKind integ, Stepping stepping, int threads) {
       law.k_n = 4e2;
       law.gamma_n = 50.0;
       sp.contact.normal = law;
-      sp.contact.friction = CundallStrack::Params{40.0, 50.0 / 3.0, 0.25};
+      sp.contact.tangential = CundallStrack::Params{40.0, 50.0 / 3.0, 0.25};
       sp.dt = 2e-4;
       sp.skin = 0.3;
       sp.reorder_every = 2;
@@ -96,7 +96,7 @@ System make(Scene scene, IntegratorKind integ, Stepping stepping, int threads) {
       law.k_n = 1e3;
       law.gamma_n = 20.0;
       sp.contact.normal = law;
-      sp.contact.friction = CundallStrack::Params{300.0, 5.0, 0.4};
+      sp.contact.tangential = CundallStrack::Params{300.0, 5.0, 0.4};
       sp.dt = 1e-4;
       System s(sp);
       const std::vector<std::uint32_t> shapes{s.add_shape(Disc(0.5), 1.0), s.add_shape(Disc(0.35), 1.0)};

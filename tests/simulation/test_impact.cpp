@@ -20,7 +20,7 @@ ImpactSetup discs(double ra, double rb, Vec2 va, Vec2 vb, double gamma) {
   law.k_n = 1e4;
   law.gamma_n = gamma;
   s.params.contact.normal = law;
-  s.params.contact.friction.reset();
+  s.params.contact.tangential = Frictionless::Params{};
   s.params.integrator = IntegratorKind::velocity_verlet;
   s.shape_a = Disc(ra);
   s.shape_b = Disc(rb);

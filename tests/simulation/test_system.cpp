@@ -31,7 +31,7 @@ System mixed_gas(const Box& box, IntegratorKind integ, bool friction, std::uint6
   law.k_n = 4e2;
   law.gamma_n = 50.0;
   sp.contact.normal = law;
-  if (friction) sp.contact.friction = CundallStrack::Params{40.0, 50.0 / 3.0, 0.25};
+  if (friction) sp.contact.tangential = CundallStrack::Params{40.0, 50.0 / 3.0, 0.25};
   sp.dt = 2e-4;
   sp.guard_interval = 50;
   System s(sp);
@@ -179,7 +179,7 @@ BOOST_AUTO_TEST_CASE(spring_survives_a_wrap) {
   LinearDepthLaw::Params lp;
   lp.k_n = 1e3;
   sp.contact.normal = lp;
-  sp.contact.friction = CundallStrack::Params{100.0, 0.0, 10.0};
+  sp.contact.tangential = CundallStrack::Params{100.0, 0.0, 10.0};
   sp.dt = 1e-4;
   sp.skin = 0.2;
   System s(sp);
@@ -461,7 +461,7 @@ System busy_gas(int threads, int reorder_every, IntegratorKind integrator = Inte
   AreaLaw::Params ap;
   ap.gamma_n = 20.0;
   sp.contact.normal = ap;
-  sp.contact.friction = CundallStrack::Params{40.0, 20.0 / 3.0, 0.25};
+  sp.contact.tangential = CundallStrack::Params{40.0, 20.0 / 3.0, 0.25};
   sp.dt = 1e-4;
   sp.threads = threads;
   sp.skin = 0.3;

@@ -45,7 +45,7 @@ System gas(const GasSpec& g, Stepping stepping) {
   law.gamma_n = g.gamma_n;
   sp.contact.normal = law;
   const double tc = 1e-3, omega0 = M_PI / tc, rho = 2.0 * law.k_n / (omega0 * omega0);
-  if (g.friction) sp.contact.friction = CundallStrack::Params{40.0, g.gamma_n / 3.0, 0.25};
+  if (g.friction) sp.contact.tangential = CundallStrack::Params{40.0, g.gamma_n / 3.0, 0.25};
   sp.rotation = g.rotation;
   sp.integrator = g.integrator;
   sp.dt = tc / 50.0;

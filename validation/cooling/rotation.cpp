@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
         model.normal = ap;
         kn_contact = ap.k_n * side;
       }
-      model.friction = CundallStrack::Params{2.0 / 7.0 * kn_contact, g, 0.5};
+      model.tangential = CundallStrack::Params{2.0 / 7.0 * kn_contact, g, 0.5};
       const Outcome o = run_gas(shape, model, tc / 50.0, discs ? 2000 : 1500);
       const std::string name = discs ? "discs" : "hexagons";
       const double tol = 0.1;

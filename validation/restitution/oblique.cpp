@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
     lp.gamma_n = gamma;
     lp.clamp_repulsive = true;
     s.params.contact.normal = lp;
-    s.params.contact.friction = CundallStrack::Params{100.0 * 2.0 / 7.0 * k, 0.0, mu};
+    s.params.contact.tangential = CundallStrack::Params{100.0 * 2.0 / 7.0 * k, 0.0, mu};
     s.params.integrator = IntegratorKind::velocity_verlet;
     s.params.dt = tc / 2000.0 * 1.0137;
     s.params.guard_interval = 0;

@@ -32,13 +32,15 @@ template <class Normal, class Tangential>
 ContactResult contact_force(const typename Normal::Params& np, const typename Tangential::Params& tp,
                             const ContactGeometry& g, double m_eff, const Vec2& vrel, double& spring, double dt,
                             bool rotation, double smaller_size) {
+  static_assert(Tangential::history_doubles >= 0 && Tangential::history_doubles <= 1,
+                "a contact keeps one double of tangential history (CandidatePair::spring)");
   ContactResult out;
   const double fn = Normal::force(np, g, m_eff, vrel.dot(g.normal));
   out.elastic_bound = std::abs(Normal::elastic(np, g)) * g.depth;
   out.depth_ratio = g.depth / smaller_size;
   if constexpr (Normal::has_potential) out.elastic_energy = Normal::potential(np, g);
   Vec2 f = fn * g.normal;  // on j
-  if constexpr (Tangential::needs_history) {
+  if constexpr (Tangential::history_doubles > 0) {
     f += Tangential::force(tp, spring, vrel.dot(g.tangent), dt, m_eff, fn, out.sliding) * g.tangent;
   }
   out.force = f;

@@ -1,7 +1,12 @@
 // Normal force laws: small evaluators with a named Params struct and
 // compile-time traits, so that the force pass asks the narrow phase only for
 // what a law needs (an area costs a clipping for polygons and an edge sum for
-// discs; a depth is free).
+// discs; a depth is free). Each law describes itself: its parameters with
+// units and ranges (Params::parameters(), checked by check_parameters() for
+// scene files and programs alike), its time-step advice (advice()) and its
+// damping rate (damping_rate(), for the guards' hints). docs/EXTENDING.md
+// shows how to add one, in the library or in a program of one's own
+// (user_laws.hpp).
 //
 // Sign convention (all laws): n points from body i to body j; v_n is the
 // normal component of v_rel = (velocity of j's contact point) - (velocity of
@@ -16,9 +21,12 @@
 // normal relative velocity.
 #pragma once
 
+#include "polydem/contact/law_parameter.hpp"
+#include "polydem/core/error.hpp"
 #include "polydem/geometry/contact_geometry.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace polydem {
@@ -34,6 +42,9 @@ struct SpringDashpotLaw {
     double k_n = Measure::default_k_n;  ///< stiffness [N/m^2 per area, N/m per depth]
     double gamma_n = 0.0;               ///< normal damping rate [1/s]
     bool clamp_repulsive = false;       ///< clip F_N at 0 (the paper's law has no clamp)
+    std::array<LawParameter, 2> parameters() const {
+      return {{{"k_n", Measure::k_unit, k_n, 0.0, INFINITY, true}, {"gamma_n", "1/s", gamma_n, 0.0, 1e9, false}}};
+    }
   };
   static constexpr bool needs_area = Measure::needs_area;
   static constexpr bool has_potential = Measure::has_potential;
@@ -49,6 +60,9 @@ struct SpringDashpotLaw {
     const double f = p.k_n * Measure::of(g) - m_eff * p.gamma_n * v_n;
     return p.clamp_repulsive ? std::max(0.0, f) : f;
   }
+  static double damping_rate(const Params& p) { return p.gamma_n; }
+  /// The stiffest contact these bodies can form, for the time-step advice.
+  static StepAdvice advice(const Params& p, const LawContext& c) { return Measure::advice(p.k_n, p.gamma_n, c); }
 };
 
 /// The overlap area: paper eq. (4), k_n in N/m^2 (paper: 4e2).
@@ -64,7 +78,13 @@ struct OverlapArea {
   static constexpr double default_k_n = 4e2;
   static constexpr const char* name = "area";
   static constexpr const char* law_name = "AreaLaw";
+  static constexpr const char* k_unit = "N/m^2";
   static double of(const ContactGeometry& g) { return g.area; }
+  // Two faces pressed together: F = k_n L depth, the stiffest contact.
+  static StepAdvice advice(double k_n, double gamma_n, const LawContext& c) {
+    return advise_step(k_n * c.longest_edge, c.lightest_pair_mass(), gamma_n,
+                       "face-to-face contact of length " + format_number(c.longest_edge) + " m (area law)");
+  }
 };
 
 /// The overlap depth: a linear spring-dashpot, k_n in N/m, whose restitution
@@ -76,7 +96,11 @@ struct OverlapDepth {
   static constexpr double default_k_n = 1e3;
   static constexpr const char* name = "linear";
   static constexpr const char* law_name = "LinearDepthLaw";
+  static constexpr const char* k_unit = "N/m";
   static double of(const ContactGeometry& g) { return g.depth; }
+  static StepAdvice advice(double k_n, double gamma_n, const LawContext& c) {
+    return advise_step(k_n, c.lightest_pair_mass(), gamma_n, "linear spring-dashpot");
+  }
 };
 
 using AreaLaw = SpringDashpotLaw<OverlapArea>;
@@ -93,6 +117,9 @@ struct HertzLaw {
     double rho = 1e4;          ///< elastic constant [N/m^(3/2)]
     double dissipation = 0.0;  ///< A, the dissipative time scale [s]
     bool clamp_repulsive = true;  ///< Brilliantov's force turns attractive at the end; clip by default
+    std::array<LawParameter, 2> parameters() const {
+      return {{{"rho", "N/m^1.5", rho, 0.0, INFINITY, true}, {"dissipation", "s", dissipation, 0.0, INFINITY, false}}};
+    }
   };
   static constexpr bool needs_area = false;
   static constexpr bool has_potential = true;
@@ -109,6 +136,16 @@ struct HertzLaw {
     const double s = std::sqrt(g.depth);
     const double f = p.rho * s * (g.depth - 1.5 * p.dissipation * v_n);
     return p.clamp_repulsive ? std::max(0.0, f) : f;
+  }
+  /// No rate of its own: the damping scales with the elastic force.
+  static double damping_rate(const Params&) { return 0.0; }
+  /// The stiffness d F / d delta at the deepest overlap of the heaviest
+  /// pair meeting at the peak speed.
+  static StepAdvice advice(const Params& p, const LawContext& c) {
+    const double mh = 0.5 * c.heaviest_mass, v = c.peak_speed;
+    const double depth = std::pow(1.25 * mh * v * v / p.rho, 0.4);
+    return advise_step(1.5 * p.rho * std::sqrt(depth), c.lightest_pair_mass(), 0.0,
+                       "Hertz contact at " + format_number(v) + " m/s (depth " + format_number(depth) + " m)");
   }
 };
 

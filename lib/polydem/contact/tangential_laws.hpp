@@ -1,18 +1,32 @@
-// Tangential force laws, with the history (spring length) they keep per
-// contact. Same convention as normal_laws.hpp: t = n turned +90 degrees,
+// Tangential force laws, with the history they keep per contact
+// (history_doubles: 0, or 1 for a spring length; the pair list and the walls
+// keep one double per contact). Same convention as normal_laws.hpp: t = n turned +90 degrees,
 // v_t = v_rel . t; the returned F_T acts on j along +t (and on i along -t).
 #pragma once
 
+#include "polydem/contact/law_parameter.hpp"
+
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <span>
 
 namespace polydem {
 
 /// No tangential force: no history is kept and no tangential work is done.
 struct Frictionless {
-  struct Params {};
-  static constexpr bool needs_history = false;
+  static constexpr int history_doubles = 0;  ///< history kept per contact
+  struct Params {
+    using Law = Frictionless;
+    static const char* law_name() { return "Frictionless"; }
+    std::span<const LawParameter> parameters() const { return {}; }
+  };
   static constexpr const char* name = "none";
+  static StepAdvice advice(const Params&, const LawContext&) { return {}; }
+  static double force(const Params&, double&, double, double, double, double, bool& sliding) {
+    sliding = false;
+    return 0.0;
+  }
 };
 
 /// Cundall-Strack spring with damping and a Coulomb cap (paper eqs. 5-6).
@@ -30,11 +44,18 @@ struct Frictionless {
 /// therefore resumes sticking from the cap, without a jump.
 struct CundallStrack {
   struct Params {
+    using Law = CundallStrack;
+    static const char* law_name() { return "CundallStrack"; }
     double k_t = 40.0;       ///< spring stiffness [N/m]
     double gamma_t = 0.0;    ///< damping rate [1/s]
     double mu = 0.25;        ///< Coulomb friction coefficient (paper: 0.25)
+    std::array<LawParameter, 3> parameters() const {
+      return {{{"k_t", "N/m", k_t, 0.0, INFINITY, false},
+               {"gamma_t", "1/s", gamma_t, 0.0, INFINITY, false},
+               {"mu", "", mu, 0.0, 100.0, false}}};
+    }
   };
-  static constexpr bool needs_history = true;
+  static constexpr int history_doubles = 1;  ///< the spring xi [m]
   static constexpr const char* name = "cundall_strack";
 
   /// Advances xi by v_t dt and returns F_T [N]; `sliding` reports the cap.
@@ -48,6 +69,11 @@ struct CundallStrack {
     const double f = std::copysign(cap, trial);
     xi = p.k_t > 0.0 ? -std::copysign(cap / p.k_t, trial) : 0.0;
     return f;
+  }
+  /// A tangential spring couples to rotation: for a disc the effective mass
+  /// of tangential motion is m_eff / (1 + m_eff r^2 / I) >= m_eff / 3.5.
+  static StepAdvice advice(const Params& p, const LawContext& c) {
+    return advise_step(3.5 * p.k_t, c.lightest_pair_mass(), p.gamma_t, "tangential spring");
   }
 };
 

@@ -78,6 +78,44 @@ std::string name_problem(const std::string& name) {
   return "";
 }
 
+ContactModel contact_model(const Scene& s) {
+  ContactModel m;
+  if (s.paper_preset) {
+    m = paper::contact_model(s.gamma_n);
+    if (s.clamp_repulsive) std::get<AreaLaw::Params>(m.normal).clamp_repulsive = *s.clamp_repulsive;
+    if (!s.friction) m.tangential = Frictionless::Params{};
+  } else {
+    switch (s.law) {
+      case NormalLawKind::area: {
+        AreaLaw::Params a;
+        a.k_n = s.k_n;
+        a.gamma_n = s.gamma_n;
+        if (s.clamp_repulsive) a.clamp_repulsive = *s.clamp_repulsive;
+        m.normal = a;
+        break;
+      }
+      case NormalLawKind::linear: {
+        LinearDepthLaw::Params a;
+        a.k_n = s.k_n;
+        a.gamma_n = s.gamma_n;
+        if (s.clamp_repulsive) a.clamp_repulsive = *s.clamp_repulsive;
+        m.normal = a;
+        break;
+      }
+      case NormalLawKind::hertz: {
+        HertzLaw::Params h;
+        h.rho = s.hertz_rho;
+        h.dissipation = s.hertz_dissipation;
+        if (s.clamp_repulsive) h.clamp_repulsive = *s.clamp_repulsive;
+        m.normal = h;
+        break;
+      }
+    }
+    if (s.friction) m.tangential = CundallStrack::Params{s.k_t, s.gamma_t, s.mu};
+  }
+  return m;
+}
+
 void validate(const Scene& s) {
   if (const std::string why = name_problem(s.name); !why.empty())
     throw InvalidArgument("scene: name " + why);
@@ -130,15 +168,10 @@ void validate(const Scene& s) {
   if (s.spin_sigma)
     check(std::isfinite(*s.spin_sigma) && (*s.spin_sigma == 0.0 || (*s.spin_sigma >= 1e-6 && *s.spin_sigma <= 1e4)),
           "gas.spin_sigma", "0, or 1e-6 to 1e4 rad/s, or \"equipartition\"", *s.spin_sigma);
-  check(std::isfinite(s.gamma_n) && s.gamma_n >= 0.0 && s.gamma_n <= 1e9, "contact.gamma_n", "0 to 1e9 1/s", s.gamma_n);
+  // The laws check their own parameters (the same ranges and words as for a
+  // program that builds a ContactModel itself).
+  contact_model(s).validate("scene: contact.");
   if (!s.paper_preset) {
-    check(std::isfinite(s.k_n) && s.k_n > 0.0, "contact.k_n", "finite and > 0", s.k_n);
-    check(std::isfinite(s.hertz_rho) && s.hertz_rho > 0.0, "contact.rho", "finite and > 0 N/m^1.5", s.hertz_rho);
-    check(std::isfinite(s.hertz_dissipation) && s.hertz_dissipation >= 0.0, "contact.dissipation", "finite and >= 0 s",
-          s.hertz_dissipation);
-    check(std::isfinite(s.k_t) && s.k_t >= 0.0, "contact.k_t", "finite and >= 0 N/m", s.k_t);
-    check(std::isfinite(s.gamma_t) && s.gamma_t >= 0.0, "contact.gamma_t", "finite and >= 0 1/s", s.gamma_t);
-    check(std::isfinite(s.mu) && s.mu >= 0.0 && s.mu <= 100.0, "contact.mu", "0 to 100", s.mu);
     check(std::isfinite(s.areal_density) && s.areal_density >= 1e-6 && s.areal_density <= 1e9, "contact.areal_density",
           "1e-6 to 1e9 kg/m^2 (required without a preset)", s.areal_density);
     if (s.law != NormalLawKind::area)
@@ -200,40 +233,8 @@ Plan plan(const Scene& s) {
   Plan p;
   SystemParams& sp = p.params;
   p.density = s.areal_density;
-  if (s.paper_preset) {
-    sp.contact = paper::contact_model(s.gamma_n);
-    std::get<AreaLaw::Params>(sp.contact.normal).clamp_repulsive = s.clamp_repulsive;
-    if (!s.friction) sp.contact.friction.reset();
-    if (p.density == 0.0) p.density = paper::areal_density();
-  } else {
-    switch (s.law) {
-      case NormalLawKind::area: {
-        AreaLaw::Params a;
-        a.k_n = s.k_n;
-        a.gamma_n = s.gamma_n;
-        a.clamp_repulsive = s.clamp_repulsive;
-        sp.contact.normal = a;
-        break;
-      }
-      case NormalLawKind::linear: {
-        LinearDepthLaw::Params a;
-        a.k_n = s.k_n;
-        a.gamma_n = s.gamma_n;
-        a.clamp_repulsive = s.clamp_repulsive;
-        sp.contact.normal = a;
-        break;
-      }
-      case NormalLawKind::hertz: {
-        HertzLaw::Params h;
-        h.rho = s.hertz_rho;
-        h.dissipation = s.hertz_dissipation;
-        h.clamp_repulsive = s.clamp_repulsive;
-        sp.contact.normal = h;
-        break;
-      }
-    }
-    if (s.friction) sp.contact.friction = CundallStrack::Params{s.k_t, s.gamma_t, s.mu};
-  }
+  sp.contact = contact_model(s);
+  if (s.paper_preset && p.density == 0.0) p.density = paper::areal_density();
   sp.integrator = s.integrator;
   sp.rotation = s.rotation;
   sp.skin = s.skin;

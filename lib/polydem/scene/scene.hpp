@@ -60,7 +60,10 @@ struct Scene {
   double k_n = 400.0;               ///< area [N/m^2], linear [N/m]
   double hertz_rho = 1e4;           ///< [N/m^1.5]
   double hertz_dissipation = 0.0;   ///< A [s]
-  bool clamp_repulsive = false;
+  /// Clip the normal force at zero; empty: the law's default (area and
+  /// linear: no, as the paper; hertz: yes, its dissipative force turns
+  /// attractive at the end of a contact).
+  std::optional<bool> clamp_repulsive;
   bool friction = true;
   double k_t = 40.0;                ///< [N/m]
   double gamma_t = 1e3 / 3.0;       ///< [1/s]
@@ -99,6 +102,10 @@ struct Scene {
 /// rectangles 1 x 5 at area fraction 0.07, periodic, paper preset at
 /// gamma_N = 1e3 1/s, 45 s, every observable.
 Scene default_scene();
+
+/// The scene's contact laws with their parameters (the paper preset, or the
+/// law and parameters given), not yet checked.
+ContactModel contact_model(const Scene& scene);
 
 /// Checks every field (ranges, consistency); throws InvalidArgument naming
 /// the field and its allowed range.

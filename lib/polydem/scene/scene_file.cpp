@@ -262,7 +262,7 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
     r.set_prefix("contact");
     s.paper_preset = r.choice("preset", "paper", {"paper", "none"}) == "paper";
     s.gamma_n = r.number("gamma_n", s.gamma_n);
-    s.clamp_repulsive = r.boolean("clamp_repulsive", s.clamp_repulsive);
+    if (r.has("clamp_repulsive")) s.clamp_repulsive = r.boolean("clamp_repulsive", false);
     s.friction = r.boolean("friction", s.friction);
     if (s.paper_preset) {
       for (const char* k : {"law", "k_n", "rho", "dissipation", "k_t", "gamma_t", "mu", "areal_density"})
@@ -493,9 +493,9 @@ std::string to_toml(const Scene& s) {
   o << "\nspin_sigma = ";
   if (s.spin_sigma) o << *s.spin_sigma; else o << "\"equipartition\"";
   o << "\n";
-  o << "\n[contact]\npreset = \"" << (s.paper_preset ? "paper" : "none") << "\"\ngamma_n = " << s.gamma_n
-    << "\nclamp_repulsive = " << (s.clamp_repulsive ? "true" : "false") << "\nfriction = " << (s.friction ? "true" : "false")
-    << "\n";
+  o << "\n[contact]\npreset = \"" << (s.paper_preset ? "paper" : "none") << "\"\ngamma_n = " << s.gamma_n << "\n";
+  if (s.clamp_repulsive) o << "clamp_repulsive = " << (*s.clamp_repulsive ? "true" : "false") << "\n";
+  o << "friction = " << (s.friction ? "true" : "false") << "\n";
   if (!s.paper_preset) {
     const char* law = s.law == NormalLawKind::area ? "area" : s.law == NormalLawKind::linear ? "linear" : "hertz";
     o << "law = \"" << law << "\"\nk_n = " << s.k_n << "\nrho = " << s.hertz_rho << "\ndissipation = " << s.hertz_dissipation

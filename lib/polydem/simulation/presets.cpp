@@ -16,14 +16,12 @@ double areal_density() {
 double undamped_collision_time() { return M_PI / std::sqrt(2.0 * k_n / areal_density()); }
 
 ContactModel contact_model(double gamma_n) {
-  require(std::isfinite(gamma_n) && gamma_n >= 0.0, "paper::contact_model",
-          "gamma_N = " + format_number(gamma_n) + " 1/s must be finite and >= 0");
   ContactModel m;
   AreaLaw::Params a;
   a.k_n = k_n;
   a.gamma_n = gamma_n;
   m.normal = a;
-  m.friction = CundallStrack::Params{kt_over_kn * k_n * 1.0, gamma_n / gamma_ratio, mu};
+  m.tangential = CundallStrack::Params{kt_over_kn * k_n * 1.0, gamma_n / gamma_ratio, mu};
   return m;
 }
 

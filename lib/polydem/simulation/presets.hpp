@@ -37,7 +37,9 @@ double areal_density();
 double undamped_collision_time();
 
 /// The paper's contact model for a normal damping rate gamma_n [1/s]:
-/// area law, Cundall-Strack friction, no clamp (as the paper).
+/// area law, Cundall-Strack friction, no clamp (as the paper). Not checked
+/// here: ContactModel::validate() says what is wrong with a gamma_n out of
+/// range, and a System checks its model when it is built.
 ContactModel contact_model(double gamma_n);
 
 }  // namespace polydem::paper

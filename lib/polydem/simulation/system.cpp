@@ -33,19 +33,7 @@ System::System(const SystemParams& params)
           "energy_tolerance_area must be finite and >= 0");
   require(std::isfinite(params.peak_speed) && params.peak_speed > 0.0, "SystemParams",
           "peak_speed = " + format_number(params.peak_speed) + " m/s must be finite and > 0");
-  auto check_params = [](const auto& np) {
-    using P = std::decay_t<decltype(np)>;
-    if constexpr (std::is_same_v<P, HertzLaw::Params>) {
-      require(std::isfinite(np.rho) && np.rho > 0.0, "HertzLaw", "rho must be finite and > 0 N/m^1.5");
-      require(std::isfinite(np.dissipation) && np.dissipation >= 0.0, "HertzLaw",
-              "dissipation A must be finite and >= 0 s");
-    } else {
-      require(std::isfinite(np.k_n) && np.k_n > 0.0, P::law_name(), "k_n must be finite and > 0");
-      require(std::isfinite(np.gamma_n) && np.gamma_n >= 0.0, P::law_name(),
-              "gamma_n = " + format_number(np.gamma_n) + " 1/s must be finite and >= 0");
-    }
-  };
-  std::visit(check_params, params.contact.normal);
+  params.contact.validate();
   require(params.team_balance_every >= 0, "SystemParams",
           "team_balance_every = " + std::to_string(params.team_balance_every) + " must be >= 0 steps (0: equal shares)");
   require(params.team_probe_every >= 0, "SystemParams",
@@ -60,12 +48,6 @@ System::System(const SystemParams& params)
   shares_->particles.reset(team_.size());
   shares_->pairs.reset(team_.size());
   integrator_->set_share(&shares_->particles);
-  if (params.contact.friction) {
-    const auto& f = *params.contact.friction;
-    require(std::isfinite(f.k_t) && f.k_t >= 0.0, "CundallStrack", "k_t must be finite and >= 0 N/m");
-    require(std::isfinite(f.gamma_t) && f.gamma_t >= 0.0, "CundallStrack", "gamma_t must be finite and >= 0 1/s");
-    require(std::isfinite(f.mu) && f.mu >= 0.0, "CundallStrack", "mu must be finite and >= 0");
-  }
   require(std::isfinite(params.skin) && params.skin >= 0.0, "SystemParams", "skin must be finite and >= 0 m");
   if (params.stepping == Stepping::activity) {
     require(std::isfinite(params.activity_skin) && params.activity_skin >= 0.0, "SystemParams",
@@ -309,31 +291,12 @@ StepAdvice System::step_advice() const {
     }
   }
   if (shapes_.empty()) return advise_step(1.0, 1.0, 0.0, "no shapes");
-  const double meff = 0.5 * m_min;
-  StepAdvice a = std::visit([&](const auto& np) {
-    using P = std::decay_t<decltype(np)>;
-    if constexpr (std::is_same_v<P, AreaLaw::Params>) {
-      // Two faces pressed together: F = k_n L depth, the stiffest contact.
-      return advise_step(np.k_n * longest, meff, np.gamma_n,
-                         "face-to-face contact of length " + format_number(longest) + " m (area law)");
-    } else if constexpr (std::is_same_v<P, LinearDepthLaw::Params>) {
-      return advise_step(np.k_n, meff, np.gamma_n, "linear spring-dashpot");
-    } else {
-      // Stiffness at the deepest overlap of the heaviest pair at peak speed.
-      const double mh = 0.5 * m_max, v = params_.peak_speed;
-      const double depth = std::pow(1.25 * mh * v * v / np.rho, 0.4);
-      return advise_step(1.5 * np.rho * std::sqrt(depth), meff, 0.0,
-                         "Hertz contact at " + format_number(v) + " m/s (depth " + format_number(depth) + " m)");
-    }
-  }, params_.contact.normal);
-  if (params_.contact.friction) {
-    // A tangential spring couples to rotation: for a disc the effective mass
-    // of tangential motion is m_eff / (1 + m_eff r^2 / I) >= m_eff / 3.5.
-    const auto& f = *params_.contact.friction;
-    const StepAdvice t = advise_step(3.5 * f.k_t, meff, f.gamma_t, "tangential spring");
-    if (t.rate > a.rate) a = t;
-  }
-  return a;
+  LawContext c;
+  c.lightest_mass = m_min;
+  c.heaviest_mass = m_max;
+  c.longest_edge = longest;
+  c.peak_speed = params_.peak_speed;
+  return params_.contact.advice(c);
 }
 
 // The activity list's skin: wide, since it bounds how long a sleeper may go
@@ -357,8 +320,7 @@ double System::largest_bounding_radius() const {
 // is undefined, NaN, for laws without a potential).
 ContactStats System::no_contacts() const {
   ContactStats st;
-  if (!std::visit([](const auto& np) { return std::decay_t<decltype(np)>::Law::has_potential; }, params_.contact.normal))
-    st.elastic_energy = std::nan("");
+  if (!params_.contact.has_potential()) st.elastic_energy = std::nan("");
   return st;
 }
 
@@ -674,11 +636,9 @@ void System::compute_forces(bool cleared) {
     });
   }
   // The one dispatch on the scene's laws: a template per combination.
-  std::visit([&](const auto& np) {
-    using N = typename std::decay_t<decltype(np)>::Law;
-    if (params_.contact.friction) force_pass<N, CundallStrack>(np, *params_.contact.friction);
-    else force_pass<N, Frictionless>(np, Frictionless::Params{});
-  }, params_.contact.normal);
+  visit_laws(params_.contact, [&](auto n, const auto& np, auto t, const auto& tp) {
+    force_pass<decltype(n), decltype(t)>(np, tp);
+  });
 }
 
 // Activity-aware stepping's force pass: the pairs of two awake particles,
@@ -760,11 +720,9 @@ void System::act_touch(std::uint32_t i) {
 // Called by every thread of activity_stages(), after stage 2 has cleared
 // the awake particles' forces and contacts.
 void System::activity_forces() {
-  std::visit([&](const auto& np) {
-    using N = typename std::decay_t<decltype(np)>::Law;
-    if (params_.contact.friction) activity_force_pass<N, CundallStrack>(np, *params_.contact.friction);
-    else activity_force_pass<N, Frictionless>(np, Frictionless::Params{});
-  }, params_.contact.normal);
+  visit_laws(params_.contact, [&](auto n, const auto& np, auto t, const auto& tp) {
+    activity_force_pass<decltype(n), decltype(t)>(np, tp);
+  });
 }
 
 void System::check_finite() const {
@@ -822,11 +780,7 @@ void System::throw_non_finite(std::size_t i) const {
 // otherwise; the paper's strong damping runs at 0.024, which is one of the
 // possible causes then, not the likely one).
 std::string System::damping_advice() const {
-  const double gamma = std::visit([](const auto& np) {
-    using P = std::decay_t<decltype(np)>;
-    if constexpr (std::is_same_v<P, HertzLaw::Params>) return 0.0;
-    else return np.gamma_n;
-  }, params_.contact.normal);
+  const double gamma = params_.contact.damping_rate();
   if (!(gamma * params_.dt > 0.018)) return "";
   char m[320];
   std::snprintf(m, sizeof m,
@@ -841,8 +795,7 @@ void System::check_energy() {
   const double bound = e + stats_.elastic_bound;
   // Without external forces, kinetic energy can only come from elastic
   // energy already stored, which elastic force x depth bounds from above.
-  const bool area = std::holds_alternative<AreaLaw::Params>(params_.contact.normal);
-  const double tolerance = area ? params_.energy_tolerance_area : params_.energy_tolerance;
+  const double tolerance = params_.contact.has_potential() ? params_.energy_tolerance : params_.energy_tolerance_area;
   if (guard_energy_ >= 0.0 && e > (1.0 + tolerance) * guard_energy_ + 1e-300) {
     std::ostringstream m;
     m << "kinetic energy grew to " << e << " J at t = " << time_ << " s, more than " << 100.0 * tolerance
