@@ -9,7 +9,8 @@ add_library(polydem
   polydem/contact/law_parameter.cpp
   polydem/core/error.cpp
   polydem/core/text.cpp
-  polydem/core/team_share.cpp
+  polydem/exec/executor.cpp
+  polydem/exec/team_share.cpp
   polydem/geometry/clip.cpp
   polydem/geometry/overlap_disc.cpp
   polydem/geometry/overlap_polygon_polygon.cpp

@@ -49,7 +49,7 @@ void BM_gear_all(benchmark::State& state) {
 }
 BENCHMARK(BM_gear_all)->Args({3000, 1})->Args({3000, 0})->Args({100000, 1})->Args({100000, 0});
 
-// The same on a scattered 1% of the particles (predict_some, correct_some).
+// The same on a scattered 1% of the particles (a listed Selection).
 void BM_gear_subset(benchmark::State& state) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   Particles p = free_particles(n);
@@ -58,9 +58,10 @@ void BM_gear_subset(benchmark::State& state) {
   std::vector<std::uint32_t> which;
   for (std::size_t i = 0; i < n; i += 100) which.push_back(static_cast<std::uint32_t>(i));
   for (auto _ : state) {
-    g.predict_some(p, 2e-5, true, which);
+    g.prepare_step(p, 2e-5, true);
+    g.predict(p, Selection::of(which), 2e-5, true);
     for (const std::uint32_t i : which) p.fx[i] = p.fy[i] = p.torque[i] = -p.x[i] * 1e-3;
-    g.correct_some(p, 2e-5, true, which);
+    g.correct(p, Selection::of(which), 2e-5, true);
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(which.size()));

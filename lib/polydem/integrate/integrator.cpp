@@ -2,7 +2,6 @@
 
 #include "polydem/core/binary_io.hpp"
 #include "polydem/core/error.hpp"
-#include "polydem/core/openmp.hpp"
 #include "polydem/core/permute.hpp"
 
 #include <algorithm>
@@ -30,12 +29,9 @@ std::unique_ptr<Integrator> make_integrator(IntegratorKind kind) {
 
 namespace {
 
-// Gear's kernels for one coordinate of n particles: q (position), v
-// (velocity), r2..r5 (scaled derivatives), in blocks of kBlock particles.
-// Raw restrict pointers let the compiler vectorise (the arrays never
-// alias). The block loops are orphaned OpenMP work-sharing loops: called
-// inside System::step's parallel region they are split among its threads,
-// called outside they run serially.
+// Gear's kernels for one coordinate: q (position), v (velocity), r2..r5
+// (scaled derivatives). Raw restrict pointers let the compiler vectorise
+// the runs of blocks (the arrays never alias).
 //
 // Quiet blocks: a block whose r2..r5 are all exactly zero (free flight, which
 // the corrector reaches exactly some tens of steps after a contact ends) is
@@ -70,56 +66,91 @@ bool block_is_zero(std::size_t i0, std::size_t i1, const double* r2, const doubl
   return zero;
 }
 
-void gear_predict(std::size_t n, std::pair<std::size_t, std::size_t> blocks, double* __restrict q,
-                  double* __restrict v, double* __restrict r2, double* __restrict r3, double* __restrict r4,
-                  double* __restrict r5, const std::uint8_t* __restrict quiet, double dt) {
+// The one predictor and the one corrector, for particle i of one
+// coordinate (inlined into the loops over runs of blocks and over lists).
+[[gnu::always_inline]] inline void predict_at(std::size_t i, double* __restrict q, double* __restrict v,
+                                              double* __restrict r2, double* __restrict r3, double* __restrict r4,
+                                              double* __restrict r5, double dt, double inv_dt) {
+  q[i] += v[i] * dt + r2[i] + r3[i] + r4[i] + r5[i];
+  v[i] += (2.0 * r2[i] + 3.0 * r3[i] + 4.0 * r4[i] + 5.0 * r5[i]) * inv_dt;
+  r2[i] += 3.0 * r3[i] + 6.0 * r4[i] + 10.0 * r5[i];
+  r3[i] += 4.0 * r4[i] + 10.0 * r5[i];
+  r4[i] += 5.0 * r5[i];
+}
+
+// From force f and inverse mass w: D = a dt^2/2 - r_2(predicted), added
+// to each r_k with weight c_k.
+[[gnu::always_inline]] inline void correct_at(std::size_t i, double* __restrict q, double* __restrict v,
+                                              double* __restrict r2, double* __restrict r3, double* __restrict r4,
+                                              double* __restrict r5, const double* __restrict f,
+                                              const double* __restrict w, double h2, double inv_dt) {
+  const auto& c = GearPC5::kCorrector;
+  const double delta = h2 * (f[i] * w[i]) - r2[i];
+  q[i] += c[0] * delta;
+  v[i] += c[1] * delta * inv_dt;
+  r2[i] += c[2] * delta;
+  r3[i] += c[3] * delta;
+  r4[i] += c[4] * delta;
+  r5[i] += c[5] * delta;
+  flush_dead_history(r2[i], r3[i], r4[i], r5[i]);
+}
+
+// One coordinate's arrays (x, y or angle), and the force and inverse mass
+// that drive it.
+struct Column {
+  double *q, *v, *r2, *r3, *r4, *r5;
+  const double *f, *w;
+};
+
+// Runs of blocks: a quiet block is predicted by q += v dt alone.
+void predict_run(std::size_t n, std::size_t b0, std::size_t b1, const Column& c, const std::uint8_t* __restrict quiet,
+                 double dt) {
   const double inv_dt = 1.0 / dt;
-  for (std::size_t b = blocks.first; b < blocks.second; ++b) {
+  double *__restrict q = c.q, *__restrict v = c.v, *__restrict r2 = c.r2, *__restrict r3 = c.r3,
+         *__restrict r4 = c.r4, *__restrict r5 = c.r5;
+  for (std::size_t b = b0; b < b1; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     if (quiet[b]) {
       for (std::size_t i = i0; i < i1; ++i) q[i] += v[i] * dt;
       continue;
     }
-    for (std::size_t i = i0; i < i1; ++i) {
-      q[i] += v[i] * dt + r2[i] + r3[i] + r4[i] + r5[i];
-      v[i] += (2.0 * r2[i] + 3.0 * r3[i] + 4.0 * r4[i] + 5.0 * r5[i]) * inv_dt;
-      r2[i] += 3.0 * r3[i] + 6.0 * r4[i] + 10.0 * r5[i];
-      r3[i] += 4.0 * r4[i] + 10.0 * r5[i];
-      r4[i] += 5.0 * r5[i];
-    }
+    for (std::size_t i = i0; i < i1; ++i) predict_at(i, q, v, r2, r3, r4, r5, dt, inv_dt);
   }
 }
 
-// Gear's corrector for one coordinate, from force f and inverse mass w.
-void gear_correct(std::size_t n, std::pair<std::size_t, std::size_t> blocks, double* __restrict q,
-                  double* __restrict v, double* __restrict r2, double* __restrict r3, double* __restrict r4,
-                  double* __restrict r5, const double* __restrict f, const double* __restrict w,
-                  std::uint8_t* __restrict quiet, double dt) {
-  const auto& c = GearPC5::kCorrector;
+// Runs of blocks: a quiet block with no force needs no correction at all.
+void correct_run(std::size_t n, std::size_t b0, std::size_t b1, const Column& c, std::uint8_t* __restrict quiet,
+                 double dt) {
   const double inv_dt = 1.0 / dt, h2 = 0.5 * dt * dt;
-  for (std::size_t b = blocks.first; b < blocks.second; ++b) {
+  double *__restrict q = c.q, *__restrict v = c.v, *__restrict r2 = c.r2, *__restrict r3 = c.r3,
+         *__restrict r4 = c.r4, *__restrict r5 = c.r5;
+  const double *__restrict f = c.f, *__restrict w = c.w;
+  for (std::size_t b = b0; b < b1; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     if (quiet[b]) {
       bool free = true;
       for (std::size_t i = i0; i < i1; ++i) free &= f[i] == 0.0;
       if (free) continue;  // delta = 0 for every particle: nothing changes
     }
-    for (std::size_t i = i0; i < i1; ++i) {
-      const double delta = h2 * (f[i] * w[i]) - r2[i];
-      q[i] += c[0] * delta;
-      v[i] += c[1] * delta * inv_dt;
-      r2[i] += c[2] * delta;
-      r3[i] += c[3] * delta;
-      r4[i] += c[4] * delta;
-      r5[i] += c[5] * delta;
-      flush_dead_history(r2[i], r3[i], r4[i], r5[i]);
-    }
+    for (std::size_t i = i0; i < i1; ++i) correct_at(i, q, v, r2, r3, r4, r5, f, w, h2, inv_dt);
     // Written only when it changes: a team's two threads own neighbouring
     // flags of one cache line, and a store at every step would bounce the
     // line between their cores (1.3-1.4x slower corrections on 2 threads).
     const std::uint8_t z = block_is_zero(i0, i1, r2, r3, r4, r5);
     if (quiet[b] != z) quiet[b] = z;
   }
+}
+
+// Lists (activity-aware stepping): every listed particle through the full
+// scheme (a quiet particle's terms are exact zeros there too).
+void predict_list(std::span<const std::uint32_t> which, const Column& c, double dt) {
+  const double inv_dt = 1.0 / dt;
+  for (const std::uint32_t i : which) predict_at(i, c.q, c.v, c.r2, c.r3, c.r4, c.r5, dt, inv_dt);
+}
+
+void correct_list(std::span<const std::uint32_t> which, const Column& c, double dt) {
+  const double inv_dt = 1.0 / dt, h2 = 0.5 * dt * dt;
+  for (const std::uint32_t i : which) correct_at(i, c.q, c.v, c.r2, c.r3, c.r4, c.r5, c.f, c.w, h2, inv_dt);
 }
 
 }  // namespace
@@ -206,94 +237,50 @@ void GearPC5::rescale(double dt) {
   dt_ = dt;
 }
 
-void GearPC5::prepare_step(const Particles& p, double dt) {
+void GearPC5::prepare_step(const Particles& p, double dt, bool listed) {
   if (d_[0][0].size() != p.size()) reset(p);
   rescale(dt);
+  // Lists do not keep the quiet flags of the blocks they touch; runs need
+  // them right.
+  if (listed) quiet_stale_ = true;
+  else if (quiet_stale_) refresh_quiet();
 }
 
-// The coordinates' loops share out the same blocks, without a barrier
-// (see the header: the caller waits where it must).
-void GearPC5::predict(Particles& p, double dt, bool rotation) {
-  if (!omp_in_parallel()) prepare_step(p, dt);
-  const std::size_t n = p.size();
-  const auto blocks = my_range((n + kBlock - 1) / kBlock);
-  auto& X = d_[0];
-  auto& Y = d_[1];
-  gear_predict(n, blocks, p.x.data(), p.vx.data(), X[0].data(), X[1].data(), X[2].data(), X[3].data(),
-               quiet_[0].data(), dt);
-  gear_predict(n, blocks, p.y.data(), p.vy.data(), Y[0].data(), Y[1].data(), Y[2].data(), Y[3].data(),
-               quiet_[1].data(), dt);
-  if (rotation) {
-    auto& T = d_[2];
-    gear_predict(n, blocks, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(),
-                 quiet_[2].data(), dt);
-  }
+namespace {
+// Coordinate k's arrays: 0 x, 1 y, 2 angle.
+Column column(Particles& p, std::array<std::array<std::vector<double>, 4>, 3>& d, std::size_t k) {
+  double* q[3] = {p.x.data(), p.y.data(), p.angle.data()};
+  double* v[3] = {p.vx.data(), p.vy.data(), p.omega.data()};
+  const double* f[3] = {p.fx.data(), p.fy.data(), p.torque.data()};
+  const double* w[3] = {p.inv_mass.data(), p.inv_mass.data(), p.inv_inertia.data()};
+  return {q[k], v[k], d[k][0].data(), d[k][1].data(), d[k][2].data(), d[k][3].data(), f[k], w[k]};
 }
+}  // namespace
 
-void GearPC5::correct(Particles& p, double dt, bool rotation) {
-  const std::size_t n = p.size();
-  const auto blocks = my_range((n + kBlock - 1) / kBlock);
-  auto& X = d_[0];
-  auto& Y = d_[1];
-  gear_correct(n, blocks, p.x.data(), p.vx.data(), X[0].data(), X[1].data(), X[2].data(), X[3].data(), p.fx.data(),
-               p.inv_mass.data(), quiet_[0].data(), dt);
-  gear_correct(n, blocks, p.y.data(), p.vy.data(), Y[0].data(), Y[1].data(), Y[2].data(), Y[3].data(), p.fy.data(),
-               p.inv_mass.data(), quiet_[1].data(), dt);
-  if (rotation) {
-    auto& T = d_[2];
-    gear_correct(n, blocks, p.angle.data(), p.omega.data(), T[0].data(), T[1].data(), T[2].data(), T[3].data(),
-                 p.torque.data(), p.inv_inertia.data(), quiet_[2].data(), dt);
-  }
-}
-
-// The listed particles only, one at a time, with the arithmetic of the
-// block kernels above (a quiet particle's terms are exact zeros there too).
-// Inside a parallel region the team shares out the list.
-void GearPC5::predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
-  if (!omp_in_parallel()) prepare_step(p, dt);
-  const double inv_dt = 1.0 / dt;
-  std::array<double*, 3> q{p.x.data(), p.y.data(), p.angle.data()}, v{p.vx.data(), p.vy.data(), p.omega.data()};
-  const std::size_t coords = rotation ? 3 : 2, count = which.size();
-  for (std::size_t c = 0; c < coords; ++c) {
-    double *r2 = d_[c][0].data(), *r3 = d_[c][1].data(), *r4 = d_[c][2].data(), *r5 = d_[c][3].data();
-#pragma omp for schedule(static) nowait
-    for (std::size_t k = 0; k < count; ++k) {
-      const std::uint32_t i = which[k];
-      q[c][i] += v[c][i] * dt + r2[i] + r3[i] + r4[i] + r5[i];
-      v[c][i] += (2.0 * r2[i] + 3.0 * r3[i] + 4.0 * r4[i] + 5.0 * r5[i]) * inv_dt;
-      r2[i] += 3.0 * r3[i] + 6.0 * r4[i] + 10.0 * r5[i];
-      r3[i] += 4.0 * r4[i] + 10.0 * r5[i];
-      r4[i] += 5.0 * r5[i];
-    }
-  }
-#pragma omp barrier
-}
-
-void GearPC5::correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
-  const auto& c = kCorrector;
-  const double inv_dt = 1.0 / dt, h2 = 0.5 * dt * dt;
-  std::array<double*, 3> q{p.x.data(), p.y.data(), p.angle.data()}, v{p.vx.data(), p.vy.data(), p.omega.data()};
-  std::array<const double*, 3> f{p.fx.data(), p.fy.data(), p.torque.data()},
-      w{p.inv_mass.data(), p.inv_mass.data(), p.inv_inertia.data()};
-  const std::size_t coords = rotation ? 3 : 2, count = which.size();
+void GearPC5::predict(Particles& p, const Selection& which, double dt, bool rotation) {
+  const std::size_t n = p.size(), coords = rotation ? 3 : 2;
   for (std::size_t k = 0; k < coords; ++k) {
-    double *r2 = d_[k][0].data(), *r3 = d_[k][1].data(), *r4 = d_[k][2].data(), *r5 = d_[k][3].data();
-#pragma omp for schedule(static) nowait
-    for (std::size_t m = 0; m < count; ++m) {
-      const std::uint32_t i = which[m];
-      const double delta = h2 * (f[k][i] * w[k][i]) - r2[i];
-      q[k][i] += c[0] * delta;
-      v[k][i] += c[1] * delta * inv_dt;
-      r2[i] += c[2] * delta;
-      r3[i] += c[3] * delta;
-      r4[i] += c[4] * delta;
-      r5[i] += c[5] * delta;
-      flush_dead_history(r2[i], r3[i], r4[i], r5[i]);
-    }
-#pragma omp single nowait
-    for (const std::uint32_t i : which) quiet_[k][i / kBlock] = 0;  // refreshed by a whole correction
+    const Column c = column(p, d_, k);
+    if (which.listed) predict_list(which.list, c, dt);
+    else predict_run(n, which.begin / kBlock, (which.end + kBlock - 1) / kBlock, c, quiet_[k].data(), dt);
   }
-#pragma omp barrier
+}
+
+void GearPC5::correct(Particles& p, const Selection& which, double dt, bool rotation) {
+  const std::size_t n = p.size(), coords = rotation ? 3 : 2;
+  for (std::size_t k = 0; k < coords; ++k) {
+    const Column c = column(p, d_, k);
+    if (which.listed) correct_list(which.list, c, dt);
+    else correct_run(n, which.begin / kBlock, (which.end + kBlock - 1) / kBlock, c, quiet_[k].data(), dt);
+  }
+}
+
+void GearPC5::initialize(const Particles& p, double dt, bool rotation) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    set_derivatives(p, i, 0, dt, {p.fx[i] * p.inv_mass[i], 0, 0, 0});
+    set_derivatives(p, i, 1, dt, {p.fy[i] * p.inv_mass[i], 0, 0, 0});
+    if (rotation) set_derivatives(p, i, 2, dt, {p.torque[i] * p.inv_inertia[i], 0, 0, 0});
+  }
 }
 
 bool GearPC5::at_rest(std::size_t i) const {
@@ -306,17 +293,27 @@ bool GearPC5::at_rest(std::size_t i) const {
 
 // Velocity Verlet: the forces of the previous step (still in fx, fy, torque)
 // give the first half kick; the forces at the new positions the second.
-void VelocityVerlet::prepare_step(const Particles& p, double) {
+void VelocityVerlet::prepare_step(const Particles& p, double, bool) {
   hvx_.resize(p.size());
   hvy_.resize(p.size());
   homega_.resize(p.size());
 }
 
-void VelocityVerlet::predict(Particles& p, double dt, bool rotation) {
-  if (!omp_in_parallel()) prepare_step(p, dt);
-  const auto [i0, i1] = my_range(p.size());
+namespace {
+// Calls f(i) for every selected slot.
+template <class F>
+void for_each(const Selection& which, F&& f) {
+  if (which.listed) {
+    for (const std::uint32_t i : which.list) f(i);
+  } else {
+    for (std::size_t i = which.begin; i < which.end; ++i) f(i);
+  }
+}
+}  // namespace
+
+void VelocityVerlet::predict(Particles& p, const Selection& which, double dt, bool rotation) {
   const double h = 0.5 * dt;
-  for (std::size_t i = i0; i < i1; ++i) {
+  for_each(which, [&](std::size_t i) {
     const double ax = p.fx[i] * p.inv_mass[i], ay = p.fy[i] * p.inv_mass[i];
     hvx_[i] = p.vx[i] + h * ax;
     hvy_[i] = p.vy[i] + h * ay;
@@ -324,93 +321,38 @@ void VelocityVerlet::predict(Particles& p, double dt, bool rotation) {
     p.y[i] += dt * hvy_[i];
     p.vx[i] = hvx_[i] + h * ax;  // extrapolated for the force pass
     p.vy[i] = hvy_[i] + h * ay;
-  }
+  });
   if (rotation) {
-    for (std::size_t i = i0; i < i1; ++i) {
+    for_each(which, [&](std::size_t i) {
       const double al = p.torque[i] * p.inv_inertia[i];
       homega_[i] = p.omega[i] + h * al;
       p.angle[i] += dt * homega_[i];
       p.omega[i] = homega_[i] + h * al;
-    }
+    });
   }
 }
 
-void VelocityVerlet::correct(Particles& p, double dt, bool rotation) {
-  const auto [i0, i1] = my_range(p.size());
+void VelocityVerlet::correct(Particles& p, const Selection& which, double dt, bool rotation) {
   const double h = 0.5 * dt;
-  for (std::size_t i = i0; i < i1; ++i) {
+  for_each(which, [&](std::size_t i) {
     p.vx[i] = hvx_[i] + h * p.fx[i] * p.inv_mass[i];
     p.vy[i] = hvy_[i] + h * p.fy[i] * p.inv_mass[i];
-  }
-  if (rotation) {
-    for (std::size_t i = i0; i < i1; ++i) p.omega[i] = homega_[i] + h * p.torque[i] * p.inv_inertia[i];
-  }
+  });
+  if (rotation) for_each(which, [&](std::size_t i) { p.omega[i] = homega_[i] + h * p.torque[i] * p.inv_inertia[i]; });
 }
 
-void VelocityVerlet::predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
-  if (!omp_in_parallel()) prepare_step(p, dt);
-  const double h = 0.5 * dt;
-  const std::size_t count = which.size();
-#pragma omp for schedule(static)
-  for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t i = which[k];
-    const double ax = p.fx[i] * p.inv_mass[i], ay = p.fy[i] * p.inv_mass[i];
-    hvx_[i] = p.vx[i] + h * ax;
-    hvy_[i] = p.vy[i] + h * ay;
-    p.x[i] += dt * hvx_[i];
-    p.y[i] += dt * hvy_[i];
-    p.vx[i] = hvx_[i] + h * ax;
-    p.vy[i] = hvy_[i] + h * ay;
-    if (rotation) {
-      const double al = p.torque[i] * p.inv_inertia[i];
-      homega_[i] = p.omega[i] + h * al;
-      p.angle[i] += dt * homega_[i];
-      p.omega[i] = homega_[i] + h * al;
-    }
-  }
-}
-
-void VelocityVerlet::correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
-  const double h = 0.5 * dt;
-  const std::size_t count = which.size();
-#pragma omp for schedule(static)
-  for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t i = which[k];
-    p.vx[i] = hvx_[i] + h * p.fx[i] * p.inv_mass[i];
-    p.vy[i] = hvy_[i] + h * p.fy[i] * p.inv_mass[i];
-    if (rotation) p.omega[i] = homega_[i] + h * p.torque[i] * p.inv_inertia[i];
-  }
-}
-
-void SemiImplicitEuler::correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) {
-  const std::size_t count = which.size();
-#pragma omp for schedule(static)
-  for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t i = which[k];
+void SemiImplicitEuler::correct(Particles& p, const Selection& which, double dt, bool rotation) {
+  for_each(which, [&](std::size_t i) {
     p.vx[i] += dt * p.fx[i] * p.inv_mass[i];
     p.vy[i] += dt * p.fy[i] * p.inv_mass[i];
     p.x[i] += dt * p.vx[i];
     p.y[i] += dt * p.vy[i];
-    if (rotation) {
-      p.omega[i] += dt * p.torque[i] * p.inv_inertia[i];
-      p.angle[i] += dt * p.omega[i];
-    }
-  }
-}
-
-void SemiImplicitEuler::correct(Particles& p, double dt, bool rotation) {
-  const auto [i0, i1] = my_range(p.size());
-  for (std::size_t i = i0; i < i1; ++i) {
-    p.vx[i] += dt * p.fx[i] * p.inv_mass[i];
-    p.vy[i] += dt * p.fy[i] * p.inv_mass[i];
-    p.x[i] += dt * p.vx[i];
-    p.y[i] += dt * p.vy[i];
-  }
+  });
   if (rotation) {
-    for (std::size_t i = i0; i < i1; ++i) {
+    for_each(which, [&](std::size_t i) {
       p.omega[i] += dt * p.torque[i] * p.inv_inertia[i];
       p.angle[i] += dt * p.omega[i];
-    }
+    });
   }
 }
 

@@ -1,22 +1,17 @@
 // Integrators: advance Particles by one step around one force evaluation.
 //
-// Each step is predict -> (forces are computed by the caller) -> correct.
-// Translation and, when `rotation` is on, the angle are integrated; with it
-// off, angles and angular velocities are left untouched (no angular work).
-// predict and correct may be called by every thread of an OpenMP parallel
-// region (they share out the particles) or outside one (serially); every
-// particle is updated on its own, so the results do not depend on the
-// number of threads. Inside a region, call prepare_step() once before it
-// (serially): it sizes the scheme's scratch and rescales its history, which
-// predict() does by itself when called outside a region. predict and
-// correct share out blocks of block() consecutive particles, each thread a
-// contiguous run of them (equal runs, or those of the TeamShare given with
-// set_share(), which may follow the threads' speeds), and end without a
-// barrier: a caller that then works on the same runs needs none, and one
-// that reads other threads' particles must wait at a barrier first.
+// Each step is prepare_step (serial) -> predict -> (the caller computes the
+// forces) -> correct, for a Selection of the particles: a run of slots
+// (brute force; a team's threads each take their own run, whole blocks of
+// block() particles but for the last) or a list of slots (activity-aware
+// stepping: the awake particles). Every particle is updated on its own from
+// its own data, so several threads may predict or correct disjoint
+// selections at once and the results do not depend on how the particles
+// were split; an integrator knows nothing of threads. Translation and, when
+// `rotation` is on, the angle are integrated; with it off, angles and
+// angular velocities are left untouched.
 #pragma once
 
-#include "polydem/core/team_share.hpp"
 #include "polydem/state/particles.hpp"
 
 #include <array>
@@ -36,26 +31,33 @@ enum class IntegratorKind : std::uint8_t {
 
 const char* to_string(IntegratorKind k);
 
+/// The particles a stage works on: the slots [begin, end), or the listed ones.
+struct Selection {
+  std::size_t begin = 0, end = 0;       ///< a run of slots (when list is not used)
+  std::span<const std::uint32_t> list;  ///< listed slots, ascending
+  bool listed = false;
+  static Selection run(std::size_t begin, std::size_t end) { return {begin, end, {}, false}; }
+  static Selection of(std::span<const std::uint32_t> slots) { return {0, 0, slots, true}; }
+  std::size_t size() const { return listed ? list.size() : end - begin; }
+};
+
 class Integrator {
  public:
   virtual ~Integrator() = default;
-  /// The serial part of a step of dt [s]: sizing and rescaling. Must run
-  /// before predict() when that is called inside an OpenMP parallel region.
-  virtual void prepare_step(const Particles& /*p*/, double /*dt*/) {}
+  /// The serial part of a step of dt [s], before any predict of the step:
+  /// sizes the scheme's scratch and rescales its history to dt. `listed`:
+  /// this step's selections are lists.
+  virtual void prepare_step(const Particles& p, double dt, bool listed) = 0;
   /// Moves positions (and velocities) to the state the forces are evaluated at.
-  virtual void predict(Particles& p, double dt, bool rotation) = 0;
+  virtual void predict(Particles& p, const Selection& which, double dt, bool rotation) = 0;
   /// Uses the forces (fx, fy, torque) evaluated at the predicted state.
-  virtual void correct(Particles& p, double dt, bool rotation) = 0;
-  /// predict and correct share out the particles in blocks of this many.
+  virtual void correct(Particles& p, const Selection& which, double dt, bool rotation) = 0;
+  /// Called once before the first step, with the forces at the starting
+  /// positions in p: schemes that carry higher derivatives start them from
+  /// those forces (the first step then has no O(dt) start-up error).
+  virtual void initialize(const Particles& /*p*/, double /*dt*/, bool /*rotation*/) {}
+  /// Runs of a selection should hold whole blocks of this many particles.
   virtual std::size_t block() const { return 1; }
-  /// The shares of a team's threads in predict and correct (nullptr: equal
-  /// runs). Kept by the caller, which must not change it during a step.
-  void set_share(const TeamShare* share) { share_ = share; }
-  /// predict and correct for the listed particles only (activity-aware
-  /// stepping: the others are in free flight and advanced exactly by the
-  /// caller). Per particle, the same arithmetic as predict and correct.
-  virtual void predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) = 0;
-  virtual void correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) = 0;
   /// Whether particle i carries no history beyond its position and
   /// velocity, so that with zero force its next steps are exactly
   /// x += v dt (Gear: the scaled derivatives 2..5 all zero).
@@ -73,15 +75,12 @@ class Integrator {
   /// Order of accuracy in dt of the trajectory.
   virtual int order() const = 0;
 
- protected:
-  /// The calling thread's run of a loop over `count` units (blocks or particles).
-  std::pair<std::size_t, std::size_t> my_range(std::size_t count) const {
-    static const TeamShare equal;
-    return (share_ ? *share_ : equal).mine(count);
+  /// A whole step's two halves for every particle, on the calling thread.
+  void predict(Particles& p, double dt, bool rotation) {
+    prepare_step(p, dt, false);
+    predict(p, Selection::run(0, p.size()), dt, rotation);
   }
-
- private:
-  const TeamShare* share_ = nullptr;
+  void correct(Particles& p, double dt, bool rotation) { correct(p, Selection::run(0, p.size()), dt, rotation); }
 };
 
 std::unique_ptr<Integrator> make_integrator(IntegratorKind kind);
@@ -100,11 +99,13 @@ class GearPC5 final : public Integrator {
  public:
   static constexpr std::array<double, 6> kCorrector{3.0 / 16.0, 251.0 / 360.0, 1.0,
                                                     11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0};
-  void prepare_step(const Particles& p, double dt) override;
-  void predict(Particles& p, double dt, bool rotation) override;
-  void correct(Particles& p, double dt, bool rotation) override;
-  void predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) override;
-  void correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) override;
+  using Integrator::correct;
+  using Integrator::predict;
+  void prepare_step(const Particles& p, double dt, bool listed) override;
+  void predict(Particles& p, const Selection& which, double dt, bool rotation) override;
+  void correct(Particles& p, const Selection& which, double dt, bool rotation) override;
+  /// Sets each particle's acceleration (scaled r_2) from its force.
+  void initialize(const Particles& p, double dt, bool rotation) override;
   bool at_rest(std::size_t i) const override;
   void reset(const Particles& p) override;
   void permute(std::span<const std::uint32_t> order) override;
@@ -134,6 +135,7 @@ class GearPC5 final : public Integrator {
   // Scaled derivatives 2..5 of x, y and angle: d_[coordinate][k - 2][particle].
   std::array<std::array<std::vector<double>, 4>, 3> d_;
   std::array<std::vector<std::uint8_t>, 3> quiet_;  // per coordinate and block of 8: history all zero
+  bool quiet_stale_ = false;  // listed steps ran since the flags were last right
   double dt_ = 0.0;  // dt the scaled values refer to
 };
 
@@ -144,11 +146,11 @@ class GearPC5 final : public Integrator {
 /// starts again from v(t + dt/2).
 class VelocityVerlet final : public Integrator {
  public:
-  void prepare_step(const Particles& p, double dt) override;
-  void predict(Particles& p, double dt, bool rotation) override;
-  void correct(Particles& p, double dt, bool rotation) override;
-  void predict_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) override;
-  void correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) override;
+  using Integrator::correct;
+  using Integrator::predict;
+  void prepare_step(const Particles& p, double dt, bool listed) override;
+  void predict(Particles& p, const Selection& which, double dt, bool rotation) override;
+  void correct(Particles& p, const Selection& which, double dt, bool rotation) override;
   void reset(const Particles&) override {}
   int order() const override { return 2; }
 
@@ -158,10 +160,11 @@ class VelocityVerlet final : public Integrator {
 
 class SemiImplicitEuler final : public Integrator {
  public:
-  void predict(Particles&, double, bool) override {}
-  void correct(Particles& p, double dt, bool rotation) override;
-  void predict_some(Particles&, double, bool, std::span<const std::uint32_t>) override {}
-  void correct_some(Particles& p, double dt, bool rotation, std::span<const std::uint32_t> which) override;
+  using Integrator::correct;
+  using Integrator::predict;
+  void prepare_step(const Particles&, double, bool) override {}
+  void predict(Particles&, const Selection&, double, bool) override {}
+  void correct(Particles& p, const Selection& which, double dt, bool rotation) override;
   void reset(const Particles&) override {}
   int order() const override { return 1; }
 };

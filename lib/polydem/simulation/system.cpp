@@ -3,7 +3,6 @@
 #include "polydem/core/binary_io.hpp"
 #include "polydem/core/clock.hpp"
 #include "polydem/core/error.hpp"
-#include "polydem/core/openmp.hpp"
 #include "polydem/core/permute.hpp"
 #include "polydem/contact/contact_force.hpp"
 #include "polydem/geometry/overlap_wall.hpp"
@@ -18,7 +17,9 @@
 namespace polydem {
 
 System::System(const SystemParams& params)
-    : params_(params), integrator_(make_integrator(params.integrator)) {
+    : params_(params),
+      executor_(std::clamp(params.threads, 1, 1024), std::max(params.team_probe_every, 0)),
+      integrator_(make_integrator(params.integrator)) {
   require(std::isfinite(params.max_overlap_fraction) && params.max_overlap_fraction >= 0.0, "SystemParams",
           "max_overlap_fraction must be finite and >= 0");
   require(params.threads >= 1 && params.threads <= 1024, "SystemParams",
@@ -41,13 +42,7 @@ System::System(const SystemParams& params)
               " must be >= 0 windows (0: always the team when it is used; 1: the team and one thread alternate)");
   require(params.team_window >= 1, "SystemParams",
           "team_window = " + std::to_string(params.team_window) + " must be >= 1 steps");
-  choice_ = TeamChoice(params.team_probe_every);
   team_.resize(static_cast<std::size_t>(params.threads));
-  shares_ = std::make_unique<Shares>();
-  barrier_ = std::make_unique<TeamBarrier>();
-  shares_->particles.reset(team_.size());
-  shares_->pairs.reset(team_.size());
-  integrator_->set_share(&shares_->particles);
   require(std::isfinite(params.skin) && params.skin >= 0.0, "SystemParams", "skin must be finite and >= 0 m");
   if (params.stepping == Stepping::activity) {
     require(std::isfinite(params.activity_skin) && params.activity_skin >= 0.0, "SystemParams",
@@ -326,13 +321,7 @@ ContactStats System::no_contacts() const {
 
 void System::prepare() {
   if (stale_) materialize();
-  if (params_.threads > 1) {
-    // Start the OpenMP threads now (the first region takes milliseconds),
-    // so that the first window TeamChoice times is not charged with it.
-#pragma omp parallel num_threads(params_.threads)
-    {
-    }
-  }
+  executor_.warm_up();
   const double rmax = largest_bounding_radius();
   if (act_ && pairs_.builds() == 0) pairs_ = PairList(activity_list_skin());
   params_.box.require_minimum_image(2.0 * rmax + pairs_.skin());
@@ -358,19 +347,13 @@ void System::prepare() {
   for (const CandidatePair& c : pairs_.pairs()) springs.push_back(c.spring);
   const auto wall_springs = wall_spring_;
   ++xf_epoch_;  // transforms are computed on first use in a force pass
-  compute_forces();
+  executor_.run_serial([&](Team& team) { compute_forces(team); });
   for (std::size_t k = 0; k < springs.size(); ++k) pairs_.pairs()[k].spring = springs[k];
   // A restored spring on a pair certified apart would outlive the pair's
   // next pass (a passed-over pair keeps its spring): no certificates yet.
   drop_certificates();
   wall_spring_ = wall_springs;
-  if (auto* gear = dynamic_cast<GearPC5*>(integrator_.get())) {
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      gear->set_derivatives(p_, i, 0, params_.dt, {p_.fx[i] * p_.inv_mass[i], 0, 0, 0});
-      gear->set_derivatives(p_, i, 1, params_.dt, {p_.fy[i] * p_.inv_mass[i], 0, 0, 0});
-      if (params_.rotation) gear->set_derivatives(p_, i, 2, params_.dt, {p_.torque[i] * p_.inv_inertia[i], 0, 0, 0});
-    }
-  }
+  integrator_->initialize(p_, params_.dt, params_.rotation);
   // The energy guard's first reference is the start, so that a blow-up
   // before the first periodic check is caught too.
   guard_energy_ = translational_energy() + rotational_energy() + stats_.elastic_bound;
@@ -485,34 +468,33 @@ void System::accumulate(ContactStats& st, const CandidatePair& c, const ContactR
 // Walled boxes: one thread adds everything and the walls' contacts (B and
 // the wall pass serial, with a barrier after).
 template <class Normal, class Tangential>
-void System::force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp) {
+void System::force_pass(Team& tm, const typename Normal::Params& np, const typename Tangential::Params& tp) {
   auto& list = pairs_.pairs();
   const std::size_t npairs = list.size();
-  const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
-  const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
+  const std::size_t team = tm.size();
+  const std::size_t me = tm.rank();
   std::vector<Touch>& mine = team_[me].touches;
   mine.clear();
   ContactResult r;
   const std::size_t begin = team == 1 ? 0 : team_[me].own_begin, end = team == 1 ? p_.size() : team_[me].own_end;
-  const double start = timed_ ? seconds_now() : 0.0;
-  const auto [k0, k1] = shares_->pairs.mine(npairs);  // consecutive, ascending runs in thread order
+  tm.mark();
+  const auto [k0, k1] = tm.slice(executor_.pair_share(), npairs);  // consecutive, ascending runs in thread order
   for (std::size_t k = k0; k < k1; ++k)
     if (pair_force<Normal, Tangential>(list[k], r, np, tp, begin, end)) mine.push_back({k, r});
-  if (timed_) team_[me].pair_busy += seconds_now() - start;
-  team_barrier(team);
-  if (timed_) team_[me].mark = seconds_now();
+  tm.charge_pairs();
+  tm.barrier();
+  tm.mark();
   if (params_.box.kind == BoundaryKind::walls) {
-#pragma omp single
-    {
-    ContactStats st = no_contacts();
-    st.candidates = npairs;
-    for (std::size_t t = 0; t < team; ++t)
-      for (const Touch& x : team_[t].touches) accumulate<Normal>(st, list[x.k], x.r);
-    wall_pass<Normal, Tangential>(np, tp, st, nullptr, p_.size());
-    collisions_ += st.started;
-    stats_ = st;
-    }
-    team_[me].deepest = stats_.max_depth_ratio;  // read after the single's barrier
+    tm.once([&] {
+      ContactStats st = no_contacts();
+      st.candidates = npairs;
+      for (std::size_t t = 0; t < team; ++t)
+        for (const Touch& x : team_[t].touches) accumulate<Normal>(st, list[x.k], x.r);
+      wall_pass<Normal, Tangential>(np, tp, st, nullptr, p_.size());
+      collisions_ += st.started;
+      stats_ = st;
+    });
+    team_[me].deepest = stats_.max_depth_ratio;  // read after once()'s barrier
     return;
   }
   ContactStats st = no_contacts();
@@ -609,27 +591,27 @@ const Transform& System::transform(std::uint32_t i) {
 // blocks as predict() and correct() share them out (no barrier), recorded
 // as the slots whose forces this thread sums.
 template <class F>
-void System::for_own_particles(F&& f) {
-  const auto [begin, end] = own_particles();
+void System::for_own_particles(Team& team, F&& f) {
+  const auto [begin, end] = own_particles(team);
   for (std::size_t i = begin; i < end; ++i) f(i);
 }
 
 // This thread's run of slots (its run of the integrator's blocks), recorded.
-std::pair<std::size_t, std::size_t> System::own_particles() {
+std::pair<std::size_t, std::size_t> System::own_particles(Team& team) {
   const std::size_t n = p_.size(), block = integrator_->block(), blocks = (n + block - 1) / block;
-  const auto [b0, b1] = shares_->particles.mine(blocks);  // the integrator's runs
+  const auto [b0, b1] = team.slice(executor_.particle_share(), blocks);  // the integrator's runs
   const std::size_t begin = std::min(n, b0 * block), end = std::max(begin, std::min(n, b1 * block));
-  TeamSlot& t = team_[static_cast<std::size_t>(omp_get_thread_num())];
+  TeamSlot& t = team_[team.rank()];
   t.own_begin = begin;
   t.own_end = end;
   return {begin, end};
 }
 
 // Called by every thread of step()'s parallel region, or serially.
-void System::compute_forces(bool cleared) {
+void System::compute_forces(Team& team, bool cleared) {
   const bool rotation = params_.rotation;
   if (!cleared) {
-    for_own_particles([&](std::size_t i) {
+    for_own_particles(team, [&](std::size_t i) {
       p_.fx[i] = 0.0;
       p_.fy[i] = 0.0;
       if (rotation) p_.torque[i] = 0.0;
@@ -637,7 +619,7 @@ void System::compute_forces(bool cleared) {
   }
   // The one dispatch on the scene's laws: a template per combination.
   visit_laws(params_.contact, [&](auto n, const auto& np, auto t, const auto& tp) {
-    force_pass<decltype(n), decltype(t)>(np, tp);
+    force_pass<decltype(n), decltype(t)>(team, np, tp);
   });
 }
 
@@ -650,22 +632,17 @@ void System::compute_forces(bool cleared) {
 // a run is a band of the box and most neighbours are its own. One thread
 // then adds the touching pairs' results, thread by thread: the serial order.
 template <class Normal, class Tangential>
-void System::activity_force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp) {
+void System::activity_force_pass(Team& tm, const typename Normal::Params& np, const typename Tangential::Params& tp) {
   Activity& a = *act_;
   auto& list = pairs_.pairs();
-  const std::size_t count = a.active.size();
-  const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
+  const std::size_t me = tm.rank();
   std::vector<Touch>& mine = team_[me].touches;
   mine.clear();
   std::size_t candidates = 0;
   ContactResult r;
-  // This thread's run of the awake list, [first, last]: a static schedule
-  // over the same count gives every loop of the step the same runs.
-  std::size_t first = SIZE_MAX, last = 0;
-#pragma omp for schedule(static) nowait
-  for (std::size_t k = 0; k < count; ++k) {
-    if (first == SIZE_MAX) first = k;
-    last = k;
+  // This thread's run of the awake list, the same slice as in every loop of the step.
+  const auto [k0, k1] = tm.slice(a.active.size());
+  for (std::size_t k = k0; k < k1; ++k) {
     const std::uint32_t i = a.active[k];
     for (std::uint32_t e = a.own_start[i]; e < a.own_start[i + 1]; ++e) {  // the pairs (i, j > i)
       CandidatePair& c = list[e];
@@ -675,8 +652,8 @@ void System::activity_force_pass(const typename Normal::Params& np, const typena
     }
   }
   team_[me].candidates = candidates;
-  const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
-  if (team > 1) team_barrier(team);
+  const std::size_t team = tm.size();
+  tm.barrier();
   // Every touching pair's result, thread after thread (schedule(static):
   // thread t's run follows thread t - 1's), added to its particles in the
   // slots [begin, end); with `statistics` also to the pass's statistics.
@@ -699,16 +676,15 @@ void System::activity_force_pass(const typename Normal::Params& np, const typena
     stats_ = st;
   };
   if (params_.box.kind == BoundaryKind::walls) {
-#pragma omp single
-    {
-    ContactStats st = add_touches(0, p_.size(), true);
-    wall_pass<Normal, Tangential>(np, tp, st, a.active.data(), a.active.size());
-    publish(st);
-    }
+    tm.once([&] {
+      ContactStats st = add_touches(0, p_.size(), true);
+      wall_pass<Normal, Tangential>(np, tp, st, a.active.data(), a.active.size());
+      publish(st);
+    });
     return;
   }
-  const std::size_t begin = first == SIZE_MAX ? 0 : a.active[first];
-  const std::size_t end = first == SIZE_MAX ? 0 : std::size_t{a.active[last]} + 1;
+  const std::size_t begin = k0 == k1 ? 0 : a.active[k0];
+  const std::size_t end = k0 == k1 ? 0 : std::size_t{a.active[k1 - 1]} + 1;
   const ContactStats st = add_touches(begin, end, me == 0);
   if (me == 0) publish(st);
 }
@@ -719,9 +695,9 @@ void System::act_touch(std::uint32_t i) {
 
 // Called by every thread of activity_stages(), after stage 2 has cleared
 // the awake particles' forces and contacts.
-void System::activity_forces() {
+void System::activity_forces(Team& team) {
   visit_laws(params_.contact, [&](auto n, const auto& np, auto t, const auto& tp) {
-    activity_force_pass<decltype(n), decltype(t)>(np, tp);
+    activity_force_pass<decltype(n), decltype(t)>(team, np, tp);
   });
 }
 
@@ -816,15 +792,12 @@ void System::step() {
   else if (reorder_due()) reorder();
   if (act_) {
     activity_step();
-  } else if (team_pays()) {
-    // Stages 1-5 run in one OpenMP parallel region (with threads > 1) whose
-    // work-sharing loops split the particles and the pairs; the guards,
-    // which may throw, run after it.
-    integrator_->prepare_step(p_, params_.dt);
-#pragma omp parallel num_threads(params_.threads)
-    step_stages();
   } else {
-    step_stages();
+    // Stages 1-5 on a team (threads > 1: the team splits the particles and
+    // the pairs) or on this thread; the guards, which may throw, run after.
+    integrator_->prepare_step(p_, params_.dt, false);
+    if (team_pays()) executor_.run_team([&](Team& team) { step_stages(team); });
+    else executor_.run_serial([&](Team& team) { step_stages(team); });
   }
   time_ += params_.dt;
   ++steps_;
@@ -850,58 +823,35 @@ void System::after_step() {
   if (params_.guard_interval > 0 && steps_ % static_cast<std::uint64_t>(params_.guard_interval) == 0) check_energy();
 }
 
-// The barriers within a team's step: TeamBarrier's spinning wait while
-// the team has a core per thread (20% more steps per second than libgomp's
-// barrier for 2 threads at N = 3000), OpenMP's otherwise (a spinning
-// waiter would keep a descheduled thread of its own team off the core).
-void System::team_barrier(std::size_t team) {
-  if (team <= 1) return;
-  if (team <= static_cast<std::size_t>(omp_get_num_procs())) {
-    barrier_->wait(static_cast<unsigned>(team));
-  } else {
-#pragma omp barrier
-  }
-}
-
-// Called by every thread of a team with its own largest squared move [m^2]:
-// the team's largest, the same for every thread (after a barrier).
-double System::team_largest_move(double moved) {
-  team_[static_cast<std::size_t>(omp_get_thread_num())].moved = moved;
-  team_barrier(static_cast<std::size_t>(omp_get_num_threads()));
-  double worst = 0.0;
-  for (std::size_t t = 0; t < static_cast<std::size_t>(omp_get_num_threads()); ++t) worst = std::max(worst, team_[t].moved);
-  return worst;
-}
-
 // Two barriers with a team (plus the region's end): after the particle
 // loop (every thread needs every predicted position and the same decision
 // to rebuild the list) and after the pair loop (every thread needs every
 // touching pair). Predict, the particle loop, the force sums and correct
 // share out the same blocks of particles and need none between them.
-void System::step_stages() {
-  force_stages(team_largest_move(predict_stages()));
+void System::step_stages(Team& team) {
+  const double moved = predict_stages(team);
+  force_stages(team, team.max(moved));
 }
 
 // 1-2: predict, and the particle loop; returns the calling thread's
 // largest squared move since the list was built [m^2].
-double System::predict_stages() {
+double System::predict_stages(Team& team) {
   const double dt = params_.dt;
   const bool rotation = params_.rotation;
   const std::size_t n = p_.size();
-  TeamSlot& slot = team_[static_cast<std::size_t>(omp_get_thread_num())];
-  if (timed_) slot.mark = seconds_now();
+  team.mark();
+  // Each thread predicts its own run of blocks and goes on with the
+  // particles it has just predicted (no barrier).
+  const auto [begin, end] = own_particles(team);
   // 1. predict
-  integrator_->predict(p_, dt, rotation);
+  integrator_->predict(p_, Selection::run(begin, end), dt, rotation);
   // 2. wrap, clear the forces, and find the largest move since the list was built
   const Box& box = params_.box;
   const bool periodic = box.is_periodic(), tracked = pairs_.tracks(n);
   double moved = 0.0;  // [m^2]
   {
-    // Each thread goes on with the particles it has just predicted (no
-    // barrier). Raw pointers and the box's bounds in locals: the stores
-    // below could otherwise alias them, and they would be reloaded for
-    // every particle.
-    const auto [begin, end] = own_particles();
+    // Raw pointers and the box's bounds in locals: the stores below could
+    // otherwise alias them, and they would be reloaded for every particle.
     double *x = p_.x.data(), *y = p_.y.data(), *fx = p_.fx.data(), *fy = p_.fy.data(), *tq = p_.torque.data();
     double* bound = moved_.data();
     const double *angle = p_.angle.data(), *angle0 = angle0_.data(), *radius = radius_.data();
@@ -933,23 +883,21 @@ double System::predict_stages() {
   }
   // Transforms are computed on first use in this step's force pass (by the
   // threads owning the particles; stale from here, before the barrier).
-  if (omp_get_thread_num() == 0) ++xf_epoch_;
-  if (timed_) slot.particle_busy += seconds_now() - slot.mark;
+  if (team.rank() == 0) ++xf_epoch_;
+  team.charge_particles();
   return moved;
 }
 
 // 3-5, after the barrier that follows the particle loop; worst: the
 // team's largest squared move [m^2].
-void System::force_stages(double worst) {
+void System::force_stages(Team& team, double worst) {
   // 3. neighbours: every thread has the same largest move, so all or none enter
-  if (!pairs_.tracks(p_.size()) || pairs_.moved_beyond_skin(worst)) {
-#pragma omp single
-    build_pairs();
-  }
+  if (!pairs_.tracks(p_.size()) || pairs_.moved_beyond_skin(worst)) team.once([&] { build_pairs(); });
   // 4. forces
-  compute_forces(true);
+  compute_forces(team, true);
   // 5. correct
-  integrator_->correct(p_, params_.dt, params_.rotation);
+  const TeamSlot& own = team_[team.rank()];
+  integrator_->correct(p_, Selection::run(own.own_begin, own.own_end), params_.dt, params_.rotation);
 }
 
 bool System::team_pays() const {
@@ -982,7 +930,7 @@ void System::set_dt(double dt) {
 // Returns the steps taken; the last of them has not been through
 // after_step().
 std::uint64_t System::team_steps(std::uint64_t n) {
-  integrator_->prepare_step(p_, params_.dt);
+  integrator_->prepare_step(p_, params_.dt, false);
   const double dt = params_.dt, limit = params_.max_overlap_fraction;
   const auto interval = static_cast<std::uint64_t>(params_.guard_interval);
   const std::uint64_t first = steps_;
@@ -991,25 +939,16 @@ std::uint64_t System::team_steps(std::uint64_t n) {
   // The shares follow the threads' speeds, measured over `balance` steps at
   // a time (the measurements restart with each region).
   const auto balance = static_cast<std::uint64_t>(params_.team_balance_every);
-  timed_ = balance > 0;
-  for (TeamSlot& t : team_) {
-    t.particle_busy = t.pair_busy = 0.0;
-    t.first_bad = SIZE_MAX;  // after_step() has checked the state the region starts from
-  }
-#pragma omp parallel num_threads(params_.threads)
-  {
-    const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+  executor_.set_timing(balance > 0);
+  for (TeamSlot& t : team_) t.first_bad = SIZE_MAX;  // after_step() has checked the state the region starts from
+  executor_.run_team([&](Team& tm) {
+    const std::size_t me = tm.rank();
+    const std::size_t team = tm.size();
     TeamSlot& t = team_[me];
     for (std::uint64_t k = 1;; ++k) {
-      t.moved = predict_stages();
-      team_barrier(team);
-      double worst = 0.0;
+      const double worst = tm.max(predict_stages(tm));  // a barrier: every thread's state after step k - 1 is seen
       std::size_t bad_slot = SIZE_MAX;  // of the state step k - 1 left
-      for (std::size_t u = 0; u < team; ++u) {
-        worst = std::max(worst, team_[u].moved);
-        if (bad_slot == SIZE_MAX) bad_slot = team_[u].first_bad;  // the threads' runs ascend
-      }
+      for (std::size_t u = 0; u < team && bad_slot == SIZE_MAX; ++u) bad_slot = team_[u].first_bad;  // runs ascend
       if (bad_slot != SIZE_MAX) {
         if (me == 0) {
           taken = k - 1;
@@ -1017,7 +956,7 @@ std::uint64_t System::team_steps(std::uint64_t n) {
         }
         break;
       }
-      force_stages(worst);
+      force_stages(tm, worst);
       double sum = 0.0;
       for (std::size_t i = t.own_begin; i < t.own_end; ++i)
         sum += finiteness_term(p_, i);
@@ -1029,29 +968,20 @@ std::uint64_t System::team_steps(std::uint64_t n) {
         time_ += dt;
         ++steps_;
       }
-      if (timed_) t.particle_busy += seconds_now() - t.mark;  // since the pair loop's barrier: sums and correct
+      tm.charge_particles();  // since the pair loop's barrier: sums and correct
       const bool leave = k == n || (limit > 0.0 && t.deepest > limit) || (interval > 0 && (first + k) % interval == 0) ||
                          reorder_due();
       if (leave) {
         if (me == 0) taken = k;
         break;
       }
-      if (timed_ && k % balance == 0) {
-        team_barrier(team);  // every thread is done with this step's shares
-#pragma omp single
-        {
-        std::vector<double> particle_busy(team), pair_busy(team);
-        for (std::size_t u = 0; u < team; ++u) {
-          particle_busy[u] = std::exchange(team_[u].particle_busy, 0.0);
-          pair_busy[u] = std::exchange(team_[u].pair_busy, 0.0);
-        }
-        shares_->particles.rebalance(particle_busy);
-        shares_->pairs.rebalance(pair_busy);
-        }
+      if (executor_.timing() && k % balance == 0) {
+        tm.barrier();  // every thread is done with this step's shares
+        tm.once([&] { executor_.rebalance(); });
       }
     }
-  }
-  timed_ = false;
+  });
+  executor_.set_timing(false);
   if (bad != SIZE_MAX) throw_non_finite(bad);
   return taken;
 }
@@ -1061,7 +991,8 @@ std::uint64_t System::team_steps(std::uint64_t n) {
 std::uint64_t System::one_thread_steps(std::uint64_t n) {
   std::uint64_t taken = 0;
   while (taken < n) {
-    step_stages();
+    integrator_->prepare_step(p_, params_.dt, false);
+    executor_.run_serial([&](Team& team) { step_stages(team); });
     time_ += params_.dt;
     ++steps_;
     ++taken;
@@ -1079,21 +1010,21 @@ void System::run(std::uint64_t n) {
       if (!prepared_) prepare();
       else if (reorder_due()) reorder();
       const std::uint64_t window = std::min<std::uint64_t>(n - k, static_cast<std::uint64_t>(params_.team_window));
-      const bool team = choice_.team();
+      const bool team = executor_.choose_team();
       const double start = seconds_now();
       std::uint64_t taken = 0;
       if (team) {
         taken = team_steps(window);
         after_step();
-        team_use_.team += taken;
+        executor_.use().team += taken;
       } else {
         taken = one_thread_steps(window);
-        team_use_.one_thread += taken;
+        executor_.use().one_thread += taken;
       }
       // A window cut short (run(1), a guard, a reorder) times mostly what
       // every window pays once: not a measure of either mode.
       if (2 * taken >= std::min<std::uint64_t>(static_cast<std::uint64_t>(params_.team_window), 64))
-        choice_.record(team, static_cast<double>(taken), seconds_now() - start);
+        executor_.record(team, static_cast<double>(taken), seconds_now() - start);
       k += taken;
     }
     return;

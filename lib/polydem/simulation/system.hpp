@@ -8,9 +8,8 @@
 
 #include "polydem/contact/contact_force.hpp"
 #include "polydem/contact/contact_model.hpp"
-#include "polydem/core/team_barrier.hpp"
-#include "polydem/core/team_choice.hpp"
 #include "polydem/core/tolerances.hpp"
+#include "polydem/exec/executor.hpp"
 #include "polydem/geometry/shape.hpp"
 #include "polydem/integrate/integrator.hpp"
 #include "polydem/integrate/time_step.hpp"
@@ -172,18 +171,11 @@ class System {
   void step();
   /// The threads' current shares of the particles and of the pairs
   /// (brute force; fractions in thread order, see team_balance_every).
-  std::vector<double> particle_shares() const { return shares_->particles.shares(); }
-  std::vector<double> pair_shares() const { return shares_->pairs.shares(); }
+  std::vector<double> particle_shares() const { return executor_.particle_share().shares(); }
+  std::vector<double> pair_shares() const { return executor_.pair_share().shares(); }
   /// How many steps that a team could take went to the team and to one
   /// thread (SystemParams::team_probe_every).
-  struct TeamUse {
-    std::uint64_t team = 0, one_thread = 0;
-    /// The team's share of those steps (0 when there were none).
-    double team_fraction() const {
-      return team + one_thread > 0 ? static_cast<double>(team) / static_cast<double>(team + one_thread) : 0.0;
-    }
-  };
-  const TeamUse& team_use() const { return team_use_; }
+  const TeamUse& team_use() const { return executor_.use(); }
   /// step() n times; with activity-aware stepping, steps in which nobody is
   /// awake are passed over at the cost of a clock tick; brute force with
   /// threads > 1 keeps its team for many steps (one parallel region until a
@@ -242,12 +234,12 @@ class System {
 
  private:
   void prepare();
-  void step_stages();
-  double predict_stages();
-  void force_stages(double worst);
+  void step_stages(Team& team);
+  double predict_stages(Team& team);
+  void force_stages(Team& team, double worst);
   bool reorder_due() const;
   template <class Normal, class Tangential>
-  void force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp);
+  void force_pass(Team& team, const typename Normal::Params& np, const typename Tangential::Params& tp);
   template <class Normal, class Tangential>
   void wall_pass(const typename Normal::Params& np, const typename Tangential::Params& tp, ContactStats& st,
                  const std::uint32_t* which, std::size_t count);  // which: nullptr for all
@@ -257,10 +249,10 @@ class System {
   static void tally(ContactStats& st, const CandidatePair& c, const ContactResult& r);
   void apply(const CandidatePair& c, const ContactResult& r, std::size_t begin, std::size_t end);
   template <class F>
-  void for_own_particles(F&& f);
-  std::pair<std::size_t, std::size_t> own_particles();
+  void for_own_particles(Team& team, F&& f);
+  std::pair<std::size_t, std::size_t> own_particles(Team& team);
   void act_touch(std::uint32_t i);
-  void compute_forces(bool cleared = false);  // cleared: step_stages() has zeroed the forces
+  void compute_forces(Team& team, bool cleared = false);  // cleared: step_stages() has zeroed the forces
   const Transform& transform(std::uint32_t i);
   void build_pairs();
   void reset_move_bounds();
@@ -286,8 +278,6 @@ class System {
   std::uint64_t team_steps(std::uint64_t n);
   std::uint64_t one_thread_steps(std::uint64_t n);
   bool team_pays() const;
-  double team_largest_move(double moved);
-  void team_barrier(std::size_t team);
   // Activity-aware stepping (system_activity.cpp).
   struct Activity;
   void activity_prepare();
@@ -295,10 +285,10 @@ class System {
   double largest_bounding_radius() const;
   ContactStats no_contacts() const;
   void activity_step();
-  void activity_stages(double t1);
-  void activity_forces();
+  void activity_stages(Team& team, double t1);
+  void activity_forces(Team& team);
   template <class Normal, class Tangential>
-  void activity_force_pass(const typename Normal::Params& np, const typename Tangential::Params& tp);
+  void activity_force_pass(Team& team, const typename Normal::Params& np, const typename Tangential::Params& tp);
   void activity_rebuild(double t);
   void activity_schedule(double t);
   void activity_sleep(std::uint32_t i, double t, double earliest);
@@ -320,6 +310,7 @@ class System {
   void activity_permute(std::span<const std::uint32_t> order);
 
   SystemParams params_;
+  Executor executor_;  // threads: the team, its shares and its choice
   std::vector<Shape> shapes_;
   std::vector<double> shape_mass_, shape_inertia_;  // per shape [kg], [kg m^2]
   // mutable: particles() brings sleepers up to date (activity-aware stepping).
@@ -343,31 +334,19 @@ class System {
   };
   // What each thread of a team keeps during a step (slot 0 when serial),
   // a cache line apart so that the threads never write to the same line.
+  // What each thread of a team keeps during a step (slot 0 when serial),
+  // a cache line apart so that the threads never write to the same line.
   struct alignas(64) TeamSlot {
     std::vector<Touch> touches;  // touching pairs found, in the order found
-    double moved = 0.0;          // largest squared move since the list was built [m^2]
     std::size_t candidates = 0;  // pairs looked at by the activity-aware force pass
     std::size_t own_begin = 0, own_end = 0;  // brute force: the slots whose forces this thread sums
     std::size_t first_bad = SIZE_MAX;  // brute force in run(): its first non-finite slot after correct (SIZE_MAX: none)
     double deepest = 0.0;        // brute force: the force pass's deepest overlap (each thread's own copy)
-    // Brute force in run(): seconds spent on its particles and on its pairs
-    // since the shares were last balanced, and a clock reading.
-    double particle_busy = 0.0, pair_busy = 0.0, mark = 0.0;
     // Activity-aware: its run of the awake list was finite after this
     // step's correction (stage 6a; check_finite() reads it).
     bool finite = true;
   };
   std::vector<TeamSlot> team_;
-  // The team's shares (brute force): of the integrator's blocks and of the
-  // pair list. On the heap, so that the integrator's pointer survives a move.
-  struct Shares {
-    TeamShare particles, pairs;
-  };
-  std::unique_ptr<Shares> shares_;
-  std::unique_ptr<TeamBarrier> barrier_;  // the team's barrier within a step (on the heap: movable System)
-  bool timed_ = false;  // run() is timing the team's shares
-  TeamChoice choice_;   // team or one thread, window by window
-  TeamUse team_use_;
   // Activity-aware stepping's current window: its mode, steps left, awake
   // particle-steps and seconds so far.
   bool window_team_ = true;

@@ -33,7 +33,6 @@
 
 #include "polydem/core/binary_io.hpp"
 #include "polydem/core/clock.hpp"
-#include "polydem/core/openmp.hpp"
 #include "polydem/core/permute.hpp"
 #include "polydem/geometry/separation.hpp"
 
@@ -358,14 +357,17 @@ void System::activity_merge_woken() {
 
 // Stages 1-5 of an activity-aware step for the awake particles, run by a
 // team or serially (the mirror of step_stages()).
-void System::activity_stages(double t1) {
+void System::activity_stages(Team& tm, double t1) {
   Activity& a = *act_;
   const double dt = params_.dt;
   const bool rotation = params_.rotation;
-  const std::size_t count = a.active.size();
-  const bool team = omp_get_num_threads() > 1;
+  const bool team = tm.size() > 1;
+  // Each thread's slice of the awake list, the same in every loop below
+  // (so that no barrier is needed between them).
+  const auto [k0, k1] = tm.slice(a.active.size());
+  const Selection mine = Selection::of(std::span<const std::uint32_t>(a.active).subspan(k0, k1 - k0));
   // 1. predict
-  integrator_->predict_some(p_, dt, rotation, a.active);
+  integrator_->predict(p_, mine, dt, rotation);
   // 2. wrap, clear forces and contacts, find the largest move since the list
   // was built; a team computes the transforms here (its force pass cannot
   // fill the lazy cache)
@@ -376,8 +378,7 @@ void System::activity_stages(double t1) {
   // the same decision, or they would wait at different barriers.
   const bool expired = t1 >= a.list_expiry;
   double moved = 0.0;  // [m^2]
-#pragma omp for schedule(static) nowait
-  for (std::size_t k = 0; k < count; ++k) {
+  for (std::size_t k = k0; k < k1; ++k) {
     const std::uint32_t i = a.active[k];
     if (periodic) box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
     p_.fx[i] = 0.0;
@@ -393,15 +394,12 @@ void System::activity_stages(double t1) {
     moved_[i] = move_bound(i, m);
   }
   // 3. neighbours: an awake particle moved skin/2, or a sleeper may have
-  const double worst = team_largest_move(moved);
-  if (expired || pairs_.moved_beyond_skin(worst)) {
-#pragma omp single
-    activity_rebuild(t1);
-  }
+  const double worst = tm.max(moved);
+  if (expired || pairs_.moved_beyond_skin(worst)) tm.once([&] { activity_rebuild(t1); });
   // 4. forces
-  activity_forces();
+  activity_forces(tm);
   // 5. correct
-  integrator_->correct_some(p_, dt, rotation, a.active);
+  integrator_->correct(p_, mine, dt, rotation);
   // 6a. the schedule's part that is each particle's own (the rest of stage
   // 6, activity_schedule(), goes in the awake list's order): whether it is
   // free (no contact, no force, at rest), and how far its points may have
@@ -412,8 +410,7 @@ void System::activity_stages(double t1) {
   // the other's next predict had to fetch its own particles back (that
   // predict ran 2.3-3.6x slower than the first thread's).
   double sum = 0.0;  // the finiteness sum of the run (check_finite())
-#pragma omp for schedule(static) nowait
-  for (std::size_t k = 0; k < count; ++k) {
+  for (std::size_t k = k0; k < k1; ++k) {
     const std::uint32_t i = a.active[k];
     sum += finiteness_term(p_, i);
     a.free[i] = !a.touching[i] && p_.fx[i] == 0.0 && p_.fy[i] == 0.0 && p_.torque[i] == 0.0 && integrator_->at_rest(i);
@@ -421,7 +418,7 @@ void System::activity_stages(double t1) {
     if (rotation) deviation += std::abs(p_.omega[i] - a.check_omega[i]) * radius_[i];
     a.drift[i] += deviation * dt;
   }
-  team_[static_cast<std::size_t>(omp_get_thread_num())].finite = std::isfinite(sum);
+  team_[tm.rank()].finite = std::isfinite(sum);
 }
 
 void System::activity_step() {
@@ -444,7 +441,7 @@ void System::activity_step() {
   // window (TeamChoice: whichever was faster lately per awake particle).
   const bool eligible = params_.threads > 1 && a.active.size() >= params_.team_min_awake;
   if (eligible && window_left_ == 0) {
-    window_team_ = choice_.team();
+    window_team_ = executor_.choose_team();
     window_left_ = params_.team_window;
     window_work_ = window_seconds_ = 0.0;
   }
@@ -454,21 +451,17 @@ void System::activity_step() {
   const double awake = static_cast<double>(a.active.size());
   // Not `parallel if (team)`: even a team of one costs libgomp a team's
   // set-up per step (about 9 us here: five times a dilute gas's whole step).
-  if (team) {
-    integrator_->prepare_step(p_, dt);  // serially, predict_some() does it itself
-#pragma omp parallel num_threads(params_.threads)
-    activity_stages(t1);
-  } else {
-    activity_stages(t1);
-  }
+  integrator_->prepare_step(p_, dt, true);
+  if (team) executor_.run_team([&](Team& tm) { activity_stages(tm, t1); });
+  else executor_.run_serial([&](Team& tm) { activity_stages(tm, t1); });
   // 6. schedule: checks, wake-ups, sleep
   activity_schedule(t1);
   activity_merge_woken();
   if (eligible) {
-    (team ? team_use_.team : team_use_.one_thread) += 1;
+    (team ? executor_.use().team : executor_.use().one_thread) += 1;
     window_work_ += awake;
     window_seconds_ += seconds_now() - start;
-    if (--window_left_ == 0) choice_.record(window_team_, window_work_, window_seconds_);
+    if (--window_left_ == 0) executor_.record(window_team_, window_work_, window_seconds_);
   }
   a.stats.awake = a.active.size();
   stale_ = a.active.size() < p_.size();

@@ -1,6 +1,6 @@
 // TeamShare: contiguous runs in thread order that cover a loop exactly, and
 // shares that move towards the threads' measured speeds.
-#include "polydem/core/team_share.hpp"
+#include "polydem/exec/team_share.hpp"
 
 #include <boost/test/unit_test.hpp>
 

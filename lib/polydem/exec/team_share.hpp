@@ -25,8 +25,6 @@ class TeamShare {
   /// Thread t's items [first, second) of a loop over `count` items. A team
   /// of another size than this share's gets equal shares.
   std::pair<std::size_t, std::size_t> range(std::size_t t, std::size_t team, std::size_t count) const;
-  /// The calling thread's range (OpenMP's thread number and team size).
-  std::pair<std::size_t, std::size_t> mine(std::size_t count) const;
 
   /// New shares from the time each thread spent on its current share [s]
   /// (any unit, the same for all): each thread's speed is its share over its

@@ -1,7 +1,7 @@
 // TeamChoice: the faster of the team and one thread takes the windows, the
 // other is tried again every probe_every-th window, and a change of speeds
 // moves the choice.
-#include "polydem/core/team_choice.hpp"
+#include "polydem/exec/team_choice.hpp"
 
 #include <boost/test/unit_test.hpp>
 

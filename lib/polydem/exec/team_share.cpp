@@ -1,6 +1,5 @@
-#include "polydem/core/team_share.hpp"
+#include "polydem/exec/team_share.hpp"
 
-#include "polydem/core/openmp.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,11 +20,6 @@ std::pair<std::size_t, std::size_t> TeamShare::range(std::size_t t, std::size_t 
     return std::min(count, static_cast<std::size_t>(f * static_cast<double>(count)));
   };
   return {at(t), at(t + 1)};
-}
-
-std::pair<std::size_t, std::size_t> TeamShare::mine(std::size_t count) const {
-  return range(static_cast<std::size_t>(omp_get_thread_num()), static_cast<std::size_t>(omp_get_num_threads()),
-               count);
 }
 
 void TeamShare::rebalance(std::span<const double> busy) {

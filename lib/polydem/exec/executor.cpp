@@ -1,0 +1,90 @@
+#include "polydem/exec/executor.hpp"
+
+#include "polydem/core/clock.hpp"
+#include "polydem/exec/openmp.hpp"
+
+#include <algorithm>
+
+namespace polydem {
+
+Executor::Executor(int threads, int probe_every)
+    : threads_(threads),
+      slots_(static_cast<std::size_t>(threads)),
+      shares_(std::make_unique<Shares>()),
+      barrier_(std::make_unique<TeamBarrier>()),
+      choice_(probe_every) {
+  shares_->particles.reset(slots_.size());
+  shares_->pairs.reset(slots_.size());
+}
+
+void Executor::warm_up() {
+  if (threads_ > 1) {
+#pragma omp parallel num_threads(threads_)
+    {
+    }
+  }
+}
+
+// TeamBarrier's spinning wait while the team has a core per thread (20%
+// more steps per second than libgomp's barrier for 2 threads at N = 3000),
+// OpenMP's otherwise (a spinning waiter would keep a descheduled thread of
+// its own team off the core).
+void Executor::barrier(std::size_t team) {
+  if (team <= 1) return;
+  if (team <= static_cast<std::size_t>(omp_get_num_procs())) {
+    barrier_->wait(static_cast<unsigned>(team));
+  } else {
+#pragma omp barrier
+  }
+}
+
+void Executor::set_timing(bool on) {
+  timing_ = on;
+  for (Slot& s : slots_) s.particle_busy = s.pair_busy = 0.0;
+}
+
+void Executor::rebalance() {
+  std::vector<double> particle_busy(slots_.size()), pair_busy(slots_.size());
+  for (std::size_t u = 0; u < slots_.size(); ++u) {
+    particle_busy[u] = std::exchange(slots_[u].particle_busy, 0.0);
+    pair_busy[u] = std::exchange(slots_[u].pair_busy, 0.0);
+  }
+  shares_->particles.rebalance(particle_busy);
+  shares_->pairs.rebalance(pair_busy);
+}
+
+void Team::barrier() { exec_->barrier(size_); }
+
+std::pair<std::size_t, std::size_t> Team::slice(std::size_t count) const {
+  // Equal slices, the first count % size one item longer (OpenMP's static schedule).
+  const std::size_t q = count / size_, r = count % size_;
+  const std::size_t first = rank_ * q + std::min(rank_, r);
+  return {first, first + q + (rank_ < r ? 1 : 0)};
+}
+
+double Team::max(double mine) {
+  if (size_ == 1) return mine;
+  exec_->slots_[rank_].value = mine;
+  barrier();
+  double worst = 0.0;
+  for (std::size_t t = 0; t < size_; ++t) worst = std::max(worst, exec_->slots_[t].value);
+  return worst;
+}
+
+void Team::mark() {
+  if (exec_->timing_) exec_->slots_[rank_].mark = seconds_now();
+}
+
+void Team::charge_particles() {
+  if (!exec_->timing_) return;
+  Executor::Slot& s = exec_->slots_[rank_];
+  s.particle_busy += seconds_now() - s.mark;
+}
+
+void Team::charge_pairs() {
+  if (!exec_->timing_) return;
+  Executor::Slot& s = exec_->slots_[rank_];
+  s.pair_busy += seconds_now() - s.mark;
+}
+
+}  // namespace polydem

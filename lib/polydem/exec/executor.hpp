@@ -1,0 +1,134 @@
+// Executor: who runs the stages of a step. Serial, or a team of threads that
+// each take a contiguous slice of every loop; the executor alone knows about
+// OpenMP, barriers, the threads' shares, the choice between the team and one
+// thread, and the clocks behind both. The physics (lib/polydem/simulation,
+// integrate, contact) sees a Team: its rank, its slices, and the points where
+// the team must wait for each other.
+//
+// Results never depend on the executor: every stage updates each particle or
+// pair on its own, and every sum runs in a fixed order (see System).
+#pragma once
+
+#include "polydem/exec/openmp.hpp"
+#include "polydem/exec/team_barrier.hpp"
+#include "polydem/exec/team_choice.hpp"
+#include "polydem/exec/team_share.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
+
+namespace polydem {
+
+class Executor;
+
+/// The calling thread's place in the team at work (a team of one when serial).
+class Team {
+ public:
+  std::size_t rank() const { return rank_; }
+  std::size_t size() const { return size_; }
+  /// Waits until every thread of the team has arrived (nothing for one).
+  void barrier();
+  /// Thread 0 runs f while the others wait; all go on after it.
+  template <class F>
+  void once(F&& f) {
+    if (rank_ == 0) f();
+    barrier();
+  }
+  /// The calling thread's slice [first, second) of a loop over `count`
+  /// items: equal contiguous slices in rank order.
+  std::pair<std::size_t, std::size_t> slice(std::size_t count) const;
+  /// Its slice by a share (which may follow the threads' speeds).
+  std::pair<std::size_t, std::size_t> slice(const TeamShare& share, std::size_t count) const {
+    return share.range(rank_, size_, count);
+  }
+  /// The largest of every thread's `mine` (the same on every thread; a barrier).
+  double max(double mine);
+  /// The balance clocks (Executor::set_timing): the seconds since the last
+  /// mark() are charged to this thread's particle or pair work.
+  void mark();
+  void charge_particles();
+  void charge_pairs();
+
+ private:
+  friend class Executor;
+  Team(Executor& e, std::size_t rank, std::size_t size) : exec_(&e), rank_(rank), size_(size) {}
+  Executor* exec_;
+  std::size_t rank_, size_;
+};
+
+/// How steps that a team could take went (SystemParams::team_probe_every).
+struct TeamUse {
+  std::uint64_t team = 0, one_thread = 0;
+  /// The team's share of those steps (0 when there were none).
+  double team_fraction() const {
+    return team + one_thread > 0 ? static_cast<double>(team) / static_cast<double>(team + one_thread) : 0.0;
+  }
+};
+
+class Executor {
+ public:
+  /// `threads` >= 1; `probe_every`: TeamChoice's probing (0: always the team).
+  Executor(int threads, int probe_every);
+
+  int threads() const { return threads_; }
+  /// Starts the OpenMP threads (the first region takes milliseconds), so
+  /// that the first window the choice times is not charged with it.
+  void warm_up();
+  /// body(Team&) on a team of threads() threads, one OpenMP parallel region.
+  template <class F>
+  void run_team(F&& body);
+  /// body(Team&) on the calling thread, as a team of one.
+  template <class F>
+  void run_serial(F&& body) {
+    Team t(*this, 0, 1);
+    body(t);
+  }
+
+  /// The brute-force team's shares of the particles' blocks and of the pairs.
+  const TeamShare& particle_share() const { return shares_->particles; }
+  const TeamShare& pair_share() const { return shares_->pairs; }
+  /// Whether the team's threads time their work (between two rebalance()s).
+  void set_timing(bool on);
+  bool timing() const { return timing_; }
+  /// Moves the shares towards the threads' measured speeds and restarts the
+  /// clocks (called by one thread while the others wait).
+  void rebalance();
+
+  /// Team or one thread for the next window, and the window's measure.
+  bool choose_team() { return choice_.team(); }
+  void record(bool team, double work, double seconds) { choice_.record(team, work, seconds); }
+  TeamUse& use() { return use_; }
+  const TeamUse& use() const { return use_; }
+
+ private:
+  friend class Team;
+  struct alignas(64) Slot {  // one thread's, a cache line apart from the others
+    double value = 0.0;      // Team::max
+    double particle_busy = 0.0, pair_busy = 0.0, mark = 0.0;  // [s]
+  };
+  void barrier(std::size_t team);
+  int threads_;
+  std::vector<Slot> slots_;
+  struct Shares {
+    TeamShare particles, pairs;
+  };
+  std::unique_ptr<Shares> shares_;          // on the heap: a movable Executor keeps its address
+  std::unique_ptr<TeamBarrier> barrier_;    // likewise
+  bool timing_ = false;
+  TeamChoice choice_;
+  TeamUse use_;
+};
+
+template <class F>
+void Executor::run_team(F&& body) {
+#pragma omp parallel num_threads(threads_)
+  {
+    Team t(*this, static_cast<std::size_t>(omp_get_thread_num()), static_cast<std::size_t>(omp_get_num_threads()));
+    body(t);
+  }
+}
+
+}  // namespace polydem
