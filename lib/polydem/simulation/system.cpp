@@ -17,9 +17,9 @@
 namespace polydem {
 
 System::System(const SystemParams& params)
-    : params_(params),
-      executor_(std::clamp(params.threads, 1, 1024), std::max(params.team_probe_every, 0)),
+    : executor_(std::clamp(params.threads, 1, 1024), std::max(params.team_probe_every, 0)),
       integrator_(make_integrator(params.integrator)) {
+  s_.params = params;
   require(std::isfinite(params.max_overlap_fraction) && params.max_overlap_fraction >= 0.0, "SystemParams",
           "max_overlap_fraction must be finite and >= 0");
   require(params.threads >= 1 && params.threads <= 1024, "SystemParams",
@@ -53,7 +53,7 @@ System::System(const SystemParams& params)
             "min_sleep_steps = " + std::to_string(params.min_sleep_steps) + " must be 1 to 1e6");
     act_ = std::make_unique<Activity>();
   } else {
-    pairs_ = PairList(params.skin);
+    s_.pairs = PairList(params.skin);
   }
 }
 
@@ -71,60 +71,60 @@ System& System::operator=(System&&) noexcept = default;
 std::uint32_t System::add_shape(const Shape& shape, double areal_density) {
   require(std::isfinite(areal_density) && areal_density > 0.0, "System::add_shape",
           "areal density " + format_number(areal_density) + " kg/m^2 must be finite and > 0");
-  shapes_.push_back(shape);
-  shape_mass_.push_back(areal_density * shape.area());
-  shape_inertia_.push_back(areal_density * shape.second_moment());
-  prepared_ = false;
-  return static_cast<std::uint32_t>(shapes_.size() - 1);
+  s_.shapes.push_back(shape);
+  s_.shape_mass.push_back(areal_density * shape.area());
+  s_.shape_inertia.push_back(areal_density * shape.second_moment());
+  s_.prepared = false;
+  return static_cast<std::uint32_t>(s_.shapes.size() - 1);
 }
 
 std::size_t System::add_particle(std::uint32_t shape, const Pose& pose, const Vec2& v, double omega) {
-  require(shape < shapes_.size(), "System::add_particle",
+  require(shape < s_.shapes.size(), "System::add_particle",
           "shape index " + std::to_string(shape) + " is not registered (" +
-              std::to_string(shapes_.size()) + " shapes)");
+              std::to_string(s_.shapes.size()) + " shapes)");
   require(pose.position.allFinite() && std::isfinite(pose.angle) && v.allFinite() && std::isfinite(omega),
           "System::add_particle", "position, angle and velocities must be finite");
-  p_.push_back(shape, shape_mass_[shape], shape_inertia_[shape], pose.position.x(), pose.position.y(),
+  s_.p.push_back(shape, s_.shape_mass[shape], s_.shape_inertia[shape], pose.position.x(), pose.position.y(),
                pose.angle, v.x(), v.y(), omega);
-  slot_of_.push_back(static_cast<std::uint32_t>(p_.size() - 1));
-  radius_.push_back(shapes_[shape].bounding_radius());
-  size_.push_back(std::sqrt(shapes_[shape].area()));
-  if (params_.box.is_periodic()) {
-    const std::size_t i = p_.size() - 1;
-    params_.box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
+  s_.slot_of.push_back(static_cast<std::uint32_t>(s_.p.size() - 1));
+  s_.radius.push_back(s_.shapes[shape].bounding_radius());
+  s_.size.push_back(std::sqrt(s_.shapes[shape].area()));
+  if (s_.params.box.is_periodic()) {
+    const std::size_t i = s_.p.size() - 1;
+    s_.params.box.wrap(s_.p.x[i], s_.p.y[i], s_.p.image_x[i], s_.p.image_y[i]);
   }
-  prepared_ = false;
-  return p_.size() - 1;
+  s_.prepared = false;
+  return s_.p.size() - 1;
 }
 
 std::size_t System::index_of(std::uint32_t id) const {
-  require(id < slot_of_.size(), "System::index_of",
-          "id " + std::to_string(id) + " is not a particle (" + std::to_string(slot_of_.size()) + " particles)");
-  return slot_of_[id];
+  require(id < s_.slot_of.size(), "System::index_of",
+          "id " + std::to_string(id) + " is not a particle (" + std::to_string(s_.slot_of.size()) + " particles)");
+  return s_.slot_of[id];
 }
 
 bool System::reorder_due() const {
-  return params_.reorder_every > 0 && p_.size() >= params_.reorder_min_particles &&
-         pairs_.builds() >= next_reorder_build_;
+  return s_.params.reorder_every > 0 && s_.p.size() >= s_.params.reorder_min_particles &&
+         s_.pairs.builds() >= s_.next_reorder_build;
 }
 
 void System::reorder() {
-  const std::size_t n = p_.size();
-  next_reorder_build_ = pairs_.builds() + static_cast<std::uint64_t>(params_.reorder_every);
+  const std::size_t n = s_.p.size();
+  s_.next_reorder_build = s_.pairs.builds() + static_cast<std::uint64_t>(s_.params.reorder_every);
   if (n < 2) return;
   // Sleepers where they are now, so that the order depends on the state
   // only (not on whether someone looked at the particles since).
-  if (stale_) materialize();
+  if (s_.stale) materialize();
   // Cells of the neighbour search's size, in rows; slots follow the cells,
   // and within a cell keep their previous order (a stable counting sort), so
   // the order depends on the state only.
   double rmax = 0.0;
-  for (double r : radius_) rmax = std::max(rmax, r);
-  const double cell = 2.0 * rmax + pairs_.skin();
-  double x0 = p_.x[0], x1 = x0, y0 = p_.y[0], y1 = y0;
+  for (double r : s_.radius) rmax = std::max(rmax, r);
+  const double cell = 2.0 * rmax + s_.pairs.skin();
+  double x0 = s_.p.x[0], x1 = x0, y0 = s_.p.y[0], y1 = y0;
   for (std::size_t k = 1; k < n; ++k) {
-    x0 = std::min(x0, p_.x[k]); x1 = std::max(x1, p_.x[k]);
-    y0 = std::min(y0, p_.y[k]); y1 = std::max(y1, p_.y[k]);
+    x0 = std::min(x0, s_.p.x[k]); x1 = std::max(x1, s_.p.x[k]);
+    y0 = std::min(y0, s_.p.y[k]); y1 = std::max(y1, s_.p.y[k]);
   }
   auto cells_along = [&](double len) { return static_cast<std::size_t>(std::clamp(std::floor(len / cell), 1.0, 65536.0)); };
   std::size_t nx = cells_along(x1 - x0), ny = cells_along(y1 - y0);
@@ -139,8 +139,8 @@ void System::reorder() {
   const double cx = static_cast<double>(nx) / std::max(x1 - x0, 1e-300), cy = static_cast<double>(ny) / std::max(y1 - y0, 1e-300);
   std::vector<std::size_t> key(n), start(nx * ny + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {
-    const auto ix = std::min(nx - 1, static_cast<std::size_t>(std::max(0.0, (p_.x[k] - x0) * cx)));
-    const auto iy = std::min(ny - 1, static_cast<std::size_t>(std::max(0.0, (p_.y[k] - y0) * cy)));
+    const auto ix = std::min(nx - 1, static_cast<std::size_t>(std::max(0.0, (s_.p.x[k] - x0) * cx)));
+    const auto iy = std::min(ny - 1, static_cast<std::size_t>(std::max(0.0, (s_.p.y[k] - y0) * cy)));
     // Rows run alternately left and right (a boustrophedon), so that the
     // end of one row is next to the start of the next.
     key[k] = iy * nx + (iy % 2 == 0 ? ix : nx - 1 - ix);
@@ -150,17 +150,12 @@ void System::reorder() {
   std::vector<std::uint32_t> order(n);
   for (std::size_t k = 0; k < n; ++k) order[start[key[k]]++] = static_cast<std::uint32_t>(k);
 
-  p_.permute(order);
+  s_.for_each_slot_array([&](auto& v, SystemState::Kept) { permute_slots(v, order); });
   integrator_->permute(order);
-  pairs_.permute(order);
-  permute_slots(angle0_, order);
-  permute_slots(moved_, order);
-  permute_slots(radius_, order);
-  permute_slots(size_, order);
-  permute_slots(wall_spring_, order);
+  s_.pairs.permute(order);
   if (act_) activity_permute(order);  // after the pair list: its adjacency is rebuilt from it
-  xf_stamp_.assign(n, 0);  // stale: recomputed on first use
-  for (std::size_t k = 0; k < n; ++k) slot_of_[p_.id[k]] = static_cast<std::uint32_t>(k);
+  s_.xf_stamp.assign(n, 0);  // stale: recomputed on first use
+  for (std::size_t k = 0; k < n; ++k) s_.slot_of[s_.p.id[k]] = static_cast<std::uint32_t>(k);
 }
 
 namespace {
@@ -168,30 +163,27 @@ constexpr std::uint64_t kStateMagic = 0x31455441'5453'4450ull;  // "PDSTATE1" (l
 }
 
 void System::save_state(std::ostream& out) const {
-  if (stale_) materialize();  // the same bytes whether or not someone looked
+  if (s_.stale) materialize();  // the same bytes whether or not someone looked
   using namespace binary;
   put(out, kStateMagic);
-  put(out, static_cast<std::uint64_t>(p_.size()));
-  put(out, static_cast<std::uint64_t>(shapes_.size()));
-  put(out, static_cast<std::uint8_t>(params_.integrator));
-  put(out, params_.box.size.x());
-  put(out, params_.box.size.y());
-  put(out, prepared_);
-  put(out, time_);
-  put(out, steps_);
-  put(out, collisions_);
-  put(out, params_.dt);
-  put(out, guard_energy_);
-  put(out, guard_time_);
-  put(out, next_reorder_build_);
-  put(out, stats_);
-  for (const auto* v : {&p_.x, &p_.y, &p_.angle, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque}) put(out, *v);
-  put(out, p_.shape);
-  put(out, p_.id);
-  put(out, p_.image_x);
-  put(out, p_.image_y);
-  put(out, wall_spring_);
-  pairs_.save(out);
+  put(out, static_cast<std::uint64_t>(s_.p.size()));
+  put(out, static_cast<std::uint64_t>(s_.shapes.size()));
+  put(out, static_cast<std::uint8_t>(s_.params.integrator));
+  put(out, s_.params.box.size.x());
+  put(out, s_.params.box.size.y());
+  put(out, s_.prepared);
+  put(out, s_.time);
+  put(out, s_.steps);
+  put(out, s_.collisions);
+  put(out, s_.params.dt);
+  put(out, s_.guard_energy);
+  put(out, s_.guard_time);
+  put(out, s_.next_reorder_build);
+  put(out, s_.stats);
+  s_.for_each_slot_array([&](const auto& v, SystemState::Kept kept) {
+    if (kept != SystemState::Kept::derived) put(out, v);
+  });
+  s_.pairs.save(out);
   integrator_->save(out);
   if (act_) activity_save(out);
   put(out, kStateMagic);
@@ -210,33 +202,28 @@ void System::load_state(std::istream& in) {
   double box_x = 0.0, box_y = 0.0;
   get(in, box_x);
   get(in, box_y);
-  if (n != p_.size() || nshapes != shapes_.size() || integ != static_cast<std::uint8_t>(params_.integrator) ||
-      box_x != params_.box.size.x() || box_y != params_.box.size.y())
+  if (n != s_.p.size() || nshapes != s_.shapes.size() || integ != static_cast<std::uint8_t>(s_.params.integrator) ||
+      box_x != s_.params.box.size.x() || box_y != s_.params.box.size.y())
     throw InvalidArgument("checkpoint: written for another system (" + std::to_string(n) + " particles, " +
-                          std::to_string(nshapes) + " shapes; this one has " + std::to_string(p_.size()) + ", " +
-                          std::to_string(shapes_.size()) + ")");
-  get(in, prepared_);
-  get(in, time_);
-  get(in, steps_);
-  get(in, collisions_);
-  get(in, params_.dt);
-  get(in, guard_energy_);
-  get(in, guard_time_);
-  get(in, next_reorder_build_);
-  get(in, stats_);
-  for (auto* v : {&p_.x, &p_.y, &p_.angle, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque}) {
-    get(in, *v, n);
-    if (v->size() != n) throw InvalidArgument("checkpoint: particle data of the wrong length");
-  }
-  get(in, p_.shape, n);
-  get(in, p_.id, n);
-  get(in, p_.image_x, n);
-  get(in, p_.image_y, n);
-  get(in, wall_spring_, n);
-  if (p_.shape.size() != n || p_.id.size() != n || p_.image_x.size() != n || p_.image_y.size() != n)
-    throw InvalidArgument("checkpoint: particle data of the wrong length");
-  if (act_ && pairs_.builds() == 0) pairs_ = PairList(activity_list_skin());
-  pairs_.load(in, n);
+                          std::to_string(nshapes) + " shapes; this one has " + std::to_string(s_.p.size()) + ", " +
+                          std::to_string(s_.shapes.size()) + ")");
+  get(in, s_.prepared);
+  get(in, s_.time);
+  get(in, s_.steps);
+  get(in, s_.collisions);
+  get(in, s_.params.dt);
+  get(in, s_.guard_energy);
+  get(in, s_.guard_time);
+  get(in, s_.next_reorder_build);
+  get(in, s_.stats);
+  s_.for_each_slot_array([&](auto& v, SystemState::Kept kept) {
+    if (kept == SystemState::Kept::derived) return;
+    get(in, v, n);
+    if (v.size() != n && !(kept == SystemState::Kept::saved_or_empty && v.empty()))
+      throw InvalidArgument("checkpoint: particle data of the wrong length");
+  });
+  if (act_ && s_.pairs.builds() == 0) s_.pairs = PairList(activity_list_skin());
+  s_.pairs.load(in, n);
   integrator_->load(in, n);
   if (act_) activity_load(in);
   get(in, magic);
@@ -244,39 +231,39 @@ void System::load_state(std::istream& in) {
   // What follows from the shapes and the slots.
   std::vector<bool> seen(n, false);
   for (std::size_t k = 0; k < n; ++k) {
-    const std::uint32_t s = p_.shape[k], id = p_.id[k];
-    if (s >= shapes_.size() || id >= n || seen[id]) throw InvalidArgument("checkpoint: corrupted particle labels");
+    const std::uint32_t s = s_.p.shape[k], id = s_.p.id[k];
+    if (s >= s_.shapes.size() || id >= n || seen[id]) throw InvalidArgument("checkpoint: corrupted particle labels");
     seen[id] = true;
-    p_.mass[k] = shape_mass_[s];
-    p_.inertia[k] = shape_inertia_[s];
-    p_.inv_mass[k] = 1.0 / shape_mass_[s];
-    p_.inv_inertia[k] = 1.0 / shape_inertia_[s];
-    radius_[k] = shapes_[s].bounding_radius();
-    size_[k] = std::sqrt(shapes_[s].area());
-    slot_of_[id] = static_cast<std::uint32_t>(k);
+    s_.p.mass[k] = s_.shape_mass[s];
+    s_.p.inertia[k] = s_.shape_inertia[s];
+    s_.p.inv_mass[k] = 1.0 / s_.shape_mass[s];
+    s_.p.inv_inertia[k] = 1.0 / s_.shape_inertia[s];
+    s_.radius[k] = s_.shapes[s].bounding_radius();
+    s_.size[k] = std::sqrt(s_.shapes[s].area());
+    s_.slot_of[id] = static_cast<std::uint32_t>(k);
   }
-  xf_.resize(n);
-  xf_stamp_.assign(n, 0);
-  xf_epoch_ = 1;
+  s_.xf.resize(n);
+  s_.xf_stamp.assign(n, 0);
+  s_.xf_epoch = 1;
   reset_move_bounds();  // certificates are not saved
 }
 
 void System::set_velocity(std::size_t i, const Vec2& v, double omega) {
-  require(i < p_.size(), "System::set_velocity", "particle index out of range");
+  require(i < s_.p.size(), "System::set_velocity", "particle index out of range");
   require(v.allFinite() && std::isfinite(omega), "System::set_velocity", "velocities must be finite");
-  if (stale_) materialize();  // a sleeper's free flight so far used the old velocity
-  p_.vx[i] = v.x();
-  p_.vy[i] = v.y();
-  p_.omega[i] = omega;
-  prepared_ = false;  // the next step restarts the integrator's history
+  if (s_.stale) materialize();  // a sleeper's free flight so far used the old velocity
+  s_.p.vx[i] = v.x();
+  s_.p.vy[i] = v.y();
+  s_.p.omega[i] = omega;
+  s_.prepared = false;  // the next step restarts the integrator's history
 }
 
 StepAdvice System::step_advice() const {
   double m_min = INFINITY, m_max = 0.0, longest = 0.0;
-  for (std::size_t k = 0; k < shapes_.size(); ++k) {
-    m_min = std::min(m_min, shape_mass_[k]);
-    m_max = std::max(m_max, shape_mass_[k]);
-    const Shape& s = shapes_[k];
+  for (std::size_t k = 0; k < s_.shapes.size(); ++k) {
+    m_min = std::min(m_min, s_.shape_mass[k]);
+    m_max = std::max(m_max, s_.shape_mass[k]);
+    const Shape& s = s_.shapes[k];
     if (s.kind() == ShapeKind::polygon) {
       const auto& poly = s.polygon();
       for (int e = 0; e < poly.size(); ++e)
@@ -285,29 +272,29 @@ StepAdvice System::step_advice() const {
       longest = std::max(longest, 2.0 * s.disc().radius());
     }
   }
-  if (shapes_.empty()) return advise_step(1.0, 1.0, 0.0, "no shapes");
+  if (s_.shapes.empty()) return advise_step(1.0, 1.0, 0.0, "no shapes");
   LawContext c;
   c.lightest_mass = m_min;
   c.heaviest_mass = m_max;
   c.longest_edge = longest;
-  c.peak_speed = params_.peak_speed;
-  return params_.contact.advice(c);
+  c.peak_speed = s_.params.peak_speed;
+  return s_.params.contact.advice(c);
 }
 
 // The activity list's skin: wide, since it bounds how long a sleeper may go
 // unchecked; clipped so that one image stays nearest in a periodic box.
 double System::activity_list_skin() const {
-  if (params_.activity_skin > 0.0) return params_.activity_skin;
+  if (s_.params.activity_skin > 0.0) return s_.params.activity_skin;
   const double rmax = largest_bounding_radius();
   double skin = 2.0 * rmax;
-  if (params_.box.is_periodic())
-    skin = std::min(skin, 0.5 * std::min(params_.box.size.x(), params_.box.size.y()) - 2.0 * rmax - 1e-9 * rmax);
-  return std::max(skin, params_.skin);
+  if (s_.params.box.is_periodic())
+    skin = std::min(skin, 0.5 * std::min(s_.params.box.size.x(), s_.params.box.size.y()) - 2.0 * rmax - 1e-9 * rmax);
+  return std::max(skin, s_.params.skin);
 }
 
 double System::largest_bounding_radius() const {
   double rmax = 0.0;
-  for (const Shape& s : shapes_) rmax = std::max(rmax, s.bounding_radius());
+  for (const Shape& s : s_.shapes) rmax = std::max(rmax, s.bounding_radius());
   return rmax;
 }
 
@@ -315,51 +302,51 @@ double System::largest_bounding_radius() const {
 // is undefined, NaN, for laws without a potential).
 ContactStats System::no_contacts() const {
   ContactStats st;
-  if (!params_.contact.has_potential()) st.elastic_energy = std::nan("");
+  if (!s_.params.contact.has_potential()) st.elastic_energy = std::nan("");
   return st;
 }
 
 void System::prepare() {
-  if (stale_) materialize();
+  if (s_.stale) materialize();
   executor_.warm_up();
   const double rmax = largest_bounding_radius();
-  if (act_ && pairs_.builds() == 0) pairs_ = PairList(activity_list_skin());
-  params_.box.require_minimum_image(2.0 * rmax + pairs_.skin());
+  if (act_ && s_.pairs.builds() == 0) s_.pairs = PairList(activity_list_skin());
+  s_.params.box.require_minimum_image(2.0 * rmax + s_.pairs.skin());
   const StepAdvice a = step_advice();
-  if (!params_.allow_unstable_dt && params_.dt > a.limit_dt) {
+  if (!s_.params.allow_unstable_dt && s_.params.dt > a.limit_dt) {
     std::ostringstream m;
-    m << "dt = " << params_.dt << " s exceeds the stability limit " << a.limit_dt << " s for the stiffest contact ("
+    m << "dt = " << s_.params.dt << " s exceeds the stability limit " << a.limit_dt << " s for the stiffest contact ("
       << a.stiffest << ", k = " << a.stiffness << " N/m, m_eff = " << a.effective_mass
       << " kg, collision time " << a.collision_time << " s); use dt <= " << a.limit_dt << " s (advised "
       << a.recommended_dt << " s; a program may set SystemParams::allow_unstable_dt to run it anyway)";
     throw InvalidArgument(m.str());
   }
-  integrator_->reset(p_);
+  integrator_->reset(s_.p);
   if (reorder_due()) reorder();
-  xf_.resize(p_.size());
-  xf_stamp_.assign(p_.size(), 0);
+  s_.xf.resize(s_.p.size());
+  s_.xf_stamp.assign(s_.p.size(), 0);
   // Forces at the starting positions: Verlet's first kick and Gear's second
   // derivative need them. Springs are restored afterwards so that this extra
   // pass does not advance them.
   reset_move_bounds();
-  if (pairs_.needs_rebuild(params_.box, p_.x, p_.y)) build_pairs();
+  if (s_.pairs.needs_rebuild(s_.params.box, s_.p.x, s_.p.y)) build_pairs();
   std::vector<double> springs;
-  for (const CandidatePair& c : pairs_.pairs()) springs.push_back(c.spring);
-  const auto wall_springs = wall_spring_;
-  ++xf_epoch_;  // transforms are computed on first use in a force pass
+  for (const CandidatePair& c : s_.pairs.pairs()) springs.push_back(c.spring);
+  const auto wall_springs = s_.wall_spring;
+  ++s_.xf_epoch;  // transforms are computed on first use in a force pass
   executor_.run_serial([&](Team& team) { compute_forces(team); });
-  for (std::size_t k = 0; k < springs.size(); ++k) pairs_.pairs()[k].spring = springs[k];
+  for (std::size_t k = 0; k < springs.size(); ++k) s_.pairs.pairs()[k].spring = springs[k];
   // A restored spring on a pair certified apart would outlive the pair's
   // next pass (a passed-over pair keeps its spring): no certificates yet.
   drop_certificates();
-  wall_spring_ = wall_springs;
-  integrator_->initialize(p_, params_.dt, params_.rotation);
+  s_.wall_spring = wall_springs;
+  integrator_->initialize(s_.p, s_.params.dt, s_.params.rotation);
   // The energy guard's first reference is the start, so that a blow-up
   // before the first periodic check is caught too.
-  guard_energy_ = translational_energy() + rotational_energy() + stats_.elastic_bound;
-  guard_time_ = time_;
+  s_.guard_energy = translational_energy() + rotational_energy() + s_.stats.elastic_bound;
+  s_.guard_time = s_.time;
   if (act_) activity_prepare();
-  prepared_ = true;
+  s_.prepared = true;
 }
 
 // One listed pair: its contact, force on j, torques and energy terms into
@@ -367,16 +354,16 @@ void System::prepare() {
 template <class Normal, class Tangential>
 bool System::pair_force(CandidatePair& c, ContactResult& out, const typename Normal::Params& np,
                         const typename Tangential::Params& tp, std::size_t cache_begin, std::size_t cache_end) {
-  const bool rotation = params_.rotation;
+  const bool rotation = s_.params.rotation;
   const std::uint32_t i = c.i, j = c.j;
   // Certified apart at an earlier pass, and neither body can have closed
   // the gap since: not touching, as the narrow phase would find (its
   // spring is already 0). Exact, so results do not change.
-  const double moved = moved_[i] + moved_[j];
+  const double moved = s_.moved[i] + s_.moved[j];
   if (moved < c.apart) return false;
-  Vec2 d(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]);
-  if (params_.box.is_periodic()) d = params_.box.minimum_image(d);  // j's image nearest to i
-  const double reach = radius_[i] + radius_[j];
+  Vec2 d(s_.p.x[j] - s_.p.x[i], s_.p.y[j] - s_.p.y[i]);
+  if (s_.params.box.is_periodic()) d = s_.params.box.minimum_image(d);  // j's image nearest to i
+  const double reach = s_.radius[i] + s_.radius[j];
   const bool was_touching = c.in_contact;
   c.in_contact = false;
   // A pair found apart by `gap` [m] (a lower bound on the distance) stays
@@ -394,23 +381,23 @@ bool System::pair_force(CandidatePair& c, ContactResult& out, const typename Nor
   // two threads write the same entry) and computes the others' rotations
   // itself (the same values).
   auto cached = [&](std::uint32_t k) { return k >= cache_begin && k < cache_end; };
-  const Transform xi = cached(i) ? transform(i) : Transform(Vec2(p_.x[i], p_.y[i]), Rot::from_angle(p_.angle[i]));
-  const Transform xj(xi.position + d, cached(j) ? transform(j).rotation : Rot::from_angle(p_.angle[j]));
+  const Transform xi = cached(i) ? s_.transform(i) : Transform(Vec2(s_.p.x[i], s_.p.y[i]), Rot::from_angle(s_.p.angle[i]));
+  const Transform xj(xi.position + d, cached(j) ? s_.transform(j).rotation : Rot::from_angle(s_.p.angle[j]));
   const ContactGeometry g =
-      collide(shapes_[p_.shape[i]], xi, shapes_[p_.shape[j]], xj, params_.tolerances, Normal::needs_area);
+      collide(s_.shapes[s_.p.shape[i]], xi, s_.shapes[s_.p.shape[j]], xj, s_.params.tolerances, Normal::needs_area);
   if (!g.touching) {
     c.spring = 0.0;
     certify(g.gap);
     return false;
   }
   c.in_contact = true;
-  const double mi = p_.mass[i], mj = p_.mass[j];
+  const double mi = s_.p.mass[i], mj = s_.p.mass[j];
   const double m_eff = mi * mj / (mi + mj);
   // Velocity of each body's material point at the contact: v + omega x arm.
-  Vec2 vrel(p_.vx[j] - p_.vx[i], p_.vy[j] - p_.vy[i]);
-  if (rotation) vrel += p_.omega[j] * perp_ccw(g.arm_j) - p_.omega[i] * perp_ccw(g.arm_i);
-  out = contact_force<Normal, Tangential>(np, tp, g, m_eff, vrel, c.spring, params_.dt, rotation,
-                                          std::min(size_[i], size_[j]));
+  Vec2 vrel(s_.p.vx[j] - s_.p.vx[i], s_.p.vy[j] - s_.p.vy[i]);
+  if (rotation) vrel += s_.p.omega[j] * perp_ccw(g.arm_j) - s_.p.omega[i] * perp_ccw(g.arm_i);
+  out = contact_force<Normal, Tangential>(np, tp, g, m_eff, vrel, c.spring, s_.params.dt, rotation,
+                                          std::min(s_.size[i], s_.size[j]));
   out.started = !was_touching;
   return true;
 }
@@ -435,14 +422,14 @@ void System::tally(ContactStats& st, const CandidatePair& c, const ContactResult
 void System::apply(const CandidatePair& c, const ContactResult& r, std::size_t begin, std::size_t end) {
   const std::uint32_t i = c.i, j = c.j;
   if (j >= begin && j < end) {
-    p_.fx[j] += r.force.x();
-    p_.fy[j] += r.force.y();
-    if (params_.rotation) p_.torque[j] += r.torque_j;
+    s_.p.fx[j] += r.force.x();
+    s_.p.fy[j] += r.force.y();
+    if (s_.params.rotation) s_.p.torque[j] += r.torque_j;
   }
   if (i >= begin && i < end) {
-    p_.fx[i] -= r.force.x();
-    p_.fy[i] -= r.force.y();
-    if (params_.rotation) p_.torque[i] += r.torque_i;
+    s_.p.fx[i] -= r.force.x();
+    s_.p.fy[i] -= r.force.y();
+    if (s_.params.rotation) s_.p.torque[i] += r.torque_i;
   }
 }
 
@@ -450,7 +437,7 @@ void System::apply(const CandidatePair& c, const ContactResult& r, std::size_t b
 template <class Normal>
 void System::accumulate(ContactStats& st, const CandidatePair& c, const ContactResult& r) {
   tally<Normal>(st, c, r);
-  apply(c, r, 0, p_.size());
+  apply(c, r, 0, s_.p.size());
 }
 
 // The pair forces in two stages. A (shared out over the pairs): each listed
@@ -469,14 +456,14 @@ void System::accumulate(ContactStats& st, const CandidatePair& c, const ContactR
 // the wall pass serial, with a barrier after).
 template <class Normal, class Tangential>
 void System::force_pass(Team& tm, const typename Normal::Params& np, const typename Tangential::Params& tp) {
-  auto& list = pairs_.pairs();
+  auto& list = s_.pairs.pairs();
   const std::size_t npairs = list.size();
   const std::size_t team = tm.size();
   const std::size_t me = tm.rank();
   std::vector<Touch>& mine = team_[me].touches;
   mine.clear();
   ContactResult r;
-  const std::size_t begin = team == 1 ? 0 : team_[me].own_begin, end = team == 1 ? p_.size() : team_[me].own_end;
+  const std::size_t begin = team == 1 ? 0 : team_[me].own_begin, end = team == 1 ? s_.p.size() : team_[me].own_end;
   tm.mark();
   const auto [k0, k1] = tm.slice(executor_.pair_share(), npairs);  // consecutive, ascending runs in thread order
   for (std::size_t k = k0; k < k1; ++k)
@@ -484,17 +471,17 @@ void System::force_pass(Team& tm, const typename Normal::Params& np, const typen
   tm.charge_pairs();
   tm.barrier();
   tm.mark();
-  if (params_.box.kind == BoundaryKind::walls) {
+  if (s_.params.box.kind == BoundaryKind::walls) {
     tm.once([&] {
       ContactStats st = no_contacts();
       st.candidates = npairs;
       for (std::size_t t = 0; t < team; ++t)
         for (const Touch& x : team_[t].touches) accumulate<Normal>(st, list[x.k], x.r);
-      wall_pass<Normal, Tangential>(np, tp, st, nullptr, p_.size());
-      collisions_ += st.started;
-      stats_ = st;
+      wall_pass<Normal, Tangential>(np, tp, st, nullptr, s_.p.size());
+      s_.collisions += st.started;
+      s_.stats = st;
     });
-    team_[me].deepest = stats_.max_depth_ratio;  // read after once()'s barrier
+    team_[me].deepest = s_.stats.max_depth_ratio;  // read after once()'s barrier
     return;
   }
   ContactStats st = no_contacts();
@@ -509,50 +496,50 @@ void System::force_pass(Team& tm, const typename Normal::Params& np, const typen
   team_[me].deepest = deepest;
   if (me == 0) {
     st.candidates = npairs;
-    collisions_ += st.started;
-    stats_ = st;
+    s_.collisions += st.started;
+    s_.stats = st;
   }
 }
 
 // Rigid walls: the box's four sides as immobile half-planes. A wall is body
 // j of infinite mass (m_eff = m_i, zero velocity); its spring per particle
-// and side lives in wall_spring_.
+// and side lives in s_.wall_spring.
 template <class Normal, class Tangential>
 void System::wall_pass(const typename Normal::Params& np, const typename Tangential::Params& tp, ContactStats& st,
                        const std::uint32_t* which, std::size_t count) {
-  const Box& b = params_.box;
+  const Box& b = s_.params.box;
   const Vec2 normals[4] = {Vec2(-1, 0), Vec2(1, 0), Vec2(0, -1), Vec2(0, 1)};
   const double offsets[4] = {-b.lower.x(), b.lower.x() + b.size.x(), -b.lower.y(), b.lower.y() + b.size.y()};
-  const bool rotation = params_.rotation;
-  wall_spring_.resize(p_.size());
+  const bool rotation = s_.params.rotation;
+  s_.wall_spring.resize(s_.p.size());
   for (std::size_t k = 0; k < count; ++k) {
     const std::uint32_t i = which ? which[k] : static_cast<std::uint32_t>(k);
-    const double r = radius_[i];
-    const double reach[4] = {b.lower.x() + r - p_.x[i], p_.x[i] + r - offsets[1], b.lower.y() + r - p_.y[i],
-                             p_.y[i] + r - offsets[3]};
+    const double r = s_.radius[i];
+    const double reach[4] = {b.lower.x() + r - s_.p.x[i], s_.p.x[i] + r - offsets[1], b.lower.y() + r - s_.p.y[i],
+                             s_.p.y[i] + r - offsets[3]};
     for (int w = 0; w < 4; ++w) {
       if (reach[w] <= 0.0) {
-        wall_spring_[i][static_cast<std::size_t>(w)] = 0.0;
+        s_.wall_spring[i][static_cast<std::size_t>(w)] = 0.0;
         continue;
       }
-      const ContactGeometry g = overlap_wall(shapes_[p_.shape[i]], transform(i), normals[w], offsets[w], Normal::needs_area);
+      const ContactGeometry g = overlap_wall(s_.shapes[s_.p.shape[i]], s_.transform(i), normals[w], offsets[w], Normal::needs_area);
       if (!g.touching) {
-        wall_spring_[i][static_cast<std::size_t>(w)] = 0.0;
+        s_.wall_spring[i][static_cast<std::size_t>(w)] = 0.0;
         continue;
       }
       if (act_) act_touch(i);
-      Vec2 vrel(-p_.vx[i], -p_.vy[i]);  // the wall's contact point is at rest
-      if (rotation) vrel -= p_.omega[i] * perp_ccw(g.arm_i);
-      const ContactResult r = contact_force<Normal, Tangential>(np, tp, g, p_.mass[i], vrel,
-                                                                wall_spring_[i][static_cast<std::size_t>(w)],
-                                                                params_.dt, rotation, size_[i]);
+      Vec2 vrel(-s_.p.vx[i], -s_.p.vy[i]);  // the wall's contact point is at rest
+      if (rotation) vrel -= s_.p.omega[i] * perp_ccw(g.arm_i);
+      const ContactResult r = contact_force<Normal, Tangential>(np, tp, g, s_.p.mass[i], vrel,
+                                                                s_.wall_spring[i][static_cast<std::size_t>(w)],
+                                                                s_.params.dt, rotation, s_.size[i]);
       CandidatePair wall;  // the statistics' view: particle i against the wall
       wall.i = i;
       wall.j = ContactStats::kWall;
       tally<Normal>(st, wall, r);
-      p_.fx[i] -= r.force.x();
-      p_.fy[i] -= r.force.y();
-      if (rotation) p_.torque[i] += r.torque_i;
+      s_.p.fx[i] -= r.force.x();
+      s_.p.fy[i] -= r.force.y();
+      if (rotation) s_.p.torque[i] += r.torque_i;
     }
   }
 }
@@ -560,32 +547,25 @@ void System::wall_pass(const typename Normal::Params& np, const typename Tangent
 // A new pair list: the build positions are the move bounds' origin (no
 // pair has a certificate yet).
 void System::build_pairs() {
-  pairs_.build(params_.box, p_.x, p_.y, radius_);
+  s_.pairs.build(s_.params.box, s_.p.x, s_.p.y, s_.radius);
   reset_move_bounds();  // every bound 0: the positions are the build's
 }
 
 // The move bounds' rotation origin is now, and no pair keeps a
 // certificate (after a build or a load, or before the first pass).
 void System::reset_move_bounds() {
-  const std::size_t n = p_.size();
-  angle0_.assign(p_.angle.begin(), p_.angle.end());
-  moved_.assign(n, 0.0);
-  if (pairs_.tracks(n))
-    for (std::size_t i = 0; i < n; ++i) moved_[i] = move_bound(i, pairs_.moved(params_.box, i, p_.x[i], p_.y[i]));
+  const std::size_t n = s_.p.size();
+  s_.angle0.assign(s_.p.angle.begin(), s_.p.angle.end());
+  s_.moved.assign(n, 0.0);
+  if (s_.pairs.tracks(n))
+    for (std::size_t i = 0; i < n; ++i) s_.moved[i] = s_.move_bound(i, s_.pairs.moved(s_.params.box, i, s_.p.x[i], s_.p.y[i]));
   drop_certificates();
 }
 
 void System::drop_certificates() {
-  for (CandidatePair& c : pairs_.pairs()) c.apart = -INFINITY;
+  for (CandidatePair& c : s_.pairs.pairs()) c.apart = -INFINITY;
 }
 
-const Transform& System::transform(std::uint32_t i) {
-  if (xf_stamp_[i] != xf_epoch_) {
-    xf_[i] = Transform(Vec2(p_.x[i], p_.y[i]), Rot::from_angle(p_.angle[i]));
-    xf_stamp_[i] = xf_epoch_;
-  }
-  return xf_[i];
-}
 
 // Runs f(i) for this thread's share of the particles: the integrator's
 // blocks as predict() and correct() share them out (no barrier), recorded
@@ -598,7 +578,7 @@ void System::for_own_particles(Team& team, F&& f) {
 
 // This thread's run of slots (its run of the integrator's blocks), recorded.
 std::pair<std::size_t, std::size_t> System::own_particles(Team& team) {
-  const std::size_t n = p_.size(), block = integrator_->block(), blocks = (n + block - 1) / block;
+  const std::size_t n = s_.p.size(), block = integrator_->block(), blocks = (n + block - 1) / block;
   const auto [b0, b1] = team.slice(executor_.particle_share(), blocks);  // the integrator's runs
   const std::size_t begin = std::min(n, b0 * block), end = std::max(begin, std::min(n, b1 * block));
   TeamSlot& t = team_[team.rank()];
@@ -609,16 +589,16 @@ std::pair<std::size_t, std::size_t> System::own_particles(Team& team) {
 
 // Called by every thread of step()'s parallel region, or serially.
 void System::compute_forces(Team& team, bool cleared) {
-  const bool rotation = params_.rotation;
+  const bool rotation = s_.params.rotation;
   if (!cleared) {
     for_own_particles(team, [&](std::size_t i) {
-      p_.fx[i] = 0.0;
-      p_.fy[i] = 0.0;
-      if (rotation) p_.torque[i] = 0.0;
+      s_.p.fx[i] = 0.0;
+      s_.p.fy[i] = 0.0;
+      if (rotation) s_.p.torque[i] = 0.0;
     });
   }
   // The one dispatch on the scene's laws: a template per combination.
-  visit_laws(params_.contact, [&](auto n, const auto& np, auto t, const auto& tp) {
+  visit_laws(s_.params.contact, [&](auto n, const auto& np, auto t, const auto& tp) {
     force_pass<decltype(n), decltype(t)>(team, np, tp);
   });
 }
@@ -634,7 +614,7 @@ void System::compute_forces(Team& team, bool cleared) {
 template <class Normal, class Tangential>
 void System::activity_force_pass(Team& tm, const typename Normal::Params& np, const typename Tangential::Params& tp) {
   Activity& a = *act_;
-  auto& list = pairs_.pairs();
+  auto& list = s_.pairs.pairs();
   const std::size_t me = tm.rank();
   std::vector<Touch>& mine = team_[me].touches;
   mine.clear();
@@ -672,12 +652,12 @@ void System::activity_force_pass(Team& tm, const typename Normal::Params& np, co
     return st;
   };
   auto publish = [&](const ContactStats& st) {
-    collisions_ += st.started;
-    stats_ = st;
+    s_.collisions += st.started;
+    s_.stats = st;
   };
-  if (params_.box.kind == BoundaryKind::walls) {
+  if (s_.params.box.kind == BoundaryKind::walls) {
     tm.once([&] {
-      ContactStats st = add_touches(0, p_.size(), true);
+      ContactStats st = add_touches(0, s_.p.size(), true);
       wall_pass<Normal, Tangential>(np, tp, st, a.active.data(), a.active.size());
       publish(st);
     });
@@ -696,7 +676,7 @@ void System::act_touch(std::uint32_t i) {
 // Called by every thread of activity_stages(), after stage 2 has cleared
 // the awake particles' forces and contacts.
 void System::activity_forces(Team& team) {
-  visit_laws(params_.contact, [&](auto n, const auto& np, auto t, const auto& tp) {
+  visit_laws(s_.params.contact, [&](auto n, const auto& np, auto t, const auto& tp) {
     activity_force_pass<decltype(n), decltype(t)>(team, np, tp);
   });
 }
@@ -714,34 +694,34 @@ void System::check_finite() const {
     for (const TeamSlot& t : team_) finite = finite && t.finite;
     if (finite) return;
     for (const std::uint32_t i : act_->active)
-      sum += finiteness_term(p_, i);
+      sum += finiteness_term(s_.p, i);
   } else {
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      sum += finiteness_term(p_, i);
+    for (std::size_t i = 0; i < s_.p.size(); ++i)
+      sum += finiteness_term(s_.p, i);
   }
   if (std::isfinite(sum)) return;
-  const std::size_t i = first_non_finite(0, p_.size());
-  if (i < p_.size()) throw_non_finite(i);
+  const std::size_t i = first_non_finite(0, s_.p.size());
+  if (i < s_.p.size()) throw_non_finite(i);
 }
 
 // The first slot in [begin, end) whose position or velocity is not finite
 // (end if none).
 std::size_t System::first_non_finite(std::size_t begin, std::size_t end) const {
   for (std::size_t i = begin; i < end; ++i)
-    if (!(std::isfinite(p_.x[i]) && std::isfinite(p_.y[i]) && std::isfinite(p_.vx[i]) &&
-          std::isfinite(p_.vy[i]) && std::isfinite(p_.angle[i]) && std::isfinite(p_.omega[i])))
+    if (!(std::isfinite(s_.p.x[i]) && std::isfinite(s_.p.y[i]) && std::isfinite(s_.p.vx[i]) &&
+          std::isfinite(s_.p.vy[i]) && std::isfinite(s_.p.angle[i]) && std::isfinite(s_.p.omega[i])))
       return i;
   return end;
 }
 
 void System::throw_non_finite(std::size_t i) const {
   std::ostringstream m;
-  m << "particle id " << p_.id[i] << " has a non-finite position or velocity at t = " << time_ << " s (step " << steps_
+  m << "particle id " << s_.p.id[i] << " has a non-finite position or velocity at t = " << s_.time << " s (step " << s_.steps
     << "); its contacts:";
-  for (const CandidatePair& c : pairs_.pairs())
-    if (c.in_contact && (c.i == i || c.j == i)) m << ' ' << p_.id[c.i == i ? c.j : c.i];
+  for (const CandidatePair& c : s_.pairs.pairs())
+    if (c.in_contact && (c.i == i || c.j == i)) m << ' ' << s_.p.id[c.i == i ? c.j : c.i];
   const StepAdvice a = step_advice();
-  m << ". Likely cause: dt = " << params_.dt << " s is too large for the stiffest contact (limit " << a.limit_dt
+  m << ". Likely cause: dt = " << s_.params.dt << " s is too large for the stiffest contact (limit " << a.limit_dt
     << " s)" << damping_advice() << " or an overlap grew deep enough to turn the force law unstable";
   throw SimulationError(m.str());
 }
@@ -756,71 +736,71 @@ void System::throw_non_finite(std::size_t i) const {
 // otherwise; the paper's strong damping runs at 0.024, which is one of the
 // possible causes then, not the likely one).
 std::string System::damping_advice() const {
-  const double gamma = params_.contact.damping_rate();
-  if (!(gamma * params_.dt > 0.018)) return "";
+  const double gamma = s_.params.contact.damping_rate();
+  if (!(gamma * s_.params.dt > 0.018)) return "";
   char m[320];
   std::snprintf(m, sizeof m,
                 ", or too large for damping this strong (gamma_N dt = %.3g; in a cluster the fastest modes are several "
                 "times gamma_N and Gear PC5 needs their rate x dt below about 0.16: try dt <= 0.018 / gamma_N = %.3g s)",
-                gamma * params_.dt, 0.018 / gamma);
+                gamma * s_.params.dt, 0.018 / gamma);
   return m;
 }
 
 void System::check_energy() {
   const double e = translational_energy() + rotational_energy();
-  const double bound = e + stats_.elastic_bound;
+  const double bound = e + s_.stats.elastic_bound;
   // Without external forces, kinetic energy can only come from elastic
   // energy already stored, which elastic force x depth bounds from above.
-  const double tolerance = params_.contact.has_potential() ? params_.energy_tolerance : params_.energy_tolerance_area;
-  if (guard_energy_ >= 0.0 && e > (1.0 + tolerance) * guard_energy_ + 1e-300) {
+  const double tolerance = s_.params.contact.has_potential() ? s_.params.energy_tolerance : s_.params.energy_tolerance_area;
+  if (s_.guard_energy >= 0.0 && e > (1.0 + tolerance) * s_.guard_energy + 1e-300) {
     std::ostringstream m;
-    m << "kinetic energy grew to " << e << " J at t = " << time_ << " s, more than " << 100.0 * tolerance
-      << "% above the bound " << guard_energy_ << " J (energy plus stored elastic energy) at t = " << guard_time_
-      << " s. Likely cause: dt = " << params_.dt << " s too large ";
+    m << "kinetic energy grew to " << e << " J at t = " << s_.time << " s, more than " << 100.0 * tolerance
+      << "% above the bound " << s_.guard_energy << " J (energy plus stored elastic energy) at t = " << s_.guard_time
+      << " s. Likely cause: dt = " << s_.params.dt << " s too large ";
     const double advised = step_advice().recommended_dt;
-    if (params_.dt > advised * (1.0 + 1e-12)) m << "(advised " << advised << " s)";
+    if (s_.params.dt > advised * (1.0 + 1e-12)) m << "(advised " << advised << " s)";
     else m << "for this state, though it is the step advised for one contact (" << advised << " s): set a smaller dt";
     m << damping_advice() << ", or overlaps so deep that the contact geometry jumps";
     throw SimulationError(m.str());
   }
-  guard_energy_ = bound;
-  guard_time_ = time_;
+  s_.guard_energy = bound;
+  s_.guard_time = s_.time;
 }
 
 void System::step() {
-  if (!prepared_) prepare();
+  if (!s_.prepared) prepare();
   else if (reorder_due()) reorder();
   if (act_) {
     activity_step();
   } else {
     // Stages 1-5 on a team (threads > 1: the team splits the particles and
     // the pairs) or on this thread; the guards, which may throw, run after.
-    integrator_->prepare_step(p_, params_.dt, false);
+    integrator_->prepare_step(s_.p, s_.params.dt, false);
     if (team_pays()) executor_.run_team([&](Team& team) { step_stages(team); });
     else executor_.run_serial([&](Team& team) { step_stages(team); });
   }
-  time_ += params_.dt;
-  ++steps_;
+  s_.time += s_.params.dt;
+  ++s_.steps;
   after_step();
 }
 
 // 6. guards
 void System::after_step() {
   check_finite();
-  if (params_.max_overlap_fraction > 0.0 && stats_.max_depth_ratio > params_.max_overlap_fraction) {
+  if (s_.params.max_overlap_fraction > 0.0 && s_.stats.max_depth_ratio > s_.params.max_overlap_fraction) {
     std::ostringstream m;
-    if (stats_.deepest_j == ContactStats::kWall)
-      m << "the overlap of particle (id) " << p_.id[stats_.deepest_i] << " and a wall reached "
-        << 100.0 * stats_.max_depth_ratio << "% of the particle's size";
+    if (s_.stats.deepest_j == ContactStats::kWall)
+      m << "the overlap of particle (id) " << s_.p.id[s_.stats.deepest_i] << " and a wall reached "
+        << 100.0 * s_.stats.max_depth_ratio << "% of the particle's size";
     else
-      m << "the overlap of particles (ids) " << p_.id[stats_.deepest_i] << " and " << p_.id[stats_.deepest_j]
-        << " reached " << 100.0 * stats_.max_depth_ratio << "% of the smaller one's size";
-    m << " at t = " << time_ << " s (limit " << 100.0 * params_.max_overlap_fraction
+      m << "the overlap of particles (ids) " << s_.p.id[s_.stats.deepest_i] << " and " << s_.p.id[s_.stats.deepest_j]
+        << " reached " << 100.0 * s_.stats.max_depth_ratio << "% of the smaller one's size";
+    m << " at t = " << s_.time << " s (limit " << 100.0 * s_.params.max_overlap_fraction
       << "%). Likely cause: an impact too fast for k_n (or k_n too soft for the speeds); raise k_n or "
          "max_overlap_fraction";
     throw SimulationError(m.str());
   }
-  if (params_.guard_interval > 0 && steps_ % static_cast<std::uint64_t>(params_.guard_interval) == 0) check_energy();
+  if (s_.params.guard_interval > 0 && s_.steps % static_cast<std::uint64_t>(s_.params.guard_interval) == 0) check_energy();
 }
 
 // Two barriers with a team (plus the region's end): after the particle
@@ -836,31 +816,31 @@ void System::step_stages(Team& team) {
 // 1-2: predict, and the particle loop; returns the calling thread's
 // largest squared move since the list was built [m^2].
 double System::predict_stages(Team& team) {
-  const double dt = params_.dt;
-  const bool rotation = params_.rotation;
-  const std::size_t n = p_.size();
+  const double dt = s_.params.dt;
+  const bool rotation = s_.params.rotation;
+  const std::size_t n = s_.p.size();
   team.mark();
   // Each thread predicts its own run of blocks and goes on with the
   // particles it has just predicted (no barrier).
   const auto [begin, end] = own_particles(team);
   // 1. predict
-  integrator_->predict(p_, Selection::run(begin, end), dt, rotation);
+  integrator_->predict(s_.p, Selection::run(begin, end), dt, rotation);
   // 2. wrap, clear the forces, and find the largest move since the list was built
-  const Box& box = params_.box;
-  const bool periodic = box.is_periodic(), tracked = pairs_.tracks(n);
+  const Box& box = s_.params.box;
+  const bool periodic = box.is_periodic(), tracked = s_.pairs.tracks(n);
   double moved = 0.0;  // [m^2]
   {
     // Raw pointers and the box's bounds in locals: the stores below could
     // otherwise alias them, and they would be reloaded for every particle.
-    double *x = p_.x.data(), *y = p_.y.data(), *fx = p_.fx.data(), *fy = p_.fy.data(), *tq = p_.torque.data();
-    double* bound = moved_.data();
-    const double *angle = p_.angle.data(), *angle0 = angle0_.data(), *radius = radius_.data();
-    const double *x0 = pairs_.build_x().data(), *y0 = pairs_.build_y().data();
+    double *x = s_.p.x.data(), *y = s_.p.y.data(), *fx = s_.p.fx.data(), *fy = s_.p.fy.data(), *tq = s_.p.torque.data();
+    double* bound = s_.moved.data();
+    const double *angle = s_.p.angle.data(), *angle0 = s_.angle0.data(), *radius = s_.radius.data();
+    const double *x0 = s_.pairs.build_x().data(), *y0 = s_.pairs.build_y().data();
     const double lx = box.lower.x(), ux = lx + box.size.x(), ly = box.lower.y(), uy = ly + box.size.y();
     const double sx = box.size.x(), sy = box.size.y();
     if (periodic)
       for (std::size_t i = begin; i < end; ++i)
-        if (!(x[i] >= lx && x[i] < ux && y[i] >= ly && y[i] < uy)) box.wrap_outside(x[i], y[i], p_.image_x[i], p_.image_y[i]);
+        if (!(x[i] >= lx && x[i] < ux && y[i] >= ly && y[i] < uy)) box.wrap_outside(x[i], y[i], s_.p.image_x[i], s_.p.image_y[i]);
     for (std::size_t i = begin; i < end; ++i) {
       fx[i] = 0.0;
       fy[i] = 0.0;
@@ -877,13 +857,13 @@ double System::predict_stages(Team& team) {
         dx -= std::abs(dx) > hx ? std::copysign(sx, dx) : 0.0;
         dy -= std::abs(dy) > hy ? std::copysign(sy, dy) : 0.0;
         moved = std::max(moved, dx * dx + dy * dy);
-        bound[i] = move_bound(dx, dy, radius[i], angle[i] - angle0[i]);
+        bound[i] = s_.move_bound(dx, dy, radius[i], angle[i] - angle0[i]);
       }
     }
   }
   // Transforms are computed on first use in this step's force pass (by the
   // threads owning the particles; stale from here, before the barrier).
-  if (team.rank() == 0) ++xf_epoch_;
+  if (team.rank() == 0) ++s_.xf_epoch;
   team.charge_particles();
   return moved;
 }
@@ -892,24 +872,24 @@ double System::predict_stages(Team& team) {
 // team's largest squared move [m^2].
 void System::force_stages(Team& team, double worst) {
   // 3. neighbours: every thread has the same largest move, so all or none enter
-  if (!pairs_.tracks(p_.size()) || pairs_.moved_beyond_skin(worst)) team.once([&] { build_pairs(); });
+  if (!s_.pairs.tracks(s_.p.size()) || s_.pairs.moved_beyond_skin(worst)) team.once([&] { build_pairs(); });
   // 4. forces
   compute_forces(team, true);
   // 5. correct
   const TeamSlot& own = team_[team.rank()];
-  integrator_->correct(p_, Selection::run(own.own_begin, own.own_end), params_.dt, params_.rotation);
+  integrator_->correct(s_.p, Selection::run(own.own_begin, own.own_end), s_.params.dt, s_.params.rotation);
 }
 
 bool System::team_pays() const {
-  return params_.threads > 1 && p_.size() >= params_.team_min_particles;
+  return s_.params.threads > 1 && s_.p.size() >= s_.params.team_min_particles;
 }
 
 void System::set_dt(double dt) {
   require(std::isfinite(dt) && dt > 0.0, "System::set_dt", "dt = " + format_number(dt) + " s must be finite and > 0");
-  if (dt > params_.dt && !params_.allow_unstable_dt && dt > step_advice().limit_dt)
+  if (dt > s_.params.dt && !s_.params.allow_unstable_dt && dt > step_advice().limit_dt)
     throw InvalidArgument("System::set_dt: dt = " + format_number(dt) + " s exceeds the stability limit " +
                           format_number(step_advice().limit_dt) + " s");
-  params_.dt = dt;
+  s_.params.dt = dt;
 }
 
 // Brute force with a team: many steps in one parallel region, so that the
@@ -930,15 +910,15 @@ void System::set_dt(double dt) {
 // Returns the steps taken; the last of them has not been through
 // after_step().
 std::uint64_t System::team_steps(std::uint64_t n) {
-  integrator_->prepare_step(p_, params_.dt, false);
-  const double dt = params_.dt, limit = params_.max_overlap_fraction;
-  const auto interval = static_cast<std::uint64_t>(params_.guard_interval);
-  const std::uint64_t first = steps_;
+  integrator_->prepare_step(s_.p, s_.params.dt, false);
+  const double dt = s_.params.dt, limit = s_.params.max_overlap_fraction;
+  const auto interval = static_cast<std::uint64_t>(s_.params.guard_interval);
+  const std::uint64_t first = s_.steps;
   std::uint64_t taken = 0;
   std::size_t bad = SIZE_MAX;  // the first non-finite slot found at a step's first barrier
   // The shares follow the threads' speeds, measured over `balance` steps at
   // a time (the measurements restart with each region).
-  const auto balance = static_cast<std::uint64_t>(params_.team_balance_every);
+  const auto balance = static_cast<std::uint64_t>(s_.params.team_balance_every);
   executor_.set_timing(balance > 0);
   for (TeamSlot& t : team_) t.first_bad = SIZE_MAX;  // after_step() has checked the state the region starts from
   executor_.run_team([&](Team& tm) {
@@ -959,14 +939,14 @@ std::uint64_t System::team_steps(std::uint64_t n) {
       force_stages(tm, worst);
       double sum = 0.0;
       for (std::size_t i = t.own_begin; i < t.own_end; ++i)
-        sum += finiteness_term(p_, i);
+        sum += finiteness_term(s_.p, i);
       if (!std::isfinite(sum)) {  // a finite state whose sum overflows goes on, as in check_finite()
         const std::size_t i = first_non_finite(t.own_begin, t.own_end);
         t.first_bad = i < t.own_end ? i : SIZE_MAX;
       }
       if (me == 0) {
-        time_ += dt;
-        ++steps_;
+        s_.time += dt;
+        ++s_.steps;
       }
       tm.charge_particles();  // since the pair loop's barrier: sums and correct
       const bool leave = k == n || (limit > 0.0 && t.deepest > limit) || (interval > 0 && (first + k) % interval == 0) ||
@@ -991,10 +971,10 @@ std::uint64_t System::team_steps(std::uint64_t n) {
 std::uint64_t System::one_thread_steps(std::uint64_t n) {
   std::uint64_t taken = 0;
   while (taken < n) {
-    integrator_->prepare_step(p_, params_.dt, false);
+    integrator_->prepare_step(s_.p, s_.params.dt, false);
     executor_.run_serial([&](Team& team) { step_stages(team); });
-    time_ += params_.dt;
-    ++steps_;
+    s_.time += s_.params.dt;
+    ++s_.steps;
     ++taken;
     after_step();
     if (reorder_due()) break;
@@ -1007,9 +987,9 @@ void System::run(std::uint64_t n) {
     // Windows of team_window steps, each to the team or to one thread
     // (TeamChoice: whichever was faster lately); the same bits either way.
     for (std::uint64_t k = 0; k < n;) {
-      if (!prepared_) prepare();
+      if (!s_.prepared) prepare();
       else if (reorder_due()) reorder();
-      const std::uint64_t window = std::min<std::uint64_t>(n - k, static_cast<std::uint64_t>(params_.team_window));
+      const std::uint64_t window = std::min<std::uint64_t>(n - k, static_cast<std::uint64_t>(s_.params.team_window));
       const bool team = executor_.choose_team();
       const double start = seconds_now();
       std::uint64_t taken = 0;
@@ -1023,31 +1003,31 @@ void System::run(std::uint64_t n) {
       }
       // A window cut short (run(1), a guard, a reorder) times mostly what
       // every window pays once: not a measure of either mode.
-      if (2 * taken >= std::min<std::uint64_t>(static_cast<std::uint64_t>(params_.team_window), 64))
+      if (2 * taken >= std::min<std::uint64_t>(static_cast<std::uint64_t>(s_.params.team_window), 64))
         executor_.record(team, static_cast<double>(taken), seconds_now() - start);
       k += taken;
     }
     return;
   }
   for (std::uint64_t k = 0; k < n;) {
-    if (act_ && prepared_ && act_->active.empty()) {
+    if (act_ && s_.prepared && act_->active.empty()) {
       // Nobody awake: nothing happens until the next wake-up or list
       // expiry, so the clock ticks on alone (exactly as the steps would).
       const double next = std::min(act_->heap.empty() ? INFINITY : act_->heap.front().time, act_->list_expiry);
-      const double dt = params_.dt;
+      const double dt = s_.params.dt;
       std::uint64_t skipped = 0;
-      if (time_ + dt < next) stats_ = no_contacts();
-      while (k < n && time_ + dt < next) {
-        time_ += dt;
-        ++steps_;
+      if (s_.time + dt < next) s_.stats = no_contacts();
+      while (k < n && s_.time + dt < next) {
+        s_.time += dt;
+        ++s_.steps;
         ++k;
         ++skipped;
-        if (params_.guard_interval > 0 && steps_ % static_cast<std::uint64_t>(params_.guard_interval) == 0)
+        if (s_.params.guard_interval > 0 && s_.steps % static_cast<std::uint64_t>(s_.params.guard_interval) == 0)
           check_energy();
       }
       if (skipped > 0) {
         act_->stats.skipped_steps += skipped;
-        stale_ = true;
+        s_.stale = true;
         continue;
       }
     }
@@ -1058,27 +1038,27 @@ void System::run(std::uint64_t n) {
 
 double System::translational_energy() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < p_.size(); ++i) e += 0.5 * p_.mass[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i]);
+  for (std::size_t i = 0; i < s_.p.size(); ++i) e += 0.5 * s_.p.mass[i] * (s_.p.vx[i] * s_.p.vx[i] + s_.p.vy[i] * s_.p.vy[i]);
   return e;
 }
 
 double System::rotational_energy() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < p_.size(); ++i) e += 0.5 * p_.inertia[i] * p_.omega[i] * p_.omega[i];
+  for (std::size_t i = 0; i < s_.p.size(); ++i) e += 0.5 * s_.p.inertia[i] * s_.p.omega[i] * s_.p.omega[i];
   return e;
 }
 
 Vec2 System::momentum() const {
   Vec2 m = Vec2::Zero();
-  for (std::size_t i = 0; i < p_.size(); ++i) m += p_.mass[i] * Vec2(p_.vx[i], p_.vy[i]);
+  for (std::size_t i = 0; i < s_.p.size(); ++i) m += s_.p.mass[i] * Vec2(s_.p.vx[i], s_.p.vy[i]);
   return m;
 }
 
 double System::angular_momentum() const {
-  if (stale_) materialize();
+  if (s_.stale) materialize();
   double l = 0.0;
-  for (std::size_t i = 0; i < p_.size(); ++i)
-    l += p_.mass[i] * (p_.x[i] * p_.vy[i] - p_.y[i] * p_.vx[i]) + p_.inertia[i] * p_.omega[i];
+  for (std::size_t i = 0; i < s_.p.size(); ++i)
+    l += s_.p.mass[i] * (s_.p.x[i] * s_.p.vy[i] - s_.p.y[i] * s_.p.vx[i]) + s_.p.inertia[i] * s_.p.omega[i];
   return l;
 }
 

@@ -70,7 +70,7 @@ void build_adjacency(const std::vector<CandidatePair>& list, std::size_t n, std:
 
 void System::activity_prepare() {
   Activity& a = *act_;
-  const std::size_t n = p_.size();
+  const std::size_t n = s_.p.size();
   a.awake.assign(n, Activity::kAwake);
   a.touching.assign(n, 0);
   a.free.assign(n, 0);
@@ -83,15 +83,15 @@ void System::activity_prepare() {
   std::iota(a.active.begin(), a.active.end(), 0u);
   a.heap.clear();
   a.list_expiry = INFINITY;
-  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj, a.own_start);
+  build_adjacency(s_.pairs.pairs(), n, a.adj_start, a.adj, a.own_start);
   a.stats.awake = n;
-  stale_ = false;
+  s_.stale = false;
 }
 
-// Sleepers' entries in p_ brought to time t (their reference is untouched,
+// Sleepers' entries in s_.p brought to time t (their reference is untouched,
 // so looking never changes a trajectory).
 void System::materialize_at(double t) const {
-  for (std::uint32_t i = 0; i < p_.size(); ++i)
+  for (std::uint32_t i = 0; i < s_.p.size(); ++i)
     if (act_->awake[i] == Activity::kAsleep) fly(i, t);
 }
 
@@ -99,26 +99,26 @@ void System::materialize_at(double t) const {
 // free flight from its reference, not wrapped).
 Pose System::pose_at(std::uint32_t k, double t) const {
   const Activity& a = *act_;
-  if (a.awake[k] != Activity::kAsleep) return Pose(p_.x[k], p_.y[k], p_.angle[k]);
+  if (a.awake[k] != Activity::kAsleep) return Pose(s_.p.x[k], s_.p.y[k], s_.p.angle[k]);
   const double s = t - a.ref_t[k];
-  return Pose(a.ref_x[k] + p_.vx[k] * s, a.ref_y[k] + p_.vy[k] * s,
-              params_.rotation ? a.ref_angle[k] + p_.omega[k] * s : a.ref_angle[k]);
+  return Pose(a.ref_x[k] + s_.p.vx[k] * s, a.ref_y[k] + s_.p.vy[k] * s,
+              s_.params.rotation ? a.ref_angle[k] + s_.p.omega[k] * s : a.ref_angle[k]);
 }
 
-// Sleeper i's free flight from its reference to time t, into p_ (wrapped).
+// Sleeper i's free flight from its reference to time t, into s_.p (wrapped).
 void System::fly(std::uint32_t i, double t) const {
   const Pose q = pose_at(i, t);
-  p_.x[i] = q.position.x();
-  p_.y[i] = q.position.y();
-  p_.angle[i] = q.angle;
-  p_.image_x[i] = act_->ref_ix[i];
-  p_.image_y[i] = act_->ref_iy[i];
-  if (params_.box.is_periodic()) params_.box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
+  s_.p.x[i] = q.position.x();
+  s_.p.y[i] = q.position.y();
+  s_.p.angle[i] = q.angle;
+  s_.p.image_x[i] = act_->ref_ix[i];
+  s_.p.image_y[i] = act_->ref_iy[i];
+  if (s_.params.box.is_periodic()) s_.params.box.wrap(s_.p.x[i], s_.p.y[i], s_.p.image_x[i], s_.p.image_y[i]);
 }
 
 void System::materialize() const {
-  if (act_ && act_->awake.size() == p_.size()) materialize_at(time_);
-  stale_ = false;
+  if (act_ && act_->awake.size() == s_.p.size()) materialize_at(s_.time);
+  s_.stale = false;
 }
 
 void System::activity_wake(std::uint32_t i, double t, std::uint32_t by) {
@@ -132,24 +132,24 @@ void System::activity_wake(std::uint32_t i, double t, std::uint32_t by) {
   if (by == kNobody) return;
   // Woken by an awake neighbour: already touching it would be a contact
   // whose onset the bounds missed.
-  Vec2 d(p_.x[i] - p_.x[by], p_.y[i] - p_.y[by]);
-  if (params_.box.is_periodic()) d = params_.box.minimum_image(d);
-  const Transform xb(Vec2(p_.x[by], p_.y[by]), Rot::from_angle(p_.angle[by]));
-  const Transform xi(xb.position + d, Rot::from_angle(p_.angle[i]));
-  if (separation_bound(shapes_[p_.shape[by]], xb, shapes_[p_.shape[i]], xi) <= 0.0 &&
-      collide(shapes_[p_.shape[by]], xb, shapes_[p_.shape[i]], xi, params_.tolerances, false).touching)
+  Vec2 d(s_.p.x[i] - s_.p.x[by], s_.p.y[i] - s_.p.y[by]);
+  if (s_.params.box.is_periodic()) d = s_.params.box.minimum_image(d);
+  const Transform xb(Vec2(s_.p.x[by], s_.p.y[by]), Rot::from_angle(s_.p.angle[by]));
+  const Transform xi(xb.position + d, Rot::from_angle(s_.p.angle[i]));
+  if (separation_bound(s_.shapes[s_.p.shape[by]], xb, s_.shapes[s_.p.shape[i]], xi) <= 0.0 &&
+      collide(s_.shapes[s_.p.shape[by]], xb, s_.shapes[s_.p.shape[i]], xi, s_.params.tolerances, false).touching)
     ++a.stats.late_wakes;
 }
 
 void System::activity_sleep(std::uint32_t i, double t, double earliest) {
   Activity& a = *act_;
   a.awake[i] = Activity::kAsleep;
-  a.ref_x[i] = p_.x[i];
-  a.ref_y[i] = p_.y[i];
-  a.ref_angle[i] = p_.angle[i];
+  a.ref_x[i] = s_.p.x[i];
+  a.ref_y[i] = s_.p.y[i];
+  a.ref_angle[i] = s_.p.angle[i];
   a.ref_t[i] = t;
-  a.ref_ix[i] = p_.image_x[i];
-  a.ref_iy[i] = p_.image_y[i];
+  a.ref_ix[i] = s_.p.image_x[i];
+  a.ref_iy[i] = s_.p.image_y[i];
   ++a.epoch[i];
   ++a.stats.sleeps;
   if (std::isfinite(earliest)) {
@@ -157,10 +157,10 @@ void System::activity_sleep(std::uint32_t i, double t, double earliest) {
     std::push_heap(a.heap.begin(), a.heap.end(), Activity::later);
   }
   // When it may have moved skin/2 from where the list was built.
-  const double speed = std::hypot(p_.vx[i], p_.vy[i]);
+  const double speed = std::hypot(s_.p.vx[i], s_.p.vy[i]);
   if (speed > 0.0) {
-    const double left = 0.5 * pairs_.skin() - std::sqrt(pairs_.moved_squared(params_.box, i, p_.x[i], p_.y[i]));
-    a.list_expiry = std::min(a.list_expiry, t + left / speed - 2.0 * params_.dt);
+    const double left = 0.5 * s_.pairs.skin() - std::sqrt(s_.pairs.moved_squared(s_.params.box, i, s_.p.x[i], s_.p.y[i]));
+    a.list_expiry = std::min(a.list_expiry, t + left / speed - 2.0 * s_.params.dt);
   }
 }
 
@@ -171,18 +171,18 @@ System::PairGap System::pair_gap(std::uint32_t i, std::uint32_t j, double t) {
   const Activity& a = *act_;
   const Pose pi = pose_at(i, t), pj = pose_at(j, t);
   Vec2 d = pj.position - pi.position;
-  if (params_.box.is_periodic()) d = params_.box.minimum_image(d);
+  if (s_.params.box.is_periodic()) d = s_.params.box.minimum_image(d);
   PairGap g;
-  g.speed = std::hypot(p_.vx[j] - p_.vx[i], p_.vy[j] - p_.vy[i]);
-  if (params_.rotation) g.speed += std::abs(p_.omega[i]) * radius_[i] + std::abs(p_.omega[j]) * radius_[j];
+  g.speed = std::hypot(s_.p.vx[j] - s_.p.vx[i], s_.p.vy[j] - s_.p.vy[i]);
+  if (s_.params.rotation) g.speed += std::abs(s_.p.omega[i]) * s_.radius[i] + std::abs(s_.p.omega[j]) * s_.radius[j];
   // The bounding circles first: past the list's expiry the pair is looked
   // at again anyway, so a finer gap would buy nothing.
-  g.gap = d.norm() - radius_[i] - radius_[j];
+  g.gap = d.norm() - s_.radius[i] - s_.radius[j];
   if (g.gap > 0.0 && (g.speed == 0.0 || t + g.gap / g.speed >= a.list_expiry)) return g;
   ++act_->stats.bound_checks;
   const Transform ti(pi);
   const Transform tj(ti.position + d, Rot::from_angle(pj.angle));
-  g.gap = separation_bound(shapes_[p_.shape[i]], ti, shapes_[p_.shape[j]], tj);
+  g.gap = separation_bound(s_.shapes[s_.p.shape[i]], ti, s_.shapes[s_.p.shape[j]], tj);
   return g;
 }
 
@@ -199,8 +199,8 @@ double System::pair_contact_time(std::uint32_t i, std::uint32_t j, double t) {
 // until i's drift from its present velocity eats half the smallest gap.
 void System::activity_check_sleepers(std::uint32_t i, double t) {
   Activity& a = *act_;
-  const double margin = params_.wake_margin_steps * params_.dt;
-  const auto& list = pairs_.pairs();
+  const double margin = s_.params.wake_margin_steps * s_.params.dt;
+  const auto& list = s_.pairs.pairs();
   double smallest = INFINITY, exact = INFINITY;
   a.gaps.clear();
   for (std::uint32_t e = a.adj_start[i]; e < a.adj_start[i + 1]; ++e) {
@@ -225,32 +225,32 @@ void System::activity_check_sleepers(std::uint32_t i, double t) {
   a.sleeper_bound[i] = exact;
   a.drift[i] = 0.0;
   a.drift_allow[i] = allow;
-  a.check_vx[i] = p_.vx[i];
-  a.check_vy[i] = p_.vy[i];
-  a.check_omega[i] = p_.omega[i];
+  a.check_vx[i] = s_.p.vx[i];
+  a.check_vy[i] = s_.p.vy[i];
+  a.check_omega[i] = s_.p.omega[i];
 }
 
 // The earliest time [s] particle i can reach a wall (bounding circle).
 double System::wall_contact_time(std::uint32_t i, double t) const {
-  if (params_.box.kind != BoundaryKind::walls) return INFINITY;
+  if (s_.params.box.kind != BoundaryKind::walls) return INFINITY;
   const Vec2 c = pose_at(i, t).position;
   const double x = c.x(), y = c.y();
-  const Box& b = params_.box;
+  const Box& b = s_.params.box;
   const double gap = std::min({x - b.lower.x(), b.lower.x() + b.size.x() - x, y - b.lower.y(), b.lower.y() + b.size.y() - y}) -
-                     radius_[i];
+                     s_.radius[i];
   if (gap <= 0.0) return t;
-  const double speed = std::hypot(p_.vx[i], p_.vy[i]);
+  const double speed = std::hypot(s_.p.vx[i], s_.p.vy[i]);
   return speed > 0.0 ? t + gap / speed : INFINITY;
 }
 
 // A new list at time t: sleepers brought to t, their wake-ups recomputed.
 void System::activity_rebuild(double t) {
   Activity& a = *act_;
-  const std::size_t n = p_.size();
-  const double margin = params_.wake_margin_steps * params_.dt;
+  const std::size_t n = s_.p.size();
+  const double margin = s_.params.wake_margin_steps * s_.params.dt;
   materialize_at(t);
   build_pairs();
-  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj, a.own_start);
+  build_adjacency(s_.pairs.pairs(), n, a.adj_start, a.adj, a.own_start);
   ++a.stats.rebuilds;
   a.heap.clear();
   a.list_expiry = INFINITY;
@@ -259,11 +259,11 @@ void System::activity_rebuild(double t) {
       a.next_check[i] = -INFINITY;
       continue;
     }
-    const double speed = std::hypot(p_.vx[i], p_.vy[i]);
-    if (speed > 0.0) a.list_expiry = std::min(a.list_expiry, t + 0.5 * pairs_.skin() / speed - 2.0 * params_.dt);
+    const double speed = std::hypot(s_.p.vx[i], s_.p.vy[i]);
+    if (speed > 0.0) a.list_expiry = std::min(a.list_expiry, t + 0.5 * s_.pairs.skin() / speed - 2.0 * s_.params.dt);
   }
   std::vector<double> earliest(n, INFINITY);
-  for (const CandidatePair& c : pairs_.pairs()) {
+  for (const CandidatePair& c : s_.pairs.pairs()) {
     if (a.awake[c.i] != Activity::kAsleep || a.awake[c.j] != Activity::kAsleep) continue;
     const double tc = pair_contact_time(c.i, c.j, t) - margin;
     earliest[c.i] = std::min(earliest[c.i], tc);
@@ -280,15 +280,15 @@ void System::activity_rebuild(double t) {
     }
   }
   std::make_heap(a.heap.begin(), a.heap.end(), Activity::later);
-  stale_ = false;
+  s_.stale = false;
 }
 
 // After the correction at time t: who must be checked, woken or put to sleep.
 void System::activity_schedule(double t) {
   Activity& a = *act_;
-  const double dt = params_.dt;
-  const double margin = params_.wake_margin_steps * dt, horizon = t + params_.min_sleep_steps * dt;
-  const auto& list = pairs_.pairs();
+  const double dt = s_.params.dt;
+  const double margin = s_.params.wake_margin_steps * dt, horizon = t + s_.params.min_sleep_steps * dt;
+  const auto& list = s_.pairs.pairs();
   a.staying.clear();
   for (const std::uint32_t i : a.active) {
     const bool free = a.free[i];  // and drift[i] brought up to date: stage 6a (activity_stages())
@@ -340,7 +340,7 @@ void System::activity_permute(std::span<const std::uint32_t> order) {
   }
   for (Activity::Wake& w : a.heap) w.slot = slot[w.slot];
   std::make_heap(a.heap.begin(), a.heap.end(), Activity::later);
-  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj, a.own_start);
+  build_adjacency(s_.pairs.pairs(), n, a.adj_start, a.adj, a.own_start);
 }
 
 // The particles woken in this step join the awake list (kept ascending).
@@ -359,19 +359,19 @@ void System::activity_merge_woken() {
 // team or serially (the mirror of step_stages()).
 void System::activity_stages(Team& tm, double t1) {
   Activity& a = *act_;
-  const double dt = params_.dt;
-  const bool rotation = params_.rotation;
+  const double dt = s_.params.dt;
+  const bool rotation = s_.params.rotation;
   const bool team = tm.size() > 1;
   // Each thread's slice of the awake list, the same in every loop below
   // (so that no barrier is needed between them).
   const auto [k0, k1] = tm.slice(a.active.size());
   const Selection mine = Selection::of(std::span<const std::uint32_t>(a.active).subspan(k0, k1 - k0));
   // 1. predict
-  integrator_->predict(p_, mine, dt, rotation);
+  integrator_->predict(s_.p, mine, dt, rotation);
   // 2. wrap, clear forces and contacts, find the largest move since the list
   // was built; a team computes the transforms here (its force pass cannot
   // fill the lazy cache)
-  const Box& box = params_.box;
+  const Box& box = s_.params.box;
   const bool periodic = box.is_periodic();
   // Read before the barrier below: once past it, one thread may already be
   // rebuilding (which moves the expiry), and the others must still take
@@ -380,26 +380,26 @@ void System::activity_stages(Team& tm, double t1) {
   double moved = 0.0;  // [m^2]
   for (std::size_t k = k0; k < k1; ++k) {
     const std::uint32_t i = a.active[k];
-    if (periodic) box.wrap(p_.x[i], p_.y[i], p_.image_x[i], p_.image_y[i]);
-    p_.fx[i] = 0.0;
-    p_.fy[i] = 0.0;
-    p_.torque[i] = 0.0;
+    if (periodic) box.wrap(s_.p.x[i], s_.p.y[i], s_.p.image_x[i], s_.p.image_y[i]);
+    s_.p.fx[i] = 0.0;
+    s_.p.fy[i] = 0.0;
+    s_.p.torque[i] = 0.0;
     a.touching[i] = 0;
     if (team) {
-      xf_[i] = Transform(Vec2(p_.x[i], p_.y[i]), Rot::from_angle(p_.angle[i]));
-      xf_stamp_[i] = xf_epoch_;
+      s_.xf[i] = Transform(Vec2(s_.p.x[i], s_.p.y[i]), Rot::from_angle(s_.p.angle[i]));
+      s_.xf_stamp[i] = s_.xf_epoch;
     }
-    const Vec2 m = pairs_.moved(box, i, p_.x[i], p_.y[i]);
+    const Vec2 m = s_.pairs.moved(box, i, s_.p.x[i], s_.p.y[i]);
     moved = std::max(moved, m.squaredNorm());
-    moved_[i] = move_bound(i, m);
+    s_.moved[i] = s_.move_bound(i, m);
   }
   // 3. neighbours: an awake particle moved skin/2, or a sleeper may have
   const double worst = tm.max(moved);
-  if (expired || pairs_.moved_beyond_skin(worst)) tm.once([&] { activity_rebuild(t1); });
+  if (expired || s_.pairs.moved_beyond_skin(worst)) tm.once([&] { activity_rebuild(t1); });
   // 4. forces
   activity_forces(tm);
   // 5. correct
-  integrator_->correct(p_, mine, dt, rotation);
+  integrator_->correct(s_.p, mine, dt, rotation);
   // 6a. the schedule's part that is each particle's own (the rest of stage
   // 6, activity_schedule(), goes in the awake list's order): whether it is
   // free (no contact, no force, at rest), and how far its points may have
@@ -412,10 +412,10 @@ void System::activity_stages(Team& tm, double t1) {
   double sum = 0.0;  // the finiteness sum of the run (check_finite())
   for (std::size_t k = k0; k < k1; ++k) {
     const std::uint32_t i = a.active[k];
-    sum += finiteness_term(p_, i);
-    a.free[i] = !a.touching[i] && p_.fx[i] == 0.0 && p_.fy[i] == 0.0 && p_.torque[i] == 0.0 && integrator_->at_rest(i);
-    double deviation = std::hypot(p_.vx[i] - a.check_vx[i], p_.vy[i] - a.check_vy[i]);
-    if (rotation) deviation += std::abs(p_.omega[i] - a.check_omega[i]) * radius_[i];
+    sum += finiteness_term(s_.p, i);
+    a.free[i] = !a.touching[i] && s_.p.fx[i] == 0.0 && s_.p.fy[i] == 0.0 && s_.p.torque[i] == 0.0 && integrator_->at_rest(i);
+    double deviation = std::hypot(s_.p.vx[i] - a.check_vx[i], s_.p.vy[i] - a.check_vy[i]);
+    if (rotation) deviation += std::abs(s_.p.omega[i] - a.check_omega[i]) * s_.radius[i];
     a.drift[i] += deviation * dt;
   }
   team_[tm.rank()].finite = std::isfinite(sum);
@@ -423,7 +423,7 @@ void System::activity_stages(Team& tm, double t1) {
 
 void System::activity_step() {
   Activity& a = *act_;
-  const double dt = params_.dt, t0 = time_, t1 = time_ + dt;
+  const double dt = s_.params.dt, t0 = s_.time, t1 = s_.time + dt;
   // 0. wake the sleepers due in this step
   while (!a.heap.empty() && a.heap.front().time <= t1) {
     std::pop_heap(a.heap.begin(), a.heap.end(), Activity::later);
@@ -436,13 +436,13 @@ void System::activity_step() {
   // Stages 1-5 with a team when enough particles are awake to pay for it
   // (the team shares out the awake particles and their pairs; the results
   // do not depend on it), serially otherwise.
-  ++xf_epoch_;  // transforms are computed on first use in this step (with a team: all, in stage 2)
+  ++s_.xf_epoch;  // transforms are computed on first use in this step (with a team: all, in stage 2)
   // A step that a team could take goes to it or to one thread, window by
   // window (TeamChoice: whichever was faster lately per awake particle).
-  const bool eligible = params_.threads > 1 && a.active.size() >= params_.team_min_awake;
+  const bool eligible = s_.params.threads > 1 && a.active.size() >= s_.params.team_min_awake;
   if (eligible && window_left_ == 0) {
     window_team_ = executor_.choose_team();
-    window_left_ = params_.team_window;
+    window_left_ = s_.params.team_window;
     window_work_ = window_seconds_ = 0.0;
   }
   const bool team = eligible && window_team_;
@@ -451,7 +451,7 @@ void System::activity_step() {
   const double awake = static_cast<double>(a.active.size());
   // Not `parallel if (team)`: even a team of one costs libgomp a team's
   // set-up per step (about 9 us here: five times a dilute gas's whole step).
-  integrator_->prepare_step(p_, dt, true);
+  integrator_->prepare_step(s_.p, dt, true);
   if (team) executor_.run_team([&](Team& tm) { activity_stages(tm, t1); });
   else executor_.run_serial([&](Team& tm) { activity_stages(tm, t1); });
   // 6. schedule: checks, wake-ups, sleep
@@ -464,7 +464,7 @@ void System::activity_step() {
     if (--window_left_ == 0) executor_.record(window_team_, window_work_, window_seconds_);
   }
   a.stats.awake = a.active.size();
-  stale_ = a.active.size() < p_.size();
+  s_.stale = a.active.size() < s_.p.size();
 }
 
 void System::activity_save(std::ostream& out) const {
@@ -492,7 +492,7 @@ void System::activity_save(std::ostream& out) const {
 void System::activity_load(std::istream& in) {
   using namespace binary;
   Activity& a = *act_;
-  const std::size_t n = p_.size();
+  const std::size_t n = s_.p.size();
   get(in, a.awake, n);
   for (std::vector<double>* v : a.reals()) {
     get(in, *v, n);
@@ -519,8 +519,8 @@ void System::activity_load(std::istream& in) {
   if (!ok) throw InvalidArgument("checkpoint: corrupted activity-aware stepping state");
   a.touching.assign(n, 0);
   a.free.assign(n, 0);
-  build_adjacency(pairs_.pairs(), n, a.adj_start, a.adj, a.own_start);
-  stale_ = true;
+  build_adjacency(s_.pairs.pairs(), n, a.adj_start, a.adj, a.own_start);
+  s_.stale = true;
 }
 
 }  // namespace polydem

@@ -1,0 +1,115 @@
+// SystemState: the data of a System, in one place. The particles and
+// their shapes, every per-slot array (listed once, in for_each_slot_array(),
+// which reordering, checkpoints and the activity permutation all go
+// through), the pair list with its springs, the walls' springs, and the
+// clocks and tallies of the run. The stages of a step (step.cpp) read and
+// write it; it holds no threads and no stepping policy.
+#pragma once
+
+#include "polydem/contact/contact_force.hpp"
+#include "polydem/geometry/shape.hpp"
+#include "polydem/neighbor/pair_list.hpp"
+#include "polydem/simulation/settings.hpp"
+#include "polydem/state/particles.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <iosfwd>
+#include <span>
+#include <vector>
+
+namespace polydem {
+
+/// What the last force pass saw.
+struct ContactStats {
+  std::size_t candidates = 0;  ///< pairs in the Verlet list
+  std::size_t contacts = 0;    ///< pairs that overlap
+  std::size_t sliding = 0;     ///< contacts at the Coulomb cap
+  std::size_t started = 0;     ///< particle pairs that began touching in this pass (collisions)
+  double elastic_bound = 0.0;  ///< sum of elastic force x depth [J]: bounds the stored elastic energy
+  /// Stored elastic energy [J] where the normal law has a potential (depth
+  /// laws between discs and against walls); NaN for the area law.
+  double elastic_energy = 0.0;
+  double max_depth_ratio = 0.0;  ///< largest depth / size of the smaller body of a contact
+  /// That contact's particles (slots); deepest_j is kWall for a wall.
+  std::uint32_t deepest_i = 0, deepest_j = 0;
+  static constexpr std::uint32_t kWall = 0xffffffffu;
+};
+
+struct SystemState {
+  SystemParams params;
+  std::vector<Shape> shapes;
+  std::vector<double> shape_mass, shape_inertia;  // per shape [kg], [kg m^2]
+  // mutable: System::particles() brings sleepers up to date (activity-aware stepping).
+  mutable Particles p;
+  mutable bool stale = false;  // some sleeper's entries in p lag behind time
+  std::vector<double> radius;  // bounding radius per particle [m]
+  std::vector<double> size;    // square root of the area per particle [m]
+  std::vector<Transform> xf;   // per-step transforms (cos/sin once per body, only if needed)
+  std::vector<std::uint64_t> xf_stamp;
+  std::uint64_t xf_epoch = 0;
+  PairList pairs;
+  // The pair list's certificates (CandidatePair::apart) compare these: per
+  // slot, a bound [m] on how far any point of the particle has moved since
+  // the list was built (move_bound(), brought up to date in each step's loop
+  // over the particles), and its angle then [rad].
+  std::vector<double> moved, angle0;
+  std::vector<std::array<double, 4>> wall_spring;  // springs against the four walls (walled boxes) [m]
+  std::vector<std::uint32_t> slot_of;              // id -> slot
+  ContactStats stats;
+  double time = 0.0;  // [s]
+  std::uint64_t steps = 0;
+  std::uint64_t collisions = 0;
+  std::uint64_t next_reorder_build = 0;  // list build count at which the next reorder is due
+  bool prepared = false;
+  double guard_energy = -1.0;  // energy + elastic bound at the last check [J]
+  double guard_time = 0.0;     // [s]
+
+  /// What checkpoints do with a per-slot array.
+  enum class Kept : std::uint8_t {
+    saved,           ///< written and read back, one entry per particle
+    saved_or_empty,  ///< the same, or empty while unused (the walls' springs in a periodic box)
+    derived,         ///< follows from the shapes or is rebuilt after a load
+  };
+  /// Every per-slot array, once: f(array, kept) for each, in the order of
+  /// the checkpoints. Reordering, save_state, load_state and the activity
+  /// permutation all go through it: a new per-particle array is added here
+  /// and nowhere else.
+  template <class F>
+  void for_each_slot_array(F&& f) { visit_slot_arrays(*this, f); }
+  template <class F>
+  void for_each_slot_array(F&& f) const { visit_slot_arrays(*this, f); }
+
+  /// Particle i's transform, computed once per step on first use.
+  const Transform& transform(std::uint32_t i) {
+    if (xf_stamp[i] != xf_epoch) {
+      xf[i] = Transform(Vec2(p.x[i], p.y[i]), Rot::from_angle(p.angle[i]));
+      xf_stamp[i] = xf_epoch;
+    }
+    return xf[i];
+  }
+  // How far [m] any point of particle i can have moved since the list was
+  // built, given its centroid's move m: |m_x| + |m_y| (>= |m|) plus the
+  // bounding radius times the chord of its turn since angle0 (<= min(|turn|, 2)).
+  static double move_bound(double dx, double dy, double radius, double turn) {
+    return std::abs(dx) + std::abs(dy) + radius * std::min(std::abs(turn), 2.0);
+  }
+  double move_bound(std::size_t i, const Vec2& m) const { return move_bound(m.x(), m.y(), radius[i], p.angle[i] - angle0[i]); }
+
+ private:
+  template <class S, class F>
+  static void visit_slot_arrays(S& s, F& f) {
+    for (auto* v : {&s.p.x, &s.p.y, &s.p.angle, &s.p.vx, &s.p.vy, &s.p.omega, &s.p.fx, &s.p.fy, &s.p.torque})
+      f(*v, Kept::saved);
+    f(s.p.shape, Kept::saved);
+    f(s.p.id, Kept::saved);
+    f(s.p.image_x, Kept::saved);
+    f(s.p.image_y, Kept::saved);
+    f(s.wall_spring, Kept::saved_or_empty);
+    for (auto* v : {&s.p.mass, &s.p.inertia, &s.p.inv_mass, &s.p.inv_inertia}) f(*v, Kept::derived);
+    for (auto* v : {&s.radius, &s.size, &s.moved, &s.angle0}) f(*v, Kept::derived);
+  }
+};
+
+}  // namespace polydem
