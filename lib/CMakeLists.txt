@@ -33,8 +33,12 @@ add_library(polydem
   polydem/simulation/initial_state.cpp
   polydem/simulation/presets.cpp
   polydem/simulation/state_hash.cpp
+  polydem/simulation/activity.cpp
+  polydem/simulation/contact_pass.cpp
+  polydem/simulation/guards.cpp
+  polydem/simulation/step.cpp
   polydem/simulation/system.cpp
-  polydem/simulation/system_activity.cpp
+  polydem/simulation/system_state.cpp
   polydem/state/box.cpp
   polydem/state/particles.cpp
 )

@@ -1,5 +1,5 @@
-// The state of activity-aware stepping, private to System (system.cpp and
-// system_activity.cpp).
+// The state of activity-aware stepping, private to System (activity.cpp,
+// and the stages in step.cpp and contact_pass.cpp).
 #pragma once
 
 #include "polydem/simulation/system.hpp"
@@ -13,6 +13,7 @@ namespace polydem {
 struct System::Activity {
   // States of `awake`: kWaking is woken in this step, awake from the next.
   static constexpr std::uint8_t kAsleep = 0, kAwake = 1, kWaking = 2;
+  static constexpr std::uint32_t kNobody = 0xffffffffu;  // a wake-up by no particle (a timer or a list build)
 
   // Per particle slot.
   std::vector<std::uint8_t> awake;       // kAsleep, kAwake or kWaking

@@ -116,9 +116,12 @@ class System {
 
  private:
   void prepare();
-  void step_stages(Team& team);
-  double predict_stages(Team& team);
-  void force_stages(Team& team, double worst);
+  bool stages(Team& team, double t1);
+  Selection own_run(Team& team);
+  Selection awake_slice(Team& team);
+  double wrap_run(Team& team, const Selection& run);
+  double wrap_list(Team& team, const Selection& list);
+  void settle(Team& team, const Selection& mine);
   bool reorder_due() const;
   template <class Normal, class Tangential>
   void force_pass(Team& team, const typename Normal::Params& np, const typename Tangential::Params& tp);
@@ -157,7 +160,6 @@ class System {
   double largest_bounding_radius() const;
   ContactStats no_contacts() const;
   void activity_step();
-  void activity_stages(Team& team, double t1);
   void activity_forces(Team& team);
   template <class Normal, class Tangential>
   void activity_force_pass(Team& team, const typename Normal::Params& np, const typename Tangential::Params& tp);

@@ -44,7 +44,7 @@
 namespace polydem {
 
 namespace {
-constexpr std::uint32_t kNobody = std::numeric_limits<std::uint32_t>::max();
+
 
 void build_adjacency(const std::vector<CandidatePair>& list, std::size_t n, std::vector<std::uint32_t>& start,
                      std::vector<std::uint32_t>& adj, std::vector<std::uint32_t>& own) {
@@ -129,7 +129,7 @@ void System::activity_wake(std::uint32_t i, double t, std::uint32_t by) {
   a.next_check[i] = -INFINITY;
   a.woken.push_back(i);
   ++a.stats.wakes;
-  if (by == kNobody) return;
+  if (by == Activity::kNobody) return;
   // Woken by an awake neighbour: already touching it would be a contact
   // whose onset the bounds missed.
   Vec2 d(s_.p.x[i] - s_.p.x[by], s_.p.y[i] - s_.p.y[by]);
@@ -273,7 +273,7 @@ void System::activity_rebuild(double t) {
     if (a.awake[i] != Activity::kAsleep) continue;
     const double e = std::min(earliest[i], wall_contact_time(i, t) - margin);
     if (e <= t) {
-      activity_wake(i, t, kNobody);
+      activity_wake(i, t, Activity::kNobody);
     } else if (std::isfinite(e)) {
       ++a.epoch[i];
       a.heap.push_back({e, i, a.epoch[i]});
@@ -355,116 +355,28 @@ void System::activity_merge_woken() {
   a.woken.clear();
 }
 
-// Stages 1-5 of an activity-aware step for the awake particles, run by a
-// team or serially (the mirror of step_stages()).
-void System::activity_stages(Team& tm, double t1) {
+// 6a. The schedule's part that is each particle's own (the rest of stage 6,
+// activity_schedule(), goes in the awake list's order), for this thread's
+// slice: whether it is free (no contact, no force, at rest), and how far
+// its points may have run ahead of motion at its checked velocity; and the
+// finiteness sum of the guard (check_finite()). A team does it for the
+// particles each thread has just corrected: done serially after the team,
+// it pulled every awake particle's state to the first thread at every
+// step, and the other's next predict had to fetch its own particles back
+// (that predict ran 2.3-3.6x slower than the first thread's).
+void System::settle(Team& team, const Selection& mine) {
   Activity& a = *act_;
   const double dt = s_.params.dt;
   const bool rotation = s_.params.rotation;
-  const bool team = tm.size() > 1;
-  // Each thread's slice of the awake list, the same in every loop below
-  // (so that no barrier is needed between them).
-  const auto [k0, k1] = tm.slice(a.active.size());
-  const Selection mine = Selection::of(std::span<const std::uint32_t>(a.active).subspan(k0, k1 - k0));
-  // 1. predict
-  integrator_->predict(s_.p, mine, dt, rotation);
-  // 2. wrap, clear forces and contacts, find the largest move since the list
-  // was built; a team computes the transforms here (its force pass cannot
-  // fill the lazy cache)
-  const Box& box = s_.params.box;
-  const bool periodic = box.is_periodic();
-  // Read before the barrier below: once past it, one thread may already be
-  // rebuilding (which moves the expiry), and the others must still take
-  // the same decision, or they would wait at different barriers.
-  const bool expired = t1 >= a.list_expiry;
-  double moved = 0.0;  // [m^2]
-  for (std::size_t k = k0; k < k1; ++k) {
-    const std::uint32_t i = a.active[k];
-    if (periodic) box.wrap(s_.p.x[i], s_.p.y[i], s_.p.image_x[i], s_.p.image_y[i]);
-    s_.p.fx[i] = 0.0;
-    s_.p.fy[i] = 0.0;
-    s_.p.torque[i] = 0.0;
-    a.touching[i] = 0;
-    if (team) {
-      s_.xf[i] = Transform(Vec2(s_.p.x[i], s_.p.y[i]), Rot::from_angle(s_.p.angle[i]));
-      s_.xf_stamp[i] = s_.xf_epoch;
-    }
-    const Vec2 m = s_.pairs.moved(box, i, s_.p.x[i], s_.p.y[i]);
-    moved = std::max(moved, m.squaredNorm());
-    s_.moved[i] = s_.move_bound(i, m);
-  }
-  // 3. neighbours: an awake particle moved skin/2, or a sleeper may have
-  const double worst = tm.max(moved);
-  if (expired || s_.pairs.moved_beyond_skin(worst)) tm.once([&] { activity_rebuild(t1); });
-  // 4. forces
-  activity_forces(tm);
-  // 5. correct
-  integrator_->correct(s_.p, mine, dt, rotation);
-  // 6a. the schedule's part that is each particle's own (the rest of stage
-  // 6, activity_schedule(), goes in the awake list's order): whether it is
-  // free (no contact, no force, at rest), and how far its points may have
-  // run ahead of motion at its checked velocity; and the finiteness sum of
-  // the guard (check_finite()). A team does it for the particles each
-  // thread has just corrected: done serially after the region, it pulled
-  // every awake particle's state to the first thread at every step, and
-  // the other's next predict had to fetch its own particles back (that
-  // predict ran 2.3-3.6x slower than the first thread's).
-  double sum = 0.0;  // the finiteness sum of the run (check_finite())
-  for (std::size_t k = k0; k < k1; ++k) {
-    const std::uint32_t i = a.active[k];
+  double sum = 0.0;  // the finiteness sum of the slice (check_finite())
+  for (const std::uint32_t i : mine.list) {
     sum += finiteness_term(s_.p, i);
     a.free[i] = !a.touching[i] && s_.p.fx[i] == 0.0 && s_.p.fy[i] == 0.0 && s_.p.torque[i] == 0.0 && integrator_->at_rest(i);
     double deviation = std::hypot(s_.p.vx[i] - a.check_vx[i], s_.p.vy[i] - a.check_vy[i]);
     if (rotation) deviation += std::abs(s_.p.omega[i] - a.check_omega[i]) * s_.radius[i];
     a.drift[i] += deviation * dt;
   }
-  team_[tm.rank()].finite = std::isfinite(sum);
-}
-
-void System::activity_step() {
-  Activity& a = *act_;
-  const double dt = s_.params.dt, t0 = s_.time, t1 = s_.time + dt;
-  // 0. wake the sleepers due in this step
-  while (!a.heap.empty() && a.heap.front().time <= t1) {
-    std::pop_heap(a.heap.begin(), a.heap.end(), Activity::later);
-    const Activity::Wake w = a.heap.back();
-    a.heap.pop_back();
-    if (a.awake[w.slot] == Activity::kAsleep && a.epoch[w.slot] == w.epoch) activity_wake(w.slot, t0, kNobody);
-  }
-  activity_merge_woken();
-  a.stats.awake_steps += static_cast<double>(a.active.size());
-  // Stages 1-5 with a team when enough particles are awake to pay for it
-  // (the team shares out the awake particles and their pairs; the results
-  // do not depend on it), serially otherwise.
-  ++s_.xf_epoch;  // transforms are computed on first use in this step (with a team: all, in stage 2)
-  // A step that a team could take goes to it or to one thread, window by
-  // window (TeamChoice: whichever was faster lately per awake particle).
-  const bool eligible = s_.params.threads > 1 && a.active.size() >= s_.params.team_min_awake;
-  if (eligible && window_left_ == 0) {
-    window_team_ = executor_.choose_team();
-    window_left_ = s_.params.team_window;
-    window_work_ = window_seconds_ = 0.0;
-  }
-  const bool team = eligible && window_team_;
-  for (TeamSlot& t : team_) t.finite = true;  // a thread without a run of the awake list has nothing to report
-  const double start = eligible ? seconds_now() : 0.0;
-  const double awake = static_cast<double>(a.active.size());
-  // Not `parallel if (team)`: even a team of one costs libgomp a team's
-  // set-up per step (about 9 us here: five times a dilute gas's whole step).
-  integrator_->prepare_step(s_.p, dt, true);
-  if (team) executor_.run_team([&](Team& tm) { activity_stages(tm, t1); });
-  else executor_.run_serial([&](Team& tm) { activity_stages(tm, t1); });
-  // 6. schedule: checks, wake-ups, sleep
-  activity_schedule(t1);
-  activity_merge_woken();
-  if (eligible) {
-    (team ? executor_.use().team : executor_.use().one_thread) += 1;
-    window_work_ += awake;
-    window_seconds_ += seconds_now() - start;
-    if (--window_left_ == 0) executor_.record(window_team_, window_work_, window_seconds_);
-  }
-  a.stats.awake = a.active.size();
-  s_.stale = a.active.size() < s_.p.size();
+  team_[team.rank()].finite = std::isfinite(sum);
 }
 
 void System::activity_save(std::ostream& out) const {

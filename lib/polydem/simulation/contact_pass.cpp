@@ -1,0 +1,325 @@
+// Stages 4-5 of a step, the contacts: every pair (and wall) the stepper
+// hands over goes through the narrow phase and the laws (contact_force(),
+// written once), and the touching pairs' results are summed into their
+// particles in the order of the pair list, whatever the thread count.
+#include "polydem/simulation/system.hpp"
+
+#include "polydem/contact/contact_force.hpp"
+#include "polydem/geometry/overlap_wall.hpp"
+#include "polydem/simulation/activity_state.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace polydem {
+
+// One listed pair: its contact, force on j, torques and energy terms into
+// `out`, its spring advanced; returns whether it touches.
+template <class Normal, class Tangential>
+bool System::pair_force(CandidatePair& c, ContactResult& out, const typename Normal::Params& np,
+                        const typename Tangential::Params& tp, std::size_t cache_begin, std::size_t cache_end) {
+  const bool rotation = s_.params.rotation;
+  const std::uint32_t i = c.i, j = c.j;
+  // Certified apart at an earlier pass, and neither body can have closed
+  // the gap since: not touching, as the narrow phase would find (its
+  // spring is already 0). Exact, so results do not change.
+  const double moved = s_.moved[i] + s_.moved[j];
+  if (moved < c.apart) return false;
+  Vec2 d(s_.p.x[j] - s_.p.x[i], s_.p.y[j] - s_.p.y[i]);
+  if (s_.params.box.is_periodic()) d = s_.params.box.minimum_image(d);  // j's image nearest to i
+  const double reach = s_.radius[i] + s_.radius[j];
+  const bool was_touching = c.in_contact;
+  c.in_contact = false;
+  // A pair found apart by `gap` [m] (a lower bound on the distance) stays
+  // apart while its bodies' move bounds grow by less than the gap in all;
+  // the margin (1e-9 of the reach) covers the narrow phase's round-off.
+  auto certify = [&](double gap) { c.apart = gap - 1e-9 * reach - moved; };
+  const double d2 = d.squaredNorm();
+  if (d2 >= reach * reach) {
+    c.spring = 0.0;
+    certify(std::sqrt(d2) - reach);
+    return false;
+  }
+  // The lazy cache of transforms holds the bodies in [cache_begin,
+  // cache_end): a thread of a team caches only the particles it owns (no
+  // two threads write the same entry) and computes the others' rotations
+  // itself (the same values).
+  auto cached = [&](std::uint32_t k) { return k >= cache_begin && k < cache_end; };
+  const Transform xi = cached(i) ? s_.transform(i) : Transform(Vec2(s_.p.x[i], s_.p.y[i]), Rot::from_angle(s_.p.angle[i]));
+  const Transform xj(xi.position + d, cached(j) ? s_.transform(j).rotation : Rot::from_angle(s_.p.angle[j]));
+  const ContactGeometry g =
+      collide(s_.shapes[s_.p.shape[i]], xi, s_.shapes[s_.p.shape[j]], xj, s_.params.tolerances, Normal::needs_area);
+  if (!g.touching) {
+    c.spring = 0.0;
+    certify(g.gap);
+    return false;
+  }
+  c.in_contact = true;
+  const double mi = s_.p.mass[i], mj = s_.p.mass[j];
+  const double m_eff = mi * mj / (mi + mj);
+  // Velocity of each body's material point at the contact: v + omega x arm.
+  Vec2 vrel(s_.p.vx[j] - s_.p.vx[i], s_.p.vy[j] - s_.p.vy[i]);
+  if (rotation) vrel += s_.p.omega[j] * perp_ccw(g.arm_j) - s_.p.omega[i] * perp_ccw(g.arm_i);
+  out = contact_force<Normal, Tangential>(np, tp, g, m_eff, vrel, c.spring, s_.params.dt, rotation,
+                                          std::min(s_.size[i], s_.size[j]));
+  out.started = !was_touching;
+  return true;
+}
+
+// A touching pair's contribution to the statistics.
+template <class Normal>
+void System::tally(ContactStats& st, const CandidatePair& c, const ContactResult& r) {
+  ++st.contacts;
+  if (r.depth_ratio > st.max_depth_ratio) {
+    st.max_depth_ratio = r.depth_ratio;
+    st.deepest_i = c.i;
+    st.deepest_j = c.j;
+  }
+  st.sliding += r.sliding;
+  st.started += r.started;
+  st.elastic_bound += r.elastic_bound;
+  if constexpr (Normal::has_potential) st.elastic_energy += r.elastic_energy;
+}
+
+// A touching pair's force and torques, added to those of its two particles
+// that lie in the slots [begin, end).
+void System::apply(const CandidatePair& c, const ContactResult& r, std::size_t begin, std::size_t end) {
+  const std::uint32_t i = c.i, j = c.j;
+  if (j >= begin && j < end) {
+    s_.p.fx[j] += r.force.x();
+    s_.p.fy[j] += r.force.y();
+    if (s_.params.rotation) s_.p.torque[j] += r.torque_j;
+  }
+  if (i >= begin && i < end) {
+    s_.p.fx[i] -= r.force.x();
+    s_.p.fy[i] -= r.force.y();
+    if (s_.params.rotation) s_.p.torque[i] += r.torque_i;
+  }
+}
+
+// Adds a touching pair's result to the particles and the statistics.
+template <class Normal>
+void System::accumulate(ContactStats& st, const CandidatePair& c, const ContactResult& r) {
+  tally<Normal>(st, c, r);
+  apply(c, r, 0, s_.p.size());
+}
+
+// The pair forces in two stages. A (shared out over the pairs): each listed
+// pair computes its contact, advancing its own spring; a touching pair's
+// result (force on j, torques, energy terms) goes to its thread's list. B:
+// every thread goes through all the lists, thread after thread (the
+// threads' runs of the pair list are consecutive and ascending, so this is
+// the order of the pair list), and adds each result to those of the pair's
+// particles whose slots it owns (TeamSlot::own_*: the blocks it predicted
+// and will correct); the first thread also adds up the statistics. Each
+// particle's sum therefore runs in the order of the pair list whatever the
+// thread count and the shares (bit-identical results), no thread waits for
+// another after stage A, and a particle's forces stay with the thread that
+// integrates it.
+// Walled boxes: one thread adds everything and the walls' contacts (B and
+// the wall pass serial, with a barrier after).
+template <class Normal, class Tangential>
+void System::force_pass(Team& tm, const typename Normal::Params& np, const typename Tangential::Params& tp) {
+  auto& list = s_.pairs.pairs();
+  const std::size_t npairs = list.size();
+  const std::size_t team = tm.size();
+  const std::size_t me = tm.rank();
+  std::vector<Touch>& mine = team_[me].touches;
+  mine.clear();
+  ContactResult r;
+  const std::size_t begin = team == 1 ? 0 : team_[me].own_begin, end = team == 1 ? s_.p.size() : team_[me].own_end;
+  tm.mark();
+  const auto [k0, k1] = tm.slice(executor_.pair_share(), npairs);  // consecutive, ascending runs in thread order
+  for (std::size_t k = k0; k < k1; ++k)
+    if (pair_force<Normal, Tangential>(list[k], r, np, tp, begin, end)) mine.push_back({k, r});
+  tm.charge_pairs();
+  tm.barrier();
+  tm.mark();
+  if (s_.params.box.kind == BoundaryKind::walls) {
+    tm.once([&] {
+      ContactStats st = no_contacts();
+      st.candidates = npairs;
+      for (std::size_t t = 0; t < team; ++t)
+        for (const Touch& x : team_[t].touches) accumulate<Normal>(st, list[x.k], x.r);
+      wall_pass<Normal, Tangential>(np, tp, st, nullptr, s_.p.size());
+      s_.collisions += st.started;
+      s_.stats = st;
+    });
+    team_[me].deepest = s_.stats.max_depth_ratio;  // read after once()'s barrier
+    return;
+  }
+  ContactStats st = no_contacts();
+  double deepest = 0.0;  // every thread's own copy of the pass's deepest overlap (no barrier needed to read it)
+  for (std::size_t t = 0; t < team; ++t)
+    for (const Touch& x : team_[t].touches) {
+      const CandidatePair& c = list[x.k];
+      if (me == 0) tally<Normal>(st, c, x.r);
+      deepest = std::max(deepest, x.r.depth_ratio);
+      apply(c, x.r, begin, end);
+    }
+  team_[me].deepest = deepest;
+  if (me == 0) {
+    st.candidates = npairs;
+    s_.collisions += st.started;
+    s_.stats = st;
+  }
+}
+
+// Rigid walls: the box's four sides as immobile half-planes. A wall is body
+// j of infinite mass (m_eff = m_i, zero velocity); its spring per particle
+// and side lives in s_.wall_spring.
+template <class Normal, class Tangential>
+void System::wall_pass(const typename Normal::Params& np, const typename Tangential::Params& tp, ContactStats& st,
+                       const std::uint32_t* which, std::size_t count) {
+  const Box& b = s_.params.box;
+  const Vec2 normals[4] = {Vec2(-1, 0), Vec2(1, 0), Vec2(0, -1), Vec2(0, 1)};
+  const double offsets[4] = {-b.lower.x(), b.lower.x() + b.size.x(), -b.lower.y(), b.lower.y() + b.size.y()};
+  const bool rotation = s_.params.rotation;
+  s_.wall_spring.resize(s_.p.size());
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = which ? which[k] : static_cast<std::uint32_t>(k);
+    const double r = s_.radius[i];
+    const double reach[4] = {b.lower.x() + r - s_.p.x[i], s_.p.x[i] + r - offsets[1], b.lower.y() + r - s_.p.y[i],
+                             s_.p.y[i] + r - offsets[3]};
+    for (int w = 0; w < 4; ++w) {
+      if (reach[w] <= 0.0) {
+        s_.wall_spring[i][static_cast<std::size_t>(w)] = 0.0;
+        continue;
+      }
+      const ContactGeometry g = overlap_wall(s_.shapes[s_.p.shape[i]], s_.transform(i), normals[w], offsets[w], Normal::needs_area);
+      if (!g.touching) {
+        s_.wall_spring[i][static_cast<std::size_t>(w)] = 0.0;
+        continue;
+      }
+      if (act_) act_touch(i);
+      Vec2 vrel(-s_.p.vx[i], -s_.p.vy[i]);  // the wall's contact point is at rest
+      if (rotation) vrel -= s_.p.omega[i] * perp_ccw(g.arm_i);
+      const ContactResult r = contact_force<Normal, Tangential>(np, tp, g, s_.p.mass[i], vrel,
+                                                                s_.wall_spring[i][static_cast<std::size_t>(w)],
+                                                                s_.params.dt, rotation, s_.size[i]);
+      CandidatePair wall;  // the statistics' view: particle i against the wall
+      wall.i = i;
+      wall.j = ContactStats::kWall;
+      tally<Normal>(st, wall, r);
+      s_.p.fx[i] -= r.force.x();
+      s_.p.fy[i] -= r.force.y();
+      if (rotation) s_.p.torque[i] += r.torque_i;
+    }
+  }
+}
+
+// Runs f(i) for this thread's share of the particles: the integrator's
+// blocks as predict() and correct() share them out (no barrier), recorded
+// as the slots whose forces this thread sums.
+template <class F>
+void System::for_own_particles(Team& team, F&& f) {
+  const auto [begin, end] = own_particles(team);
+  for (std::size_t i = begin; i < end; ++i) f(i);
+}
+
+// This thread's run of slots (its run of the integrator's blocks), recorded.
+std::pair<std::size_t, std::size_t> System::own_particles(Team& team) {
+  const std::size_t n = s_.p.size(), block = integrator_->block(), blocks = (n + block - 1) / block;
+  const auto [b0, b1] = team.slice(executor_.particle_share(), blocks);  // the integrator's runs
+  const std::size_t begin = std::min(n, b0 * block), end = std::max(begin, std::min(n, b1 * block));
+  TeamSlot& t = team_[team.rank()];
+  t.own_begin = begin;
+  t.own_end = end;
+  return {begin, end};
+}
+
+// Called by every thread of step()'s parallel region, or serially.
+void System::compute_forces(Team& team, bool cleared) {
+  const bool rotation = s_.params.rotation;
+  if (!cleared) {
+    for_own_particles(team, [&](std::size_t i) {
+      s_.p.fx[i] = 0.0;
+      s_.p.fy[i] = 0.0;
+      if (rotation) s_.p.torque[i] = 0.0;
+    });
+  }
+  // The one dispatch on the scene's laws: a template per combination.
+  visit_laws(s_.params.contact, [&](auto n, const auto& np, auto t, const auto& tp) {
+    force_pass<decltype(n), decltype(t)>(team, np, tp);
+  });
+}
+
+// Activity-aware stepping's force pass: the pairs of two awake particles,
+// visited from the lower slot in the order of the list (its run of pairs
+// (i, j > i), so each particle's sum runs in the order of the brute-force
+// pass). A team shares out the awake list in contiguous runs, the same runs
+// as the integrator's and stage 2's loops, so that each thread works on the
+// particles it has just predicted; with the slots in cell order (reorder())
+// a run is a band of the box and most neighbours are its own. One thread
+// then adds the touching pairs' results, thread by thread: the serial order.
+template <class Normal, class Tangential>
+void System::activity_force_pass(Team& tm, const typename Normal::Params& np, const typename Tangential::Params& tp) {
+  Activity& a = *act_;
+  auto& list = s_.pairs.pairs();
+  const std::size_t me = tm.rank();
+  std::vector<Touch>& mine = team_[me].touches;
+  mine.clear();
+  std::size_t candidates = 0;
+  ContactResult r;
+  // This thread's run of the awake list, the same slice as in every loop of the step.
+  const auto [k0, k1] = tm.slice(a.active.size());
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::uint32_t i = a.active[k];
+    for (std::uint32_t e = a.own_start[i]; e < a.own_start[i + 1]; ++e) {  // the pairs (i, j > i)
+      CandidatePair& c = list[e];
+      if (a.awake[c.j] != Activity::kAwake) continue;  // asleep, or one woken in this step
+      ++candidates;
+      if (pair_force<Normal, Tangential>(c, r, np, tp)) mine.push_back({e, r});
+    }
+  }
+  team_[me].candidates = candidates;
+  const std::size_t team = tm.size();
+  tm.barrier();
+  // Every touching pair's result, thread after thread (schedule(static):
+  // thread t's run follows thread t - 1's), added to its particles in the
+  // slots [begin, end); with `statistics` also to the pass's statistics.
+  auto add_touches = [&](std::size_t begin, std::size_t end, bool statistics) {
+    ContactStats st = no_contacts();
+    for (std::size_t t = 0; t < team; ++t) {
+      if (statistics) st.candidates += team_[t].candidates;
+      for (const Touch& x : team_[t].touches) {
+        const CandidatePair& c = list[x.k];
+        if (statistics) tally<Normal>(st, c, x.r);
+        apply(c, x.r, begin, end);
+        if (c.i >= begin && c.i < end) a.touching[c.i] = 1;
+        if (c.j >= begin && c.j < end) a.touching[c.j] = 1;
+      }
+    }
+    return st;
+  };
+  auto publish = [&](const ContactStats& st) {
+    s_.collisions += st.started;
+    s_.stats = st;
+  };
+  if (s_.params.box.kind == BoundaryKind::walls) {
+    tm.once([&] {
+      ContactStats st = add_touches(0, s_.p.size(), true);
+      wall_pass<Normal, Tangential>(np, tp, st, a.active.data(), a.active.size());
+      publish(st);
+    });
+    return;
+  }
+  const std::size_t begin = k0 == k1 ? 0 : a.active[k0];
+  const std::size_t end = k0 == k1 ? 0 : std::size_t{a.active[k1 - 1]} + 1;
+  const ContactStats st = add_touches(begin, end, me == 0);
+  if (me == 0) publish(st);
+}
+
+void System::act_touch(std::uint32_t i) {
+  if (i < act_->touching.size()) act_->touching[i] = 1;  // not sized yet in prepare()'s first force pass
+}
+
+// Called by every thread of activity_stages(), after stage 2 has cleared
+// the awake particles' forces and contacts.
+void System::activity_forces(Team& team) {
+  visit_laws(s_.params.contact, [&](auto n, const auto& np, auto t, const auto& tp) {
+    activity_force_pass<decltype(n), decltype(t)>(team, np, tp);
+  });
+}
+
+}  // namespace polydem

@@ -1,0 +1,120 @@
+// Stage 7 of a step, the guards: a non-finite state, an overlap too deep
+// for the contact geometry, and energy growth stop the run with a message
+// that names the particles, the time and the likely cause.
+#include "polydem/simulation/system.hpp"
+
+#include "polydem/simulation/activity_state.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace polydem {
+
+void System::check_finite() const {
+  // NaN and infinities propagate through a sum: one vectorisable pass, and
+  // the particle-by-particle search only when it fails.
+  double sum = 0.0;
+  if (act_) {  // sleepers keep the finite values they fell asleep with
+    // Each thread summed its own run of the awake list after its
+    // correction (activity_stages(), stage 6a): the serial sum would pull
+    // every awake particle's state to this thread at every step, and the
+    // next predict would have to fetch it back.
+    bool finite = true;
+    for (const TeamSlot& t : team_) finite = finite && t.finite;
+    if (finite) return;
+    for (const std::uint32_t i : act_->active)
+      sum += finiteness_term(s_.p, i);
+  } else {
+    for (std::size_t i = 0; i < s_.p.size(); ++i)
+      sum += finiteness_term(s_.p, i);
+  }
+  if (std::isfinite(sum)) return;
+  const std::size_t i = first_non_finite(0, s_.p.size());
+  if (i < s_.p.size()) throw_non_finite(i);
+}
+
+// The first slot in [begin, end) whose position or velocity is not finite
+// (end if none).
+std::size_t System::first_non_finite(std::size_t begin, std::size_t end) const {
+  for (std::size_t i = begin; i < end; ++i)
+    if (!(std::isfinite(s_.p.x[i]) && std::isfinite(s_.p.y[i]) && std::isfinite(s_.p.vx[i]) &&
+          std::isfinite(s_.p.vy[i]) && std::isfinite(s_.p.angle[i]) && std::isfinite(s_.p.omega[i])))
+      return i;
+  return end;
+}
+
+void System::throw_non_finite(std::size_t i) const {
+  std::ostringstream m;
+  m << "particle id " << s_.p.id[i] << " has a non-finite position or velocity at t = " << s_.time << " s (step " << s_.steps
+    << "); its contacts:";
+  for (const CandidatePair& c : s_.pairs.pairs())
+    if (c.in_contact && (c.i == i || c.j == i)) m << ' ' << s_.p.id[c.i == i ? c.j : c.i];
+  const StepAdvice a = step_advice();
+  m << ". Likely cause: dt = " << s_.params.dt << " s is too large for the stiffest contact (limit " << a.limit_dt
+    << " s)" << damping_advice() << " or an overlap grew deep enough to turn the force law unstable";
+  throw SimulationError(m.str());
+}
+
+// Strong damping: Gear PC5 is stable for a damped mode only while its rate
+// times dt stays below about 0.16 (the scheme's linear analysis; 0.14-0.16
+// for omega0 dt = 0.3-0.05). A particle pressed by several neighbours in a
+// cluster has modes several times faster than one contact's gamma_N: in the
+// paper's gas at gamma_N = 3000 1/s, dt = 2.4e-5 s (gamma_N dt = 0.07) blew
+// up once clusters formed in 6 runs of 6, 1.2e-5 s (0.036) in 3 of 4, and
+// 6e-6 s (0.018) ran. Hence the hint for gamma_N dt > 0.018 (empty
+// otherwise; the paper's strong damping runs at 0.024, which is one of the
+// possible causes then, not the likely one).
+std::string System::damping_advice() const {
+  const double gamma = s_.params.contact.damping_rate();
+  if (!(gamma * s_.params.dt > 0.018)) return "";
+  char m[320];
+  std::snprintf(m, sizeof m,
+                ", or too large for damping this strong (gamma_N dt = %.3g; in a cluster the fastest modes are several "
+                "times gamma_N and Gear PC5 needs their rate x dt below about 0.16: try dt <= 0.018 / gamma_N = %.3g s)",
+                gamma * s_.params.dt, 0.018 / gamma);
+  return m;
+}
+
+void System::check_energy() {
+  const double e = translational_energy() + rotational_energy();
+  const double bound = e + s_.stats.elastic_bound;
+  // Without external forces, kinetic energy can only come from elastic
+  // energy already stored, which elastic force x depth bounds from above.
+  const double tolerance = s_.params.contact.has_potential() ? s_.params.energy_tolerance : s_.params.energy_tolerance_area;
+  if (s_.guard_energy >= 0.0 && e > (1.0 + tolerance) * s_.guard_energy + 1e-300) {
+    std::ostringstream m;
+    m << "kinetic energy grew to " << e << " J at t = " << s_.time << " s, more than " << 100.0 * tolerance
+      << "% above the bound " << s_.guard_energy << " J (energy plus stored elastic energy) at t = " << s_.guard_time
+      << " s. Likely cause: dt = " << s_.params.dt << " s too large ";
+    const double advised = step_advice().recommended_dt;
+    if (s_.params.dt > advised * (1.0 + 1e-12)) m << "(advised " << advised << " s)";
+    else m << "for this state, though it is the step advised for one contact (" << advised << " s): set a smaller dt";
+    m << damping_advice() << ", or overlaps so deep that the contact geometry jumps";
+    throw SimulationError(m.str());
+  }
+  s_.guard_energy = bound;
+  s_.guard_time = s_.time;
+}
+
+// 6. guards
+void System::after_step() {
+  check_finite();
+  if (s_.params.max_overlap_fraction > 0.0 && s_.stats.max_depth_ratio > s_.params.max_overlap_fraction) {
+    std::ostringstream m;
+    if (s_.stats.deepest_j == ContactStats::kWall)
+      m << "the overlap of particle (id) " << s_.p.id[s_.stats.deepest_i] << " and a wall reached "
+        << 100.0 * s_.stats.max_depth_ratio << "% of the particle's size";
+    else
+      m << "the overlap of particles (ids) " << s_.p.id[s_.stats.deepest_i] << " and " << s_.p.id[s_.stats.deepest_j]
+        << " reached " << 100.0 * s_.stats.max_depth_ratio << "% of the smaller one's size";
+    m << " at t = " << s_.time << " s (limit " << 100.0 * s_.params.max_overlap_fraction
+      << "%). Likely cause: an impact too fast for k_n (or k_n too soft for the speeds); raise k_n or "
+         "max_overlap_fraction";
+    throw SimulationError(m.str());
+  }
+  if (s_.params.guard_interval > 0 && s_.steps % static_cast<std::uint64_t>(s_.params.guard_interval) == 0) check_energy();
+}
+
+}  // namespace polydem
