@@ -97,72 +97,98 @@ void System::apply(const CandidatePair& c, const ContactResult& r, std::size_t b
   }
 }
 
-// Adds a touching pair's result to the particles and the statistics.
-template <class Normal>
-void System::accumulate(ContactStats& st, const CandidatePair& c, const ContactResult& r) {
-  tally<Normal>(st, c, r);
-  apply(c, r, 0, s_.p.size());
-}
 
-// The pair forces in two stages. A (shared out over the pairs): each listed
-// pair computes its contact, advancing its own spring; a touching pair's
-// result (force on j, torques, energy terms) goes to its thread's list. B:
-// every thread goes through all the lists, thread after thread (the
-// threads' runs of the pair list are consecutive and ascending, so this is
-// the order of the pair list), and adds each result to those of the pair's
-// particles whose slots it owns (TeamSlot::own_*: the blocks it predicted
-// and will correct); the first thread also adds up the statistics. Each
-// particle's sum therefore runs in the order of the pair list whatever the
-// thread count and the shares (bit-identical results), no thread waits for
-// another after stage A, and a particle's forces stay with the thread that
-// integrates it.
-// Walled boxes: one thread adds everything and the walls' contacts (B and
-// the wall pass serial, with a barrier after).
+// Stages 4-5 for the calling thread of the team. 4: each thread takes its
+// pairs (brute force: its share of the pair list, consecutive and ascending
+// runs in thread order; activity-aware: the pairs (i, j > i) of the awake
+// particles in its slice whose j is awake too, which is again a run of the
+// list in thread order), computes their contacts, advancing each pair's
+// own spring, and keeps the touching pairs' results. 5: after a wait,
+// every thread goes through all the threads' results in thread order (the
+// order of the pair list) and adds each to those of the pair's particles
+// that it owns (the ones it predicted and will correct); thread 0 also adds
+// up the statistics. Each particle's sum therefore runs in the order of the
+// pair list whatever the thread count and the shares (bit-identical
+// results), and no thread waits for another after the contacts. Walled
+// boxes: one thread adds everything and the walls' contacts (with a wait
+// after).
 template <class Normal, class Tangential>
-void System::force_pass(Team& tm, const typename Normal::Params& np, const typename Tangential::Params& tp) {
+void System::contacts(Team& tm, bool aware, const typename Normal::Params& np, const typename Tangential::Params& tp) {
   auto& list = s_.pairs.pairs();
-  const std::size_t npairs = list.size();
-  const std::size_t team = tm.size();
-  const std::size_t me = tm.rank();
-  std::vector<Touch>& mine = team_[me].touches;
+  const std::size_t team = tm.size(), me = tm.rank();
+  TeamSlot& slot = team_[me];
+  std::vector<Touch>& mine = slot.touches;
   mine.clear();
   ContactResult r;
-  const std::size_t begin = team == 1 ? 0 : team_[me].own_begin, end = team == 1 ? s_.p.size() : team_[me].own_end;
+  // The slots whose forces this thread sums, [begin, end).
+  std::size_t begin = 0, end = s_.p.size();
   tm.mark();
-  const auto [k0, k1] = tm.slice(executor_.pair_share(), npairs);  // consecutive, ascending runs in thread order
-  for (std::size_t k = k0; k < k1; ++k)
-    if (pair_force<Normal, Tangential>(list[k], r, np, tp, begin, end)) mine.push_back({k, r});
+  if (aware) {
+    const Activity& a = *act_;
+    const auto [k0, k1] = tm.slice(a.active.size());  // the same slice as in every stage of the step
+    std::size_t candidates = 0;
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::uint32_t i = a.active[k];
+      for (std::uint32_t e = a.own_start[i]; e < a.own_start[i + 1]; ++e) {  // the pairs (i, j > i)
+        CandidatePair& c = list[e];
+        if (a.awake[c.j] != Activity::kAwake) continue;  // asleep, or one woken in this step
+        ++candidates;
+        if (pair_force<Normal, Tangential>(c, r, np, tp)) mine.push_back({e, r});
+      }
+    }
+    slot.candidates = candidates;
+    begin = k0 == k1 ? 0 : a.active[k0];
+    end = k0 == k1 ? 0 : std::size_t{a.active[k1 - 1]} + 1;
+  } else {
+    if (team > 1) {
+      begin = slot.own_begin;
+      end = slot.own_end;
+    }
+    const auto [k0, k1] = tm.slice(executor_.pair_share(), list.size());
+    for (std::size_t k = k0; k < k1; ++k)
+      if (pair_force<Normal, Tangential>(list[k], r, np, tp, begin, end)) mine.push_back({k, r});
+    slot.candidates = k1 - k0;
+  }
   tm.charge_pairs();
   tm.barrier();
   tm.mark();
-  if (s_.params.box.kind == BoundaryKind::walls) {
-    tm.once([&] {
-      ContactStats st = no_contacts();
-      st.candidates = npairs;
-      for (std::size_t t = 0; t < team; ++t)
-        for (const Touch& x : team_[t].touches) accumulate<Normal>(st, list[x.k], x.r);
-      wall_pass<Normal, Tangential>(np, tp, st, nullptr, s_.p.size());
-      s_.collisions += st.started;
-      s_.stats = st;
-    });
-    team_[me].deepest = s_.stats.max_depth_ratio;  // read after once()'s barrier
-    return;
-  }
-  ContactStats st = no_contacts();
-  double deepest = 0.0;  // every thread's own copy of the pass's deepest overlap (no barrier needed to read it)
-  for (std::size_t t = 0; t < team; ++t)
-    for (const Touch& x : team_[t].touches) {
-      const CandidatePair& c = list[x.k];
-      if (me == 0) tally<Normal>(st, c, x.r);
-      deepest = std::max(deepest, x.r.depth_ratio);
-      apply(c, x.r, begin, end);
+  // 5. Every touching pair's result, thread after thread, added to its
+  // particles in [first, last); with `statistics` also to the statistics.
+  double deepest = 0.0;  // every thread's own copy of the pass's deepest overlap (no wait needed to read it)
+  auto add_touches = [&](std::size_t first, std::size_t last, bool statistics) {
+    ContactStats st = no_contacts();
+    for (std::size_t t = 0; t < team; ++t) {
+      if (statistics) st.candidates += team_[t].candidates;
+      for (const Touch& x : team_[t].touches) {
+        const CandidatePair& c = list[x.k];
+        if (statistics) tally<Normal>(st, c, x.r);
+        deepest = std::max(deepest, x.r.depth_ratio);
+        apply(c, x.r, first, last);
+        if (aware) {
+          if (c.i >= first && c.i < last) act_->touching[c.i] = 1;
+          if (c.j >= first && c.j < last) act_->touching[c.j] = 1;
+        }
+      }
     }
-  team_[me].deepest = deepest;
-  if (me == 0) {
-    st.candidates = npairs;
+    return st;
+  };
+  auto publish = [&](const ContactStats& st) {
     s_.collisions += st.started;
     s_.stats = st;
+  };
+  if (s_.params.box.kind == BoundaryKind::walls) {
+    tm.once([&] {
+      ContactStats st = add_touches(0, s_.p.size(), true);
+      if (aware) wall_pass<Normal, Tangential>(np, tp, st, act_->active.data(), act_->active.size());
+      else wall_pass<Normal, Tangential>(np, tp, st, nullptr, s_.p.size());
+      publish(st);
+    });
+    slot.deepest = s_.stats.max_depth_ratio;  // read after once()'s wait
+    return;
   }
+  const ContactStats st = add_touches(begin, end, me == 0);
+  slot.deepest = deepest;
+  if (me == 0) publish(st);
 }
 
 // Rigid walls: the box's four sides as immobile half-planes. A wall is body
@@ -228,8 +254,10 @@ std::pair<std::size_t, std::size_t> System::own_particles(Team& team) {
   return {begin, end};
 }
 
-// Called by every thread of step()'s parallel region, or serially.
-void System::compute_forces(Team& team, bool cleared) {
+// Stages 4-5, called by every thread of the team (or the one thread):
+// `aware`, the activity-aware stepper's pairs (else every listed pair);
+// `cleared`, stage 2 has zeroed the forces.
+void System::compute_forces(Team& team, bool aware, bool cleared) {
   const bool rotation = s_.params.rotation;
   if (!cleared) {
     for_own_particles(team, [&](std::size_t i) {
@@ -240,86 +268,13 @@ void System::compute_forces(Team& team, bool cleared) {
   }
   // The one dispatch on the scene's laws: a template per combination.
   visit_laws(s_.params.contact, [&](auto n, const auto& np, auto t, const auto& tp) {
-    force_pass<decltype(n), decltype(t)>(team, np, tp);
+    contacts<decltype(n), decltype(t)>(team, aware, np, tp);
   });
-}
-
-// Activity-aware stepping's force pass: the pairs of two awake particles,
-// visited from the lower slot in the order of the list (its run of pairs
-// (i, j > i), so each particle's sum runs in the order of the brute-force
-// pass). A team shares out the awake list in contiguous runs, the same runs
-// as the integrator's and stage 2's loops, so that each thread works on the
-// particles it has just predicted; with the slots in cell order (reorder())
-// a run is a band of the box and most neighbours are its own. One thread
-// then adds the touching pairs' results, thread by thread: the serial order.
-template <class Normal, class Tangential>
-void System::activity_force_pass(Team& tm, const typename Normal::Params& np, const typename Tangential::Params& tp) {
-  Activity& a = *act_;
-  auto& list = s_.pairs.pairs();
-  const std::size_t me = tm.rank();
-  std::vector<Touch>& mine = team_[me].touches;
-  mine.clear();
-  std::size_t candidates = 0;
-  ContactResult r;
-  // This thread's run of the awake list, the same slice as in every loop of the step.
-  const auto [k0, k1] = tm.slice(a.active.size());
-  for (std::size_t k = k0; k < k1; ++k) {
-    const std::uint32_t i = a.active[k];
-    for (std::uint32_t e = a.own_start[i]; e < a.own_start[i + 1]; ++e) {  // the pairs (i, j > i)
-      CandidatePair& c = list[e];
-      if (a.awake[c.j] != Activity::kAwake) continue;  // asleep, or one woken in this step
-      ++candidates;
-      if (pair_force<Normal, Tangential>(c, r, np, tp)) mine.push_back({e, r});
-    }
-  }
-  team_[me].candidates = candidates;
-  const std::size_t team = tm.size();
-  tm.barrier();
-  // Every touching pair's result, thread after thread (schedule(static):
-  // thread t's run follows thread t - 1's), added to its particles in the
-  // slots [begin, end); with `statistics` also to the pass's statistics.
-  auto add_touches = [&](std::size_t begin, std::size_t end, bool statistics) {
-    ContactStats st = no_contacts();
-    for (std::size_t t = 0; t < team; ++t) {
-      if (statistics) st.candidates += team_[t].candidates;
-      for (const Touch& x : team_[t].touches) {
-        const CandidatePair& c = list[x.k];
-        if (statistics) tally<Normal>(st, c, x.r);
-        apply(c, x.r, begin, end);
-        if (c.i >= begin && c.i < end) a.touching[c.i] = 1;
-        if (c.j >= begin && c.j < end) a.touching[c.j] = 1;
-      }
-    }
-    return st;
-  };
-  auto publish = [&](const ContactStats& st) {
-    s_.collisions += st.started;
-    s_.stats = st;
-  };
-  if (s_.params.box.kind == BoundaryKind::walls) {
-    tm.once([&] {
-      ContactStats st = add_touches(0, s_.p.size(), true);
-      wall_pass<Normal, Tangential>(np, tp, st, a.active.data(), a.active.size());
-      publish(st);
-    });
-    return;
-  }
-  const std::size_t begin = k0 == k1 ? 0 : a.active[k0];
-  const std::size_t end = k0 == k1 ? 0 : std::size_t{a.active[k1 - 1]} + 1;
-  const ContactStats st = add_touches(begin, end, me == 0);
-  if (me == 0) publish(st);
 }
 
 void System::act_touch(std::uint32_t i) {
   if (i < act_->touching.size()) act_->touching[i] = 1;  // not sized yet in prepare()'s first force pass
 }
 
-// Called by every thread of activity_stages(), after stage 2 has cleared
-// the awake particles' forces and contacts.
-void System::activity_forces(Team& team) {
-  visit_laws(s_.params.contact, [&](auto n, const auto& np, auto t, const auto& tp) {
-    activity_force_pass<decltype(n), decltype(t)>(team, np, tp);
-  });
-}
 
 }  // namespace polydem

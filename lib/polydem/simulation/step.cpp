@@ -50,7 +50,7 @@ void System::prepare() {
   for (const CandidatePair& c : s_.pairs.pairs()) springs.push_back(c.spring);
   const auto wall_springs = s_.wall_spring;
   ++s_.xf_epoch;  // transforms are computed on first use in a force pass
-  executor_.run_serial([&](Team& team) { compute_forces(team); });
+  executor_.run_serial([&](Team& team) { compute_forces(team, false, false); });
   for (std::size_t k = 0; k < springs.size(); ++k) s_.pairs.pairs()[k].spring = springs[k];
   // A restored spring on a pair certified apart would outlive the pair's
   // next pass (a passed-over pair keeps its spring): no certificates yet.
@@ -117,8 +117,7 @@ bool System::stages(Team& team, double t1) {
     team.once([&] { build_pairs(); });
   }
   // 4-5. contacts and their forces applied (contact_pass.cpp)
-  if (act_) activity_forces(team);
-  else compute_forces(team, true);
+  compute_forces(team, act_ != nullptr, true);
   // 6. correct
   integrator_->correct(s_.p, mine, dt, rotation);
   // 6a. activity-aware: each particle's own part of the schedule (activity.cpp)

@@ -124,12 +124,10 @@ class System {
   void settle(Team& team, const Selection& mine);
   bool reorder_due() const;
   template <class Normal, class Tangential>
-  void force_pass(Team& team, const typename Normal::Params& np, const typename Tangential::Params& tp);
+  void contacts(Team& team, bool aware, const typename Normal::Params& np, const typename Tangential::Params& tp);
   template <class Normal, class Tangential>
   void wall_pass(const typename Normal::Params& np, const typename Tangential::Params& tp, ContactStats& st,
                  const std::uint32_t* which, std::size_t count);  // which: nullptr for all
-  template <class Normal>
-  void accumulate(ContactStats& st, const CandidatePair& c, const ContactResult& r);
   template <class Normal>
   static void tally(ContactStats& st, const CandidatePair& c, const ContactResult& r);
   void apply(const CandidatePair& c, const ContactResult& r, std::size_t begin, std::size_t end);
@@ -137,7 +135,7 @@ class System {
   void for_own_particles(Team& team, F&& f);
   std::pair<std::size_t, std::size_t> own_particles(Team& team);
   void act_touch(std::uint32_t i);
-  void compute_forces(Team& team, bool cleared = false);  // cleared: step_stages() has zeroed the forces
+  void compute_forces(Team& team, bool aware, bool cleared);
   void build_pairs();
   void reset_move_bounds();
   void drop_certificates();
@@ -160,9 +158,6 @@ class System {
   double largest_bounding_radius() const;
   ContactStats no_contacts() const;
   void activity_step();
-  void activity_forces(Team& team);
-  template <class Normal, class Tangential>
-  void activity_force_pass(Team& team, const typename Normal::Params& np, const typename Tangential::Params& tp);
   void activity_rebuild(double t);
   void activity_schedule(double t);
   void activity_sleep(std::uint32_t i, double t, double earliest);
