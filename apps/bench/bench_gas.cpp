@@ -15,7 +15,7 @@
 // both: what the host's two vCPUs give to independent jobs, the bound for a
 // team of 2 (on a shared host the two vCPUs may differ in speed by half).
 // "2 threads" lets the System give each window of steps to the team or to
-// one thread, whichever ran faster lately (SystemParams::team_probe_every);
+// one thread, whichever ran faster lately (SystemParams::threads.probe_every);
 // "always the team" measures the team alone. "1 thread on CPU k" pins the
 // baseline to each CPU the process may use in turn (Linux): on a shared host
 // the vCPUs need not be equally fast, and the ratios of a team are then

@@ -99,9 +99,9 @@ void BM_force_pass(benchmark::State& state) {
   sp.contact.normal = law;
   sp.contact.tangential = CundallStrack::Params{40.0, 1e3 / 3.0, 0.25};
   sp.dt = 2e-5;
-  sp.skin = 0.5;
+  sp.neighbours.skin = 0.5;
   sp.allow_unstable_dt = true;
-  sp.guard_interval = 0;
+  sp.guards.interval = 0;
   sp.box = Box::periodic(4.95 * side, 0.99 * side);
   System s(sp);
   const auto k = s.add_shape(paper_rectangle(5.0), 2.0 * 4e2 / (M_PI * M_PI * 1e6));

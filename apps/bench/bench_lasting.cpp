@@ -77,8 +77,8 @@ double quantile(std::vector<double> v, double f) {
 System brute_copy(const System& a, int threads, bool choose) {
   SystemParams sp = a.params();
   sp.stepping = Stepping::brute_force;
-  sp.threads = threads;
-  if (!choose) sp.team_probe_every = 0;
+  sp.threads.count = threads;
+  if (!choose) sp.threads.probe_every = 0;
   System s(sp);
   const Particles& p = a.particles();
   for (std::uint32_t k = 0; k < a.shape_count(); ++k) {

@@ -41,13 +41,13 @@ inline System make_paper_gas(const PaperGas& g) {
   const double rho = 2.0 * law.k_n / (omega0 * omega0);
   if (g.friction) sp.contact.tangential = CundallStrack::Params{0.1 * law.k_n * 1.0, law.gamma_n / 3.0, 0.25};
   sp.rotation = g.rotation;
-  sp.threads = g.threads;
-  if (!g.balance) sp.team_balance_every = 0;
-  if (!g.choose) sp.team_probe_every = 0;
-  if (!g.reorder) sp.reorder_every = 0;
+  sp.threads.count = g.threads;
+  if (!g.balance) sp.threads.balance_every = 0;
+  if (!g.choose) sp.threads.probe_every = 0;
+  if (!g.reorder) sp.neighbours.reorder_every = 0;
   sp.stepping = g.stepping;
   sp.dt = g.tc / 50.0;
-  sp.skin = 0.5;
+  sp.neighbours.skin = 0.5;
   System probe(sp);
   const std::uint32_t s0 = probe.add_shape(paper_rectangle(g.aspect), rho);
   const std::vector<std::uint32_t> shapes(static_cast<std::size_t>(g.n), s0);

@@ -124,7 +124,7 @@ ImpactSetup make_setup(const Shape& a, const Shape& b, double density, const Con
   s.params.contact = model;
   s.params.integrator = integ;
   s.params.dt = dt;
-  s.params.guard_interval = 0;
+  s.params.guards.interval = 0;
   s.shape_a = a;
   s.shape_b = b;
   s.density = density;

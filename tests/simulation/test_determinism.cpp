@@ -42,10 +42,10 @@ const char* name(Scene s) {
 
 // Team settings that make a team of `threads` take every step it can.
 void force_team(SystemParams& sp, int threads) {
-  sp.threads = threads;
-  sp.team_min_particles = 0;
-  sp.team_min_awake = 1;
-  sp.team_probe_every = 0;  // always the team, never timed against one thread
+  sp.threads.count = threads;
+  sp.threads.min_particles = 0;
+  sp.threads.min_awake = 1;
+  sp.threads.probe_every = 0;  // always the team, never timed against one thread
 }
 
 // A dense gas on a loose grid, random velocities and spins from `seed`.
@@ -64,7 +64,7 @@ System make(Scene scene, IntegratorKind integ, Stepping stepping, int threads) {
   sp.integrator = integ;
   sp.stepping = stepping;
   force_team(sp, threads);
-  sp.guard_interval = 50;
+  sp.guards.interval = 50;
   switch (scene) {
     case Scene::mixed_periodic: {
       // The paper's laws on rectangles, a Voronoi cell and a disc; slots
@@ -76,9 +76,9 @@ System make(Scene scene, IntegratorKind integ, Stepping stepping, int threads) {
       sp.contact.normal = law;
       sp.contact.tangential = CundallStrack::Params{40.0, 50.0 / 3.0, 0.25};
       sp.dt = 2e-4;
-      sp.skin = 0.3;
-      sp.reorder_every = 2;
-      sp.reorder_min_particles = 0;
+      sp.neighbours.skin = 0.3;
+      sp.neighbours.reorder_every = 2;
+      sp.neighbours.reorder_min_particles = 0;
       System s(sp);
       VoronoiParams vp;
       vp.seed = 7;

@@ -33,7 +33,7 @@ System mixed_gas(const Box& box, IntegratorKind integ, bool friction, std::uint6
   sp.contact.normal = law;
   if (friction) sp.contact.tangential = CundallStrack::Params{40.0, 50.0 / 3.0, 0.25};
   sp.dt = 2e-4;
-  sp.guard_interval = 50;
+  sp.guards.interval = 50;
   System s(sp);
   VoronoiParams vp;
   vp.seed = seed;
@@ -181,7 +181,7 @@ BOOST_AUTO_TEST_CASE(spring_survives_a_wrap) {
   sp.contact.normal = lp;
   sp.contact.tangential = CundallStrack::Params{100.0, 0.0, 10.0};
   sp.dt = 1e-4;
-  sp.skin = 0.2;
+  sp.neighbours.skin = 0.2;
   System s(sp);
   const auto d = s.add_shape(Disc(0.5), 1.0);
   // A pair that has just touched, drifting in +x across x = 20 while
@@ -286,8 +286,8 @@ BOOST_AUTO_TEST_CASE(the_overlap_guard_stops_a_disc_driven_into_a_wall) {
           const std::string m = e.what();
           BOOST_TEST_MESSAGE(m);
           BOOST_TEST((m.find(wall ? "and a wall reached" : "and 1 reached") != std::string::npos));
-          BOOST_TEST(s.contact_stats().max_depth_ratio > sp.max_overlap_fraction);
-          BOOST_TEST(depth_before <= sp.max_overlap_fraction);  // the first step past the limit
+          BOOST_TEST(s.contact_stats().max_depth_ratio > sp.guards.max_overlap_fraction);
+          BOOST_TEST(depth_before <= sp.guards.max_overlap_fraction);  // the first step past the limit
         }
         BOOST_TEST(stopped);
       }
@@ -305,8 +305,8 @@ BOOST_AUTO_TEST_CASE(walls_confine_an_elastic_gas_without_adding_energy) {
   lp.k_n = 2e3;
   sp.contact.normal = lp;
   sp.dt = 5e-5;
-  sp.guard_interval = 100;
-  sp.max_overlap_fraction = 0.5;  // soft springs and fast discs: deep but legitimate overlaps
+  sp.guards.interval = 100;
+  sp.guards.max_overlap_fraction = 0.5;  // soft springs and fast discs: deep but legitimate overlaps
   System s(sp);
   const auto d = s.add_shape(Disc(0.5), 1.0);
   const auto b = s.add_shape(Disc(0.8), 1.0);
@@ -392,7 +392,7 @@ BOOST_AUTO_TEST_CASE(a_blown_up_run_stops_with_a_diagnosis) {
   sp.contact.normal = lp;
   sp.dt = 2e-2;
   sp.allow_unstable_dt = true;
-  sp.guard_interval = 1;
+  sp.guards.interval = 1;
   System s(sp);
   const auto d = s.add_shape(Disc(0.5), 1.0);
   s.add_particle(d, Pose(0, 0, 0), Vec2(1, 0));
@@ -421,7 +421,7 @@ BOOST_AUTO_TEST_CASE(damping_beyond_gears_limit_is_named) {
     lp.gamma_n = gamma;
     sp.contact.normal = lp;
     sp.dt = 1e-3;
-    sp.guard_interval = 10;
+    sp.guards.interval = 10;
     System s(sp);
     const auto d = s.add_shape(Disc(0.5), 1.0);
     s.add_particle(d, Pose(0, 0, 0), Vec2(0.2, 0));
@@ -463,13 +463,13 @@ System busy_gas(int threads, int reorder_every, IntegratorKind integrator = Inte
   sp.contact.normal = ap;
   sp.contact.tangential = CundallStrack::Params{40.0, 20.0 / 3.0, 0.25};
   sp.dt = 1e-4;
-  sp.threads = threads;
-  sp.skin = 0.3;
-  sp.reorder_every = reorder_every;
-  sp.reorder_min_particles = 0;
-  sp.max_overlap_fraction = 0.5;  // deep but legitimate overlaps
-  sp.team_min_particles = 0;      // a team even for these 150 particles
-  sp.team_probe_every = 0;        // and for all their steps (a team of 150 is slower than one thread)
+  sp.threads.count = threads;
+  sp.neighbours.skin = 0.3;
+  sp.neighbours.reorder_every = reorder_every;
+  sp.neighbours.reorder_min_particles = 0;
+  sp.guards.max_overlap_fraction = 0.5;  // deep but legitimate overlaps
+  sp.threads.min_particles = 0;      // a team even for these 150 particles
+  sp.threads.probe_every = 0;        // and for all their steps (a team of 150 is slower than one thread)
   if (tweak) tweak(sp);
   System s(sp);
   std::vector<std::uint32_t> shapes;
@@ -538,8 +538,8 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
         // The team and one thread taking turns, in windows of 7 steps (as
         // TeamChoice does when they are about as fast): the same bits.
         System turns = busy_gas(2, 3, kind, walls, [](SystemParams& sp) {
-          sp.team_probe_every = 1;
-          sp.team_window = 7;
+          sp.threads.probe_every = 1;
+          sp.threads.window = 7;
         });
         turns.run(3000);
         BOOST_TEST(state_by_id(turns) == state);
@@ -551,7 +551,7 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
         if (kind == IntegratorKind::gear_pc5) {  // the shares do not depend on the scheme
           // The threads' shares follow their timings (three threads on two
           // cores are never equally fast) and change no bit.
-          System skewed = busy_gas(3, 3, kind, walls, [](SystemParams& sp) { sp.team_balance_every = 1; });
+          System skewed = busy_gas(3, 3, kind, walls, [](SystemParams& sp) { sp.threads.balance_every = 1; });
           skewed.run(3000);
           const auto shares = skewed.pair_shares();
           BOOST_TEST(shares.size() == 3u);
@@ -574,7 +574,7 @@ BOOST_AUTO_TEST_CASE(pairs_passed_over_are_apart) {
   // and a save and load in the middle move the bounds' origins.
   for (const int threads : {1, 2}) {
     BOOST_TEST_CONTEXT(threads << " thread(s)") {
-      System s = busy_gas(threads, 3, IntegratorKind::velocity_verlet, false, [](SystemParams& sp) { sp.skin = 1.0; });
+      System s = busy_gas(threads, 3, IntegratorKind::velocity_verlet, false, [](SystemParams& sp) { sp.neighbours.skin = 1.0; });
       for (std::size_t i = 0; i < s.particles().size(); ++i)  // spin fast, move slowly
         s.set_velocity(i, 0.1 * Vec2(s.particles().vx[i], s.particles().vy[i]), 15.0 * s.particles().omega[i]);
       std::size_t touching = 0, certified = 0, wrong = 0;
@@ -613,13 +613,13 @@ BOOST_AUTO_TEST_CASE(a_team_stops_at_the_step_where_a_guard_trips) {
     // rebuilt at every step (NaN positions) brings, and hide a guard that
     // never trips inside it.
     System s = busy_gas(threads, 0, IntegratorKind::gear_pc5, false, [blow_up](SystemParams& sp) {
-      sp.guard_interval = 0;  // only the every-step guards
+      sp.guards.interval = 0;  // only the every-step guards
       if (blow_up) {          // a time step far beyond the limit: the state goes non-finite
         sp.dt = 0.3;
         sp.allow_unstable_dt = true;
-        sp.max_overlap_fraction = 0.0;
+        sp.guards.max_overlap_fraction = 0.0;
       } else {
-        sp.max_overlap_fraction = 0.1;
+        sp.guards.max_overlap_fraction = 0.1;
       }
     });
     std::string what;
@@ -679,7 +679,7 @@ BOOST_AUTO_TEST_CASE(reordering_copes_with_particles_far_apart) {
   // Two escapees a million metres out along both axes of an open box would
   // ask the reorder for 65536^2 cells; it uses coarser ones instead.
   SystemParams sp;
-  sp.reorder_min_particles = 0;
+  sp.neighbours.reorder_min_particles = 0;
   System s(sp);
   const auto d = s.add_shape(Disc(0.5), 1.0);
   for (int k = 0; k < 20; ++k) s.add_particle(d, Pose(3.0 * (k % 5), 3.0 * (k / 5), 0.0));
@@ -750,9 +750,9 @@ BOOST_AUTO_TEST_CASE(area_law_energy_gain_passes_its_own_guard) {
     AreaLaw::Params a;
     a.gamma_n = 100.0;
     s.params.contact.normal = a;
-    s.params.guard_interval = 100;
-    s.params.energy_tolerance = 0.0;  // not the area law's: must not matter here
-    s.params.energy_tolerance_area = area_tolerance;
+    s.params.guards.interval = 100;
+    s.params.guards.energy_tolerance = 0.0;  // not the area law's: must not matter here
+    s.params.guards.energy_tolerance_area = area_tolerance;
     s.params.dt = 2e-5;
     s.shape_a = paper_rectangle(5.0);
     s.shape_b = paper_rectangle(5.0);
@@ -785,11 +785,11 @@ BOOST_AUTO_TEST_CASE(bad_arguments_are_refused) {
   sp.contact.normal = ap;
   BOOST_CHECK_THROW(System{sp}, InvalidArgument);
   sp.contact.normal = AreaLaw::Params{};
-  sp.energy_tolerance_area = -0.01;
+  sp.guards.energy_tolerance_area = -0.01;
   BOOST_CHECK_THROW(System{sp}, InvalidArgument);
-  sp.energy_tolerance_area = NAN;
+  sp.guards.energy_tolerance_area = NAN;
   BOOST_CHECK_THROW(System{sp}, InvalidArgument);
-  sp.energy_tolerance_area = 0.05;
+  sp.guards.energy_tolerance_area = 0.05;
   System s(sp);
   BOOST_CHECK_THROW(s.add_shape(Disc(1.0), 0.0), InvalidArgument);
   BOOST_CHECK_THROW(s.add_particle(3, Pose(0, 0, 0)), InvalidArgument);

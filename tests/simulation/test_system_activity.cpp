@@ -28,11 +28,11 @@ struct GasSpec {
   double gamma_n = 1e3;
   std::uint64_t seed = 3;
   int threads = 1;
-  std::size_t team_min_awake = 256;
-  int team_probe_every = 0;  // 0: the team takes every step it may (1: it alternates with one thread)
-  int team_window = 256;
+  std::size_t min_awake = 256;
+  int probe_every = 0;  // 0: the team takes every step it may (1: it alternates with one thread)
+  int window = 256;
   bool reorder = false;  // slots in cell order at every list build (this gas is too small for the default)
-  double activity_skin = 0.0;  // [m]; 0: the default (the largest bounding diameter)
+  double skin = 0.0;  // activity-aware list skin [m]; 0: the default (the largest bounding diameter)
   double dt = 0.0;  // [s]; 0: t_c / 50; otherwise a step beyond any limit, with only the every-step guards
 };
 
@@ -49,22 +49,22 @@ System gas(const GasSpec& g, Stepping stepping) {
   sp.rotation = g.rotation;
   sp.integrator = g.integrator;
   sp.dt = tc / 50.0;
-  sp.skin = 0.5;
+  sp.neighbours.skin = 0.5;
   sp.stepping = stepping;
-  sp.threads = g.threads;
-  sp.team_min_awake = g.team_min_awake;
-  sp.team_probe_every = g.team_probe_every;
-  sp.team_window = g.team_window;
-  sp.activity_skin = g.activity_skin;
+  sp.threads.count = g.threads;
+  sp.threads.min_awake = g.min_awake;
+  sp.threads.probe_every = g.probe_every;
+  sp.threads.window = g.window;
+  sp.activity.skin = g.skin;
   if (g.reorder) {
-    sp.reorder_every = 1;
-    sp.reorder_min_particles = 0;
+    sp.neighbours.reorder_every = 1;
+    sp.neighbours.reorder_min_particles = 0;
   }
   sp.allow_unstable_dt = true;  // vertex contacts of the mixture
   if (g.dt > 0.0) {
     sp.dt = g.dt;
-    sp.max_overlap_fraction = 0.0;
-    sp.guard_interval = 0;
+    sp.guards.max_overlap_fraction = 0.0;
+    sp.guards.interval = 0;
   }
   std::vector<ConvexPolygon> kinds{paper_rectangle(5.0)};
   if (g.mixed) {
@@ -139,7 +139,7 @@ std::vector<MatchCase> match_cases() {
   cases.push_back({"mixture with walls", walled, 10000});
   GasSpec sorted;
   sorted.reorder = true;
-  sorted.activity_skin = 0.5;  // frequent list builds, so reordering happens mid-run
+  sorted.skin = 0.5;  // frequent list builds, so reordering happens mid-run
   cases.push_back({"slots reordered at every list build", sorted, 20000});
   for (IntegratorKind k : {IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
     GasSpec g;
@@ -194,20 +194,20 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
   for (IntegratorKind k : {IntegratorKind::gear_pc5, IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
     GasSpec g;
     g.phi = 0.2;
-    g.team_min_awake = 8;  // so that this small gas is stepped by the team
+    g.min_awake = 8;  // so that this small gas is stepped by the team
     g.integrator = k;
     cases.emplace_back(to_string(k), g);
   }
   GasSpec walled;
   walled.phi = 0.2;
-  walled.team_min_awake = 8;
+  walled.min_awake = 8;
   walled.walls = walled.mixed = true;
   cases.emplace_back("mixture with walls", walled);
   GasSpec sorted;
   sorted.phi = 0.2;
-  sorted.team_min_awake = 8;
+  sorted.min_awake = 8;
   sorted.reorder = true;
-  sorted.activity_skin = 0.5;
+  sorted.skin = 0.5;
   cases.emplace_back("slots reordered at every list build", sorted);
   for (auto& [name, spec] : cases) {
     BOOST_TEST_CONTEXT(name) {
@@ -218,8 +218,8 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
         GasSpec g = spec;
         g.threads = std::abs(threads);
         if (threads < 0) {
-          g.team_probe_every = 1;
-          g.team_window = 7;
+          g.probe_every = 1;
+          g.window = 7;
         }
         System s = gas(g, Stepping::activity);
         std::size_t contacts = 0;
@@ -252,7 +252,7 @@ BOOST_AUTO_TEST_CASE(a_team_stops_at_the_step_where_the_state_turns_non_finite) 
   auto stop = [](int threads) {
     GasSpec g;
     g.phi = 0.2;
-    g.team_min_awake = 8;
+    g.min_awake = 8;
     g.threads = threads;
     g.dt = 0.3;  // 300 times t_c / 50: the contacts blow up
     System s = gas(g, Stepping::activity);
@@ -304,7 +304,7 @@ BOOST_AUTO_TEST_CASE(checkpoint_resumes_bit_identically) {
   BOOST_TEST_CONTEXT("reordered slots: " << sorted) {
   GasSpec g;
   g.reorder = sorted;
-  g.activity_skin = sorted ? 0.5 : 0.0;
+  g.skin = sorted ? 0.5 : 0.0;
   System a = gas(g, Stepping::activity);
   a.run(7000);
   std::stringstream state;
@@ -331,7 +331,7 @@ BOOST_AUTO_TEST_CASE(looking_does_not_change_the_run) {
   BOOST_TEST_CONTEXT("reordered slots: " << sorted) {
   GasSpec g;
   g.reorder = sorted;
-  g.activity_skin = sorted ? 0.5 : 0.0;
+  g.skin = sorted ? 0.5 : 0.0;
   System a = gas(g, Stepping::activity), b = gas(g, Stepping::activity);
   double sink = 0.0;
   for (int k = 0; k < 5000; ++k) {
@@ -364,13 +364,13 @@ BOOST_AUTO_TEST_CASE(velocities_set_from_outside_are_followed) {
 BOOST_AUTO_TEST_CASE(bad_parameters_are_refused) {
   SystemParams sp;
   sp.stepping = Stepping::activity;
-  sp.wake_margin_steps = 1;
+  sp.activity.wake_margin_steps = 1;
   BOOST_CHECK_THROW(System{sp}, InvalidArgument);
-  sp.wake_margin_steps = 3;
-  sp.activity_skin = -1.0;
+  sp.activity.wake_margin_steps = 3;
+  sp.activity.skin = -1.0;
   BOOST_CHECK_THROW(System{sp}, InvalidArgument);
-  sp.activity_skin = 0.0;
-  sp.min_sleep_steps = 0;
+  sp.activity.skin = 0.0;
+  sp.activity.min_sleep_steps = 0;
   BOOST_CHECK_THROW(System{sp}, InvalidArgument);
 }
 

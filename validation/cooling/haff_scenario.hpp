@@ -41,8 +41,8 @@ inline HaffRun run_haff(int n, double e, double steps_per_collision, std::uint64
   sp.rotation = false;  // smooth discs: no torque, no angular work
   sp.dt = tc / steps_per_collision;
   sp.allow_unstable_dt = steps_per_collision < 10;  // the cost study's coarsest settings
-  sp.skin = 1.0;
-  sp.guard_interval = 5000;
+  sp.neighbours.skin = 1.0;
+  sp.guards.interval = 5000;
   const double side = std::sqrt(n * 0.25 * M_PI * sigma * sigma / phi);
   sp.box = Box::periodic(side, side);
   // Warm-up (paper section 3): random placement leaves the pair correlation

@@ -58,8 +58,8 @@ Outcome run_gas(const Shape& shape, const ContactModel& model, double dt, int n)
     if constexpr (requires { p.gamma_n; }) p.gamma_n = 0.0;
   }, warm_p.contact.normal);
   warm_p.dt = dt;
-  warm_p.skin = 1.0;
-  warm_p.guard_interval = 5000;
+  warm_p.neighbours.skin = 1.0;
+  warm_p.guards.interval = 5000;
   System warm(warm_p);
   warm.add_shape(shape, areal);
   GasParams gp;

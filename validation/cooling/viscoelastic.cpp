@@ -62,9 +62,9 @@ int main(int argc, char** argv) {
     sp.contact.normal = hp;
     sp.rotation = false;
     sp.peak_speed = 5.0 * sv;
-    sp.skin = 1.0;
-    sp.guard_interval = 5000;
-    sp.max_overlap_fraction = 0.5;  // rare fast pairs of a soft gas: deep but legitimate Hertz overlaps
+    sp.neighbours.skin = 1.0;
+    sp.guards.interval = 5000;
+    sp.guards.max_overlap_fraction = 0.5;  // rare fast pairs of a soft gas: deep but legitimate Hertz overlaps
     const double side = std::sqrt(n * 0.25 * M_PI * sigma * sigma / phi);
     sp.box = Box::periodic(side, side);
     System probe(sp);

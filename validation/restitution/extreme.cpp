@@ -52,7 +52,7 @@ ImpactResult run(const Case& c, StepAdvice& advice) {
   a.k_n = paper::k_n * c.k_scale;
   a.gamma_n = c.gamma;
   s.params.contact.normal = a;
-  s.params.guard_interval = 100;
+  s.params.guards.interval = 100;
   s.params.allow_unstable_dt = c.allow_unstable;
   s.shape_a = paper_rectangle(5.0);
   s.shape_b = paper_rectangle(5.0);

@@ -70,7 +70,7 @@ ImpactResult face_on(double gamma, double dt, IntegratorKind integ, double speed
   s.params.contact.normal = a;
   s.params.integrator = integ;
   s.params.dt = dt;
-  s.params.guard_interval = 0;
+  s.params.guards.interval = 0;
   s.params.allow_unstable_dt = true;  // the sweep goes to coarse steps on purpose
   s.shape_a = paper_rectangle(kD);
   s.shape_b = paper_rectangle(kD);

@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
     s.params.contact.tangential = CundallStrack::Params{100.0 * 2.0 / 7.0 * k, 0.0, mu};
     s.params.integrator = IntegratorKind::velocity_verlet;
     s.params.dt = tc / 2000.0 * 1.0137;
-    s.params.guard_interval = 0;
+    s.params.guards.interval = 0;
     s.shape_a = Disc(r);
     s.shape_b = Disc(r);
     s.density = rho;

@@ -133,7 +133,7 @@ ImpactResult simulate(double gamma, double v, double dt, double limit,
   s.params.contact.normal = a;
   s.params.integrator = integ;
   s.params.dt = dt;
-  s.params.guard_interval = 0;
+  s.params.guards.interval = 0;
   s.params.allow_unstable_dt = true;
   s.shape_a = paper_rectangle(5.0);
   s.shape_b = rectangle(1.0, 1.0);

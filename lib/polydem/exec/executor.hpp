@@ -59,7 +59,7 @@ class Team {
   std::size_t rank_, size_;
 };
 
-/// How steps that a team could take went (SystemParams::team_probe_every).
+/// How steps that a team could take went (SystemParams::threads.probe_every).
 struct TeamUse {
   std::uint64_t team = 0, one_thread = 0;
   /// The team's share of those steps (0 when there were none).

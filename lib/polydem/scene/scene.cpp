@@ -237,9 +237,9 @@ Plan plan(const Scene& s) {
   if (s.paper_preset && p.density == 0.0) p.density = paper::areal_density();
   sp.integrator = s.integrator;
   sp.rotation = s.rotation;
-  sp.skin = s.skin;
-  sp.team_min_particles = s.team_min_particles;
-  sp.threads = s.threads;
+  sp.neighbours.skin = s.skin;
+  sp.threads.min_particles = s.team_min_particles;
+  sp.threads.count = s.threads;
   sp.stepping = s.stepping;
   sp.dt = s.dt.value_or(1e-9);  // replaced by the advice when "auto"
 

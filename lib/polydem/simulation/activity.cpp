@@ -199,7 +199,7 @@ double System::pair_contact_time(std::uint32_t i, std::uint32_t j, double t) {
 // until i's drift from its present velocity eats half the smallest gap.
 void System::activity_check_sleepers(std::uint32_t i, double t) {
   Activity& a = *act_;
-  const double margin = s_.params.wake_margin_steps * s_.params.dt;
+  const double margin = s_.params.activity.wake_margin_steps * s_.params.dt;
   const auto& list = s_.pairs.pairs();
   double smallest = INFINITY, exact = INFINITY;
   a.gaps.clear();
@@ -247,7 +247,7 @@ double System::wall_contact_time(std::uint32_t i, double t) const {
 void System::activity_rebuild(double t) {
   Activity& a = *act_;
   const std::size_t n = s_.p.size();
-  const double margin = s_.params.wake_margin_steps * s_.params.dt;
+  const double margin = s_.params.activity.wake_margin_steps * s_.params.dt;
   materialize_at(t);
   build_pairs();
   build_adjacency(s_.pairs.pairs(), n, a.adj_start, a.adj, a.own_start);
@@ -287,7 +287,7 @@ void System::activity_rebuild(double t) {
 void System::activity_schedule(double t) {
   Activity& a = *act_;
   const double dt = s_.params.dt;
-  const double margin = s_.params.wake_margin_steps * dt, horizon = t + s_.params.min_sleep_steps * dt;
+  const double margin = s_.params.activity.wake_margin_steps * dt, horizon = t + s_.params.activity.min_sleep_steps * dt;
   const auto& list = s_.pairs.pairs();
   a.staying.clear();
   for (const std::uint32_t i : a.active) {

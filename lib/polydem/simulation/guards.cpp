@@ -82,7 +82,7 @@ void System::check_energy() {
   const double bound = e + s_.stats.elastic_bound;
   // Without external forces, kinetic energy can only come from elastic
   // energy already stored, which elastic force x depth bounds from above.
-  const double tolerance = s_.params.contact.has_potential() ? s_.params.energy_tolerance : s_.params.energy_tolerance_area;
+  const double tolerance = s_.params.contact.has_potential() ? s_.params.guards.energy_tolerance : s_.params.guards.energy_tolerance_area;
   if (s_.guard_energy >= 0.0 && e > (1.0 + tolerance) * s_.guard_energy + 1e-300) {
     std::ostringstream m;
     m << "kinetic energy grew to " << e << " J at t = " << s_.time << " s, more than " << 100.0 * tolerance
@@ -101,7 +101,7 @@ void System::check_energy() {
 // 6. guards
 void System::after_step() {
   check_finite();
-  if (s_.params.max_overlap_fraction > 0.0 && s_.stats.max_depth_ratio > s_.params.max_overlap_fraction) {
+  if (s_.params.guards.max_overlap_fraction > 0.0 && s_.stats.max_depth_ratio > s_.params.guards.max_overlap_fraction) {
     std::ostringstream m;
     if (s_.stats.deepest_j == ContactStats::kWall)
       m << "the overlap of particle (id) " << s_.p.id[s_.stats.deepest_i] << " and a wall reached "
@@ -109,12 +109,12 @@ void System::after_step() {
     else
       m << "the overlap of particles (ids) " << s_.p.id[s_.stats.deepest_i] << " and " << s_.p.id[s_.stats.deepest_j]
         << " reached " << 100.0 * s_.stats.max_depth_ratio << "% of the smaller one's size";
-    m << " at t = " << s_.time << " s (limit " << 100.0 * s_.params.max_overlap_fraction
+    m << " at t = " << s_.time << " s (limit " << 100.0 * s_.params.guards.max_overlap_fraction
       << "%). Likely cause: an impact too fast for k_n (or k_n too soft for the speeds); raise k_n or "
-         "max_overlap_fraction";
+         "SystemParams::guards.max_overlap_fraction";
     throw SimulationError(m.str());
   }
-  if (s_.params.guard_interval > 0 && s_.steps % static_cast<std::uint64_t>(s_.params.guard_interval) == 0) check_energy();
+  if (s_.params.guards.interval > 0 && s_.steps % static_cast<std::uint64_t>(s_.params.guards.interval) == 0) check_energy();
 }
 
 }  // namespace polydem

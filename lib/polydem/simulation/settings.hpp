@@ -26,82 +26,98 @@ enum class Stepping : std::uint8_t {
   brute_force,  ///< every particle through the integrator at every step
   /// Only particles in or near contact go through the integrator; the
   /// others are in free flight, which is exact (x + v t, angle + omega t),
-  /// and are woken before they can touch anything (see system_activity.cpp).
+  /// and are woken before they can touch anything (see activity.cpp).
   activity,
 };
 const char* to_string(Stepping s);
 
+/// The stop guards: when a run is stopped with a SimulationError.
+struct GuardSettings {
+  int interval = 1000;              ///< steps between energy checks (0: never) [steps]
+  double energy_tolerance = 1e-3;   ///< allowed relative growth of the energy bound between checks
+  /// The same for laws without a potential (the area law, user laws): the
+  /// area law is not conservative, and contacts of spinning or glued
+  /// polygons can gain a few percent (docs/MODEL.md), so a tighter bound
+  /// would stop sound runs; a numerical blow-up grows far faster and is
+  /// still caught within a check or two.
+  double energy_tolerance_area = 0.05;
+  /// Stop when an overlap's depth exceeds this fraction of the smaller
+  /// body's size (square root of its area; a wall counts as the larger):
+  /// beyond it the contact geometry no longer describes a small
+  /// deformation (0: never).
+  double max_overlap_fraction = 0.2;
+};
+
+/// The neighbour list and the slots' order in memory.
+struct NeighbourSettings {
+  double skin = 0.0;  ///< Verlet-list skin [m]; 0 rebuilds the list every step
+  /// Spatial sorting for cache locality: every `reorder_every` list builds
+  /// (and at the start) the particles' slots are put in cell order, so that
+  /// neighbours in space are neighbours in memory (0: never) [list builds].
+  /// Reordering changes slots, not physics: follow a particle by
+  /// Particles::id (System::index_of). It also keeps each thread of a team
+  /// on its own part of the box.
+  int reorder_every = 16;
+  /// Systems of fewer particles fit in cache and are never reordered [particles].
+  std::size_t reorder_min_particles = 1024;
+};
+
+/// Activity-aware stepping (Stepping::activity).
+struct ActivitySettings {
+  double skin = 0.0;  ///< its neighbour-list skin [m]; 0: the largest bounding diameter
+  /// A sleeping particle wakes when a contact may begin within this many
+  /// steps (its earliest possible contact, from a gap lower bound and the
+  /// fastest closing speed) [steps].
+  int wake_margin_steps = 3;
+  /// An awake particle falls asleep only when it has no history (zero
+  /// force, the integrator's higher derivatives exactly zero) and no
+  /// contact is possible within this many steps [steps].
+  int min_sleep_steps = 16;
+};
+
+/// Threads. Results never depend on any of these: the same bits on any
+/// number of threads, with any shares and either choice of team or one
+/// thread. docs/PERFORMANCE.md gives the measurements behind the defaults.
+struct ThreadSettings {
+  int count = 1;  ///< threads of the team (1 to 1024)
+  /// Brute force: every this many steps of run() the threads' shares of the
+  /// particles and of the pair list move towards their measured speeds (a
+  /// shared host's cores may differ by half); 0 keeps equal shares [steps].
+  int balance_every = 64;
+  /// Brute force: systems of fewer particles are stepped by one thread (the
+  /// team's waits cost more than they save there) [particles].
+  std::size_t min_particles = 2000;
+  /// Activity-aware: steps with fewer particles awake are taken by one thread [particles].
+  std::size_t min_awake = 256;
+  /// Whether a team pays is measured, not assumed: steps go in windows of
+  /// `window` steps to the team or to one thread, whichever ran faster in
+  /// its latest window; the other gets one window after `probe_every`
+  /// windows, then after twice as many each time it is still slower (up to
+  /// 64 times as many), so that a change of the host is seen (0: always the
+  /// team; 1: the two alternate) [windows].
+  int probe_every = 16;
+  int window = 256;  ///< [steps]
+};
+
+/// Everything a System is built with. The physics first (each field with
+/// its unit and default, the paper's where it gives one), then the settings
+/// of the machinery, by concern.
 struct SystemParams {
   Box box = Box::open();            ///< domain and boundary
   ContactModel contact;             ///< force laws and their parameters
   IntegratorKind integrator = IntegratorKind::gear_pc5;  ///< paper: Gear PC5
   double dt = 1e-6;                 ///< time step [s] (paper: 1e-6 s)
   bool rotation = true;             ///< integrate angles and apply torques
-  double skin = 0.0;                ///< Verlet-list skin [m]; 0 rebuilds the list every step
   bool allow_unstable_dt = false;   ///< run even when dt exceeds the advised limit
   double peak_speed = 1.0;          ///< largest expected impact speed [m/s] (Hertz stiffness estimate)
   GeometryTolerances tolerances;    ///< narrow-phase tolerances
-  int guard_interval = 1000;        ///< steps between energy checks (0: never)
-  double energy_tolerance = 1e-3;   ///< allowed relative growth of the energy bound between checks
-  /// The same for the area law, which has no potential and is not
-  /// conservative: contacts of spinning or glued polygons can gain a few
-  /// percent (README, Findings: 2.7% for a fast-spinning rectangle), so a
-  /// tighter bound would stop sound runs; a numerical blow-up grows far
-  /// faster and is still caught within a check or two.
-  double energy_tolerance_area = 0.05;
-  int threads = 1;                  ///< OpenMP threads; any number gives bit-identical results
-  /// Brute force with a team: every this many steps of run() the threads'
-  /// shares of the particles and of the pair list are moved towards their
-  /// measured speeds (a shared host's vCPUs may differ by half); 0 keeps
-  /// equal shares. Results do not depend on the shares [steps].
-  int team_balance_every = 64;
-  /// Brute force with threads > 1: systems of fewer particles are stepped by
-  /// one thread (a team's barriers, two a step, cost more than it saves
-  /// there: 0.6-0.7x at N = 1000 on a 2-vCPU machine; bit-identical either
-  /// way) [particles].
-  std::size_t team_min_particles = 2000;
-  /// Whether a team pays is measured, not assumed: in run() (brute force)
-  /// and in activity-aware steps with enough particles awake, the steps go
-  /// in windows of `team_window` steps to the team or to one thread,
-  /// whichever ran faster in its latest window; the other gets one window
-  /// after `team_probe_every` windows, then after twice as many each time
-  /// it is still slower (up to 64 times as many), so that a change of the
-  /// host is seen (0: always the team; 1: the two alternate). On a shared
-  /// 2-vCPU host the team ran 0.92x to 1.7x one thread within an hour, and
-  /// 0.6x beside another job. Results do not depend on it [windows].
-  int team_probe_every = 16;
-  int team_window = 256;  ///< [steps]
-  /// Stop the run when an overlap's depth exceeds this fraction of the
-  /// smaller body's size (square root of its area): beyond it the contact
-  /// geometry no longer describes a small deformation (0: never).
-  double max_overlap_fraction = 0.2;
-  /// Spatial sorting for cache locality: every `reorder_every` Verlet-list
-  /// builds (and at the start) the particles' slots are put in cell order,
-  /// so that neighbours in space are neighbours in memory (0: never).
-  /// Systems of fewer than `reorder_min_particles` fit in cache and are
-  /// never reordered. Reordering changes slots, not physics: follow a
-  /// particle by Particles::id (System::index_of). It also keeps a team of
-  /// threads on its own part of the box (each thread steps a contiguous run
-  /// of slots), which matters most to activity-aware stepping, whose awake
-  /// particles are otherwise scattered over memory.
-  int reorder_every = 16;
-  std::size_t reorder_min_particles = 1024;
-  /// Activity-aware stepping (a dilute gas mostly in free flight). With
-  /// threads > 1, a step with at least `team_min_awake`
-  /// particles awake is taken by the team (fewer: serially, where the
-  /// team's barriers would cost more than it saves); bit-identical either way.
+  /// Brute force (every particle through the integrator at every step) or
+  /// activity-aware (a dilute gas mostly in free flight).
   Stepping stepping = Stepping::brute_force;
-  std::size_t team_min_awake = 256;  ///< [particles]
-  /// Its neighbour-list skin [m]; 0: the largest bounding diameter.
-  double activity_skin = 0.0;
-  /// A sleeping particle wakes when a contact may begin within this many
-  /// steps (its earliest possible contact, from a gap lower bound and the
-  /// fastest closing speed) [steps].
-  int wake_margin_steps = 3;
-  /// An awake particle falls asleep only when it has no history (zero force,
-  /// the integrator's higher derivatives exactly zero) and no contact is
-  /// possible within this many steps [steps].
-  int min_sleep_steps = 16;
+  GuardSettings guards;
+  NeighbourSettings neighbours;
+  ActivitySettings activity;
+  ThreadSettings threads;
 };
 
 /// What activity-aware stepping did since the start (all zero for brute force).

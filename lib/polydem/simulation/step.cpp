@@ -207,7 +207,7 @@ double System::wrap_list(Team& team, const Selection& list) {
 }
 
 bool System::team_pays() const {
-  return s_.params.threads > 1 && s_.p.size() >= s_.params.team_min_particles;
+  return s_.params.threads.count > 1 && s_.p.size() >= s_.params.threads.min_particles;
 }
 
 // Brute force with a team: many steps in one parallel region, so that the
@@ -229,14 +229,14 @@ bool System::team_pays() const {
 // after_step().
 std::uint64_t System::team_steps(std::uint64_t n) {
   integrator_->prepare_step(s_.p, s_.params.dt, false);
-  const double dt = s_.params.dt, limit = s_.params.max_overlap_fraction;
-  const auto interval = static_cast<std::uint64_t>(s_.params.guard_interval);
+  const double dt = s_.params.dt, limit = s_.params.guards.max_overlap_fraction;
+  const auto interval = static_cast<std::uint64_t>(s_.params.guards.interval);
   const std::uint64_t first = s_.steps;
   std::uint64_t taken = 0;
   std::size_t bad = SIZE_MAX;  // the first non-finite slot found at a step's first barrier
   // The shares follow the threads' speeds, measured over `balance` steps at
   // a time (the measurements restart with each region).
-  const auto balance = static_cast<std::uint64_t>(s_.params.team_balance_every);
+  const auto balance = static_cast<std::uint64_t>(s_.params.threads.balance_every);
   executor_.set_timing(balance > 0);
   for (TeamSlot& t : team_) t.first_bad = SIZE_MAX;  // after_step() has checked the state the region starts from
   const double start = s_.time;
@@ -306,7 +306,7 @@ void System::run(std::uint64_t n) {
     for (std::uint64_t k = 0; k < n;) {
       if (!s_.prepared) prepare();
       else if (reorder_due()) reorder();
-      const std::uint64_t window = std::min<std::uint64_t>(n - k, static_cast<std::uint64_t>(s_.params.team_window));
+      const std::uint64_t window = std::min<std::uint64_t>(n - k, static_cast<std::uint64_t>(s_.params.threads.window));
       const bool team = executor_.choose_team();
       const double start = seconds_now();
       std::uint64_t taken = 0;
@@ -320,7 +320,7 @@ void System::run(std::uint64_t n) {
       }
       // A window cut short (run(1), a guard, a reorder) times mostly what
       // every window pays once: not a measure of either mode.
-      if (2 * taken >= std::min<std::uint64_t>(static_cast<std::uint64_t>(s_.params.team_window), 64))
+      if (2 * taken >= std::min<std::uint64_t>(static_cast<std::uint64_t>(s_.params.threads.window), 64))
         executor_.record(team, static_cast<double>(taken), seconds_now() - start);
       k += taken;
     }
@@ -339,7 +339,7 @@ void System::run(std::uint64_t n) {
         ++s_.steps;
         ++k;
         ++skipped;
-        if (s_.params.guard_interval > 0 && s_.steps % static_cast<std::uint64_t>(s_.params.guard_interval) == 0)
+        if (s_.params.guards.interval > 0 && s_.steps % static_cast<std::uint64_t>(s_.params.guards.interval) == 0)
           check_energy();
       }
       if (skipped > 0) {
@@ -371,10 +371,10 @@ void System::activity_step() {
   ++s_.xf_epoch;  // transforms are computed on first use in this step (with a team: all, in stage 2)
   // A step that a team could take goes to it or to one thread, window by
   // window (TeamChoice: whichever was faster lately per awake particle).
-  const bool eligible = s_.params.threads > 1 && a.active.size() >= s_.params.team_min_awake;
+  const bool eligible = s_.params.threads.count > 1 && a.active.size() >= s_.params.threads.min_awake;
   if (eligible && window_left_ == 0) {
     window_team_ = executor_.choose_team();
-    window_left_ = s_.params.team_window;
+    window_left_ = s_.params.threads.window;
     window_work_ = window_seconds_ = 0.0;
   }
   const bool team = eligible && window_team_;

@@ -13,43 +13,43 @@
 namespace polydem {
 
 System::System(const SystemParams& params)
-    : executor_(std::clamp(params.threads, 1, 1024), std::max(params.team_probe_every, 0)),
+    : executor_(std::clamp(params.threads.count, 1, 1024), std::max(params.threads.probe_every, 0)),
       integrator_(make_integrator(params.integrator)) {
   s_.params = params;
-  require(std::isfinite(params.max_overlap_fraction) && params.max_overlap_fraction >= 0.0, "SystemParams",
-          "max_overlap_fraction must be finite and >= 0");
-  require(params.threads >= 1 && params.threads <= 1024, "SystemParams",
-          "threads = " + std::to_string(params.threads) + " must be 1 to 1024");
+  require(std::isfinite(params.guards.max_overlap_fraction) && params.guards.max_overlap_fraction >= 0.0, "SystemParams",
+          "guards.max_overlap_fraction must be finite and >= 0");
+  require(params.threads.count >= 1 && params.threads.count <= 1024, "SystemParams",
+          "threads.count = " + std::to_string(params.threads.count) + " must be 1 to 1024");
   require(std::isfinite(params.dt) && params.dt > 0.0, "SystemParams",
           "dt = " + format_number(params.dt) + " s must be finite and > 0");
-  require(params.guard_interval >= 0, "SystemParams", "guard_interval must be >= 0 steps");
-  require(params.reorder_every >= 0, "SystemParams", "reorder_every must be >= 0 list builds (0: never)");
-  require(std::isfinite(params.energy_tolerance) && params.energy_tolerance >= 0.0, "SystemParams",
-          "energy_tolerance must be finite and >= 0");
-  require(std::isfinite(params.energy_tolerance_area) && params.energy_tolerance_area >= 0.0, "SystemParams",
-          "energy_tolerance_area must be finite and >= 0");
+  require(params.guards.interval >= 0, "SystemParams", "guards.interval must be >= 0 steps");
+  require(params.neighbours.reorder_every >= 0, "SystemParams", "neighbours.reorder_every must be >= 0 list builds (0: never)");
+  require(std::isfinite(params.guards.energy_tolerance) && params.guards.energy_tolerance >= 0.0, "SystemParams",
+          "guards.energy_tolerance must be finite and >= 0");
+  require(std::isfinite(params.guards.energy_tolerance_area) && params.guards.energy_tolerance_area >= 0.0, "SystemParams",
+          "guards.energy_tolerance_area must be finite and >= 0");
   require(std::isfinite(params.peak_speed) && params.peak_speed > 0.0, "SystemParams",
           "peak_speed = " + format_number(params.peak_speed) + " m/s must be finite and > 0");
   params.contact.validate();
-  require(params.team_balance_every >= 0, "SystemParams",
-          "team_balance_every = " + std::to_string(params.team_balance_every) + " must be >= 0 steps (0: equal shares)");
-  require(params.team_probe_every >= 0, "SystemParams",
-          "team_probe_every = " + std::to_string(params.team_probe_every) +
+  require(params.threads.balance_every >= 0, "SystemParams",
+          "threads.balance_every = " + std::to_string(params.threads.balance_every) + " must be >= 0 steps (0: equal shares)");
+  require(params.threads.probe_every >= 0, "SystemParams",
+          "threads.probe_every = " + std::to_string(params.threads.probe_every) +
               " must be >= 0 windows (0: always the team when it is used; 1: the team and one thread alternate)");
-  require(params.team_window >= 1, "SystemParams",
-          "team_window = " + std::to_string(params.team_window) + " must be >= 1 steps");
-  team_.resize(static_cast<std::size_t>(params.threads));
-  require(std::isfinite(params.skin) && params.skin >= 0.0, "SystemParams", "skin must be finite and >= 0 m");
+  require(params.threads.window >= 1, "SystemParams",
+          "threads.window = " + std::to_string(params.threads.window) + " must be >= 1 steps");
+  team_.resize(static_cast<std::size_t>(params.threads.count));
+  require(std::isfinite(params.neighbours.skin) && params.neighbours.skin >= 0.0, "SystemParams", "neighbours.skin must be finite and >= 0 m");
   if (params.stepping == Stepping::activity) {
-    require(std::isfinite(params.activity_skin) && params.activity_skin >= 0.0, "SystemParams",
-            "activity_skin = " + format_number(params.activity_skin) + " m must be finite and >= 0 (0: automatic)");
-    require(params.wake_margin_steps >= 2 && params.wake_margin_steps <= 1000, "SystemParams",
-            "wake_margin_steps = " + std::to_string(params.wake_margin_steps) + " must be 2 to 1000");
-    require(params.min_sleep_steps >= 1 && params.min_sleep_steps <= 1000000, "SystemParams",
-            "min_sleep_steps = " + std::to_string(params.min_sleep_steps) + " must be 1 to 1e6");
+    require(std::isfinite(params.activity.skin) && params.activity.skin >= 0.0, "SystemParams",
+            "activity.skin = " + format_number(params.activity.skin) + " m must be finite and >= 0 (0: automatic)");
+    require(params.activity.wake_margin_steps >= 2 && params.activity.wake_margin_steps <= 1000, "SystemParams",
+            "activity.wake_margin_steps = " + std::to_string(params.activity.wake_margin_steps) + " must be 2 to 1000");
+    require(params.activity.min_sleep_steps >= 1 && params.activity.min_sleep_steps <= 1000000, "SystemParams",
+            "activity.min_sleep_steps = " + std::to_string(params.activity.min_sleep_steps) + " must be 1 to 1e6");
     act_ = std::make_unique<Activity>();
   } else {
-    s_.pairs = PairList(params.skin);
+    s_.pairs = PairList(params.neighbours.skin);
   }
 }
 
@@ -135,12 +135,12 @@ StepAdvice System::step_advice() const {
 // The activity list's skin: wide, since it bounds how long a sleeper may go
 // unchecked; clipped so that one image stays nearest in a periodic box.
 double System::activity_list_skin() const {
-  if (s_.params.activity_skin > 0.0) return s_.params.activity_skin;
+  if (s_.params.activity.skin > 0.0) return s_.params.activity.skin;
   const double rmax = largest_bounding_radius();
   double skin = 2.0 * rmax;
   if (s_.params.box.is_periodic())
     skin = std::min(skin, 0.5 * std::min(s_.params.box.size.x(), s_.params.box.size.y()) - 2.0 * rmax - 1e-9 * rmax);
-  return std::max(skin, s_.params.skin);
+  return std::max(skin, s_.params.neighbours.skin);
 }
 
 double System::largest_bounding_radius() const {

@@ -56,7 +56,7 @@ class System {
   std::vector<double> particle_shares() const { return executor_.particle_share().shares(); }
   std::vector<double> pair_shares() const { return executor_.pair_share().shares(); }
   /// How many steps that a team could take went to the team and to one
-  /// thread (SystemParams::team_probe_every).
+  /// thread (SystemParams::threads.probe_every).
   const TeamUse& team_use() const { return executor_.use(); }
   /// step() n times; with activity-aware stepping, steps in which nobody is
   /// awake are passed over at the cost of a clock tick; brute force with
@@ -76,7 +76,7 @@ class System {
   }
   const ActivityStats& activity_stats() const;
   /// The slot of the particle add_particle labelled `id` (slots change when
-  /// the system reorders itself; see SystemParams::reorder_every).
+  /// the system reorders itself; see SystemParams::neighbours.reorder_every).
   std::size_t index_of(std::uint32_t id) const;
   /// Reorders the slots in cell order now (step() does it on its own).
   void reorder();

@@ -14,13 +14,13 @@
 namespace polydem {
 
 bool System::reorder_due() const {
-  return s_.params.reorder_every > 0 && s_.p.size() >= s_.params.reorder_min_particles &&
+  return s_.params.neighbours.reorder_every > 0 && s_.p.size() >= s_.params.neighbours.reorder_min_particles &&
          s_.pairs.builds() >= s_.next_reorder_build;
 }
 
 void System::reorder() {
   const std::size_t n = s_.p.size();
-  s_.next_reorder_build = s_.pairs.builds() + static_cast<std::uint64_t>(s_.params.reorder_every);
+  s_.next_reorder_build = s_.pairs.builds() + static_cast<std::uint64_t>(s_.params.neighbours.reorder_every);
   if (n < 2) return;
   // Sleepers where they are now, so that the order depends on the state
   // only (not on whether someone looked at the particles since).
