@@ -103,28 +103,27 @@ struct Column {
 };
 
 // Runs of blocks: a quiet block is predicted by q += v dt alone.
-void predict_run(std::size_t n, std::size_t b0, std::size_t b1, const Column& c, const std::uint8_t* __restrict quiet,
-                 double dt) {
+void predict_run(std::size_t n, std::size_t b0, std::size_t b1, double* __restrict q, double* __restrict v,
+                 double* __restrict r2, double* __restrict r3, double* __restrict r4, double* __restrict r5,
+                 const std::uint8_t* __restrict quiet, double dt) {
   const double inv_dt = 1.0 / dt;
-  double *__restrict q = c.q, *__restrict v = c.v, *__restrict r2 = c.r2, *__restrict r3 = c.r3,
-         *__restrict r4 = c.r4, *__restrict r5 = c.r5;
   for (std::size_t b = b0; b < b1; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     if (quiet[b]) {
       for (std::size_t i = i0; i < i1; ++i) q[i] += v[i] * dt;
       continue;
     }
+    // No particle's arrays alias another's: vectorise across the block.
+#pragma GCC ivdep
     for (std::size_t i = i0; i < i1; ++i) predict_at(i, q, v, r2, r3, r4, r5, dt, inv_dt);
   }
 }
 
 // Runs of blocks: a quiet block with no force needs no correction at all.
-void correct_run(std::size_t n, std::size_t b0, std::size_t b1, const Column& c, std::uint8_t* __restrict quiet,
-                 double dt) {
+void correct_run(std::size_t n, std::size_t b0, std::size_t b1, double* __restrict q, double* __restrict v,
+                 double* __restrict r2, double* __restrict r3, double* __restrict r4, double* __restrict r5,
+                 const double* __restrict f, const double* __restrict w, std::uint8_t* __restrict quiet, double dt) {
   const double inv_dt = 1.0 / dt, h2 = 0.5 * dt * dt;
-  double *__restrict q = c.q, *__restrict v = c.v, *__restrict r2 = c.r2, *__restrict r3 = c.r3,
-         *__restrict r4 = c.r4, *__restrict r5 = c.r5;
-  const double *__restrict f = c.f, *__restrict w = c.w;
   for (std::size_t b = b0; b < b1; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     if (quiet[b]) {
@@ -132,6 +131,7 @@ void correct_run(std::size_t n, std::size_t b0, std::size_t b1, const Column& c,
       for (std::size_t i = i0; i < i1; ++i) free &= f[i] == 0.0;
       if (free) continue;  // delta = 0 for every particle: nothing changes
     }
+#pragma GCC ivdep
     for (std::size_t i = i0; i < i1; ++i) correct_at(i, q, v, r2, r3, r4, r5, f, w, h2, inv_dt);
     // Written only when it changes: a team's two threads own neighbouring
     // flags of one cache line, and a store at every step would bounce the
@@ -262,7 +262,9 @@ void GearPC5::predict(Particles& p, const Selection& which, double dt, bool rota
   for (std::size_t k = 0; k < coords; ++k) {
     const Column c = column(p, d_, k);
     if (which.listed) predict_list(which.list, c, dt);
-    else predict_run(n, which.begin / kBlock, (which.end + kBlock - 1) / kBlock, c, quiet_[k].data(), dt);
+    else
+      predict_run(n, which.begin / kBlock, (which.end + kBlock - 1) / kBlock, c.q, c.v, c.r2, c.r3, c.r4, c.r5,
+                  quiet_[k].data(), dt);
   }
 }
 
@@ -271,7 +273,9 @@ void GearPC5::correct(Particles& p, const Selection& which, double dt, bool rota
   for (std::size_t k = 0; k < coords; ++k) {
     const Column c = column(p, d_, k);
     if (which.listed) correct_list(which.list, c, dt);
-    else correct_run(n, which.begin / kBlock, (which.end + kBlock - 1) / kBlock, c, quiet_[k].data(), dt);
+    else
+      correct_run(n, which.begin / kBlock, (which.end + kBlock - 1) / kBlock, c.q, c.v, c.r2, c.r3, c.r4, c.r5, c.f,
+                  c.w, quiet_[k].data(), dt);
   }
 }
 
