@@ -53,6 +53,24 @@ void Executor::rebalance() {
   shares_->pairs.rebalance(pair_busy);
 }
 
+bool Executor::window_team(std::uint64_t length) {
+  if (!window_.open) window_ = Window{true, choice_.team(), length, 0.0, 0.0};
+  return window_.team;
+}
+
+void Executor::window_add(std::uint64_t steps, double work, double seconds) {
+  (window_.team ? use_.team : use_.one_thread) += steps;
+  window_.work += work;
+  window_.seconds += seconds;
+  window_.left -= std::min(window_.left, steps);
+  if (window_.left == 0) window_close(true);
+}
+
+void Executor::window_close(bool timed) {
+  if (window_.open && timed) choice_.record(window_.team, window_.work, window_.seconds);
+  window_.open = false;
+}
+
 void Team::barrier() { exec_->barrier(size_); }
 
 std::pair<std::size_t, std::size_t> Team::slice(std::size_t count) const {

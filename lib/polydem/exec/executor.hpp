@@ -97,9 +97,16 @@ class Executor {
   /// clocks (called by one thread while the others wait).
   void rebalance();
 
-  /// Team or one thread for the next window, and the window's measure.
-  bool choose_team() { return choice_.team(); }
-  void record(bool team, double work, double seconds) { choice_.record(team, work, seconds); }
+  /// Windows of steps that a team could take, each to the team or to one
+  /// thread (TeamChoice: whichever did more work per second lately).
+  /// window_team() opens a window of `length` steps when none is open and
+  /// says whose it is; window_add() counts steps, work and seconds into it
+  /// (and into use()); window_close() ends it early, recording it only when
+  /// `timed` (a window cut short times mostly what every window pays
+  /// once). A window that reaches its length is recorded and closed.
+  bool window_team(std::uint64_t length);
+  void window_add(std::uint64_t steps, double work, double seconds);
+  void window_close(bool timed);
   TeamUse& use() { return use_; }
   const TeamUse& use() const { return use_; }
 
@@ -120,6 +127,12 @@ class Executor {
   bool timing_ = false;
   TeamChoice choice_;
   TeamUse use_;
+  struct Window {
+    bool open = false, team = true;
+    std::uint64_t left = 0;
+    double work = 0.0, seconds = 0.0;
+  };
+  Window window_;
 };
 
 template <class F>

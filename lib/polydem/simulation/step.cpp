@@ -301,27 +301,26 @@ std::uint64_t System::one_thread_steps(std::uint64_t n) {
 
 void System::run(std::uint64_t n) {
   if (!act_ && team_pays()) {
-    // Windows of team_window steps, each to the team or to one thread
+    // Windows of threads.window steps, each to the team or to one thread
     // (TeamChoice: whichever was faster lately); the same bits either way.
     for (std::uint64_t k = 0; k < n;) {
       if (!s_.prepared) prepare();
       else if (reorder_due()) reorder();
-      const std::uint64_t window = std::min<std::uint64_t>(n - k, static_cast<std::uint64_t>(s_.params.threads.window));
-      const bool team = executor_.choose_team();
+      const auto length = static_cast<std::uint64_t>(s_.params.threads.window);
+      const std::uint64_t window = std::min<std::uint64_t>(n - k, length);
+      const bool team = executor_.window_team(length);
       const double start = seconds_now();
       std::uint64_t taken = 0;
       if (team) {
         taken = team_steps(window);
         after_step();
-        executor_.use().team += taken;
       } else {
         taken = one_thread_steps(window);
-        executor_.use().one_thread += taken;
       }
+      executor_.window_add(taken, static_cast<double>(taken), seconds_now() - start);
       // A window cut short (run(1), a guard, a reorder) times mostly what
       // every window pays once: not a measure of either mode.
-      if (2 * taken >= std::min<std::uint64_t>(static_cast<std::uint64_t>(s_.params.threads.window), 64))
-        executor_.record(team, static_cast<double>(taken), seconds_now() - start);
+      executor_.window_close(2 * taken >= std::min<std::uint64_t>(length, 64));
       k += taken;
     }
     return;
@@ -372,12 +371,7 @@ void System::activity_step() {
   // A step that a team could take goes to it or to one thread, window by
   // window (TeamChoice: whichever was faster lately per awake particle).
   const bool eligible = s_.params.threads.count > 1 && a.active.size() >= s_.params.threads.min_awake;
-  if (eligible && window_left_ == 0) {
-    window_team_ = executor_.choose_team();
-    window_left_ = s_.params.threads.window;
-    window_work_ = window_seconds_ = 0.0;
-  }
-  const bool team = eligible && window_team_;
+  const bool team = eligible && executor_.window_team(static_cast<std::uint64_t>(s_.params.threads.window));
   for (TeamSlot& t : team_) t.finite = true;  // a thread without a run of the awake list has nothing to report
   const double start = eligible ? seconds_now() : 0.0;
   const double awake = static_cast<double>(a.active.size());
@@ -389,12 +383,7 @@ void System::activity_step() {
   // 6. schedule: checks, wake-ups, sleep
   activity_schedule(t1);
   activity_merge_woken();
-  if (eligible) {
-    (team ? executor_.use().team : executor_.use().one_thread) += 1;
-    window_work_ += awake;
-    window_seconds_ += seconds_now() - start;
-    if (--window_left_ == 0) executor_.record(window_team_, window_work_, window_seconds_);
-  }
+  if (eligible) executor_.window_add(1, awake, seconds_now() - start);
   a.stats.awake = a.active.size();
   s_.stale = a.active.size() < s_.p.size();
 }

@@ -198,11 +198,6 @@ class System {
     bool finite = true;
   };
   std::vector<TeamSlot> team_;
-  // Activity-aware stepping's current window: its mode, steps left, awake
-  // particle-steps and seconds so far.
-  bool window_team_ = true;
-  int window_left_ = 0;
-  double window_work_ = 0.0, window_seconds_ = 0.0;
   std::unique_ptr<Integrator> integrator_;
 };
 
