@@ -1,7 +1,7 @@
 // TeamBarrier: a barrier for the threads of one parallel region that waits
 // by spinning on one cache line, for the brute-force team's steps of a few
-// tens of microseconds (libgomp's barrier took about 1.6 us on this
-// machine's two vCPUs, against one cache line's round trip of about 0.5 us).
+// tens of microseconds, where a cache line's round trip costs less than
+// OpenMP's barrier (docs/PERFORMANCE.md has the measurements).
 //
 // A generation counter: each thread notes the generation, counts itself in,
 // and the last to arrive resets the count and opens the next generation;

@@ -1,10 +1,9 @@
 // TeamChoice: whether the next stretch of steps goes to the team of threads
 // or to one thread, from how fast each has just been.
 //
-// On a shared host a team of two is not always faster than one thread: the
-// same binary ran 0.92x to 1.7x one thread within an hour (the two vCPUs'
-// speeds and how well they pair drift with the other tenants). Both ways
-// give the same bits, so the choice can follow the clock: the faster of the
+// On a shared host a team of two is not always faster than one thread (the
+// cores' speeds and how well they pair drift with the other tenants; the
+// measurements are in docs/PERFORMANCE.md). Both ways give the same bits, so the choice can follow the clock: the faster of the
 // two latest measurements wins, and a window now and then goes to the other
 // one so that a change of the host is noticed: after probe_every windows at
 // first, and twice as many after each probe that finds the other still

@@ -328,12 +328,7 @@ void System::activity_permute(std::span<const std::uint32_t> order) {
   const std::size_t n = order.size();
   if (a.awake.size() != n) return;  // not prepared yet: activity_prepare() sizes it all
   const std::vector<std::uint32_t> slot = new_slots(order);
-  permute_slots(a.awake, order);
-  permute_slots(a.touching, order);
-  for (std::vector<double>* v : a.reals()) permute_slots(*v, order);
-  permute_slots(a.ref_ix, order);
-  permute_slots(a.ref_iy, order);
-  permute_slots(a.epoch, order);
+  a.for_each_slot_array([&](auto& v, bool) { permute_slots(v, order); });
   for (std::vector<std::uint32_t>* list : {&a.active, &a.woken}) {
     for (std::uint32_t& i : *list) i = slot[i];
     std::sort(list->begin(), list->end());
@@ -382,11 +377,9 @@ void System::settle(Team& team, const Selection& mine) {
 void System::activity_save(std::ostream& out) const {
   using namespace binary;
   const Activity& a = *act_;
-  put(out, a.awake);
-  for (const std::vector<double>* v : act_->reals()) put(out, *v);
-  put(out, a.ref_ix);
-  put(out, a.ref_iy);
-  put(out, a.epoch);
+  act_->for_each_slot_array([&](const auto& v, bool saved) {
+    if (saved) put(out, v);
+  });
   put(out, a.active);
   std::vector<double> wake_time;
   std::vector<std::uint32_t> wake_slot;
@@ -405,14 +398,11 @@ void System::activity_load(std::istream& in) {
   using namespace binary;
   Activity& a = *act_;
   const std::size_t n = s_.p.size();
-  get(in, a.awake, n);
-  for (std::vector<double>* v : a.reals()) {
-    get(in, *v, n);
-    if (v->size() != n) throw InvalidArgument("checkpoint: corrupted activity-aware stepping state");
-  }
-  get(in, a.ref_ix, n);
-  get(in, a.ref_iy, n);
-  get(in, a.epoch, n);
+  a.for_each_slot_array([&](auto& v, bool saved) {
+    if (!saved) return;
+    get(in, v, n);
+    if (v.size() != n) throw InvalidArgument("checkpoint: corrupted activity-aware stepping state");
+  });
   get(in, a.active, n);
   std::vector<double> wake_time;
   std::vector<std::uint32_t> wake_slot;

@@ -47,10 +47,23 @@ struct System::Activity {
   std::vector<PairGap> gaps;                  // scratch: gaps of an awake particle to its sleepers
   ActivityStats stats;
 
-  // The per-particle reals, for sizing and checkpoints alike.
+  // The per-particle reals, for sizing.
   std::array<std::vector<double>*, 11> reals() {
     return {&ref_x, &ref_y, &ref_angle, &ref_t, &next_check, &sleeper_bound, &drift, &drift_allow, &check_vx,
             &check_vy, &check_omega};
+  }
+  /// Every per-slot array of the stepper, once, as SystemState's list:
+  /// f(array, saved) in the order of the checkpoints; the permutation of a
+  /// reordering and the checkpoints both go through it.
+  template <class F>
+  void for_each_slot_array(F&& f) {
+    f(awake, true);
+    for (std::vector<double>* v : reals()) f(*v, true);
+    f(ref_ix, true);
+    f(ref_iy, true);
+    f(epoch, true);
+    f(touching, false);
+    f(free, false);
   }
 
   static bool later(const Wake& a, const Wake& b) { return a.time != b.time ? a.time > b.time : a.slot > b.slot; }

@@ -3,7 +3,10 @@
 //
 // Build it with SystemParams, add shapes (each with an areal density) and
 // particles, then call step(). Every parameter has a unit and a default; the
-// defaults are the paper's where it gives one.
+// defaults are the paper's where it gives one. Inside, a System is its state
+// (SystemState), the stages of a step (step.cpp, read top to bottom), a
+// stepper (brute force or activity-aware) and an executor (threads);
+// docs/ENGINE.md shows how they fit.
 #pragma once
 
 #include "polydem/core/tolerances.hpp"
@@ -49,7 +52,7 @@ class System {
   ///               forces and (with rotation) torques; springs advanced
   ///  5. correct   integrator: uses the forces of 4
   ///  6. guards    NaN and overlap depth every step; energy bound every
-  ///               guard_interval steps (referenced to the start)
+  ///               guards.interval steps (referenced to the start)
   void step();
   /// The threads' current shares of the particles and of the pairs
   /// (brute force; fractions in thread order, see team_balance_every).
@@ -100,7 +103,7 @@ class System {
   void load_state(std::istream& in);
   std::uint64_t steps() const { return s_.steps; }
 
-  /// Runs the energy guard now (it also runs every guard_interval steps):
+  /// Runs the energy guard now (it also runs every guards.interval steps):
   /// throws SimulationError if the kinetic energy exceeds its bound since the
   /// last check.
   void check_energy();
@@ -115,16 +118,27 @@ class System {
   double angular_momentum() const;
 
  private:
+  // The step (step.cpp): preparation, the stage list, the drivers.
   void prepare();
   bool stages(Team& team, double t1);
   Selection own_run(Team& team);
   Selection awake_slice(Team& team);
+  std::pair<std::size_t, std::size_t> own_particles(Team& team);
   double wrap_run(Team& team, const Selection& run);
   double wrap_list(Team& team, const Selection& list);
-  void settle(Team& team, const Selection& mine);
-  bool reorder_due() const;
+  std::uint64_t team_steps(std::uint64_t n);
+  std::uint64_t one_thread_steps(std::uint64_t n);
+  bool team_pays() const;
+  void activity_step();
+
+  // Stages 4-5, the contacts (contact_pass.cpp).
+  void compute_forces(Team& team, bool aware, bool cleared);
   template <class Normal, class Tangential>
   void contacts(Team& team, bool aware, const typename Normal::Params& np, const typename Tangential::Params& tp);
+  template <class Normal, class Tangential>
+  bool pair_force(CandidatePair& c, ContactResult& out, const typename Normal::Params& np,
+                  const typename Tangential::Params& tp, std::size_t cache_begin = 0,
+                  std::size_t cache_end = SIZE_MAX);
   template <class Normal, class Tangential>
   void wall_pass(const typename Normal::Params& np, const typename Tangential::Params& tp, ContactStats& st,
                  const std::uint32_t* which, std::size_t count);  // which: nullptr for all
@@ -133,31 +147,28 @@ class System {
   void apply(const CandidatePair& c, const ContactResult& r, std::size_t begin, std::size_t end);
   template <class F>
   void for_own_particles(Team& team, F&& f);
-  std::pair<std::size_t, std::size_t> own_particles(Team& team);
   void act_touch(std::uint32_t i);
-  void compute_forces(Team& team, bool aware, bool cleared);
-  void build_pairs();
-  void reset_move_bounds();
-  void drop_certificates();
+  ContactStats no_contacts() const;
+
+  // Stage 7, the guards (guards.cpp).
+  void after_step();
   void check_finite() const;
   std::size_t first_non_finite(std::size_t begin, std::size_t end) const;
   [[noreturn]] void throw_non_finite(std::size_t i) const;
   std::string damping_advice() const;
-  template <class Normal, class Tangential>
-  bool pair_force(CandidatePair& c, ContactResult& out, const typename Normal::Params& np,
-                  const typename Tangential::Params& tp, std::size_t cache_begin = 0,
-                  std::size_t cache_end = SIZE_MAX);
-  void after_step();
-  std::uint64_t team_steps(std::uint64_t n);
-  std::uint64_t one_thread_steps(std::uint64_t n);
-  bool team_pays() const;
-  // Activity-aware stepping (system_activity.cpp).
+
+  // The state as a whole (system_state.cpp).
+  bool reorder_due() const;
+  void build_pairs();
+  void reset_move_bounds();
+  void drop_certificates();
+  double largest_bounding_radius() const;
+
+  // The activity-aware stepper (activity.cpp).
   struct Activity;
   void activity_prepare();
   double activity_list_skin() const;
-  double largest_bounding_radius() const;
-  ContactStats no_contacts() const;
-  void activity_step();
+  void settle(Team& team, const Selection& mine);
   void activity_rebuild(double t);
   void activity_schedule(double t);
   void activity_sleep(std::uint32_t i, double t, double earliest);
@@ -189,7 +200,7 @@ class System {
   // a cache line apart so that the threads never write to the same line.
   struct alignas(64) TeamSlot {
     std::vector<Touch> touches;  // touching pairs found, in the order found
-    std::size_t candidates = 0;  // pairs looked at by the activity-aware force pass
+    std::size_t candidates = 0;  // pairs this thread looked at in the contacts stage
     std::size_t own_begin = 0, own_end = 0;  // brute force: the slots whose forces this thread sums
     std::size_t first_bad = SIZE_MAX;  // brute force in run(): its first non-finite slot after correct (SIZE_MAX: none)
     double deepest = 0.0;        // brute force: the force pass's deepest overlap (each thread's own copy)
