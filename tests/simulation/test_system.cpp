@@ -742,7 +742,7 @@ BOOST_AUTO_TEST_CASE(collisions_are_counted_once_per_contact) {
 
 // The area law is not conservative: a rectangle spinning at 100 rad/s that
 // lands on another gains a few percent of energy even at gamma_N = 100 1/s
-// (README, Findings). The guard must let that pass with the area law's own
+// (docs/MODEL.md, Findings). The guard must let that pass with the area law's own
 // tolerance and stop it when that tolerance is set to zero.
 BOOST_AUTO_TEST_CASE(area_law_energy_gain_passes_its_own_guard) {
   auto spin_impact = [](double area_tolerance) {
