@@ -346,7 +346,7 @@ int main(int argc, char** argv) {
         }
         {
           const Scene sc = sweep_member(w, s, w.seeds.front());
-          results.push_back({stem, sc.species.front(), sc.gamma_n, sc.n, series, e, dir / stem});
+          results.push_back({stem, sc.species.front(), sc.damping_rate(), sc.n, series, e, dir / stem});
         }
         for (const std::string& name : average_the_rest(done_dirs, *folder, stem)) common[name] += 1;
         summary << "  " << stem << ": " << series.size() << " members, E/E0 at t = " << e.rows.back()[0] << " s: "

@@ -3,6 +3,7 @@
 // run estimate against its closed form, and the System a scene builds.
 #include "polydem/core/error.hpp"
 #include "polydem/scene/scene.hpp"
+#include "polydem/scene/scene_file.hpp"
 #include "polydem/simulation/presets.hpp"
 
 #include <boost/test/unit_test.hpp>
@@ -31,22 +32,51 @@ BOOST_AUTO_TEST_CASE(the_paper_preset_gives_the_papers_laws) {
   BOOST_TEST(!contact_model(s).frictional());
 }
 
+// A scene file's laws: each clamps by its own default unless told, and the
+// laws come back from the file's text as they went in.
 BOOST_AUTO_TEST_CASE(each_law_clamps_by_its_own_default_unless_told) {
-  Scene s;
+  const std::string discs = "[[particles]]\nshape = \"disc\"\n[contact]\npreset = \"none\"\nareal_density = 1.0\n";
+  auto model = [&](const std::string& more) { return contact_model(parse_scene(discs + more, "test")); };
+  BOOST_TEST(std::get<HertzLaw::Params>(model("law = \"hertz\"\n").normal).clamp_repulsive);
+  BOOST_TEST(!std::get<HertzLaw::Params>(model("law = \"hertz\"\nclamp_repulsive = false\n").normal).clamp_repulsive);
+  BOOST_TEST(!std::get<LinearDepthLaw::Params>(model("law = \"linear\"\n").normal).clamp_repulsive);
+  BOOST_TEST(std::get<LinearDepthLaw::Params>(model("law = \"linear\"\nclamp_repulsive = true\n").normal).clamp_repulsive);
+  const ContactModel m = model("law = \"linear\"\nk_n = 2e3\ngamma_n = 30.0\nk_t = 500.0\nmu = 0.4\n");
+  const auto& lin = std::get<LinearDepthLaw::Params>(m.normal);
+  BOOST_TEST(lin.k_n == 2e3);
+  BOOST_TEST(lin.gamma_n == 30.0);
+  BOOST_TEST_REQUIRE(m.cundall_strack() != nullptr);
+  BOOST_TEST(m.cundall_strack()->k_t == 500.0);
+  BOOST_TEST(m.cundall_strack()->gamma_t == 10.0);  // gamma_n / 3 when not given
+  BOOST_TEST(m.cundall_strack()->mu == 0.4);
+  BOOST_TEST(!model("friction = false\n").frictional());
+  // Through to_toml and back, the same laws.
+  const Scene s = parse_scene(discs + "law = \"hertz\"\nrho = 2e5\ndissipation = 1e-3\nk_t = 80.0\n", "test");
+  const Scene back = parse_scene(to_toml(s), "round trip");
+  const auto& h = std::get<HertzLaw::Params>(back.contact.normal);
+  BOOST_TEST(h.rho == 2e5);
+  BOOST_TEST(h.dissipation == 1e-3);
+  BOOST_TEST(h.clamp_repulsive);
+  BOOST_TEST(back.contact.cundall_strack()->k_t == 80.0);
+  BOOST_TEST(to_toml(back) == to_toml(s));
+}
+
+// A Scene holds its laws: a program may give any ContactModel, a user's law
+// included (which runs, but cannot be written to a scene file).
+BOOST_AUTO_TEST_CASE(a_scene_runs_the_contact_model_it_holds) {
+  Scene s = default_scene();
+  s.n = 40;
   s.paper_preset = false;
-  s.areal_density = 1.0;
-  Species disc;
-  disc.shape = SpeciesShape::disc;
-  s.species = {disc};
-  s.law = NormalLawKind::hertz;
-  BOOST_TEST(std::get<HertzLaw::Params>(contact_model(s).normal).clamp_repulsive);
-  s.law = NormalLawKind::linear;
-  BOOST_TEST(!std::get<LinearDepthLaw::Params>(contact_model(s).normal).clamp_repulsive);
-  s.clamp_repulsive = true;
-  BOOST_TEST(std::get<LinearDepthLaw::Params>(contact_model(s).normal).clamp_repulsive);
-  s.law = NormalLawKind::hertz;
-  s.clamp_repulsive = false;
-  BOOST_TEST(!std::get<HertzLaw::Params>(contact_model(s).normal).clamp_repulsive);
+  s.areal_density = 1e-4;
+  AreaLaw::Params a;
+  a.k_n = 400.0;
+  a.gamma_n = 50.0;
+  s.contact.normal = a;
+  s.contact.tangential = Frictionless::Params{};
+  const System sys = build_system(s);
+  BOOST_TEST(std::get<AreaLaw::Params>(sys.params().contact.normal).gamma_n == 50.0);
+  BOOST_TEST(!sys.params().contact.frictional());
+  BOOST_TEST(s.damping_rate() == 50.0);
 }
 
 BOOST_AUTO_TEST_CASE(contact_parameters_are_refused_with_the_scene_key) {

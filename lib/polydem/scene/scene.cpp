@@ -79,40 +79,10 @@ std::string name_problem(const std::string& name) {
 }
 
 ContactModel contact_model(const Scene& s) {
-  ContactModel m;
-  if (s.paper_preset) {
-    m = paper::contact_model(s.gamma_n);
-    if (s.clamp_repulsive) std::get<AreaLaw::Params>(m.normal).clamp_repulsive = *s.clamp_repulsive;
-    if (!s.friction) m.tangential = Frictionless::Params{};
-  } else {
-    switch (s.law) {
-      case NormalLawKind::area: {
-        AreaLaw::Params a;
-        a.k_n = s.k_n;
-        a.gamma_n = s.gamma_n;
-        if (s.clamp_repulsive) a.clamp_repulsive = *s.clamp_repulsive;
-        m.normal = a;
-        break;
-      }
-      case NormalLawKind::linear: {
-        LinearDepthLaw::Params a;
-        a.k_n = s.k_n;
-        a.gamma_n = s.gamma_n;
-        if (s.clamp_repulsive) a.clamp_repulsive = *s.clamp_repulsive;
-        m.normal = a;
-        break;
-      }
-      case NormalLawKind::hertz: {
-        HertzLaw::Params h;
-        h.rho = s.hertz_rho;
-        h.dissipation = s.hertz_dissipation;
-        if (s.clamp_repulsive) h.clamp_repulsive = *s.clamp_repulsive;
-        m.normal = h;
-        break;
-      }
-    }
-    if (s.friction) m.tangential = CundallStrack::Params{s.k_t, s.gamma_t, s.mu};
-  }
+  if (!s.paper_preset) return s.contact;
+  ContactModel m = paper::contact_model(s.gamma_n);
+  if (s.clamp_repulsive) std::get<AreaLaw::Params>(m.normal).clamp_repulsive = *s.clamp_repulsive;
+  if (!s.friction) m.tangential = Frictionless::Params{};
   return m;
 }
 
@@ -174,7 +144,11 @@ void validate(const Scene& s) {
   if (!s.paper_preset) {
     check(std::isfinite(s.areal_density) && s.areal_density >= 1e-6 && s.areal_density <= 1e9, "contact.areal_density",
           "1e-6 to 1e9 kg/m^2 (required without a preset)", s.areal_density);
-    if (s.law != NormalLawKind::area)
+    // The depth laws are for discs: a polygon's depth has no potential and
+    // ignores the overlap's shape.
+    const bool depth_law = std::holds_alternative<LinearDepthLaw::Params>(s.contact.normal) ||
+                           std::holds_alternative<HertzLaw::Params>(s.contact.normal);
+    if (depth_law)
       for (const Species& sp : s.species)
         require(sp.shape == SpeciesShape::disc, "scene",
                 "contact.law = linear or hertz works between discs only; particles include a " +

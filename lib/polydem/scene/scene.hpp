@@ -29,7 +29,6 @@ struct Species {
   int variants = 8;            ///< voronoi: distinct cells drawn from the pattern
 };
 
-enum class NormalLawKind : std::uint8_t { area, linear, hertz };
 enum class Sampling : std::uint8_t { log, linear };
 enum class Observable : std::uint8_t { energy, speeds, clusters, structure, nematic, fields, snapshots };
 
@@ -53,21 +52,16 @@ struct Scene {
   /// second moment), so that spin and each velocity component start with
   /// the same mean energy.
   std::optional<double> spin_sigma;
-  // contact
-  bool paper_preset = true;         ///< start from paper::contact_model(gamma_n) and paper::areal_density()
-  NormalLawKind law = NormalLawKind::area;
-  double gamma_n = 1e3;             ///< [1/s] (area, linear)
-  double k_n = 400.0;               ///< area [N/m^2], linear [N/m]
-  double hertz_rho = 1e4;           ///< [N/m^1.5]
-  double hertz_dissipation = 0.0;   ///< A [s]
-  /// Clip the normal force at zero; empty: the law's default (area and
-  /// linear: no, as the paper; hertz: yes, its dissipative force turns
-  /// attractive at the end of a contact).
+  // contact: the paper's laws from a damping rate (the preset), or laws given in full
+  bool paper_preset = true;         ///< the paper's area law and friction (paper::contact_model), paper::areal_density()
+  double gamma_n = 1e3;             ///< preset: the normal damping rate [1/s] (gamma_T = gamma_N / 3)
+  bool friction = true;             ///< preset: the Cundall-Strack friction on or off
+  /// Preset: clip the normal force at zero (empty: no, as the paper).
   std::optional<bool> clamp_repulsive;
-  bool friction = true;
-  double k_t = 40.0;                ///< [N/m]
-  double gamma_t = 1e3 / 3.0;       ///< [1/s]
-  double mu = 0.25;
+  /// Without the preset: the normal and tangential laws with their
+  /// parameters (a scene file's law, k_n, gamma_n, rho, dissipation,
+  /// clamp_repulsive, friction, k_t, gamma_t, mu).
+  ContactModel contact;
   double areal_density = 0.0;       ///< [kg/m^2]; 0: the preset's
   // integration
   IntegratorKind integrator = IntegratorKind::gear_pc5;
@@ -96,6 +90,9 @@ struct Scene {
   int r_bins = 150;
 
   bool observes(Observable o) const;
+  /// The normal damping rate [1/s]: the preset's gamma_n, or the normal
+  /// law's (0 for Hertz).
+  double damping_rate() const { return paper_preset ? gamma_n : contact.damping_rate(); }
 };
 
 /// A small version of the paper's gas (the main job's default scene): 300
@@ -103,8 +100,8 @@ struct Scene {
 /// gamma_N = 1e3 1/s, 45 s, every observable.
 Scene default_scene();
 
-/// The scene's contact laws with their parameters (the paper preset, or the
-/// law and parameters given), not yet checked.
+/// The scene's contact laws with their parameters (the paper preset, or
+/// Scene::contact), not yet checked.
 ContactModel contact_model(const Scene& scene);
 
 /// Checks every field (ranges, consistency); throws InvalidArgument naming

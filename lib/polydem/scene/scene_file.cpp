@@ -261,22 +261,44 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
     Reader r(*c, "", origin, lines);
     r.set_prefix("contact");
     s.paper_preset = r.choice("preset", "paper", {"paper", "none"}) == "paper";
-    s.gamma_n = r.number("gamma_n", s.gamma_n);
-    if (r.has("clamp_repulsive")) s.clamp_repulsive = r.boolean("clamp_repulsive", false);
-    s.friction = r.boolean("friction", s.friction);
     if (s.paper_preset) {
+      s.gamma_n = r.number("gamma_n", s.gamma_n);
+      if (r.has("clamp_repulsive")) s.clamp_repulsive = r.boolean("clamp_repulsive", false);
+      s.friction = r.boolean("friction", s.friction);
       for (const char* k : {"law", "k_n", "rho", "dissipation", "k_t", "gamma_t", "mu", "areal_density"})
         if (r.has(k)) r.fail(c->as_table().at(k), k, "is fixed by preset = \"paper\"; set preset = \"none\" to give it");
       r.finish({"preset", "gamma_n", "clamp_repulsive", "friction"});
     } else {
+      // The laws in full. Keys of another law than the one chosen are
+      // accepted and ignored (scene.toml files of earlier versions list them all).
       const std::string law = r.choice("law", "area", {"area", "linear", "hertz"});
-      s.law = law == "area" ? NormalLawKind::area : law == "linear" ? NormalLawKind::linear : NormalLawKind::hertz;
-      s.k_n = r.number("k_n", s.k_n);
-      s.hertz_rho = r.number("rho", s.hertz_rho);
-      s.hertz_dissipation = r.number("dissipation", s.hertz_dissipation);
-      s.k_t = r.number("k_t", s.k_t);
-      s.gamma_t = r.number("gamma_t", s.gamma_n / 3.0);
-      s.mu = r.number("mu", s.mu);
+      const double gamma_n = r.number("gamma_n", 1e3);
+      const double k_n = r.number("k_n", 400.0);
+      const double rho = r.number("rho", 1e4), dissipation = r.number("dissipation", 0.0);
+      const bool clamp_given = r.has("clamp_repulsive");
+      const bool clamp = r.boolean("clamp_repulsive", false);
+      if (law == "hertz") {
+        HertzLaw::Params h;
+        h.rho = rho;
+        h.dissipation = dissipation;
+        if (clamp_given) h.clamp_repulsive = clamp;
+        s.contact.normal = h;
+      } else if (law == "linear") {
+        LinearDepthLaw::Params a;
+        a.k_n = k_n;
+        a.gamma_n = gamma_n;
+        a.clamp_repulsive = clamp;
+        s.contact.normal = a;
+      } else {
+        AreaLaw::Params a;
+        a.k_n = k_n;
+        a.gamma_n = gamma_n;
+        a.clamp_repulsive = clamp;
+        s.contact.normal = a;
+      }
+      const double k_t = r.number("k_t", 40.0), gamma_t = r.number("gamma_t", gamma_n / 3.0), mu = r.number("mu", 0.25);
+      if (r.boolean("friction", true)) s.contact.tangential = CundallStrack::Params{k_t, gamma_t, mu};
+      else s.contact.tangential = Frictionless::Params{};
       if (!r.has("areal_density")) r.fail_here("contact: preset = \"none\" needs areal_density (kg/m^2)");
       s.areal_density = r.number("areal_density", 0.0);
       r.finish({"preset", "law", "gamma_n", "k_n", "rho", "dissipation", "clamp_repulsive", "friction", "k_t", "gamma_t",
@@ -426,9 +448,21 @@ Scene sweep_member(const Sweep& w, std::size_t k, std::uint64_t seed) {
     s.name += " (velocity_sigma = " + format_number(*w.velocity_sigma) + " m/s in this sweep)";
     s.velocity_sigma = *w.velocity_sigma;
   }
-  if (w.gamma_n && *w.gamma_n != s.gamma_n) {
+  if (w.gamma_n && *w.gamma_n != s.damping_rate()) {
     s.name += " (gamma_N = " + format_number(*w.gamma_n) + " 1/s in this sweep)";
-    s.gamma_n = *w.gamma_n;
+    if (s.paper_preset) {
+      s.gamma_n = *w.gamma_n;
+    } else {
+      const bool set = std::visit([&](auto& law) {
+        if constexpr (requires { law.gamma_n; }) {
+          law.gamma_n = *w.gamma_n;
+          return true;
+        }
+        return false;
+      }, s.contact.normal);
+      if (!set)
+        throw InvalidArgument(w.scenes[k] + ": the sweep overrides gamma_n, but this scene's normal law has no gamma_n");
+    }
   }
   if (w.end_time) s.end_time = *w.end_time;
   if (w.end_energy_ratio) s.end_energy_ratio = *w.end_energy_ratio;

@@ -3,9 +3,13 @@
 // checkpoints are checked against).
 #include "polydem/scene/scene_file.hpp"
 
+#include "polydem/core/error.hpp"
+
 #include <iomanip>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <variant>
 
 namespace polydem {
 
@@ -58,14 +62,36 @@ std::string to_toml(const Scene& s) {
   o << "\nspin_sigma = ";
   if (s.spin_sigma) o << *s.spin_sigma; else o << "\"equipartition\"";
   o << "\n";
-  o << "\n[contact]\npreset = \"" << (s.paper_preset ? "paper" : "none") << "\"\ngamma_n = " << s.gamma_n << "\n";
-  if (s.clamp_repulsive) o << "clamp_repulsive = " << (*s.clamp_repulsive ? "true" : "false") << "\n";
-  o << "friction = " << (s.friction ? "true" : "false") << "\n";
-  if (!s.paper_preset) {
-    const char* law = s.law == NormalLawKind::area ? "area" : s.law == NormalLawKind::linear ? "linear" : "hertz";
-    o << "law = \"" << law << "\"\nk_n = " << s.k_n << "\nrho = " << s.hertz_rho << "\ndissipation = " << s.hertz_dissipation
-      << "\nk_t = " << s.k_t << "\ngamma_t = " << s.gamma_t << "\nmu = " << s.mu << "\nareal_density = " << s.areal_density
-      << "\n";
+  o << "\n[contact]\npreset = \"" << (s.paper_preset ? "paper" : "none") << "\"\n";
+  if (s.paper_preset) {
+    o << "gamma_n = " << s.gamma_n << "\n";
+    if (s.clamp_repulsive) o << "clamp_repulsive = " << (*s.clamp_repulsive ? "true" : "false") << "\n";
+    o << "friction = " << (s.friction ? "true" : "false") << "\n";
+  } else {
+    auto flag = [](bool b) { return b ? "true" : "false"; };
+    std::visit([&](const auto& law) {
+      using P = std::decay_t<decltype(law)>;
+      if constexpr (std::is_same_v<P, AreaLaw::Params> || std::is_same_v<P, LinearDepthLaw::Params>) {
+        o << "law = \"" << (std::is_same_v<P, AreaLaw::Params> ? "area" : "linear") << "\"\nk_n = " << law.k_n
+          << "\ngamma_n = " << law.gamma_n << "\nclamp_repulsive = " << flag(law.clamp_repulsive) << "\n";
+      } else if constexpr (std::is_same_v<P, HertzLaw::Params>) {
+        o << "law = \"hertz\"\nrho = " << law.rho << "\ndissipation = " << law.dissipation
+          << "\nclamp_repulsive = " << flag(law.clamp_repulsive) << "\n";
+      } else {
+        throw InvalidArgument("scene: a user-defined normal law cannot be written to a scene file");
+      }
+    }, s.contact.normal);
+    std::visit([&](const auto& law) {
+      using P = std::decay_t<decltype(law)>;
+      if constexpr (std::is_same_v<P, CundallStrack::Params>) {
+        o << "friction = true\nk_t = " << law.k_t << "\ngamma_t = " << law.gamma_t << "\nmu = " << law.mu << "\n";
+      } else if constexpr (std::is_same_v<P, Frictionless::Params>) {
+        o << "friction = false\n";
+      } else {
+        throw InvalidArgument("scene: a user-defined tangential law cannot be written to a scene file");
+      }
+    }, s.contact.tangential);
+    o << "areal_density = " << s.areal_density << "\n";
   }
   const char* integ = s.integrator == IntegratorKind::gear_pc5 ? "gear"
                       : s.integrator == IntegratorKind::velocity_verlet ? "verlet" : "euler";
