@@ -44,7 +44,10 @@ class Team {
   std::pair<std::size_t, std::size_t> slice(const TeamShare& share, std::size_t count) const {
     return share.range(rank_, size_, count);
   }
-  /// The largest of every thread's `mine` (the same on every thread; a barrier).
+  /// The largest of every thread's `mine` (the same on every thread; a
+  /// barrier). Two calls need a wait between them (a step has one: after
+  /// the contacts), or a fast thread could overwrite its value before a
+  /// slow one has read it.
   double max(double mine);
   /// The balance clocks (Executor::set_timing): the seconds since the last
   /// mark() are charged to this thread's particle or pair work.
