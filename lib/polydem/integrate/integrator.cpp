@@ -7,6 +7,16 @@
 #include <algorithm>
 #include <cmath>
 
+// A loop whose iterations touch disjoint elements: vectorise it without
+// proving that the arrays do not alias (GCC's ivdep, clang's assume_safety).
+#if defined(__clang__)
+#define POLYDEM_IVDEP _Pragma("clang loop vectorize(assume_safety)")
+#elif defined(__GNUC__)
+#define POLYDEM_IVDEP _Pragma("GCC ivdep")
+#else
+#define POLYDEM_IVDEP
+#endif
+
 namespace polydem {
 
 const char* to_string(IntegratorKind k) {
@@ -114,7 +124,7 @@ void predict_run(std::size_t n, std::size_t b0, std::size_t b1, double* __restri
       continue;
     }
     // No particle's arrays alias another's: vectorise across the block.
-#pragma GCC ivdep
+    POLYDEM_IVDEP
     for (std::size_t i = i0; i < i1; ++i) predict_at(i, q, v, r2, r3, r4, r5, dt, inv_dt);
   }
 }
@@ -131,7 +141,7 @@ void correct_run(std::size_t n, std::size_t b0, std::size_t b1, double* __restri
       for (std::size_t i = i0; i < i1; ++i) free &= f[i] == 0.0;
       if (free) continue;  // delta = 0 for every particle: nothing changes
     }
-#pragma GCC ivdep
+    POLYDEM_IVDEP
     for (std::size_t i = i0; i < i1; ++i) correct_at(i, q, v, r2, r3, r4, r5, f, w, h2, inv_dt);
     // Written only when it changes: a team's two threads own neighbouring
     // flags of one cache line, and a store at every step would bounce the
