@@ -7,11 +7,11 @@
 #include <algorithm>
 #include <cmath>
 
-// A loop whose iterations touch disjoint elements: vectorise it without
-// proving that the arrays do not alias (GCC's ivdep, clang's assume_safety).
-#if defined(__clang__)
-#define POLYDEM_IVDEP _Pragma("clang loop vectorize(assume_safety)")
-#elif defined(__GNUC__)
+// A loop whose iterations touch disjoint elements: GCC vectorises it
+// without proving that the arrays do not alias (ivdep). Clang is left to
+// its own checks: a forced vectorisation that it cannot do is an error
+// under -Werror (the instrumented fuzzing build).
+#if defined(__GNUC__) && !defined(__clang__)
 #define POLYDEM_IVDEP _Pragma("GCC ivdep")
 #else
 #define POLYDEM_IVDEP
