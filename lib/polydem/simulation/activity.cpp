@@ -328,7 +328,7 @@ void System::activity_permute(std::span<const std::uint32_t> order) {
   const std::size_t n = order.size();
   if (a.awake.size() != n) return;  // not prepared yet: activity_prepare() sizes it all
   const std::vector<std::uint32_t> slot = new_slots(order);
-  a.for_each_slot_array([&](auto& v, bool) { permute_slots(v, order); });
+  a.for_each_slot_array([&](auto& v, SystemState::Kept) { permute_slots(v, order); });
   for (std::vector<std::uint32_t>* list : {&a.active, &a.woken}) {
     for (std::uint32_t& i : *list) i = slot[i];
     std::sort(list->begin(), list->end());
@@ -377,8 +377,8 @@ void System::settle(Team& team, const Selection& mine) {
 void System::activity_save(std::ostream& out) const {
   using namespace binary;
   const Activity& a = *act_;
-  act_->for_each_slot_array([&](const auto& v, bool saved) {
-    if (saved) put(out, v);
+  act_->for_each_slot_array([&](const auto& v, SystemState::Kept kept) {
+    if (kept == SystemState::Kept::saved) put(out, v);
   });
   put(out, a.active);
   std::vector<double> wake_time;
@@ -398,8 +398,8 @@ void System::activity_load(std::istream& in) {
   using namespace binary;
   Activity& a = *act_;
   const std::size_t n = s_.p.size();
-  a.for_each_slot_array([&](auto& v, bool saved) {
-    if (!saved) return;
+  a.for_each_slot_array([&](auto& v, SystemState::Kept kept) {
+    if (kept != SystemState::Kept::saved) return;
     get(in, v, n);
     if (v.size() != n) throw InvalidArgument("checkpoint: corrupted activity-aware stepping state");
   });

@@ -53,17 +53,18 @@ struct System::Activity {
             &check_vy, &check_omega};
   }
   /// Every per-slot array of the stepper, once, as SystemState's list:
-  /// f(array, saved) in the order of the checkpoints; the permutation of a
+  /// f(array, kept) in the order of the checkpoints; the permutation of a
   /// reordering and the checkpoints both go through it.
   template <class F>
   void for_each_slot_array(F&& f) {
-    f(awake, true);
-    for (std::vector<double>* v : reals()) f(*v, true);
-    f(ref_ix, true);
-    f(ref_iy, true);
-    f(epoch, true);
-    f(touching, false);
-    f(free, false);
+    using Kept = SystemState::Kept;
+    f(awake, Kept::saved);
+    for (std::vector<double>* v : reals()) f(*v, Kept::saved);
+    f(ref_ix, Kept::saved);
+    f(ref_iy, Kept::saved);
+    f(epoch, Kept::saved);
+    f(touching, Kept::derived);  // set again in every step
+    f(free, Kept::derived);
   }
 
   static bool later(const Wake& a, const Wake& b) { return a.time != b.time ? a.time > b.time : a.slot > b.slot; }

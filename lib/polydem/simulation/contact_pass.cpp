@@ -97,7 +97,6 @@ void System::apply(const CandidatePair& c, const ContactResult& r, std::size_t b
   }
 }
 
-
 // Stages 4-5 for the calling thread of the team. 4: each thread takes its
 // pairs (brute force: its share of the pair list, consecutive and ascending
 // runs in thread order; activity-aware: the pairs (i, j > i) of the awake
@@ -217,30 +216,19 @@ void System::wall_pass(const typename Normal::Params& np, const typename Tangent
         s_.wall_spring[i][static_cast<std::size_t>(w)] = 0.0;
         continue;
       }
-      if (act_) act_touch(i);
+      if (which) act_->touching[i] = 1;  // activity-aware: it touched something in this step
       Vec2 vrel(-s_.p.vx[i], -s_.p.vy[i]);  // the wall's contact point is at rest
       if (rotation) vrel -= s_.p.omega[i] * perp_ccw(g.arm_i);
       const ContactResult r = contact_force<Normal, Tangential>(np, tp, g, s_.p.mass[i], vrel,
                                                                 s_.wall_spring[i][static_cast<std::size_t>(w)],
                                                                 s_.params.dt, rotation, s_.size[i]);
-      CandidatePair wall;  // the statistics' view: particle i against the wall
+      CandidatePair wall;  // particle i against the wall, as body j
       wall.i = i;
       wall.j = ContactStats::kWall;
       tally<Normal>(st, wall, r);
-      s_.p.fx[i] -= r.force.x();
-      s_.p.fy[i] -= r.force.y();
-      if (rotation) s_.p.torque[i] += r.torque_i;
+      apply(wall, r, i, i + 1);  // i's side only
     }
   }
-}
-
-// Runs f(i) for this thread's share of the particles: the integrator's
-// blocks as predict() and correct() share them out (no barrier), recorded
-// as the slots whose forces this thread sums.
-template <class F>
-void System::for_own_particles(Team& team, F&& f) {
-  const auto [begin, end] = own_particles(team);
-  for (std::size_t i = begin; i < end; ++i) f(i);
 }
 
 // This thread's run of slots (its run of the integrator's blocks), recorded.
@@ -254,27 +242,14 @@ std::pair<std::size_t, std::size_t> System::own_particles(Team& team) {
   return {begin, end};
 }
 
-// Stages 4-5, called by every thread of the team (or the one thread):
-// `aware`, the activity-aware stepper's pairs (else every listed pair);
-// `cleared`, stage 2 has zeroed the forces.
-void System::compute_forces(Team& team, bool aware, bool cleared) {
-  const bool rotation = s_.params.rotation;
-  if (!cleared) {
-    for_own_particles(team, [&](std::size_t i) {
-      s_.p.fx[i] = 0.0;
-      s_.p.fy[i] = 0.0;
-      if (rotation) s_.p.torque[i] = 0.0;
-    });
-  }
+// Stages 4-5, called by every thread of the team (or the one thread) once
+// stage 2 has cleared the forces: `aware`, the activity-aware stepper's
+// pairs (else every listed pair).
+void System::compute_forces(Team& team, bool aware) {
   // The one dispatch on the scene's laws: a template per combination.
   visit_laws(s_.params.contact, [&](auto n, const auto& np, auto t, const auto& tp) {
     contacts<decltype(n), decltype(t)>(team, aware, np, tp);
   });
 }
-
-void System::act_touch(std::uint32_t i) {
-  if (i < act_->touching.size()) act_->touching[i] = 1;  // not sized yet in prepare()'s first force pass
-}
-
 
 }  // namespace polydem

@@ -50,7 +50,11 @@ void System::prepare() {
   for (const CandidatePair& c : s_.pairs.pairs()) springs.push_back(c.spring);
   const auto wall_springs = s_.wall_spring;
   ++s_.xf_epoch;  // transforms are computed on first use in a force pass
-  executor_.run_serial([&](Team& team) { compute_forces(team, false, false); });
+  std::fill(s_.p.fx.begin(), s_.p.fx.end(), 0.0);
+  std::fill(s_.p.fy.begin(), s_.p.fy.end(), 0.0);
+  std::fill(s_.p.torque.begin(), s_.p.torque.end(), 0.0);
+  // Every listed pair, whatever the stepper (nobody is asleep yet).
+  executor_.run_serial([&](Team& team) { compute_forces(team, false); });
   for (std::size_t k = 0; k < springs.size(); ++k) s_.pairs.pairs()[k].spring = springs[k];
   // A restored spring on a pair certified apart would outlive the pair's
   // next pass (a passed-over pair keeps its spring): no certificates yet.
@@ -117,7 +121,7 @@ bool System::stages(Team& team, double t1) {
     team.once([&] { build_pairs(); });
   }
   // 4-5. contacts and their forces applied (contact_pass.cpp)
-  compute_forces(team, act_ != nullptr, true);
+  compute_forces(team, act_ != nullptr);
   // 6. correct
   integrator_->correct(s_.p, mine, dt, rotation);
   // 6a. activity-aware: each particle's own part of the schedule (activity.cpp)

@@ -132,7 +132,7 @@ class System {
   void activity_step();
 
   // Stages 4-5, the contacts (contact_pass.cpp).
-  void compute_forces(Team& team, bool aware, bool cleared);
+  void compute_forces(Team& team, bool aware);
   template <class Normal, class Tangential>
   void contacts(Team& team, bool aware, const typename Normal::Params& np, const typename Tangential::Params& tp);
   template <class Normal, class Tangential>
@@ -145,9 +145,6 @@ class System {
   template <class Normal>
   static void tally(ContactStats& st, const CandidatePair& c, const ContactResult& r);
   void apply(const CandidatePair& c, const ContactResult& r, std::size_t begin, std::size_t end);
-  template <class F>
-  void for_own_particles(Team& team, F&& f);
-  void act_touch(std::uint32_t i);
   ContactStats no_contacts() const;
 
   // Stage 7, the guards (guards.cpp).

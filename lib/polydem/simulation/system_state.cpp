@@ -81,15 +81,7 @@ void System::save_state(std::ostream& out) const {
   put(out, static_cast<std::uint8_t>(s_.params.integrator));
   put(out, s_.params.box.size.x());
   put(out, s_.params.box.size.y());
-  put(out, s_.prepared);
-  put(out, s_.time);
-  put(out, s_.steps);
-  put(out, s_.collisions);
-  put(out, s_.params.dt);
-  put(out, s_.guard_energy);
-  put(out, s_.guard_time);
-  put(out, s_.next_reorder_build);
-  put(out, s_.stats);
+  s_.for_each_clock([&](const auto& v) { put(out, v); });
   s_.for_each_slot_array([&](const auto& v, SystemState::Kept kept) {
     if (kept != SystemState::Kept::derived) put(out, v);
   });
@@ -117,15 +109,7 @@ void System::load_state(std::istream& in) {
     throw InvalidArgument("checkpoint: written for another system (" + std::to_string(n) + " particles, " +
                           std::to_string(nshapes) + " shapes; this one has " + std::to_string(s_.p.size()) + ", " +
                           std::to_string(s_.shapes.size()) + ")");
-  get(in, s_.prepared);
-  get(in, s_.time);
-  get(in, s_.steps);
-  get(in, s_.collisions);
-  get(in, s_.params.dt);
-  get(in, s_.guard_energy);
-  get(in, s_.guard_time);
-  get(in, s_.next_reorder_build);
-  get(in, s_.stats);
+  s_.for_each_clock([&](auto& v) { get(in, v); });
   s_.for_each_slot_array([&](auto& v, SystemState::Kept kept) {
     if (kept == SystemState::Kept::derived) return;
     get(in, v, n);

@@ -81,6 +81,13 @@ struct SystemState {
   template <class F>
   void for_each_slot_array(F&& f) const { visit_slot_arrays(*this, f); }
 
+  /// The run's clocks and tallies that checkpoints hold, once, in their
+  /// order: f(field) for each (save_state and load_state both go through it).
+  template <class F>
+  void for_each_clock(F&& f) { visit_clocks(*this, f); }
+  template <class F>
+  void for_each_clock(F&& f) const { visit_clocks(*this, f); }
+
   /// Particle i's transform, computed once per step on first use.
   const Transform& transform(std::uint32_t i) {
     if (xf_stamp[i] != xf_epoch) {
@@ -98,6 +105,18 @@ struct SystemState {
   double move_bound(std::size_t i, const Vec2& m) const { return move_bound(m.x(), m.y(), radius[i], p.angle[i] - angle0[i]); }
 
  private:
+  template <class S, class F>
+  static void visit_clocks(S& s, F& f) {
+    f(s.prepared);
+    f(s.time);
+    f(s.steps);
+    f(s.collisions);
+    f(s.params.dt);
+    f(s.guard_energy);
+    f(s.guard_time);
+    f(s.next_reorder_build);
+    f(s.stats);
+  }
   template <class S, class F>
   static void visit_slot_arrays(S& s, F& f) {
     for (auto* v : {&s.p.x, &s.p.y, &s.p.angle, &s.p.vx, &s.p.vy, &s.p.omega, &s.p.fx, &s.p.fy, &s.p.torque})
