@@ -6,6 +6,8 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -40,7 +42,8 @@ SceneResult scene(const std::string& stem, SpeciesShape shape, double d, double 
   s.gamma_n = gamma;
   s.n = 3000;
   for (unsigned seed = 1; seed <= 4; ++seed) s.energy.push_back(member(beta_e, beta_r, 5.0, t_end, seed));
-  s.dir = fs::temp_directory_path() / ("polydem-test-claims-" + stem);
+  // This process's own folder: two checkouts testing at once must not share it.
+  s.dir = fs::temp_directory_path() / ("polydem-test-claims-" + stem + "-" + std::to_string(::getpid()));
   fs::remove_all(s.dir);
   fs::create_directories(s.dir);
   return s;

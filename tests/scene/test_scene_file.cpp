@@ -6,6 +6,8 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -117,11 +119,12 @@ BOOST_AUTO_TEST_CASE(shipped_sweeps_parse_and_their_members_validate) {
 namespace {
 
 // Writes sweeps of quick.toml with one [override] key set to a value, into
-// a fresh folder (removed with the object).
+// a fresh folder of this process's own (two checkouts testing at once must
+// not share it; removed with the object).
 struct OverrideSweeps {
   fs::path dir;
   std::string key, scene = (fs::path(POLYDEM_SOURCE_DIR) / "data" / "scenes" / "quick.toml").string();
-  OverrideSweeps(const std::string& folder, std::string k) : dir(fs::temp_directory_path() / folder), key(std::move(k)) {
+  OverrideSweeps(const std::string& folder, std::string k) : dir(fs::temp_directory_path() / (folder + "-" + std::to_string(::getpid()))), key(std::move(k)) {
     fs::create_directories(dir);
   }
   ~OverrideSweeps() { fs::remove_all(dir); }
