@@ -33,6 +33,20 @@ run::Table member(double beta_e, double beta_r, double tau, double t_end, unsign
   return t;
 }
 
+// This process's own folder for the scenes' files (two checkouts testing at
+// once must not share one), removed when the tests end.
+struct TempRoot {
+  fs::path dir = fs::temp_directory_path() / ("polydem-test-claims-" + std::to_string(::getpid()));
+  ~TempRoot() {
+    std::error_code ignored;
+    fs::remove_all(dir, ignored);
+  }
+};
+const TempRoot& temp_root() {
+  static const TempRoot root;
+  return root;
+}
+
 SceneResult scene(const std::string& stem, SpeciesShape shape, double d, double gamma, double beta_e, double beta_r,
                   double t_end) {
   SceneResult s;
@@ -42,8 +56,7 @@ SceneResult scene(const std::string& stem, SpeciesShape shape, double d, double 
   s.gamma_n = gamma;
   s.n = 3000;
   for (unsigned seed = 1; seed <= 4; ++seed) s.energy.push_back(member(beta_e, beta_r, 5.0, t_end, seed));
-  // This process's own folder: two checkouts testing at once must not share it.
-  s.dir = fs::temp_directory_path() / ("polydem-test-claims-" + stem + "-" + std::to_string(::getpid()));
+  s.dir = temp_root().dir / stem;
   fs::remove_all(s.dir);
   fs::create_directories(s.dir);
   return s;
