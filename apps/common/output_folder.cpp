@@ -182,6 +182,26 @@ OutputFolder OutputFolder::claim(const fs::path& dir, FolderKind kind, Claim how
     if (!why.empty())
       throw InvalidArgument(where + " is " + why + ", which polydem never writes into; give a new folder, e.g. " + option +
                             " results");
+    // Not inside another run's or sweep's folder (its --force, resume and
+    // averages would meet a stranger's files); a sweep's members live in the
+    // sweep's own folder.
+    for (fs::path a = c.parent_path(); !a.empty(); a = a.parent_path()) {
+      if (fs::exists(a / kManifestName, ec)) {
+        std::optional<Manifest> outer;
+        try {
+          outer = Manifest::read(a);
+        } catch (const InvalidArgument&) {
+        }
+        const bool own_member = how == Claim::member && outer && outer->kind == FolderKind::sweep;
+        if (!own_member)
+          throw InvalidArgument(where + " is inside '" + printable(a.string()) + "', the folder of " +
+                                (outer ? (outer->kind == FolderKind::run ? "a run (polydem-run)" : "a sweep (polydem-sweep)")
+                                       : "a polydem program") +
+                                ": polydem writes one program's results per folder tree; give a folder outside it");
+        break;
+      }
+      if (a == a.root_path()) break;
+    }
   }
   // Nothing is created in a folder that polydem does not own: it is checked
   // before the lock file is made, and again once the lock is held.

@@ -160,7 +160,16 @@ std::string approx(double v) { return format_significant(v, 3); }
 
 // Numbers in tables: enough digits to read a 1e-9 agreement (text), and
 // every bit (CSV, Markdown).
-std::string exact(double v) { return format_significant(v, 17); }
+// Every digit; an undefined value (e_t of an impact without tangential
+// velocity, the spread of a configuration drawn once) is an empty field.
+std::string exact(double v) { return std::isfinite(v) ? format_significant(v, 17) : std::string(); }
+// A column of the text table: 10 decimals, "-" where undefined.
+std::string decimals(double v) {
+  if (!std::isfinite(v)) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.10f", v);
+  return b;
+}
 
 }  // namespace
 
@@ -222,6 +231,28 @@ int main(int argc, char** argv) {
                                        {"--thresholds", thresholds}, {"--curve", curve}})
       if (!path.empty() && (std::filesystem::is_directory(path) || path.back() == '/'))
         throw InvalidArgument(std::string(option) + " '" + printable(path) + "' is a folder; give a file name");
+    {
+      // Two outputs in one file: the second would replace the first.
+      std::vector<std::pair<std::string, std::filesystem::path>> outputs;
+      auto add = [&](const std::string& option, const std::string& path) {
+        if (path.empty()) return;
+        std::error_code ec;
+        const std::filesystem::path p = std::filesystem::weakly_canonical(std::filesystem::absolute(path), ec);
+        for (const auto& [other, q] : outputs)
+          if (!ec && p == q)
+            throw InvalidArgument(other + " and " + option + " name the same file '" + printable(p.string()) +
+                                  "'; give each output its own file");
+        outputs.emplace_back(option, p);
+      };
+      add("--csv", csv);
+      add("--md", md);
+      if (!thresholds.empty()) add("--thresholds (its .csv)", thresholds + ".csv");
+      if (!curve.empty()) {
+        add("--curve (its .csv)", curve + ".csv");
+        add("--curve (its .png)", curve + ".png");
+        add("--curve (its .gp)", curve + ".gp");
+      }
+    }
     const Shape a = parse_shape("--shape-a", shape_a), b = parse_shape("--shape-b", shape_b);
     const IntegratorKind integ = parse_integrator(integrator);
     const double size = std::min(a.bounding_radius(), b.bounding_radius());
@@ -295,9 +326,9 @@ int main(int argc, char** argv) {
     mds << "| gamma_N [1/s] | v [m/s] | configuration | e_n | e_t | E_T/E_T0 | E_T/E_T0 (cm frame) | t_c [s] | steps | depth/r | outcome |\n"
            "|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Row& r : rows) {
-      std::snprintf(line, sizeof line, "%10g %7g %-14s %12.10f %12.10f %12.10f %12.10f %11.5e %8.0f %10.3e  %s\n", r.gamma,
-                    r.speed, r.config.c_str(), r.e_n, r.e_t, r.energy, r.energy_cm, r.duration, r.steps, r.depth_rel,
-                    r.outcome.c_str());
+      std::snprintf(line, sizeof line, "%10g %7g %-14s %12s %12s %12s %12s %11.5e %8.0f %10.3e  %s\n", r.gamma, r.speed,
+                    r.config.c_str(), decimals(r.e_n).c_str(), decimals(r.e_t).c_str(), decimals(r.energy).c_str(),
+                    decimals(r.energy_cm).c_str(), r.duration, r.steps, r.depth_rel, r.outcome.c_str());
       text << line;
       if (std::isfinite(r.e_sd)) {
         std::snprintf(line, sizeof line, "%10s %7s %-14s   e_n sd %.4f, 95%% [%.4f, %.4f]; E_T/E_T0 sd %.4f, 95%% [%.4f, %.4f]\n",
@@ -309,7 +340,7 @@ int main(int argc, char** argv) {
            << r.outcome << "\"," << exact(r.e_sd) << ',' << exact(r.e_lo) << ',' << exact(r.e_hi) << ',' << exact(r.en_sd)
            << ',' << exact(r.en_lo) << ',' << exact(r.en_hi) << ',' << exact(r.energy_cm) << '\n';
       mds << "| " << exact(r.gamma) << " | " << exact(r.speed) << " | " << r.config << " | " << exact(r.e_n) << " | "
-          << exact(r.e_t) << " | " << exact(r.energy) << " | " << exact(r.energy_cm) << " | " << exact(r.duration) << " | " << exact(r.steps) << " | "
+          << (std::isfinite(r.e_t) ? exact(r.e_t) : "-") << " | " << exact(r.energy) << " | " << exact(r.energy_cm) << " | " << exact(r.duration) << " | " << exact(r.steps) << " | "
           << exact(r.depth_rel) << " | " << r.outcome << " |\n";
     }
     std::fputs(text.str().c_str(), stdout);

@@ -27,6 +27,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <optional>
@@ -375,11 +376,30 @@ int main(int argc, char** argv) {
       const std::string guides5 = guide(te, -5.0 / 3.0, "dashtype 2", "t^{-5/3} (viscoelastic)") +
                                   guide(te, -1.2, "dashtype 3", "t^{-1.2} (paper, strong)");
       const std::string guides6 = guide(tr, -2.0, "dashtype 2", "t^{-2} (Haff)");
-      plot("fig5_energy", plot_script(sets, "ensemble_energy.csv", 3, "t [s]", "E(t)/E0", loglog + "\nset yrange [*:2]", guides5));
+      // A log-log figure needs a point with both coordinates > 0 (gnuplot
+      // refuses an empty range): a sweep too short for any collision, or
+      // without rotation, has none; the summary says so instead of failing.
+      std::vector<std::string> empty_figures;
+      auto plot_loglog = [&](const std::string& name, std::size_t x, std::size_t y, const std::string& why_empty,
+                             const std::string& script) {
+        bool any = false;
+        for (const auto& r : results)
+          for (const auto& row : r.ensemble_energy.rows)
+            any = any || (row.size() > std::max(x, y) && row[x] > 0.0 && row[y] > 0.0 && std::isfinite(row[x]) &&
+                          std::isfinite(row[y]));
+        if (any) {
+          plot(name, script);
+        } else {
+          empty_figures.push_back(name + ".png: " + why_empty);
+        }
+      };
+      plot_loglog("fig5_energy", 0, 2, "no sample after t = 0",
+                  plot_script(sets, "ensemble_energy.csv", 3, "t [s]", "E(t)/E0", loglog + "\nset yrange [*:2]", guides5));
       // The time axis depends on the unstated units (REPRODUCTION.md); collisions per particle do not.
-      plot("fig5_energy_vs_collisions",
-           plot_script(sets, "ensemble_energy.csv", 3, "collisions per particle", "E/E0", loglog, "", 9));
-      plot("fig6_rotation", plot_script(sets, "ensemble_energy.csv", 5, "t [s]", "R(t)/R0", loglog + "\nset yrange [*:2]", guides6));
+      plot_loglog("fig5_energy_vs_collisions", 8, 2, "no collision in any member yet",
+                  plot_script(sets, "ensemble_energy.csv", 3, "collisions per particle", "E/E0", loglog, "", 9));
+      plot_loglog("fig6_rotation", 0, 4, "no rotational energy in any member",
+                  plot_script(sets, "ensemble_energy.csv", 5, "t [s]", "R(t)/R0", loglog + "\nset yrange [*:2]", guides6));
       for (const auto& [name, scenes] : common) {
         if (scenes != sets.size()) continue;  // only what every scene has
         const std::string file = "ensemble_" + name, stem = fs::path(name).stem().string();
@@ -420,6 +440,10 @@ int main(int argc, char** argv) {
           if (status_of[k].rfind("stopped", 0) == 0 || status_of[k].rfind("failed", 0) == 0)
             summary << "    " << files::printable(fs::path(w.scenes[members[k].scene]).stem().string()) << " seed "
                     << members[k].seed << ": " << status_of[k] << "\n";
+      }
+      if (!empty_figures.empty()) {
+        summary << "  not drawn, nothing to show on log axes:\n";
+        for (const std::string& m : empty_figures) summary << "    " << m << "\n";
       }
       if (!missing.empty()) {
         summary << "  INCOMPLETE: " << missing.size() << " figure(s) could not be drawn:\n";

@@ -43,11 +43,20 @@ class Reader {
     return v;
   }
 
+  // toml11 saturates an integer literal beyond 64 bits at the limit, which
+  // would turn 18446744073709551615 into 9223372036854775807 silently: the
+  // two limits themselves are refused.
+  std::int64_t whole(const toml::value& v, const std::string& key) {
+    const std::int64_t x = v.as_integer();
+    if (x == std::numeric_limits<std::int64_t>::max() || x == std::numeric_limits<std::int64_t>::min())
+      fail(v, key, "the integer does not fit in 64 bits; allowed: at most 9223372036854775806 in magnitude");
+    return x;
+  }
   double number(const std::string& key, double fallback) {
     if (!has(key)) return fallback;
     const toml::value& v = at(key);
     double x;
-    if (v.is_integer()) x = static_cast<double>(v.as_integer());
+    if (v.is_integer()) x = static_cast<double>(whole(v, key));
     else if (v.is_floating()) x = v.as_floating();
     else fail(v, key, "expected a number, got " + type_name(v));
     if (!std::isfinite(x)) fail(v, key, "must be a finite number, got " + toml::format(v));
@@ -57,7 +66,7 @@ class Reader {
     if (!has(key)) return fallback;
     const toml::value& v = at(key);
     if (!v.is_integer()) fail(v, key, "expected an integer, got " + type_name(v));
-    const std::int64_t x = v.as_integer();
+    const std::int64_t x = whole(v, key);
     if (x < lo || x > hi) fail(v, key, std::to_string(x) + " is out of range; allowed: " + std::to_string(lo) + " to " + std::to_string(hi));
     return x;
   }
@@ -82,7 +91,7 @@ class Reader {
     const toml::value& v = at(key);
     if (!v.is_array()) fail(v, key, "expected an array of numbers, got " + type_name(v));
     for (const toml::value& e : v.as_array()) {
-      if (e.is_integer()) out.push_back(static_cast<double>(e.as_integer()));
+      if (e.is_integer()) out.push_back(static_cast<double>(whole(e, key)));
       else if (e.is_floating() && std::isfinite(e.as_floating())) out.push_back(e.as_floating());
       else fail(e, key, "expected finite numbers, got " + toml::format(e));
     }
@@ -106,9 +115,10 @@ class Reader {
     if (!v.is_array()) fail(v, key, "expected an array of integers, got " + type_name(v));
     for (const toml::value& e : v.as_array()) {
       if (!e.is_integer()) fail(e, key, "expected integers, got " + type_name(e));
-      if (e.as_integer() < lo || e.as_integer() > hi)
-        fail(e, key, std::to_string(e.as_integer()) + " is out of range; allowed: " + std::to_string(lo) + " to " + std::to_string(hi));
-      out.push_back(e.as_integer());
+      const std::int64_t x = whole(e, key);
+      if (x < lo || x > hi)
+        fail(e, key, std::to_string(x) + " is out of range; allowed: " + std::to_string(lo) + " to " + std::to_string(hi));
+      out.push_back(x);
     }
     return out;
   }
@@ -183,7 +193,7 @@ Species read_species(const toml::value& v, std::size_t index, const std::string&
       double xy[2];
       for (int c = 0; c < 2; ++c) {
         const toml::value& e = p.as_array()[static_cast<std::size_t>(c)];
-        if (e.is_integer()) xy[c] = static_cast<double>(e.as_integer());
+        if (e.is_integer()) xy[c] = static_cast<double>(r.whole(e, "vertices"));
         else if (e.is_floating() && std::isfinite(e.as_floating())) xy[c] = e.as_floating();
         else r.fail(e, "vertices", "coordinates must be finite numbers, got " + toml::format(e));
       }
