@@ -79,6 +79,7 @@ BOOST_AUTO_TEST_CASE(symmetry_under_exchange) {
   const auto pool = polydem::testing::shape_pool(3);
   Rng rng(2);
   int touching = 0;
+  double worst_miss = 0.0, worst_chord = 0.0, worst_scaled = 0.0;
   for (int trial = 0; trial < 20000; ++trial) {
     const auto& a = pool[rng.integer(0, static_cast<int>(pool.size()) - 1)];
     const auto& b = pool[rng.integer(0, static_cast<int>(pool.size()) - 1)];
@@ -91,13 +92,28 @@ BOOST_AUTO_TEST_CASE(symmetry_under_exchange) {
     BOOST_TEST(std::abs(ab.area - ba.area) <= 1e-13 * scale);
     if (ab.touching) {
       ++touching;
-      if (ab.normal_source == NormalSource::chord && ab.chord_length > 1e-6)
-        BOOST_TEST((ab.normal + ba.normal).norm() < 1e-9);
+      if (ab.normal_source == NormalSource::chord && ab.chord_length > 1e-6) {
+        // The normal is antisymmetric to round-off, not exactly: the two
+        // orders clip in different frames. Its error grows as the chord
+        // shrinks (a direction from a short vector), so it is bounded per
+        // unit of (size / chord); docs/MODEL.md quotes the worst.
+        const double miss = (ab.normal + ba.normal).norm();
+        const double size = std::sqrt(scale);
+        BOOST_TEST(miss < 1e-9);
+        BOOST_TEST(miss * ab.chord_length / size < 1e-13);
+        if (miss > worst_miss) {
+          worst_miss = miss;
+          worst_chord = ab.chord_length;
+        }
+        worst_scaled = std::max(worst_scaled, miss * ab.chord_length / size);
+      }
       BOOST_TEST(((ab.arm_i + pa.position) - (ba.arm_j + pa.position)).norm() < 1e-12);
       BOOST_TEST(std::abs(ab.depth - ba.depth) < 1e-9);
     }
   }
   BOOST_TEST(touching > 5000);
+  BOOST_TEST_MESSAGE("worst |n_ij + n_ji| = " << worst_miss << " (chord " << worst_chord
+                                                << " m); worst |n_ij + n_ji| chord / size = " << worst_scaled);
 }
 
 BOOST_AUTO_TEST_CASE(invariance_under_moving_the_pair) {
