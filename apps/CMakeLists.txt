@@ -55,6 +55,9 @@ if(POLYDEM_BUILD_APPS)
              COMMAND bash ${app_tests}/sweep.sh $<TARGET_FILE:polydem-sweep> ${app_tests}/sweep
                      ${CMAKE_CURRENT_BINARY_DIR}/test-sweep)
     add_test(NAME app.example COMMAND polydem-example)
+    add_test(NAME app.run.chained
+             COMMAND bash ${app_tests}/chained_run.sh $<TARGET_FILE:polydem-run>
+                     ${PROJECT_SOURCE_DIR}/data/scenes/quick.toml ${CMAKE_CURRENT_BINARY_DIR}/test-chained)
     add_test(NAME app.restitution.tables
              COMMAND bash ${app_tests}/restitution_tables.sh $<TARGET_FILE:polydem-restitution>
                      ${CMAKE_CURRENT_BINARY_DIR}/test-restitution-tables)
@@ -63,7 +66,7 @@ if(POLYDEM_BUILD_APPS)
     target_link_libraries(test_apps_claims PRIVATE polydem_run_driver polydem::analysis polydem_test_main polydem_warnings)
     add_test(NAME unit.apps.claims COMMAND test_apps_claims)
     set_tests_properties(unit.apps.claims PROPERTIES LABELS unit TIMEOUT ${polydem_unit_timeout})
-    set_tests_properties(app.example app.restitution.tables app.sweep app.run.quick app.run.disk_faults app.run.faults app.bad_command_lines app.run.kill_and_resume PROPERTIES LABELS app TIMEOUT ${polydem_app_timeout})
+    set_tests_properties(app.example app.run.chained app.restitution.tables app.sweep app.run.quick app.run.disk_faults app.run.faults app.bad_command_lines app.run.kill_and_resume PROPERTIES LABELS app TIMEOUT ${polydem_app_timeout})
   endif()
 endif()
 

@@ -29,6 +29,7 @@ add_library(polydem
   polydem/observe/speeds.cpp
   polydem/observe/structure.cpp
   polydem/scene/scene.cpp
+  polydem/scene/state_file.cpp
   polydem/simulation/impact.cpp
   polydem/simulation/initial_state.cpp
   polydem/simulation/presets.cpp

@@ -51,6 +51,7 @@ polydem_unit_test(simulation initial_state)
 set_tests_properties(unit.simulation.system PROPERTIES TIMEOUT ${polydem_team_timeout})
 polydem_unit_test(scene scene_file)
 polydem_unit_test(scene scene)
+polydem_unit_test(scene state_file)
 polydem_unit_test(analysis decay_fit)
 
 # The exported package works for another project (find_package + link).

@@ -5,6 +5,7 @@
 #include "polydem/observe/speeds.hpp"
 #include "polydem/observe/structure.hpp"
 #include "polydem/scene/scene_file.hpp"
+#include "polydem/scene/state_file.hpp"
 #include "vtk_file.hpp"
 
 #include <gsl/gsl_fit.h>
@@ -90,8 +91,12 @@ CoolingRun::CoolingRun(const Scene& scene, files::OutputFolder folder, System sy
   start_ = last_checkpoint_ = std::chrono::steady_clock::now();
 }
 
-CoolingRun::CoolingRun(const Scene& scene, files::OutputFolder folder, System system)
+CoolingRun::CoolingRun(const Scene& scene, files::OutputFolder folder, System system, const std::string& start_text)
     : CoolingRun(scene, std::move(folder), std::move(system), Restored{}) {
+  if (!scene_.start.empty()) {
+    folder_.write(kStartFile, start_text);
+    scene_.start = (folder_.path() / kStartFile).string();
+  }
   folder_.set_identity(scene_identity(scene_));
   folder_.write("scene.toml", scene_file_text(scene_));
 }
@@ -162,15 +167,36 @@ std::string first_difference(const std::string& run, const std::string& file) {
 
 }  // namespace
 
-std::uint64_t scene_identity(const Scene& scene) {
+namespace {
+
+// The scene as the run's folder records it: a start file by its name in
+// the folder (start_state.csv), wherever the folder is.
+Scene in_folder(const Scene& scene) {
   Scene s = scene;
+  if (!s.start.empty()) s.start = fs::path(s.start).filename().string();
+  return s;
+}
+
+}  // namespace
+
+std::uint64_t scene_identity(const Scene& scene) {
+  Scene s = in_folder(scene);
   s.threads = 1;  // threads change no result; --resume may change them
-  return files::fnv1a(to_toml(s));
+  std::uint64_t h = files::fnv1a(to_toml(s));
+  if (!scene.start.empty()) {
+    // The start file's contents too: an edited copy is another scene.
+    std::ifstream in(scene.start, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::string t = in ? text.str() : std::string("(unreadable)");
+    h = files::fnv1a(t.data(), t.size(), h);
+  }
+  return h;
 }
 
 std::string scene_file_text(const Scene& scene) {
   return "# the scene of this run, as polydem-run read it (polydem-run --resume checks that it still says this)\n" +
-         to_toml(scene);
+         to_toml(in_folder(scene));
 }
 
 CoolingRun CoolingRun::resume(files::OutputFolder folder, int threads) {
@@ -200,6 +226,7 @@ CoolingRun CoolingRun::resume(files::OutputFolder folder, int threads) {
   std::vector<char> text;
   binary::get(in, text, 1u << 24);
   Scene scene = parse_scene(std::string(text.begin(), text.end()), (dir / kCheckpoint).string() + " (stored scene)");
+  if (!scene.start.empty()) scene.start = (dir / kStartFile).string();  // the run's copy
   if (scene_identity(scene) != file->scene_hash || (m.scene_hash && m.scene_hash != file->scene_hash))
     throw InvalidArgument("'" + (dir / kCheckpoint).string() + "' does not describe the run of this folder (its scene's hash "
                           "differs from the one the run started with)");
@@ -257,7 +284,7 @@ CoolingRun CoolingRun::resume(files::OutputFolder folder, int threads) {
 
 void CoolingRun::write_checkpoint() {
   std::ostringstream o(std::ios::binary);
-  const std::string text = to_toml(scene_);
+  const std::string text = to_toml(in_folder(scene_));
   binary::put(o, std::vector<char>(text.begin(), text.end()));
   binary::put(o, t_offset_);
   binary::put(o, e0_);
@@ -339,6 +366,12 @@ void CoolingRun::sample() {
 
 void CoolingRun::snapshot(double t) {
   const std::string tag = time_tag(t);
+  {
+    // The state, to start another run from (Scene::start).
+    GasState g = gas_state(system_, scene_);
+    g.time = t;
+    folder_.write("state_" + tag + ".csv", state_csv(g));
+  }
   if (scene_.observes(Observable::speeds)) {
     const SpeedDistribution d = speed_distribution(system_.particles(), 40, 4.0);
     Table tb;
@@ -469,8 +502,11 @@ std::string CoolingRun::summary() const {
   const PowerLaw fe = fit_power_law(energy_, 1, 0.1 * end, end), fr = fit_power_law(energy_, 2, 0.1 * end, end);
   o << "polydem-run: " << files::printable(scene_.name) << "\n"
     << "  " << p.size() << " particles, box " << fmt(system_.params().box.size.x()) << " x "
-    << fmt(system_.params().box.size.y()) << " m (" << (scene_.periodic ? "periodic" : "walls") << "), area fraction "
-    << scene_.area_fraction << ", seed " << scene_.seed << "\n"
+    << fmt(system_.params().box.size.y()) << " m ("
+    << (system_.params().box.kind == BoundaryKind::walls ? "walls" : "periodic") << "), "
+    << (scene_.start.empty() ? "area fraction " + fmt(scene_.area_fraction, 6) + ", seed " + std::to_string(scene_.seed)
+                             : "started from the state in " + std::string(kStartFile))
+    << "\n"
     << "  dt = " << fmt(system_.params().dt) << " s, " << system_.steps() << " steps, t = " << fmt(end)
     << " s after a warm-up of " << fmt(t_offset_) << " s\n"
     << "  wall time " << fmt(wall) << " s (" << fmt(p.size() * static_cast<double>(system_.steps()) / std::max(wall, 1e-9), 3)

@@ -30,13 +30,18 @@ namespace polydem::run {
 std::uint64_t scene_identity(const Scene& scene);
 /// The text of a run folder's scene.toml.
 std::string scene_file_text(const Scene& scene);
+/// The name of a run's copy of its start file in its folder.
+inline constexpr const char* kStartFile = "start_state.csv";
 
 class CoolingRun {
  public:
   /// A fresh run into a claimed folder, of the scene's System as
   /// build_system(scene) made it (built first, so that a scene that cannot
   /// be built is refused before any folder is touched).
-  CoolingRun(const Scene& scene, files::OutputFolder folder, System system);
+  /// A scene with a start file (Scene::start) gives that file's text as
+  /// `start_text`, read before the folder was claimed: it is kept in the
+  /// folder as start_state.csv, which the folder's scene.toml then names.
+  CoolingRun(const Scene& scene, files::OutputFolder folder, System system, const std::string& start_text = "");
   /// Resumes from the folder's checkpoint (checkpoint.bin, or the previous
   /// one when that is damaged; the scene is the one stored in it, and the
   /// folder's scene.toml must still say the same; threads > 0 replaces its

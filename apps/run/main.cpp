@@ -17,6 +17,8 @@
 
 #include <cstdio>
 #include <optional>
+#include <sstream>
+#include <fstream>
 #include <unistd.h>
 
 using namespace polydem;
@@ -70,14 +72,24 @@ int main(int argc, char** argv) {
     // A new run's System is built before the folder is touched: a scene that
     // cannot run leaves nothing behind.
     std::optional<System> system;
-    if (!resume) system.emplace(build_system(scene));
+    std::string start_text;  // the start file, read before --force may move it aside
+    if (!resume) {
+      system.emplace(build_system(scene));
+      if (!scene.start.empty()) {
+        std::ifstream in(scene.start, std::ios::binary);
+        std::ostringstream text;
+        text << in.rdbuf();
+        if (!in) throw InvalidArgument("gas.start: cannot read '" + files::printable(scene.start) + "'");
+        start_text = text.str();
+      }
+    }
     using Claim = files::OutputFolder::Claim;
     files::OutputFolder folder = files::OutputFolder::claim(dir, files::FolderKind::run,
                                                             resume ? Claim::resume : force ? Claim::replace : Claim::fresh,
                                                             "polydem-run");
     std::optional<CoolingRun> run;
     if (resume) run.emplace(CoolingRun::resume(std::move(folder), threads));
-    else run.emplace(scene, std::move(folder), std::move(*system));
+    else run.emplace(scene, std::move(folder), std::move(*system), start_text);
     const bool tty = !quiet && isatty(fileno(stderr));
     std::function<void(const std::string&)> progress;
     if (tty) progress = [](const std::string& line) { std::fprintf(stderr, "\r%s   ", line.c_str()); };

@@ -134,14 +134,14 @@ std::string plot_script(const std::vector<std::string>& stems, const std::string
 }
 
 // Every CSV the members of a scene have in common (but energy.csv, done
-// apart, and the spatial fields, which seeds do not share), averaged column
+// apart, and the spatial fields and state files, which seeds do not share), averaged column
 // by column into ensemble_NAME.csv; returns the names.
 std::vector<std::string> average_the_rest(const std::vector<fs::path>& dirs, files::OutputFolder& out, const std::string& stem) {
   std::vector<std::string> names;
   if (dirs.empty()) return names;
   for (const auto& e : fs::directory_iterator(dirs.front())) {
     const std::string name = e.path().filename().string();
-    if (e.path().extension() != ".csv" || name == "energy.csv" || name.rfind("fields_", 0) == 0) continue;
+    if (e.path().extension() != ".csv" || name == "energy.csv" || name.rfind("fields_", 0) == 0 || name.rfind("state_", 0) == 0) continue;
     bool everywhere = true;
     for (const fs::path& d : dirs) everywhere = everywhere && fs::exists(d / name);
     if (everywhere) names.push_back(name);

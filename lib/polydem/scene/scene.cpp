@@ -4,6 +4,7 @@
 #include "polydem/core/text.hpp"
 #include "polydem/geometry/shapes.hpp"
 #include "polydem/geometry/voronoi.hpp"
+#include "polydem/scene/state_file.hpp"
 #include "polydem/simulation/initial_state.hpp"
 #include "polydem/simulation/presets.hpp"
 
@@ -123,6 +124,13 @@ void validate(const Scene& s) {
       }
     }
   }
+  if (!s.start.empty()) {
+    // Written into scene.toml as a TOML string, which must be UTF-8.
+    if (const std::string why = text_problem(s.start, false); !why.empty())
+      throw InvalidArgument("scene: gas.start: the path " + why + "; allowed: a path of UTF-8 text without control characters");
+    if (s.start.size() > 4096)
+      throw InvalidArgument("scene: gas.start: the path is " + std::to_string(s.start.size()) + " bytes; allowed: at most 4096");
+  }
   check(s.n >= 2 && s.n <= 100000000, "gas.n", "2 to 1e8", static_cast<double>(s.n));
   check(std::isfinite(s.area_fraction) && s.area_fraction >= 1e-6 && s.area_fraction <= 0.5, "gas.area_fraction",
         "1e-6 to 0.5 (random placement jams beyond)", s.area_fraction);
@@ -201,7 +209,47 @@ struct Plan {
   std::vector<std::vector<std::uint32_t>> of_species;  // shape indices of each species
   std::vector<std::size_t> counts;                     // particles of each species
   double solid = 0.0;                                  // their total area [m^2]
+  std::size_t n = 0;                                   // particles
+  std::optional<GasState> start;                       // Scene::start's contents
 };
+
+// The start file's particles checked against the scene's species; their
+// counts, area and speeds into the plan (instead of the random gas's).
+void plan_start(const Scene& s, Plan& p) {
+  try {
+    p.start = read_state_file(s.start);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(std::string("scene: gas.start: ") + e.what());
+  }
+  const GasState& g = *p.start;
+  p.counts.assign(s.species.size(), 0);
+  double v2 = 0.0;
+  for (std::size_t id = 0; id < g.particles.size(); ++id) {
+    const ParticleState& q = g.particles[id];
+    if (q.species >= s.species.size() || q.variant >= p.of_species[q.species].size())
+      throw InvalidArgument("scene: gas.start: " + s.start + ": particle " + std::to_string(id) + " is of species " +
+                            std::to_string(q.species) + " variant " + std::to_string(q.variant) + ", which this scene does not have (" +
+                            std::to_string(s.species.size()) + " species in [[particles]]); the scene must list the species "
+                            "of the run that wrote the file, in the same order");
+    ++p.counts[q.species];
+    p.solid += p.shapes[p.of_species[q.species][q.variant]].area();
+    v2 += q.vx * q.vx + q.vy * q.vy;
+  }
+  p.n = g.particles.size();
+  // The velocities' spread per component, for the fastest pair's estimate.
+  p.sigma = std::sqrt(v2 / (2.0 * static_cast<double>(p.n)));
+  if (s.energy_per_particle) {
+    const double e = 0.5 * p.density * p.solid / static_cast<double>(p.n) * 2.0 * p.sigma * p.sigma;
+    if (!(e > 0.0))
+      throw InvalidArgument("scene: gas.energy_per_particle cannot scale the velocities of gas.start " + s.start +
+                            ": its particles are at rest");
+    p.sigma *= std::sqrt(*s.energy_per_particle / e);
+  }
+  if (!(p.sigma <= 1e3))
+    throw InvalidArgument("scene: gas.start: " + s.start + ": the velocities' spread " + approx(p.sigma) +
+                          " m/s per component; allowed: at most 1000 m/s (as gas.velocity_sigma)");
+  p.params.box = g.box;
+}
 
 Plan plan(const Scene& s) {
   Plan p;
@@ -241,6 +289,12 @@ Plan plan(const Scene& s) {
       }
     }
   }
+  if (!s.start.empty()) {
+    plan_start(s, p);
+    sp.peak_speed = 4.0 * p.sigma * std::sqrt(2.0);
+    return p;
+  }
+  p.n = s.n;
   // Particle counts by share; the last species takes the remainder. Shares
   // whose sum overflows are scaled by the largest first.
   double largest = 0.0, total = 0.0;
@@ -306,14 +360,15 @@ System empty_system(const Scene& s, const Plan& p) {
   for (const Shape& sh : p.shapes) system.add_shape(sh, p.density);
   // What System::prepare() would refuse at the first step, refused here in
   // the scene's words.
-  if (s.periodic) {
+  if (p.params.box.is_periodic()) {
     double rmax = 0.0;
     for (const Shape& sh : p.shapes) rmax = std::max(rmax, sh.bounding_radius());
     const double need = 2.0 * (2.0 * rmax + s.skin);
     const Vec2 side = p.params.box.size;
     if (side.x() < need || side.y() < need)
       throw InvalidArgument("scene: the periodic box would be " + approx(side.x()) + " x " + approx(side.y()) +
-                            " m (from gas.n, gas.area_fraction and gas.box_aspect); each side must be at least " +
+                            " m (" + (s.start.empty() ? "from gas.n, gas.area_fraction and gas.box_aspect" : "gas.start's") +
+                            "); each side must be at least " +
                             approx(need) + " m (twice the reach of the largest particle plus integration.skin) so that "
                             "a particle touches only the nearest image of another: raise gas.n, lower "
                             "gas.area_fraction, or bring gas.box_aspect nearer 1");
@@ -341,8 +396,9 @@ RunEstimate estimate(const Scene& s, const Plan& p, const System& system) {
   RunEstimate e;
   e.dt = system.params().dt;
   e.steps = s.end_time / e.dt;
-  e.particle_steps = e.steps * static_cast<double>(s.n);
-  e.memory_bytes = kBytesPerParticle * static_cast<double>(s.n);
+  e.particles = p.n;
+  e.particle_steps = e.steps * static_cast<double>(p.n);
+  e.memory_bytes = kBytesPerParticle * static_cast<double>(p.n);
   const StepAdvice a = system.step_advice();
   double width = std::numeric_limits<double>::infinity();
   for (const Shape& sh : p.shapes) width = std::min(width, thinnest(sh));
@@ -364,13 +420,13 @@ void check_estimate(const Scene& s, const RunEstimate& e) {
     throw InvalidArgument("scene: run.end_time = " + format_number(s.end_time) + " s is " + approx(e.steps) +
                           " steps of " + dt + "; allowed: at least 10 steps: lengthen run.end_time");
   if (!(e.particle_steps <= kMaxParticleSteps))
-    throw InvalidArgument("scene: gas.n = " + std::to_string(s.n) + " particles for " + approx(e.steps) +
+    throw InvalidArgument("scene: gas.n = " + std::to_string(e.particles) + " particles for " + approx(e.steps) +
                           " steps is " + approx(e.particle_steps) + " particle-steps (months of computing); "
                           "allowed: at most " + format_number(kMaxParticleSteps) + ": lower gas.n or run.end_time");
   const double pages = static_cast<double>(::sysconf(_SC_PHYS_PAGES)), page = static_cast<double>(::sysconf(_SC_PAGESIZE));
   const double memory = pages > 0 && page > 0 ? pages * page : 0.0;
   if (memory > 0.0 && e.memory_bytes > 0.8 * memory)
-    throw InvalidArgument("scene: gas.n = " + std::to_string(s.n) + " particles need about " +
+    throw InvalidArgument("scene: gas.n = " + std::to_string(e.particles) + " particles need about " +
                           approx(e.memory_bytes / 1e9) + " GB (about " +
                           format_number(kBytesPerParticle) + " bytes each); this machine has " +
                           approx(memory / 1e9) + " GB: lower gas.n");
@@ -398,11 +454,10 @@ void check_run(const Scene& s) {
   check_estimate(s, estimate(s, p, system));
 }
 
-System build_system(const Scene& s) {
-  validate(s);
-  const Plan p = plan(s);
-  System system = empty_system(s, p);
-  check_estimate(s, estimate(s, p, system));
+namespace {
+
+// The random gas of a scene without a start file (initial_state.hpp).
+void place_random_gas(const Scene& s, const Plan& p, System& system) {
   std::vector<std::uint32_t> list;
   list.reserve(s.n);
   for (std::size_t k = 0; k < s.species.size(); ++k)
@@ -434,9 +489,25 @@ System build_system(const Scene& s) {
                           std::to_string(s.n) + ": the random placement failed (" +
                           (at == std::string::npos ? what : what.substr(at + 2)) + ")");
   }
+}
+
+}  // namespace
+
+System build_system(const Scene& s) {
+  validate(s);
+  const Plan p = plan(s);
+  System system = empty_system(s, p);
+  check_estimate(s, estimate(s, p, system));
+  if (p.start) {
+    // The start file's particles, in id order.
+    for (const ParticleState& q : p.start->particles)
+      system.add_particle(p.of_species[q.species][q.variant], Pose(q.x, q.y, q.angle), Vec2(q.vx, q.vy), q.spin);
+  } else {
+    place_random_gas(s, p, system);
+  }
   if (s.energy_per_particle) {
-    // The draw's energy, scaled to the asked one exactly (to round-off).
-    const double scale = std::sqrt(*s.energy_per_particle * static_cast<double>(s.n) / system.translational_energy());
+    // The draw's (or the file's) energy, scaled to the asked one exactly (to round-off).
+    const double scale = std::sqrt(*s.energy_per_particle * static_cast<double>(p.n) / system.translational_energy());
     const Particles& q = system.particles();
     for (std::size_t k = 0; k < q.size(); ++k)
       system.set_velocity(k, scale * Vec2(q.vx[k], q.vy[k]), scale * q.omega[k]);

@@ -36,6 +36,14 @@ struct Scene {
   std::string name = "scene";
   std::vector<Species> species{Species{}};
   // gas
+  /// A state file (state_file.hpp) to start from instead of a random gas:
+  /// its particles (species, poses, velocities, spins) and box stand for
+  /// n, area_fraction, box_aspect, periodic, seed, velocity_sigma and
+  /// spin_sigma, which are then not used; energy_per_particle, if set,
+  /// scales its velocities and spins. A path as given (a scene file's
+  /// relative path is resolved against the file's folder). Empty: a random
+  /// gas.
+  std::string start;
   std::size_t n = 300;              ///< particles
   double area_fraction = 0.07;      ///< paper: 0.07
   double box_aspect = 1.0;          ///< Lx / Ly
@@ -136,6 +144,7 @@ struct RunEstimate {
   double peak_speed = 0.0;      ///< a rare fast pair's impact speed, 4 sqrt(2) sigma [m/s]
   double deepest_fraction = 0.0;  ///< its overlap depth / the thinnest width (from the stiffest contact)
   double snapshot_cells = 0.0;  ///< coarse-grained cells per snapshot
+  std::size_t particles = 0;    ///< gas.n, or the start file's particles
 };
 /// The estimate (builds the shapes and a System without particles).
 RunEstimate estimate_run(const Scene& scene);

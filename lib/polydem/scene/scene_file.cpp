@@ -247,6 +247,17 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
   if (const toml::value* g = top.table("gas")) {
     Reader r(*g, "", origin, lines);
     r.set_prefix("gas");
+    if (r.has("start")) {
+      const toml::value& v = r.at("start");
+      if (!v.is_string()) r.fail(v, "start", "expected a string (a state file's path), got " + Reader::type_name(v));
+      s.start = v.as_string();
+      if (s.start.empty()) r.fail(v, "start", "is empty; give a state file's path (state_tTTTT.TTT.csv of a run)");
+      for (const char* key : {"n", "area_fraction", "box_aspect", "boundary", "seed", "velocity_sigma", "spin_sigma"})
+        if (r.has(key))
+          r.fail(g->as_table().at(key), key,
+                 "cannot be given with gas.start: the state file gives the particles, their box and their velocities "
+                 "(gas.energy_per_particle may rescale them); remove it");
+    }
     s.n = static_cast<std::size_t>(r.integer("n", static_cast<std::int64_t>(s.n), 2, 100000000));
     s.area_fraction = r.number("area_fraction", s.area_fraction);
     s.box_aspect = r.number("box_aspect", s.box_aspect);
@@ -265,7 +276,8 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
     } else if (r.has("spin_sigma")) {
       s.spin_sigma = r.number("spin_sigma", 0.0);
     }
-    r.finish({"n", "area_fraction", "box_aspect", "boundary", "seed", "velocity_sigma", "energy_per_particle", "spin_sigma"});
+    r.finish({"start", "n", "area_fraction", "box_aspect", "boundary", "seed", "velocity_sigma", "energy_per_particle",
+              "spin_sigma"});
   }
   if (const toml::value* c = top.table("contact")) {
     Reader r(*c, "", origin, lines);
@@ -387,7 +399,13 @@ Scene parse_scene(const std::string& text, const std::string& origin) {
   return read_scene(detail::parse_toml(text, origin), origin);
 }
 
-Scene load_scene(const std::string& path) { return parse_scene(detail::read_file(path, "scene"), path); }
+Scene load_scene(const std::string& path) {
+  Scene s = parse_scene(detail::read_file(path, "scene"), path);
+  // A start file is named relative to the scene file's folder.
+  if (!s.start.empty() && std::filesystem::path(s.start).is_relative())
+    s.start = (std::filesystem::path(path).parent_path() / s.start).lexically_normal().string();
+  return s;
+}
 
 Sweep load_sweep(const std::string& path) {
   const toml::value root = detail::parse_toml(detail::read_file(path, "sweep"), path);
@@ -447,6 +465,9 @@ Sweep load_sweep(const std::string& path) {
 Scene sweep_member(const Sweep& w, std::size_t k, std::uint64_t seed) {
   require(k < w.scenes.size(), "sweep_member", "scene index out of range");
   Scene s = load_scene(w.scenes[k]);
+  if (!s.start.empty())
+    throw InvalidArgument(w.scenes[k] + ": gas.start: a sweep runs each scene once per seed, and a scene that starts "
+                          "from a state file has no seed to vary; run it with polydem-run");
   s.seed = seed;
   // The scene's name usually states its N (pictures and summaries show it).
   if (w.n && *w.n != s.n) s.name += " (N = " + std::to_string(*w.n) + " in this sweep)";

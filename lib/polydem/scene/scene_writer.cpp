@@ -54,14 +54,19 @@ std::string to_toml(const Scene& s) {
         break;
     }
   }
-  o << "\n[gas]\nn = " << s.n << "\narea_fraction = " << s.area_fraction << "\nbox_aspect = " << s.box_aspect
-    << "\nboundary = \"" << (s.periodic ? "periodic" : "walls") << "\"\nseed = " << s.seed
-    << "\n";
-  if (s.energy_per_particle) o << "energy_per_particle = " << *s.energy_per_particle;
-  else o << "velocity_sigma = " << s.velocity_sigma;
-  o << "\nspin_sigma = ";
-  if (s.spin_sigma) o << *s.spin_sigma; else o << "\"equipartition\"";
-  o << "\n";
+  if (!s.start.empty()) {
+    // The state file gives the particles, box and velocities.
+    o << "\n[gas]\nstart = " << str(s.start) << "\n";
+    if (s.energy_per_particle) o << "energy_per_particle = " << *s.energy_per_particle << "\n";
+  } else {
+    o << "\n[gas]\nn = " << s.n << "\narea_fraction = " << s.area_fraction << "\nbox_aspect = " << s.box_aspect
+      << "\nboundary = \"" << (s.periodic ? "periodic" : "walls") << "\"\nseed = " << s.seed << "\n";
+    if (s.energy_per_particle) o << "energy_per_particle = " << *s.energy_per_particle;
+    else o << "velocity_sigma = " << s.velocity_sigma;
+    o << "\nspin_sigma = ";
+    if (s.spin_sigma) o << *s.spin_sigma; else o << "\"equipartition\"";
+    o << "\n";
+  }
   o << "\n[contact]\npreset = \"" << (s.paper_preset ? "paper" : "none") << "\"\n";
   if (s.paper_preset) {
     o << "gamma_n = " << s.gamma_n << "\n";
