@@ -55,6 +55,26 @@ if(POLYDEM_BUILD_APPS)
              COMMAND bash ${app_tests}/sweep.sh $<TARGET_FILE:polydem-sweep> ${app_tests}/sweep
                      ${CMAKE_CURRENT_BINARY_DIR}/test-sweep)
     add_test(NAME app.example COMMAND polydem-example)
+    # The README's example, compiled and run so that it cannot rot: the code
+    # between its markers is extracted at configure time (README.md is a
+    # configure dependency) and written only when it changed.
+    set(readme ${PROJECT_SOURCE_DIR}/README.md)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${readme})
+    file(READ ${readme} readme_text)
+    string(FIND "${readme_text}" "<!-- readme-example: begin -->" example_begin)
+    string(FIND "${readme_text}" "<!-- readme-example: end -->" example_end)
+    if(example_begin EQUAL -1 OR example_end EQUAL -1)
+      message(FATAL_ERROR "README.md: the markers around the example program are missing")
+    endif()
+    math(EXPR example_length "${example_end} - ${example_begin}")
+    string(SUBSTRING "${readme_text}" ${example_begin} ${example_length} example_code)
+    string(REGEX REPLACE "^<!-- readme-example: begin -->[ \n]*```cpp\n" "" example_code "${example_code}")
+    string(REGEX REPLACE "```[ \n]*$" "" example_code "${example_code}")
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp.new "${example_code}")
+    configure_file(${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp.new ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp COPYONLY)
+    add_executable(readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp)
+    target_link_libraries(readme_example PRIVATE polydem::polydem polydem_warnings)
+    add_test(NAME app.readme_example COMMAND bash ${app_tests}/readme_example.sh $<TARGET_FILE:readme_example>)
     add_test(NAME app.run.chained
              COMMAND bash ${app_tests}/chained_run.sh $<TARGET_FILE:polydem-run>
                      ${PROJECT_SOURCE_DIR}/data/scenes/quick.toml ${CMAKE_CURRENT_BINARY_DIR}/test-chained)
@@ -66,7 +86,7 @@ if(POLYDEM_BUILD_APPS)
     target_link_libraries(test_apps_claims PRIVATE polydem_run_driver polydem::analysis polydem_test_main polydem_warnings)
     add_test(NAME unit.apps.claims COMMAND test_apps_claims)
     set_tests_properties(unit.apps.claims PROPERTIES LABELS unit TIMEOUT ${polydem_unit_timeout})
-    set_tests_properties(app.example app.run.chained app.restitution.tables app.sweep app.run.quick app.run.disk_faults app.run.faults app.bad_command_lines app.run.kill_and_resume PROPERTIES LABELS app TIMEOUT ${polydem_app_timeout})
+    set_tests_properties(app.example app.readme_example app.run.chained app.restitution.tables app.sweep app.run.quick app.run.disk_faults app.run.faults app.bad_command_lines app.run.kill_and_resume PROPERTIES LABELS app TIMEOUT ${polydem_app_timeout})
   endif()
 endif()
 
