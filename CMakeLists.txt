@@ -71,3 +71,17 @@ endif()
 if(POLYDEM_BUILD_APPS OR POLYDEM_BUILD_BENCHMARKS)
   add_subdirectory(apps)
 endif()
+
+# The API reference (Doxygen, optional): cmake --build build --target docs.
+# Fails on any warning, an undocumented public declaration included.
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  set(POLYDEM_DOCS_DIR ${PROJECT_BINARY_DIR}/docs)
+  configure_file(docs/Doxyfile.in ${PROJECT_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(docs
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${POLYDEM_DOCS_DIR}
+    COMMAND ${DOXYGEN_EXECUTABLE} ${PROJECT_BINARY_DIR}/Doxyfile
+    WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
+    COMMENT "API reference into ${POLYDEM_DOCS_DIR}/html (warnings: ${POLYDEM_DOCS_DIR}/warnings.txt)"
+    VERBATIM)
+endif()

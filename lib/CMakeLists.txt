@@ -82,7 +82,8 @@ install(TARGETS polydem polydem_scene polydem_analysis EXPORT polydemTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY polydem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp"
-        PATTERN "toml_text.hpp" EXCLUDE)  # internal: needs toml11
+        PATTERN "toml_text.hpp" EXCLUDE        # internal: needs toml11
+        PATTERN "activity_state.hpp" EXCLUDE)  # internal: System's private stepper state
 set(polydem_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/polydem)
 install(EXPORT polydemTargets NAMESPACE polydem:: DESTINATION ${polydem_cmake_dir})
 configure_package_config_file(cmake/polydemConfig.cmake.in

@@ -12,12 +12,19 @@ namespace polydem {
 
 /// A sampled decay: times [s] and values (any unit, > 0).
 struct Series {
-  std::vector<double> t, y;
+  std::vector<double> t;  ///< sample times [s]
+  std::vector<double> y;  ///< values at those times
 };
 
+/// A fitted decay E(t) = E0 / (1 + t / tau)^beta with standard errors.
 struct DecayFit {
-  double e0 = NAN, tau = NAN, beta = NAN, tau_err = NAN, beta_err = NAN;
+  double e0 = NAN;        ///< E0, in the unit of the series' values
+  double tau = NAN;       ///< tau [s]
+  double beta = NAN;      ///< the decay exponent
+  double tau_err = NAN;   ///< standard error of tau [s]
+  double beta_err = NAN;  ///< standard error of beta
   bool ok = false;  ///< the fit converged and its errors are finite
+  /// The fitted curve at time t [s].
   double at(double t) const { return e0 / std::pow(1.0 + t / tau, beta); }
 };
 
@@ -26,13 +33,15 @@ struct DecayFit {
 /// search; points with y <= 0 are left out.
 DecayFit fit_decay(const Series& s, double tau_guess, double beta_guess, double t_from = 0.0);
 
+/// A local power law y ~ t^exponent (fit_power_law).
+struct PowerLaw {
+  double exponent = NAN;   ///< the slope of log y against log t
+  double error = NAN;      ///< its standard error
+  std::size_t points = 0;  ///< points in the fit
+};
 /// Least-squares slope of log y against log t over t in [t_from, t_to]
 /// (t > 0, y > 0), and its standard error: the local power law. NaN with
 /// fewer than 3 points.
-struct PowerLaw {
-  double exponent = NAN, error = NAN;
-  std::size_t points = 0;
-};
 PowerLaw fit_power_law(const Series& s, double t_from, double t_to);
 
 }  // namespace polydem

@@ -16,7 +16,8 @@ namespace polydem {
 /// What one touching contact contributes.
 struct ContactResult {
   Vec2 force = Vec2::Zero();  ///< on body j [N] (body i receives -force)
-  double torque_i = 0.0, torque_j = 0.0;  ///< [N m] (0 without rotation)
+  double torque_i = 0.0;        ///< on body i [N m] (0 without rotation)
+  double torque_j = 0.0;        ///< on body j [N m] (0 without rotation)
   double elastic_bound = 0.0;   ///< |elastic force| x depth [J]: bounds the elastic energy stored
   double elastic_energy = 0.0;  ///< stored elastic energy [J] (laws with a potential; else 0)
   double depth_ratio = 0.0;     ///< depth / size of the smaller body (square root of its area)

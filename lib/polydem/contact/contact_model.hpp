@@ -21,6 +21,9 @@ using NormalModel = std::variant<AreaLaw::Params, LinearDepthLaw::Params, HertzL
 /// The tangential laws: none, the Cundall-Strack spring, a user's.
 using TangentialModel = std::variant<Frictionless::Params, CundallStrack::Params, UserTangentialLaw::Params>;
 
+/// The contact laws of a System: a normal law and a tangential law, each
+/// with its parameters (see MODEL.md; the paper preset is
+/// paper::contact_model()).
 struct ContactModel {
   /// Normal law and its parameters (default: the paper's area law).
   NormalModel normal = AreaLaw::Params{};
@@ -31,6 +34,7 @@ struct ContactModel {
   bool frictional() const { return !std::holds_alternative<Frictionless::Params>(tangential); }
   /// The Cundall-Strack parameters, or nullptr for another tangential law.
   CundallStrack::Params* cundall_strack() { return std::get_if<CundallStrack::Params>(&tangential); }
+  /// The Cundall-Strack parameters, or nullptr for another tangential law.
   const CundallStrack::Params* cundall_strack() const { return std::get_if<CundallStrack::Params>(&tangential); }
 
   /// Checks every parameter of both laws; throws InvalidArgument naming

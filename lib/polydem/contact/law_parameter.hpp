@@ -16,11 +16,12 @@ namespace polydem {
 struct LawParameter {
   const char* name = "";  ///< as in scene files: "k_n", "gamma_n", "rho", ...
   const char* unit = "";  ///< SI: "N/m^2", "1/s", "" for a pure number
-  double value = 0.0;
+  double value = 0.0;      ///< the parameter's value, in `unit`
   double low = 0.0;        ///< smallest allowed value
   double high = INFINITY;  ///< largest allowed value (infinity: any finite value)
   bool low_open = false;   ///< low itself is not allowed (a value must be > low)
 
+  /// Whether the value is finite and in the range.
   bool allowed() const {
     return std::isfinite(value) && (low_open ? value > low : value >= low) && value <= high;
   }

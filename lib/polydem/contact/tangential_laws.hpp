@@ -16,13 +16,18 @@ namespace polydem {
 /// No tangential force: no history is kept and no tangential work is done.
 struct Frictionless {
   static constexpr int history_doubles = 0;  ///< history kept per contact
+  /// No parameters.
   struct Params {
-    using Law = Frictionless;
+    using Law = Frictionless;  ///< the law these parameters are for
+    /// The law's name in messages.
     static const char* law_name() { return "Frictionless"; }
+    /// None.
     std::span<const LawParameter> parameters() const { return {}; }
   };
-  static constexpr const char* name = "none";
+  static constexpr const char* name = "none";  ///< the scene files' name
+  /// No contribution to the time-step advice.
   static StepAdvice advice(const Params&, const LawContext&) { return {}; }
+  /// F_T = 0, never sliding.
   static double force(const Params&, double&, double, double, double, double, bool& sliding) {
     sliding = false;
     return 0.0;
@@ -43,12 +48,15 @@ struct Frictionless {
 /// k_t |xi| = mu |F_N|, pointing as before. A contact that stops sliding
 /// therefore resumes sticking from the cap, without a jump.
 struct CundallStrack {
+  /// The law's parameters (paper preset: k_t 40 N/m, gamma_T = gamma_N / 3, mu 0.25).
   struct Params {
-    using Law = CundallStrack;
+    using Law = CundallStrack;  ///< the law these parameters are for
+    /// The law's name in messages.
     static const char* law_name() { return "CundallStrack"; }
     double k_t = 40.0;       ///< spring stiffness [N/m]
     double gamma_t = 0.0;    ///< damping rate [1/s]
     double mu = 0.25;        ///< Coulomb friction coefficient (paper: 0.25)
+    /// k_t, gamma_t and mu with their units and ranges.
     std::array<LawParameter, 3> parameters() const {
       return {{{"k_t", "N/m", k_t, 0.0, INFINITY, false},
                {"gamma_t", "1/s", gamma_t, 0.0, INFINITY, false},
@@ -56,7 +64,7 @@ struct CundallStrack {
     }
   };
   static constexpr int history_doubles = 1;  ///< the spring xi [m]
-  static constexpr const char* name = "cundall_strack";
+  static constexpr const char* name = "cundall_strack";  ///< the law's name (scene files: friction = true)
 
   /// Advances xi by v_t dt and returns F_T [N]; `sliding` reports the cap.
   static double force(const Params& p, double& xi, double v_t, double dt, double m_eff,

@@ -6,6 +6,7 @@
 
 namespace polydem {
 
+/// A monotonic clock's reading [s] (for timing, never for results).
 inline double seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }

@@ -19,6 +19,7 @@ void permute_slots(std::vector<T>& v, std::span<const std::uint32_t> order, std:
   v.swap(scratch);
 }
 
+/// The same with a scratch vector of its own.
 template <class T>
 void permute_slots(std::vector<T>& v, std::span<const std::uint32_t> order) {
   std::vector<T> scratch;

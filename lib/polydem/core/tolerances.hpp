@@ -5,6 +5,7 @@
 
 namespace polydem {
 
+/// The narrow phase's tolerances (defaults suit any particle size).
 struct GeometryTolerances {
   /// A vertex whose signed distance to a clipping line is within
   /// line_snap * scale is taken to lie exactly on it. This makes exact ties

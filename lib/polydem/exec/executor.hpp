@@ -27,7 +27,9 @@ class Executor;
 /// The calling thread's place in the team at work (a team of one when serial).
 class Team {
  public:
+  /// This thread's rank, 0 to size() - 1.
   std::size_t rank() const { return rank_; }
+  /// The number of threads in the team.
   std::size_t size() const { return size_; }
   /// Waits until every thread of the team has arrived (nothing for one).
   void barrier();
@@ -52,7 +54,9 @@ class Team {
   /// The balance clocks (Executor::set_timing): the seconds since the last
   /// mark() are charged to this thread's particle or pair work.
   void mark();
+  /// Charges the seconds since mark() to particle work.
   void charge_particles();
+  /// Charges the seconds since mark() to pair work.
   void charge_pairs();
 
  private:
@@ -64,18 +68,21 @@ class Team {
 
 /// How steps that a team could take went (SystemParams::threads.probe_every).
 struct TeamUse {
-  std::uint64_t team = 0, one_thread = 0;
+  std::uint64_t team = 0;        ///< steps the team took
+  std::uint64_t one_thread = 0;  ///< steps one thread took instead
   /// The team's share of those steps (0 when there were none).
   double team_fraction() const {
     return team + one_thread > 0 ? static_cast<double>(team) / static_cast<double>(team + one_thread) : 0.0;
   }
 };
 
+/// Runs a step's stages serially or on a team of threads (above).
 class Executor {
  public:
   /// `threads` >= 1; `probe_every`: TeamChoice's probing (0: always the team).
   Executor(int threads, int probe_every);
 
+  /// The team's size.
   int threads() const { return threads_; }
   /// Starts the OpenMP threads (the first region takes milliseconds), so
   /// that the first window the choice times is not charged with it.
@@ -92,9 +99,11 @@ class Executor {
 
   /// The brute-force team's shares of the particles' blocks and of the pairs.
   const TeamShare& particle_share() const { return shares_->particles; }
+  /// The brute-force team's shares of the pairs.
   const TeamShare& pair_share() const { return shares_->pairs; }
   /// Whether the team's threads time their work (between two rebalance()s).
   void set_timing(bool on);
+  /// Whether they do now.
   bool timing() const { return timing_; }
   /// Moves the shares towards the threads' measured speeds and restarts the
   /// clocks (called by one thread while the others wait).
@@ -108,9 +117,13 @@ class Executor {
   /// `timed` (a window cut short times mostly what every window pays
   /// once). A window that reaches its length is recorded and closed.
   bool window_team(std::uint64_t length);
+  /// Counts steps, work and seconds into the open window (see above).
   void window_add(std::uint64_t steps, double work, double seconds);
+  /// Ends the open window early (see above).
   void window_close(bool timed);
+  /// How the windows' steps went so far.
   TeamUse& use() { return use_; }
+  /// How the windows' steps went so far.
   const TeamUse& use() const { return use_; }
 
  private:

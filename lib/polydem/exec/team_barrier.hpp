@@ -16,6 +16,7 @@
 
 namespace polydem {
 
+/// A reusable barrier for a team of threads (above).
 class TeamBarrier {
  public:
   /// Waits until `threads` threads (the same number from each) have called

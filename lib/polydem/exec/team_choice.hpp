@@ -17,6 +17,7 @@
 
 namespace polydem {
 
+/// Chooses, window by window, between a team and one thread (above).
 class TeamChoice {
  public:
   /// probe_every: the mode not chosen runs one window after this many

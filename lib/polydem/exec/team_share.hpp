@@ -15,11 +15,14 @@
 
 namespace polydem {
 
+/// Each thread's share of a loop's items, following the threads' speeds (above).
 class TeamShare {
  public:
   /// Equal shares for a team of `team` threads (>= 1).
   explicit TeamShare(std::size_t team = 1) { reset(team); }
+  /// Equal shares again, for a team of `team` threads (>= 1).
   void reset(std::size_t team);
+  /// The team's size.
   std::size_t team() const { return cut_.size() - 1; }
 
   /// Thread t's items [first, second) of a loop over `count` items. A team

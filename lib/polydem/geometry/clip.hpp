@@ -24,8 +24,8 @@ enum class EdgeOwner : std::uint8_t { first = 1, second = 2, both = 3 };
 
 /// A convex polygon with at most kCapacity vertices, stored on the stack.
 struct ClipPolygon {
-  static constexpr int kCapacity = 2 * ConvexPolygon::kMaxVertices;
-  int count = 0;
+  static constexpr int kCapacity = 2 * ConvexPolygon::kMaxVertices;  ///< the most vertices a clip of two polygons gives
+  int count = 0;                             ///< vertices in use
   std::array<Vec2, kCapacity> v;             ///< vertices, counter-clockwise
   std::array<EdgeOwner, kCapacity> owner;    ///< owner[k]: edge v[k] -> v[k+1]
 };

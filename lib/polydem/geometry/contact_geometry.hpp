@@ -17,6 +17,7 @@ enum class NormalSource : std::uint8_t {
   body_axis,    ///< chord and centre line undefined: body i's x axis
 };
 
+/// Its name ("chord", ...).
 inline const char* to_string(NormalSource s) {
   switch (s) {
     case NormalSource::none: return "none";
@@ -26,8 +27,10 @@ inline const char* to_string(NormalSource s) {
   }
   return "?";
 }
+/// Writes its name.
 inline std::ostream& operator<<(std::ostream& os, NormalSource s) { return os << to_string(s); }
 
+/// The overlap of two bodies as the contact laws see it (the narrow phase's result).
 struct ContactGeometry {
   bool touching = false;  ///< the bodies overlap (area > 0 for polygons, depth > 0 for discs)
   double area = 0.0;      ///< overlap area [m^2] (0 where not computed: see the pair's function)
@@ -38,7 +41,7 @@ struct ContactGeometry {
   Vec2 arm_j = Vec2::Zero();      ///< contact point minus centroid j [m] (world axes)
   double chord_length = 0.0;      ///< length of the chord (crossing points joined) [m]
   int crossings = 0;              ///< boundary crossing points found
-  NormalSource normal_source = NormalSource::none;
+  NormalSource normal_source = NormalSource::none;  ///< what defined the normal
   /// Not touching: a lower bound [m] on the distance between the bodies
   /// (0 where the narrow phase did not establish one). The force pass uses
   /// it to pass over a pair until its bodies can have closed the gap.

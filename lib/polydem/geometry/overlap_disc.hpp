@@ -21,6 +21,7 @@ namespace polydem {
 /// centres coincide it is the world x axis (normal_source body_axis).
 ContactGeometry overlap_disc_disc(const Disc& a, const Vec2& ca, const Disc& b, const Vec2& cb,
                                   bool want_area = true);
+/// The same with poses (only the positions matter).
 inline ContactGeometry overlap_disc_disc(const Disc& a, const Pose& pa, const Disc& b,
                                          const Pose& pb, bool want_area = true) {
   return overlap_disc_disc(a, pa.position, b, pb.position, want_area);
@@ -31,6 +32,7 @@ inline ContactGeometry overlap_disc_disc(const Disc& a, const Pose& pa, const Di
 /// polygon, the outward normal of the face nearest to it.
 ContactGeometry overlap_polygon_disc(const ConvexPolygon& a, const Transform& xa, const Disc& b,
                                      const Vec2& cb, bool want_area = true);
+/// The same with poses.
 inline ContactGeometry overlap_polygon_disc(const ConvexPolygon& a, const Pose& pa, const Disc& b,
                                             const Pose& pb, bool want_area = true) {
   return overlap_polygon_disc(a, Transform(pa), b, pb.position, want_area);

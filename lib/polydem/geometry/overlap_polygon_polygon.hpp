@@ -57,6 +57,7 @@ inline ContactGeometry overlap_polygon_polygon(const ConvexPolygon& a, const Pos
 /// or touching. +infinity-free: always finite for valid input.
 double separating_axis_gap(const ConvexPolygon& a, const Transform& xa, const ConvexPolygon& b,
                            const Transform& xb);
+/// The same with poses.
 inline double separating_axis_gap(const ConvexPolygon& a, const Pose& pa, const ConvexPolygon& b, const Pose& pb) {
   return separating_axis_gap(a, Transform(pa), b, Transform(pb));
 }
@@ -64,11 +65,13 @@ inline double separating_axis_gap(const ConvexPolygon& a, const Pose& pa, const 
 /// Everything overlap_polygon_polygon works out, in the world frame, for
 /// tests, drawings and diagnostics.
 struct PolygonOverlapDetail {
-  ContactGeometry contact;
+  ContactGeometry contact;          ///< what the contact laws see
   std::vector<Vec2> intersection;   ///< intersection polygon, counter-clockwise [m]
   std::vector<EdgeOwner> owners;    ///< owners[k]: edge intersection[k] -> [k+1]
-  std::vector<Vec2> crossing_points;
+  std::vector<Vec2> crossing_points;  ///< where the two boundaries cross [m]
 };
+/// The overlap of a and b with everything worked out on the way (slower than
+/// overlap_polygon_polygon; same contact).
 PolygonOverlapDetail overlap_polygon_polygon_detail(const ConvexPolygon& a, const Pose& pa,
                                                     const ConvexPolygon& b, const Pose& pb,
                                                     const GeometryTolerances& tol = {});

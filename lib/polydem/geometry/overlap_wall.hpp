@@ -15,6 +15,9 @@
 
 namespace polydem {
 
+/// A body at transform x against the wall, the half-plane {p : n . p >= c}
+/// with n the unit normal pointing out of the domain (above); the contact's
+/// normal is n, from the body into the wall.
 ContactGeometry overlap_wall(const Shape& body, const Transform& x, const Vec2& n, double c,
                              bool want_area = true);
 

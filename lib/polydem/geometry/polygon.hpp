@@ -15,6 +15,7 @@
 
 namespace polydem {
 
+/// A convex polygon in its body frame, centred on its centroid (above).
 class ConvexPolygon {
  public:
   /// Most vertices a polygon may have. Voronoi cells have about 6, the
@@ -28,8 +29,11 @@ class ConvexPolygon {
   /// polygon's size: |cross| > 1e-12 * size^2 for each turn).
   explicit ConvexPolygon(std::span<const Vec2> vertices);
 
+  /// The number of vertices.
   int size() const { return static_cast<int>(vertices_.size()); }
+  /// Vertex k [m], body frame, counter-clockwise order.
   const Vec2& vertex(int k) const { return vertices_[static_cast<std::size_t>(k)]; }
+  /// All vertices [m], body frame, counter-clockwise.
   std::span<const Vec2> vertices() const { return vertices_; }
   /// Outward unit normal of edge k (vertex k to vertex k+1).
   std::span<const Vec2> normals() const { return normals_; }

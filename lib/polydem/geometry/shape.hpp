@@ -13,16 +13,24 @@
 
 namespace polydem {
 
+/// What a Shape is.
 enum class ShapeKind : std::uint8_t { disc = 0, polygon = 1 };
+/// The number of ShapeKind values (the pair dispatch's table size).
 inline constexpr int kShapeKindCount = 2;
 
+/// A particle's shape: a disc or a convex polygon.
 class Shape {
  public:
+  /// A disc (implicit by design: a Disc is a Shape).
   Shape(Disc d) : s_(std::move(d)) {}                   // NOLINT: implicit by design
+  /// A polygon (implicit by design).
   Shape(ConvexPolygon p) : s_(std::move(p)) {}          // NOLINT: implicit by design
 
+  /// Which of the two it is.
   ShapeKind kind() const { return static_cast<ShapeKind>(s_.index()); }
+  /// The disc (kind() must be disc).
   const Disc& disc() const { return std::get<Disc>(s_); }
+  /// The polygon (kind() must be polygon).
   const ConvexPolygon& polygon() const { return std::get<ConvexPolygon>(s_); }
 
   double area() const;                    ///< [m^2]
@@ -44,6 +52,7 @@ Vec2 support_point(const Shape& shape, const Rot& rotation, const Vec2& directio
 /// polygon pair's area is a by-product of its normal).
 ContactGeometry collide(const Shape& a, const Transform& xa, const Shape& b, const Transform& xb,
                         const GeometryTolerances& tol = {}, bool want_area = true);
+/// The same with poses.
 inline ContactGeometry collide(const Shape& a, const Pose& pa, const Shape& b, const Pose& pb,
                                const GeometryTolerances& tol = {}, bool want_area = true) {
   return collide(a, Transform(pa), b, Transform(pb), tol, want_area);

@@ -17,6 +17,7 @@
 
 namespace polydem {
 
+/// The tessellation voronoi_polygons() draws cells from (paper section 2).
 struct VoronoiParams {
   double aspect_ratio = 1.0;   ///< d: lattice spacing along x [m] (spacing along y is 1 m); >= 1
   double irregularity = 0.25;  ///< a: seed displacement as a fraction of the spacing; 0 <= a < 1

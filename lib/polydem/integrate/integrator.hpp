@@ -23,24 +23,32 @@
 
 namespace polydem {
 
+/// The time-stepping schemes.
 enum class IntegratorKind : std::uint8_t {
   gear_pc5,             ///< Gear 5th-order predictor-corrector (paper section 2)
   velocity_verlet,      ///< kick-drift-kick, second order, symplectic
   semi_implicit_euler,  ///< v += a dt, then x += v dt; first order, symplectic
 };
 
+/// Its name ("gear_pc5", ...).
 const char* to_string(IntegratorKind k);
 
 /// The particles a stage works on: the slots [begin, end), or the listed ones.
 struct Selection {
-  std::size_t begin = 0, end = 0;       ///< a run of slots (when list is not used)
+  std::size_t begin = 0;                ///< first slot of the run (when list is not used)
+  std::size_t end = 0;                  ///< one past the run's last slot
   std::span<const std::uint32_t> list;  ///< listed slots, ascending
-  bool listed = false;
+  bool listed = false;                  ///< the list is used, not the run
+  /// The slots [begin, end).
   static Selection run(std::size_t begin, std::size_t end) { return {begin, end, {}, false}; }
+  /// The listed slots (ascending).
   static Selection of(std::span<const std::uint32_t> slots) { return {0, 0, slots, true}; }
+  /// The number of particles selected.
   std::size_t size() const { return listed ? list.size() : end - begin; }
 };
 
+/// A time-stepping scheme: predict() before the forces of a step, correct()
+/// after them; per-particle history (if any) lives in the integrator.
 class Integrator {
  public:
   virtual ~Integrator() = default;
@@ -71,6 +79,7 @@ class Integrator {
   /// History that lives between steps, for checkpoints (none by default:
   /// Verlet's half-step velocities and Euler live within one step).
   virtual void save(std::ostream&) const {}
+  /// Reads what save() wrote, for `particles` particles.
   virtual void load(std::istream&, std::size_t /*particles*/) {}
   /// Order of accuracy in dt of the trajectory.
   virtual int order() const = 0;
@@ -80,9 +89,11 @@ class Integrator {
     prepare_step(p, dt, false);
     predict(p, Selection::run(0, p.size()), dt, rotation);
   }
+  /// The correct half for every particle.
   void correct(Particles& p, double dt, bool rotation) { correct(p, Selection::run(0, p.size()), dt, rotation); }
 };
 
+/// A new integrator of that kind.
 std::unique_ptr<Integrator> make_integrator(IntegratorKind kind);
 
 /// Gear's predictor-corrector for second-order equations with six values per
@@ -97,6 +108,7 @@ std::unique_ptr<Integrator> make_integrator(IntegratorKind kind);
 /// Particles, the higher derivatives here.
 class GearPC5 final : public Integrator {
  public:
+  /// The corrector's coefficients c_0 .. c_5 (above).
   static constexpr std::array<double, 6> kCorrector{3.0 / 16.0, 251.0 / 360.0, 1.0,
                                                     11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0};
   using Integrator::correct;
@@ -158,6 +170,7 @@ class VelocityVerlet final : public Integrator {
   std::vector<double> hvx_, hvy_, homega_;  // half-step velocities
 };
 
+/// Semi-implicit (symplectic) Euler: v += a dt, then x += v dt, all in correct().
 class SemiImplicitEuler final : public Integrator {
  public:
   using Integrator::correct;

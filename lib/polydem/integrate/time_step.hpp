@@ -19,6 +19,7 @@ namespace polydem {
 /// The advised step never exceeds kDampedStep / gamma (strong damping).
 inline constexpr double kDampedStep = 0.025;
 
+/// A time step advised for the stiffest contact, and the largest allowed.
 struct StepAdvice {
   double stiffness = 0.0;       ///< stiffest contact's k [N/m]
   double effective_mass = 0.0;  ///< lightest pair's m_eff [kg]

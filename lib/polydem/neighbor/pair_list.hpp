@@ -22,8 +22,10 @@
 
 namespace polydem {
 
+/// A listed pair of particles (slots i < j) and its contact history.
 struct CandidatePair {
-  std::uint32_t i = 0, j = 0;  ///< i < j
+  std::uint32_t i = 0;         ///< the lower slot
+  std::uint32_t j = 0;         ///< the higher slot (i < j)
   double spring = 0.0;         ///< tangential spring xi [m] (0: no contact history)
   bool in_contact = false;     ///< touched at the last force pass
   /// The force pass's certificate that the pair is apart [m]: it cannot
@@ -34,6 +36,8 @@ struct CandidatePair {
   double apart = -std::numeric_limits<double>::infinity();
 };
 
+/// Verlet list: the pairs whose bounding circles come within the skin, built
+/// by a cell list and rebuilt once a particle may have moved skin/2.
 class PairList {
  public:
   /// skin [m] >= 0; 0 rebuilds at every step.
@@ -46,6 +50,7 @@ class PairList {
   /// skin (else it must be built), and whether a squared move [m^2] from
   /// the build positions (moved_squared) exceeds (skin/2)^2.
   bool tracks(std::size_t n) const { return builds_ > 0 && n == x0_.size() && skin_ > 0.0; }
+  /// Whether a squared move moved_sq [m^2] exceeds (skin/2)^2.
   bool moved_beyond_skin(double moved_sq) const { return moved_sq > 0.25 * skin_ * skin_; }
 
   /// Rebuilds with a cell list (brute force for tiny systems), keeping the
@@ -59,6 +64,7 @@ class PairList {
 
   /// Checkpoints: the list, its springs and the build positions.
   void save(std::ostream& out) const;
+  /// Reads what save() wrote, for `particles` particles.
   void load(std::istream& in, std::size_t particles);
 
   /// How far [m] particle k at (x, y) has moved since the last build (nearest image).
@@ -75,12 +81,17 @@ class PairList {
     return moved(box, k, x, y).squaredNorm();
   }
 
+  /// The listed pairs, sorted by (i, j).
   std::vector<CandidatePair>& pairs() { return pairs_; }
+  /// The listed pairs, sorted by (i, j).
   const std::vector<CandidatePair>& pairs() const { return pairs_; }
+  /// [m]
   double skin() const { return skin_; }
-  /// The positions [m] at the last build (empty before the first).
+  /// The x positions [m] at the last build (empty before the first).
   std::span<const double> build_x() const { return x0_; }
+  /// The y positions [m] at the last build.
   std::span<const double> build_y() const { return y0_; }
+  /// Builds so far.
   std::uint64_t builds() const { return builds_; }
 
  private:

@@ -11,10 +11,12 @@
 
 namespace polydem {
 
+/// Clusters: the components of the contact graph (paper section 3).
 struct Clusters {
   std::vector<std::uint32_t> label;  ///< per slot: its cluster, 0..count-1, numbered by lowest slot
   std::vector<std::uint32_t> size;   ///< per cluster: number of particles
   std::size_t largest = 0;           ///< size of the largest cluster (1 when nothing touches)
+  /// The number of clusters (single particles included).
   std::size_t count() const { return size.size(); }
   /// Clusters of at least two particles.
   std::size_t multi() const;

@@ -16,8 +16,10 @@
 
 namespace polydem {
 
+/// Two particles in contact, as the observables count them.
 struct Contact {
-  std::uint32_t i = 0, j = 0;    ///< slots, i < j
+  std::uint32_t i = 0;           ///< the lower slot
+  std::uint32_t j = 0;           ///< the higher slot (i < j)
   double area = 0.0;             ///< overlap area [m^2]
   Vec2 separation = Vec2::Zero();  ///< centroid of j's nearest image minus centroid of i [m]
 };

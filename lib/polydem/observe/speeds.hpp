@@ -10,12 +10,15 @@
 
 namespace polydem {
 
+/// P(c), the distribution of c = v / mean(v) (paper fig. 7), as a histogram.
 struct SpeedDistribution {
   double c_max = 4.0;            ///< histogram range 0..c_max
   std::vector<double> density;   ///< P(c) per bin, normalised over all particles
   double mean_speed = 0.0;       ///< [m/s]
   std::size_t beyond = 0;        ///< particles with c >= c_max (counted in the normalisation)
+  /// A bin's width in c.
   double width() const { return c_max / static_cast<double>(density.size()); }
+  /// The centre of bin k in c.
   double centre(std::size_t k) const { return (static_cast<double>(k) + 0.5) * width(); }
 };
 

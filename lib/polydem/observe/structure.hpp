@@ -25,15 +25,19 @@
 
 namespace polydem {
 
+/// The bins of G(r) and Q(r): [0, r_max) in equal widths.
 struct RadialBins {
   double r_max = 10.0;  ///< [m]
-  int bins = 100;
+  int bins = 100;       ///< bins
+  /// A bin's width [m].
   double width() const { return r_max / bins; }
+  /// The centre of bin k [m].
   double centre(int k) const { return (k + 0.5) * width(); }
 };
 
+/// G(r) and Q(r) (paper eqs. 7-8) over the bins.
 struct RadialProfile {
-  RadialBins bins;
+  RadialBins bins;                   ///< the bins used
   std::vector<double> g;             ///< G(r) per bin
   std::vector<double> q;             ///< Q(r) per bin (NaN where no pair fell)
   std::vector<std::size_t> pairs;    ///< ordered pairs per bin

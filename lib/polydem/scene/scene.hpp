@@ -14,12 +14,14 @@
 
 namespace polydem {
 
+/// A species' kind of shape (scene files: particles.shape).
 enum class SpeciesShape : std::uint8_t { rectangle, voronoi, disc, polygon };
+/// Its name as in scene files.
 const char* to_string(SpeciesShape s);
 
 /// One kind of particle in the gas.
 struct Species {
-  SpeciesShape shape = SpeciesShape::rectangle;
+  SpeciesShape shape = SpeciesShape::rectangle;  ///< which of the shapes below
   double aspect = 5.0;         ///< rectangle, voronoi: length / width (width 1 m, paper section 2)
   double irregularity = 0.25;  ///< voronoi: a in [0, 1/2] (paper: 1/4 and 1/2)
   double radius = 0.5;         ///< disc [m]
@@ -29,12 +31,16 @@ struct Species {
   int variants = 8;            ///< voronoi: distinct cells drawn from the pattern
 };
 
+/// The spacing of the time series' samples (scene files: run.sampling).
 enum class Sampling : std::uint8_t { log, linear };
+/// What a run measures (scene files: observe.quantities).
 enum class Observable : std::uint8_t { energy, speeds, clusters, structure, nematic, fields, snapshots };
 
+/// Everything a free-cooling run needs, in SI units; the keys of a scene file
+/// (data/scenes/README.md has each one's range and meaning).
 struct Scene {
-  std::string name = "scene";
-  std::vector<Species> species{Species{}};
+  std::string name = "scene";               ///< title of plots and summaries (one line of UTF-8)
+  std::vector<Species> species{Species{}};  ///< the kinds of particle, at least one
   // gas
   /// A state file (state_file.hpp) to start from instead of a random gas:
   /// its particles (species, poses, velocities, spins) and box stand for
@@ -48,7 +54,7 @@ struct Scene {
   double area_fraction = 0.07;      ///< paper: 0.07
   double box_aspect = 1.0;          ///< Lx / Ly
   bool periodic = true;             ///< periodic box (paper) or walls
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1;           ///< placement, orientations, velocities
   double velocity_sigma = 0.5;      ///< per component [m/s] (not used when energy_per_particle is set)
   /// The initial translational kinetic energy per particle, exactly [J]:
   /// velocities are drawn with sigma = sqrt(E / mean mass) per component
@@ -72,11 +78,11 @@ struct Scene {
   ContactModel contact;
   double areal_density = 0.0;       ///< [kg/m^2]; 0: the preset's
   // integration
-  IntegratorKind integrator = IntegratorKind::gear_pc5;
+  IntegratorKind integrator = IntegratorKind::gear_pc5;  ///< Gear PC5 (paper), velocity Verlet or Euler
   std::optional<double> dt;         ///< [s]; empty: advised (t_c / 50)
-  bool rotation = true;
+  bool rotation = true;             ///< integrate angles and torques
   double skin = 0.5;                ///< [m]
-  int threads = 1;
+  int threads = 1;                  ///< threads (results do not depend on them)
   /// brute force with threads > 1: fewer particles are stepped by one thread
   std::size_t team_min_particles = 2000;  ///< [particles]
   /// activity-aware (sleepers in exact free flight; serial) or brute force
@@ -91,12 +97,13 @@ struct Scene {
   Sampling sampling = Sampling::log;
   double checkpoint_every = 30.0;   ///< wall-clock seconds between checkpoints (0: none)
   // observables: time series at every sample, snapshot kinds at `snapshot_times`
-  std::vector<Observable> observe{Observable::energy};
+  std::vector<Observable> observe{Observable::energy};  ///< what is measured
   std::vector<double> snapshot_times;  ///< [s] for speeds, structure, fields, snapshots
   int field_cells = 24;             ///< coarse-grained cells along x
   double r_max = 15.0;              ///< G(r), Q(r) range [m]
-  int r_bins = 150;
+  int r_bins = 150;                 ///< G(r), Q(r) bins
 
+  /// Whether `observe` holds o.
   bool observes(Observable o) const;
   /// The normal damping rate [1/s]: the preset's gamma_n, or the normal
   /// law's (0 for Hertz).

@@ -29,7 +29,7 @@ std::string to_toml(const Scene& scene);
 /// A sweep (an ensemble study): every scene file once per seed, with
 /// optional overrides applied to every scene. Format: data/sweeps/README.md.
 struct Sweep {
-  std::string name = "sweep";
+  std::string name = "sweep";        ///< title of the sweep's figures and summary
   std::vector<std::string> scenes;   ///< scene files, relative paths resolved against the sweep file's folder
   std::vector<std::uint64_t> seeds;  ///< gas seeds; each scene runs once per seed
   std::optional<std::size_t> n;              ///< [override] particles

@@ -31,9 +31,11 @@ struct Scene;
 struct ParticleState {
   std::uint32_t species = 0;  ///< index into Scene::species
   std::uint32_t variant = 0;  ///< which of the species' shapes (Voronoi cells; 0 otherwise)
-  double x = 0.0, y = 0.0;    ///< centroid [m]
+  double x = 0.0;             ///< centroid x [m]
+  double y = 0.0;             ///< centroid y [m]
   double angle = 0.0;         ///< [rad]
-  double vx = 0.0, vy = 0.0;  ///< velocity [m/s]
+  double vx = 0.0;            ///< velocity x [m/s]
+  double vy = 0.0;            ///< velocity y [m/s]
   double spin = 0.0;          ///< angular velocity [rad/s]
 };
 
@@ -42,7 +44,7 @@ struct ParticleState {
 struct GasState {
   double time = 0.0;  ///< the time of the run that wrote it [s] (a record; a run started from it starts at 0)
   Box box;            ///< periodic or walls
-  std::vector<ParticleState> particles;
+  std::vector<ParticleState> particles;  ///< in id order
 };
 
 /// The state file's text: a commented header and one CSV row per particle.

@@ -36,24 +36,33 @@
 
 namespace polydem {
 
+/// One collision to simulate: two bodies, their states, the laws.
 struct ImpactSetup {
   SystemParams params;           ///< laws, integrator, dt (the box is made open)
-  Shape shape_a = Disc(0.5), shape_b = Disc(0.5);
+  Shape shape_a = Disc(0.5);     ///< body a
+  Shape shape_b = Disc(0.5);     ///< body b
   double density = 1.0;          ///< areal density of both bodies [kg/m^2]
-  Pose pose_a, pose_b;           ///< initial poses (apart)
-  Vec2 velocity_a = Vec2::Zero(), velocity_b = Vec2::Zero();  ///< [m/s]
-  double omega_a = 0.0, omega_b = 0.0;                        ///< [rad/s]
+  Pose pose_a;                   ///< a's initial pose (apart from b)
+  Pose pose_b;                   ///< b's initial pose
+  Vec2 velocity_a = Vec2::Zero();  ///< [m/s]
+  Vec2 velocity_b = Vec2::Zero();  ///< [m/s]
+  double omega_a = 0.0;          ///< a's angular velocity [rad/s]
+  double omega_b = 0.0;          ///< b's angular velocity [rad/s]
   double time_limit = 1.0;       ///< give up after this simulated time [s]
   bool locate_ends = true;       ///< put the contact's onset and end on step boundaries (see above)
   bool record_energy = false;    ///< keep E_T(t)/E_T0 at every step in contact (paper fig. 1b)
 };
 
+/// How a collision ended (above).
 enum class ImpactOutcome { rebound, captured, missed, stopped };
+/// Its name.
 const char* to_string(ImpactOutcome o);
 
+/// What one collision gave (see above for the definitions).
 struct ImpactResult {
-  ImpactOutcome outcome = ImpactOutcome::missed;
-  double e_n = 0.0, e_t = 0.0;   ///< normal and tangential restitution
+  ImpactOutcome outcome = ImpactOutcome::missed;  ///< rebound, captured, missed or stopped
+  double e_n = 0.0;              ///< normal restitution
+  double e_t = 0.0;              ///< tangential restitution (NaN without tangential motion)
   double energy_ratio = 1.0;     ///< E_T after / E_T before, in the frame of the setup (the lab)
   /// The same in the centre-of-mass frame (the pair's kinetic energy less
   /// that of its centre of mass): what the collision can dissipate. A pair
@@ -61,14 +70,16 @@ struct ImpactResult {
   /// centre of mass' motion.
   double energy_ratio_cm = 1.0;
   double duration = 0.0;         ///< time in contact [s], ends located within the step by interpolating the gap
-  std::uint64_t steps_in_contact = 0;
+  std::uint64_t steps_in_contact = 0;  ///< steps in contact
   double max_depth = 0.0;        ///< largest overlap depth [m]
   Vec2 normal = Vec2(1, 0);      ///< contact normal at first contact
   double wall_seconds = 0.0;     ///< run time of the simulation
-  std::vector<double> trace_time, trace_energy;  ///< with record_energy: t - t_on [s] and E_T/E_T0
+  std::vector<double> trace_time;    ///< with record_energy: t - t_on [s]
+  std::vector<double> trace_energy;  ///< with record_energy: E_T/E_T0 at those times
   std::string diagnostic;        ///< why the run stopped (outcome stopped): the guard's message
 };
 
+/// Runs the collision (above). Throws InvalidArgument for a bad setup.
 ImpactResult simulate_impact(const ImpactSetup& setup);
 
 }  // namespace polydem

@@ -14,6 +14,7 @@
 
 namespace polydem {
 
+/// How add_random_gas draws a gas.
 struct GasParams {
   std::uint64_t seed = 1;                 ///< random seed
   double velocity_sigma = 1.0;            ///< std. deviation of each velocity component [m/s]

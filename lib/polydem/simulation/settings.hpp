@@ -29,6 +29,7 @@ enum class Stepping : std::uint8_t {
   /// and are woken before they can touch anything (see activity.cpp).
   activity,
 };
+/// Its name ("brute_force", "activity").
 const char* to_string(Stepping s);
 
 /// The stop guards: when a run is stopped with a SimulationError.
@@ -114,10 +115,10 @@ struct SystemParams {
   /// Brute force (every particle through the integrator at every step) or
   /// activity-aware (a dilute gas mostly in free flight).
   Stepping stepping = Stepping::brute_force;
-  GuardSettings guards;
-  NeighbourSettings neighbours;
-  ActivitySettings activity;
-  ThreadSettings threads;
+  GuardSettings guards;             ///< the run's safety checks
+  NeighbourSettings neighbours;     ///< the Verlet list and slot reordering
+  ActivitySettings activity;        ///< activity-aware stepping
+  ThreadSettings threads;           ///< the team of threads
 };
 
 /// What activity-aware stepping did since the start (all zero for brute force).

@@ -31,11 +31,17 @@
 
 namespace polydem {
 
+/// A granular system: shapes, particles, their contacts and the step that
+/// moves them (docs/ENGINE.md). Build it from SystemParams, add shapes and
+/// particles, then step() or run(). Movable, not copyable.
 class System {
  public:
+  /// An empty system with these settings (checked: throws InvalidArgument).
   explicit System(const SystemParams& params);
   ~System();
+  /// Moves a system (the source is left empty).
   System(System&&) noexcept;
+  /// Moves a system (the source is left empty).
   System& operator=(System&&) noexcept;
 
   /// Registers a shape with its areal density [kg/m^2]; returns its index.
@@ -57,6 +63,7 @@ class System {
   /// The threads' current shares of the particles and of the pairs
   /// (brute force; fractions in thread order, see team_balance_every).
   std::vector<double> particle_shares() const { return executor_.particle_share().shares(); }
+  /// The threads' current shares of the pairs (see particle_shares()).
   std::vector<double> pair_shares() const { return executor_.pair_share().shares(); }
   /// How many steps that a team could take went to the team and to one
   /// thread (SystemParams::threads.probe_every).
@@ -77,6 +84,7 @@ class System {
     if (s_.stale) materialize();
     return s_.p;
   }
+  /// What activity-aware stepping did so far (zero for brute force).
   const ActivityStats& activity_stats() const;
   /// The slot of the particle add_particle labelled `id` (slots change when
   /// the system reorders itself; see SystemParams::neighbours.reorder_every).
@@ -85,11 +93,17 @@ class System {
   void reorder();
   /// Sets a particle's velocity from outside (forgets integrator history).
   void set_velocity(std::size_t i, const Vec2& v, double omega);
+  /// Registered shape k.
   const Shape& shape(std::uint32_t k) const { return s_.shapes[k]; }
+  /// The number of registered shapes.
   std::size_t shape_count() const { return s_.shapes.size(); }
+  /// The settings (dt as set_dt() left it).
   const SystemParams& params() const { return s_.params; }
+  /// The Verlet list (pairs in slot numbers, with their springs).
   const PairList& pair_list() const { return s_.pairs; }
+  /// The last step's contact tallies.
   const ContactStats& contact_stats() const { return s_.stats; }
+  /// The simulated time since the start [s].
   double time() const { return s_.time; }
   /// Pair collisions since the start: pairs that began to touch [count].
   std::uint64_t collisions() const { return s_.collisions; }
@@ -101,6 +115,7 @@ class System {
   void save_state(std::ostream& out) const;
   /// Throws InvalidArgument when the data does not fit this System.
   void load_state(std::istream& in);
+  /// Steps taken since the start.
   std::uint64_t steps() const { return s_.steps; }
 
   /// Runs the energy guard now (it also runs every guards.interval steps):

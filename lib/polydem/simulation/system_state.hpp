@@ -33,38 +33,43 @@ struct ContactStats {
   double elastic_energy = 0.0;
   double max_depth_ratio = 0.0;  ///< largest depth / size of the smaller body of a contact
   /// That contact's particles (slots); deepest_j is kWall for a wall.
-  std::uint32_t deepest_i = 0, deepest_j = 0;
-  static constexpr std::uint32_t kWall = 0xffffffffu;
+  std::uint32_t deepest_i = 0;  ///< the deepest contact's first particle (slot)
+  std::uint32_t deepest_j = 0;  ///< its second particle (slot), or kWall
+  static constexpr std::uint32_t kWall = 0xffffffffu;  ///< deepest_j of a wall contact
 };
 
+/// Everything a System is: its data, in one place (docs/ENGINE.md).
 struct SystemState {
-  SystemParams params;
-  std::vector<Shape> shapes;
-  std::vector<double> shape_mass, shape_inertia;  // per shape [kg], [kg m^2]
-  // mutable: System::particles() brings sleepers up to date (activity-aware stepping).
+  SystemParams params;                 ///< the settings
+  std::vector<Shape> shapes;           ///< registered shapes
+  std::vector<double> shape_mass;      ///< per shape [kg]
+  std::vector<double> shape_inertia;   ///< per shape [kg m^2]
+  /// The particles (mutable: System::particles() brings sleepers up to
+  /// date with activity-aware stepping).
   mutable Particles p;
-  mutable bool stale = false;  // some sleeper's entries in p lag behind time
-  std::vector<double> radius;  // bounding radius per particle [m]
-  std::vector<double> size;    // square root of the area per particle [m]
-  std::vector<Transform> xf;   // per-step transforms (cos/sin once per body, only if needed)
-  std::vector<std::uint64_t> xf_stamp;
-  std::uint64_t xf_epoch = 0;
-  PairList pairs;
-  // The pair list's certificates (CandidatePair::apart) compare these: per
-  // slot, a bound [m] on how far any point of the particle has moved since
-  // the list was built (move_bound(), brought up to date in each step's loop
-  // over the particles), and its angle then [rad].
-  std::vector<double> moved, angle0;
-  std::vector<std::array<double, 4>> wall_spring;  // springs against the four walls (walled boxes) [m]
-  std::vector<std::uint32_t> slot_of;              // id -> slot
-  ContactStats stats;
-  double time = 0.0;  // [s]
-  std::uint64_t steps = 0;
-  std::uint64_t collisions = 0;
-  std::uint64_t next_reorder_build = 0;  // list build count at which the next reorder is due
-  bool prepared = false;
-  double guard_energy = -1.0;  // energy + elastic bound at the last check [J]
-  double guard_time = 0.0;     // [s]
+  mutable bool stale = false;          ///< some sleeper's entries in p lag behind time
+  std::vector<double> radius;          ///< bounding radius per particle [m]
+  std::vector<double> size;            ///< square root of the area per particle [m]
+  std::vector<Transform> xf;           ///< per-step transforms (cos/sin once per body, only if needed)
+  std::vector<std::uint64_t> xf_stamp; ///< the epoch each transform was computed in
+  std::uint64_t xf_epoch = 0;          ///< this step's epoch
+  PairList pairs;                      ///< the Verlet list with the springs
+  /// Per slot, a bound [m] on how far any point of the particle has moved
+  /// since the list was built (move_bound(), brought up to date in each
+  /// step's loop over the particles): what the pair list's certificates
+  /// (CandidatePair::apart) are compared with.
+  std::vector<double> moved;
+  std::vector<double> angle0;          ///< per slot, its angle when the list was built [rad]
+  std::vector<std::array<double, 4>> wall_spring;  ///< springs against the four walls (walled boxes) [m]
+  std::vector<std::uint32_t> slot_of;              ///< id -> slot
+  ContactStats stats;                  ///< the last pass's tallies
+  double time = 0.0;                   ///< [s]
+  std::uint64_t steps = 0;             ///< steps taken
+  std::uint64_t collisions = 0;        ///< pairs that began touching since the start
+  std::uint64_t next_reorder_build = 0;  ///< list build count at which the next reorder is due
+  bool prepared = false;               ///< the first step's preparation is done
+  double guard_energy = -1.0;          ///< energy + elastic bound at the last check [J]
+  double guard_time = 0.0;             ///< its time [s]
 
   /// What checkpoints do with a per-slot array.
   enum class Kept : std::uint8_t {
@@ -78,6 +83,7 @@ struct SystemState {
   /// and nowhere else.
   template <class F>
   void for_each_slot_array(F&& f) { visit_slot_arrays(*this, f); }
+  /// The same, read only.
   template <class F>
   void for_each_slot_array(F&& f) const { visit_slot_arrays(*this, f); }
 
@@ -85,6 +91,7 @@ struct SystemState {
   /// order: f(field) for each (save_state and load_state both go through it).
   template <class F>
   void for_each_clock(F&& f) { visit_clocks(*this, f); }
+  /// The same, read only.
   template <class F>
   void for_each_clock(F&& f) const { visit_clocks(*this, f); }
 
@@ -96,12 +103,13 @@ struct SystemState {
     }
     return xf[i];
   }
-  // How far [m] any point of particle i can have moved since the list was
-  // built, given its centroid's move m: |m_x| + |m_y| (>= |m|) plus the
-  // bounding radius times the chord of its turn since angle0 (<= min(|turn|, 2)).
+  /// How far [m] any point of a particle can have moved since the list was
+  /// built, given its centroid's move (dx, dy): |dx| + |dy| (>= the move)
+  /// plus the bounding radius times the chord of its turn (<= min(|turn|, 2)).
   static double move_bound(double dx, double dy, double radius, double turn) {
     return std::abs(dx) + std::abs(dy) + radius * std::min(std::abs(turn), 2.0);
   }
+  /// The same for particle i with centroid move m.
   double move_bound(std::size_t i, const Vec2& m) const { return move_bound(m.x(), m.y(), radius[i], p.angle[i] - angle0[i]); }
 
  private:

@@ -18,19 +18,26 @@
 
 namespace polydem {
 
+/// What happens at the box's edges (above).
 enum class BoundaryKind : std::uint8_t { open, periodic, walls };
 
+/// The simulation domain (above): open, periodic or walled.
 struct Box {
-  BoundaryKind kind = BoundaryKind::open;
+  BoundaryKind kind = BoundaryKind::open;  ///< what happens at the edges
   Vec2 lower = Vec2::Zero();  ///< lower-left corner [m] (periodic, walls)
   Vec2 size = Vec2::Zero();   ///< side lengths [m] (periodic, walls)
 
+  /// No boundary.
   static Box open() { return {}; }
-  /// Throws InvalidArgument unless both sides are finite and > 0.
+  /// A periodic lx x ly box [m] from `lower`. Throws InvalidArgument unless
+  /// both sides are finite and > 0.
   static Box periodic(double lx, double ly, const Vec2& lower = Vec2::Zero());
+  /// A walled lx x ly box [m] from `lower` (the same checks).
   static Box walls(double lx, double ly, const Vec2& lower = Vec2::Zero());
 
+  /// Whether the box is periodic.
   bool is_periodic() const { return kind == BoundaryKind::periodic; }
+  /// Its area [m^2] (0 for an open box).
   double area() const { return size.x() * size.y(); }
 
   /// The periodic image of d nearest to zero (periodic boxes only).
@@ -55,6 +62,7 @@ struct Box {
   double near_image_x(double dx) const {
     return std::abs(dx) > 0.5 * size.x() ? dx - size.x() * std::nearbyint(dx / size.x()) : dx;
   }
+  /// As near_image_x, along y.
   double near_image_y(double dy) const {
     return std::abs(dy) > 0.5 * size.y() ? dy - size.y() * std::nearbyint(dy / size.y()) : dy;
   }

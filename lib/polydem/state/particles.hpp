@@ -18,17 +18,32 @@
 
 namespace polydem {
 
+/// The particles' state, one array per quantity, indexed by slot (above).
 struct Particles {
-  std::vector<double> x, y, angle;
-  std::vector<double> vx, vy, omega;
-  std::vector<double> fx, fy, torque;
-  std::vector<double> mass, inertia, inv_mass, inv_inertia;
-  std::vector<std::uint32_t> shape;
-  std::vector<std::int32_t> image_x, image_y;
-  std::vector<std::uint32_t> id;
+  std::vector<double> x;            ///< centroid x [m]
+  std::vector<double> y;            ///< centroid y [m]
+  std::vector<double> angle;        ///< orientation [rad]
+  std::vector<double> vx;           ///< velocity x [m/s]
+  std::vector<double> vy;           ///< velocity y [m/s]
+  std::vector<double> omega;        ///< angular velocity [rad/s]
+  std::vector<double> fx;           ///< force x of the current step [N]
+  std::vector<double> fy;           ///< force y of the current step [N]
+  std::vector<double> torque;       ///< torque of the current step [N m]
+  std::vector<double> mass;         ///< [kg]
+  std::vector<double> inertia;      ///< moment of inertia about the centroid [kg m^2]
+  std::vector<double> inv_mass;     ///< 1 / mass [1/kg]
+  std::vector<double> inv_inertia;  ///< 1 / inertia [1/(kg m^2)]
+  std::vector<std::uint32_t> shape;     ///< index into the system's shapes
+  std::vector<std::int32_t> image_x;    ///< periodic wraps along x (unwrapped x = x + image_x Lx)
+  std::vector<std::int32_t> image_y;    ///< periodic wraps along y
+  std::vector<std::uint32_t> id;        ///< permanent label (add_particle's index)
 
+  /// The number of particles.
   std::size_t size() const { return x.size(); }
 
+  /// Appends a particle at rest of forces, with its image counts at 0 and
+  /// the next id: shape, mass [kg], inertia [kg m^2], position [m], angle
+  /// [rad], velocity [m/s], angular velocity [rad/s].
   void push_back(std::uint32_t shape_index, double mass_kg, double inertia_kg_m2, double px,
                  double py, double theta, double ux, double uy, double w) {
     x.push_back(px);
