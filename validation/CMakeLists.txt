@@ -27,9 +27,18 @@ set_tests_properties(validation.haff_cost PROPERTIES LABELS "validation;slow" TI
 polydem_validation(viscoelastic SOURCES cooling/viscoelastic.cpp LIBS GSL::gsl)
 polydem_validation(rotation SOURCES cooling/rotation.cpp LIBS GSL::gsl)
 
-# build/VALIDATION.md from the results of the last `ctest -L validation`.
-add_custom_target(validation_report
-  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/report.cmake
-  COMMENT "Collecting the validation tables into VALIDATION.md")
 polydem_validation(paper_rectangles SOURCES cooling/paper_rectangles.cpp LIBS GSL::gsl)
 polydem_validation(activity SOURCES cooling/activity.cpp LIBS polydem::scene)
+
+# The validation report, docs/VALIDATION_REPORT.md: written from the tables of
+# the last ctest -L validation -LE slow by the target validation_report, and
+# checked against them (timing columns aside) by validation.report_in_step,
+# which runs after the cases.
+set(validation_report ${PROJECT_SOURCE_DIR}/docs/VALIDATION_REPORT.md)
+add_custom_target(validation_report
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report.sh collect ${CMAKE_BINARY_DIR} ${validation_report}
+  COMMENT "Collecting the validation tables into docs/VALIDATION_REPORT.md")
+add_test(NAME validation.report_in_step
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report.sh check ${CMAKE_BINARY_DIR} ${validation_report})
+set_tests_properties(validation.report_in_step PROPERTIES LABELS validation TIMEOUT 60
+  DEPENDS "validation.overlap_box2d;validation.restitution_face;validation.restitution_vertex;validation.restitution_oblique;validation.restitution_extreme;validation.haff;validation.viscoelastic;validation.rotation;validation.paper_rectangles;validation.activity")

@@ -42,15 +42,24 @@ class Report {
   }
 
   void write_markdown(const std::string& path) const {
+    // A '|' inside a cell ("|de|/e") is escaped, or it would split the cell.
+    auto cell = [](const std::string& c) {
+      std::string out;
+      for (const char ch : c) {
+        if (ch == '|') out += '\\';
+        out += ch;
+      }
+      return out;
+    };
     std::ofstream f(path);
     f << "## " << title_ << "\n\n|";
-    for (const auto& c : columns_) f << ' ' << c << " |";
+    for (const auto& c : columns_) f << ' ' << cell(c) << " |";
     f << " result |\n|";
     for (std::size_t c = 0; c <= columns_.size(); ++c) f << "---|";
     f << "\n";
     for (const auto& r : rows_) {
       f << "|";
-      for (const auto& c : r) f << ' ' << c << " |";
+      for (const auto& c : r) f << ' ' << cell(c) << " |";
       f << "\n";
     }
     for (const auto& n : notes_) f << "\n" << n << "\n";
