@@ -11,6 +11,7 @@ option(POLYDEM_OPENMP            "Threads through OpenMP (off: serial)"         
 option(POLYDEM_MPI               "polydem-sweep runs members on MPI ranks (Open MPI, when found)" ON)
 option(POLYDEM_SANITIZE          "AddressSanitizer + UndefinedBehaviorSanitizer on every target" OFF)
 option(POLYDEM_FUZZ              "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+option(POLYDEM_PYTHON            "The Python module polydem (pybind11, NumPy), when they are found" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -56,6 +57,30 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(lib)
 
+# The Python module: on when Debian's python3, NumPy and pybind11 are found
+# (not in the sanitizer and fuzz builds, whose instrumented library a plain
+# Python cannot load). Debian's /usr/bin/python3 is preferred to another
+# python3 first on the PATH, since its NumPy and pybind11 are the packages
+# .ci/install-deps installs.
+set(POLYDEM_HAVE_PYTHON OFF)
+if(POLYDEM_PYTHON AND NOT POLYDEM_SANITIZE AND NOT POLYDEM_FUZZ)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+  if(Python3_FOUND AND Python3_NumPy_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+    set(POLYDEM_HAVE_PYTHON ON)
+    add_subdirectory(lib/python)
+    message(STATUS "polydem: the Python module (${Python3_EXECUTABLE}, NumPy ${Python3_NumPy_VERSION}, pybind11 ${pybind11_VERSION})")
+  else()
+    message(STATUS "polydem: without the Python module (needs python3-dev, python3-numpy, pybind11-dev)")
+  endif()
+endif()
+
 if(POLYDEM_BUILD_TESTS OR POLYDEM_BUILD_VALIDATION)
   enable_testing()
 endif()
@@ -84,4 +109,7 @@ if(DOXYGEN_FOUND)
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
     COMMENT "API reference into ${POLYDEM_DOCS_DIR}/html (warnings: ${POLYDEM_DOCS_DIR}/warnings.txt)"
     VERBATIM)
+  if(TARGET docs_python)
+    add_dependencies(docs docs_python)
+  endif()
 endif()

@@ -64,3 +64,15 @@ set_tests_properties(unit.install.find_package PROPERTIES LABELS unit TIMEOUT 30
 polydem_unit_test(simulation system_activity)
 # The activity tests run teams too (a sanitized CI run once took over 120 s).
 set_tests_properties(unit.simulation.system_activity PROPERTIES TIMEOUT ${polydem_team_timeout})
+
+# The Python module's tests (pytest, label python): the module against the
+# C++ API (python_reference prints the state hash of a scene run from C++)
+# and against physics, its errors, and the examples in apps/python.
+if(POLYDEM_HAVE_PYTHON)
+  add_executable(python_reference python/reference.cpp)
+  target_link_libraries(python_reference PRIVATE polydem::polydem polydem::scene polydem_warnings)
+  add_test(NAME python.pytest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT ${polydem_app_timeout}
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;POLYDEM_REFERENCE=$<TARGET_FILE:python_reference>;POLYDEM_SOURCE=${PROJECT_SOURCE_DIR};POLYDEM_PYTHON=${Python3_EXECUTABLE};MPLBACKEND=Agg")
+endif()
