@@ -357,6 +357,19 @@ PYBIND11_MODULE(_polydem, m) {
             }
           },
           py::arg("vx"), py::arg("vy"), py::arg("omega"), "Sets every particle's velocity [m/s, rad/s], in id order.")
+      .def(
+          "set_poses",
+          [](System& s, const py::array_t<double, py::array::forcecast>& x, const py::array_t<double, py::array::forcecast>& y,
+             const py::array_t<double, py::array::forcecast>& angle) {
+            const std::size_t n = s.particles().size();
+            if (x.ndim() != 1 || y.ndim() != 1 || angle.ndim() != 1 || static_cast<std::size_t>(x.size()) != n ||
+                static_cast<std::size_t>(y.size()) != n || static_cast<std::size_t>(angle.size()) != n)
+              throw InvalidArgument("set_poses: x, y and angle must be arrays of shape (" + std::to_string(n) + ",)");
+            for (std::uint32_t id = 0; id < n; ++id) s.set_pose(s.index_of(id), Pose(x.at(id), y.at(id), angle.at(id)));
+          },
+          py::arg("x"), py::arg("y"), py::arg("angle"),
+          "Moves every particle [m, rad], in id order (periodic boxes wrap the positions; walls refuse one "
+          "outside). Integrator history is forgotten; the next step rebuilds the neighbours as needed.")
       .def("state_hash", [](const System& s) { return state_hash(s); }, "A hash of the whole state (for bit-identity).")
       .def(
           "save",

@@ -2,7 +2,8 @@
 # Kills polydem-run with SIGKILL at random moments (at least KILLS times),
 # resumes it each time, and checks that every result file of the finished
 # run is byte-identical to an uninterrupted run's, that no completion marker
-# (summary.txt) ever appears before the end, and that no torn result file is
+# (summary.txt) ever appears before the end (a kill in the clean-up after it
+# finds every result complete), and that no torn result file is
 # left behind (every file present is complete or still named *.partial).
 # The resumes alternate between 1 and 2 threads (--threads on --resume),
 # which must change no result.
@@ -14,7 +15,7 @@ rm -rf "$work" && mkdir -p "$work"
 
 out="$work/interrupted"
 RANDOM=12345  # the kill moments are random but the same every time
-killed=0 fresh=0 resumed=0 statuses=0
+killed=0 fresh=0 resumed=0 statuses=0 after_end=0
 start() {
   if [ -f "$out/checkpoint.bin" ]; then
     "$run" --resume --threads $((1 + resumed % 2)) --out "$out" --quiet > /dev/null 2>> "$work/stderr.txt" &
@@ -31,7 +32,18 @@ while [ $killed -lt "$kills" ]; do
   if kill -9 "$pid" 2> /dev/null; then
     wait "$pid" 2> /dev/null || true
     killed=$((killed + 1))
-    if [ -f "$out/summary.txt" ]; then echo "FAIL: summary.txt exists after a kill"; exit 1; fi
+    if [ -f "$out/summary.txt" ]; then
+      # Killed in the clean-up after its summary (checkpoints and replaced
+      # files are removed after it): the run had ended, so every result must
+      # be complete and identical to the uninterrupted run's.
+      for f in "$work/reference"/*.csv; do
+        cmp -s "$f" "$out/$(basename "$f")" ||
+          { echo "FAIL: summary.txt exists after a kill, but $(basename "$f") is not the finished run's"; exit 1; }
+      done
+      after_end=$((after_end + 1))
+      rm -rf "$out"
+      continue
+    fi
     # --status reads the checkpoint and writes nothing.
     if [ -f "$out/checkpoint.bin" ] && [ $killed -le 3 ]; then
       before=$(ls -l --time-style=+%s.%N "$out" | md5sum)
@@ -62,7 +74,7 @@ for f in "$work/reference"/*.csv; do
   cmp -s "$f" "$out/$(basename "$f")" || { echo "FAIL: $(basename "$f") differs from the uninterrupted run"; exit 1; }
   n=$((n + 1))
 done
-echo "kills survived: $killed (fresh starts $fresh, resumes $resumed); $n result files byte-identical to the uninterrupted run"
+echo "kills survived: $killed (fresh starts $fresh, resumes $resumed, $after_end in the clean-up after a finished run's summary); $n result files byte-identical to the uninterrupted run"
 [ $killed -ge "$kills" ] || { echo "FAIL: only $killed kills"; exit 1; }
 [ $statuses -ge 1 ] || { echo "FAIL: --status was never tried (no checkpoint after the first kills)"; exit 1; }
 echo "--status read $statuses checkpoints without changing the folder"

@@ -271,3 +271,35 @@ def test_a_system_built_by_hand_from_arrays_runs_like_the_scenes():
         polydem.System.empty(10.0, 10.0, integrator="rk4")
     with pytest.raises(ValueError, match="one length"):
         b.add_particles(shape, np.zeros(2), np.zeros(3), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2))
+
+
+def test_set_poses_moves_the_particles_and_the_next_steps_see_them():
+    system = polydem.build_system(polydem.load_scene(str(QUICK)))
+    system.run(100)
+    st = system.state()
+    lx, ly = system.box
+    # Particle 1 put on particle 0, both along x, overlapping by 3 cm across
+    # their 1 m width: the next steps must push them apart.
+    x, y, angle = st["x"].copy(), st["y"].copy(), st["angle"].copy()
+    x[1], y[1] = x[0], y[0] + 0.97
+    angle[0] = angle[1] = 0.0
+    y = np.where(y >= ly, y - ly, y)
+    system.set_poses(x + lx, y, angle)  # one box length off along x: wrapped back
+    after = system.state()
+    assert np.allclose(after["x"], x, atol=1e-12) and np.array_equal(after["y"], y)
+    assert polydem.observe(system)["contacts"] >= 1
+    def gap(s):
+        dx, dy = s["x"][1] - s["x"][0], s["y"][1] - s["y"][0]
+        dx -= lx * round(dx / lx)
+        dy -= ly * round(dy / ly)
+        return math.hypot(dx, dy)
+    d0 = gap(after)
+    system.run(200)
+    d1 = gap(system.state())
+    assert d1 > d0  # repelled
+    with pytest.raises(ValueError, match="must be arrays of shape"):
+        system.set_poses(x[:3], y[:3], angle[:3])
+    with pytest.raises(ValueError, match="finite"):
+        bad = x.copy()
+        bad[0] = float("inf")
+        system.set_poses(bad, y, angle)

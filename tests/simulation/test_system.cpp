@@ -171,6 +171,47 @@ BOOST_AUTO_TEST_CASE(periodic_images_interact_through_corners) {
   BOOST_TEST((corner - middle).norm() < 1e-9 * middle.norm());
 }
 
+// A particle moved from outside is where it was put, the next step sees it
+// there (both steppings: a disc put onto another is pushed off it as a disc
+// placed there from the start is), and bad poses are refused.
+BOOST_AUTO_TEST_CASE(set_pose_moves_a_particle_for_the_next_steps) {
+  for (const Stepping stepping : {Stepping::brute_force, Stepping::activity}) {
+    auto make = [&](const Vec2& second) {
+      SystemParams sp;
+      sp.box = Box::periodic(20.0, 20.0);
+      sp.contact.normal = LinearDepthLaw::Params{};
+      sp.dt = 1e-4;
+      sp.stepping = stepping;
+      System s(sp);
+      const auto d = s.add_shape(Disc(0.5), 1.0);
+      s.add_particle(d, Pose(10.0, 10.0, 0.0));
+      s.add_particle(d, Pose(second, 0.0));
+      return s;
+    };
+    System moved = make(Vec2(3.0, 3.0));  // far at first
+    moved.run(50);
+    moved.set_pose(moved.index_of(1), Pose(10.9 + 20.0, 10.0, 0.3));  // one box length off: wrapped
+    BOOST_TEST(moved.particles().x[moved.index_of(1)] == 10.9, boost::test_tools::tolerance(1e-12));
+    BOOST_TEST(moved.particles().angle[moved.index_of(1)] == 0.3);
+    System placed = make(Vec2(10.9, 10.0));
+    moved.run(200);
+    placed.run(200);
+    const double gap_moved = moved.particles().x[moved.index_of(1)] - moved.particles().x[moved.index_of(0)];
+    const double gap_placed = placed.particles().x[placed.index_of(1)] - placed.particles().x[placed.index_of(0)];
+    BOOST_TEST(gap_moved > 0.93);  // pushed apart from 0.9 (0.947 after 0.02 s)
+    BOOST_TEST(gap_moved == gap_placed, boost::test_tools::tolerance(1e-9));
+    BOOST_CHECK_THROW(moved.set_pose(0, Pose(NAN, 1.0, 0.0)), InvalidArgument);
+    BOOST_CHECK_THROW(moved.set_pose(7, Pose(1.0, 1.0, 0.0)), InvalidArgument);
+  }
+  SystemParams walled;
+  walled.box = Box::walls(10.0, 10.0);
+  System w(walled);
+  w.add_particle(w.add_shape(Disc(0.5), 1.0), Pose(5.0, 5.0, 0.0));
+  BOOST_CHECK_EXCEPTION(w.set_pose(0, Pose(11.0, 5.0, 0.0)), InvalidArgument, [](const InvalidArgument& e) {
+    return std::string(e.what()).find("outside the walls") != std::string::npos;
+  });
+}
+
 BOOST_AUTO_TEST_CASE(spring_survives_a_wrap) {
   // A sticking frictional pair slides across the periodic boundary together:
   // its spring is kept (same pair key) rather than reset.

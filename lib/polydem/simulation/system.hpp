@@ -93,6 +93,12 @@ class System {
   void reorder();
   /// Sets a particle's velocity from outside (forgets integrator history).
   void set_velocity(std::size_t i, const Vec2& v, double omega);
+  /// Moves slot i to `pose` from outside [m, rad] (forgets integrator
+  /// history; the next step rebuilds what depends on positions). In a
+  /// periodic box the position is wrapped into the box and the image counts
+  /// restart from that wrap; in a walled box it must lie inside. Throws
+  /// InvalidArgument otherwise.
+  void set_pose(std::size_t i, const Pose& pose);
   /// Registered shape k.
   const Shape& shape(std::uint32_t k) const { return s_.shapes[k]; }
   /// The number of registered shapes.
