@@ -304,7 +304,9 @@ void CoolingRun::write_checkpoint() {
   const std::string payload = o.str();
   std::ostringstream head(std::ios::binary);
   binary::put(head, kRunMagic);
-  const std::uint64_t size = payload.size(), scene_hash = scene_identity(scene_), run_id = folder_.manifest().run_id;
+  // The identity set when the run started or resumed (scene_identity reads
+  // a start file whole: not at every checkpoint).
+  const std::uint64_t size = payload.size(), scene_hash = folder_.manifest().scene_hash, run_id = folder_.manifest().run_id;
   binary::put(head, size);
   binary::put(head, checkpoint_sum(size, scene_hash, run_id, payload));
   binary::put(head, scene_hash);

@@ -16,7 +16,13 @@ fail() { echo "FAIL: $*"; exit 1; }
 out="$work/vanishing"
 "$run" "$scene" --out "$out" --quiet > /dev/null 2> "$work/vanish.err" &
 pid=$!
-for _ in $(seq 200); do [ -f "$out/checkpoint.bin" ] && break; sleep 0.02; done
+# Until its first checkpoint (a loaded machine may take seconds to get there).
+for _ in $(seq 6000); do
+  [ -f "$out/checkpoint.bin" ] && break
+  kill -0 $pid 2> /dev/null || break
+  sleep 0.02
+done
+[ -f "$out/checkpoint.bin" ] || fail "the run wrote no checkpoint within 120 s (or ended first)"
 rm -rf "$out"
 wait $pid
 code=$?
