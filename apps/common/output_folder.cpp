@@ -186,7 +186,8 @@ OutputFolder OutputFolder::claim(const fs::path& dir, FolderKind kind, Claim how
     // averages would meet a stranger's files); a sweep's members live in the
     // sweep's own folder. (A folder with a manifest of its own is judged by
     // it below.)
-    for (fs::path a = c.parent_path(); !a.empty() && !fs::exists(c / kManifestName, ec); a = a.parent_path()) {
+    const bool own_manifest = fs::exists(c / kManifestName, ec);
+    for (fs::path a = c.parent_path(); !own_manifest && !a.empty(); a = a.parent_path()) {
       if (fs::exists(a / kManifestName, ec)) {
         std::optional<Manifest> outer;
         try {

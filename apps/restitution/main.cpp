@@ -93,9 +93,7 @@ void check_stopped(const ImpactResult& r, const std::string& what) {
 }
 
 IntegratorKind parse_integrator(const std::string& s) {
-  if (s == "gear") return IntegratorKind::gear_pc5;
-  if (s == "verlet") return IntegratorKind::velocity_verlet;
-  if (s == "euler") return IntegratorKind::semi_implicit_euler;
+  if (const auto kind = integrator_named(s)) return *kind;
   throw InvalidArgument("--integrator: '" + printable(s) + "' is not one of gear, verlet, euler");
 }
 
@@ -163,6 +161,8 @@ std::string approx(double v) { return format_significant(v, 3); }
 // Every digit; an undefined value (e_t of an impact without tangential
 // velocity, the spread of a configuration drawn once) is an empty field.
 std::string exact(double v) { return std::isfinite(v) ? format_significant(v, 17) : std::string(); }
+// A Markdown cell: every digit, "-" where undefined.
+std::string md_cell(double v) { return std::isfinite(v) ? exact(v) : std::string("-"); }
 // A column of the text table: 10 decimals, "-" where undefined.
 std::string decimals(double v) {
   if (!std::isfinite(v)) return "-";
@@ -339,9 +339,9 @@ int main(int argc, char** argv) {
            << exact(r.energy) << ',' << exact(r.duration) << ',' << exact(r.steps) << ',' << exact(r.depth_rel) << ",\""
            << r.outcome << "\"," << exact(r.e_sd) << ',' << exact(r.e_lo) << ',' << exact(r.e_hi) << ',' << exact(r.en_sd)
            << ',' << exact(r.en_lo) << ',' << exact(r.en_hi) << ',' << exact(r.energy_cm) << '\n';
-      mds << "| " << exact(r.gamma) << " | " << exact(r.speed) << " | " << r.config << " | " << exact(r.e_n) << " | "
-          << (std::isfinite(r.e_t) ? exact(r.e_t) : "-") << " | " << exact(r.energy) << " | " << exact(r.energy_cm) << " | " << exact(r.duration) << " | " << exact(r.steps) << " | "
-          << exact(r.depth_rel) << " | " << r.outcome << " |\n";
+      mds << "| " << md_cell(r.gamma) << " | " << md_cell(r.speed) << " | " << r.config << " | " << md_cell(r.e_n) << " | "
+          << md_cell(r.e_t) << " | " << md_cell(r.energy) << " | " << md_cell(r.energy_cm) << " | " << md_cell(r.duration)
+          << " | " << md_cell(r.steps) << " | " << md_cell(r.depth_rel) << " | " << r.outcome << " |\n";
     }
     std::fputs(text.str().c_str(), stdout);
     if (!csv.empty()) files::write_atomically(csv, csvs.str());

@@ -184,11 +184,14 @@ std::uint64_t scene_identity(const Scene& scene) {
   s.threads = 1;  // threads change no result; --resume may change them
   std::uint64_t h = files::fnv1a(to_toml(s));
   if (!scene.start.empty()) {
-    // The start file's contents too: an edited copy is another scene.
-    std::ifstream in(scene.start, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    const std::string t = in ? text.str() : std::string("(unreadable)");
+    // The start file's contents too: an edited copy is another scene (and
+    // a missing one matches none).
+    std::string t;
+    try {
+      t = read_state_text(scene.start);
+    } catch (const InvalidArgument& e) {
+      t = e.what();
+    }
     h = files::fnv1a(t.data(), t.size(), h);
   }
   return h;

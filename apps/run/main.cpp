@@ -12,13 +12,12 @@
 #include "cooling_run.hpp"
 #include "polydem/core/error.hpp"
 #include "polydem/scene/scene_file.hpp"
+#include "polydem/scene/state_file.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <optional>
-#include <sstream>
-#include <fstream>
 #include <unistd.h>
 
 using namespace polydem;
@@ -75,13 +74,7 @@ int main(int argc, char** argv) {
     std::string start_text;  // the start file, read before --force may move it aside
     if (!resume) {
       system.emplace(build_system(scene));
-      if (!scene.start.empty()) {
-        std::ifstream in(scene.start, std::ios::binary);
-        std::ostringstream text;
-        text << in.rdbuf();
-        if (!in) throw InvalidArgument("gas.start: cannot read '" + files::printable(scene.start) + "'");
-        start_text = text.str();
-      }
+      if (!scene.start.empty()) start_text = read_state_text(scene.start);
     }
     using Claim = files::OutputFolder::Claim;
     files::OutputFolder folder = files::OutputFolder::claim(dir, files::FolderKind::run,

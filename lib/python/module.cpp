@@ -102,6 +102,12 @@ void run_steps(System& system, std::uint64_t steps) {
   }
 }
 
+// A series for the fits, its two arrays checked to be of one length.
+Series series(const std::vector<double>& t, const std::vector<double>& y, const char* where) {
+  if (t.size() != y.size()) throw InvalidArgument(std::string(where) + ": t and y differ in length");
+  return Series{t, y};
+}
+
 py::dict geometry_dict(const ContactGeometry& g) {
   py::dict d;
   d["touching"] = g.touching;
@@ -273,13 +279,12 @@ PYBIND11_MODULE(_polydem, m) {
             if (!friction) p.contact.tangential = Frictionless::Params{};
             p.contact.validate("System.empty: ");
             p.dt = dt;
-            if (integrator == "gear") p.integrator = IntegratorKind::gear_pc5;
-            else if (integrator == "verlet") p.integrator = IntegratorKind::velocity_verlet;
-            else if (integrator == "euler") p.integrator = IntegratorKind::semi_implicit_euler;
-            else throw InvalidArgument("System.empty: integrator '" + integrator + "' is not one of gear, verlet, euler");
+            const std::optional<IntegratorKind> kind = integrator_named(integrator);
+            if (!kind) throw InvalidArgument("System.empty: integrator '" + integrator + "' is not one of gear, verlet, euler");
+            p.integrator = *kind;
             p.rotation = rotation;
-            if (stepping == "brute_force") p.stepping = Stepping::brute_force;
-            else if (stepping == "activity") p.stepping = Stepping::activity;
+            if (stepping == to_string(Stepping::brute_force)) p.stepping = Stepping::brute_force;
+            else if (stepping == to_string(Stepping::activity)) p.stepping = Stepping::activity;
             else throw InvalidArgument("System.empty: stepping '" + stepping + "' is not one of brute_force, activity");
             p.threads.count = threads;
             return System(p);
@@ -507,8 +512,7 @@ PYBIND11_MODULE(_polydem, m) {
   m.def(
       "fit_decay",
       [](const std::vector<double>& t, const std::vector<double>& y, double tau_guess, double beta_guess, double t_from) {
-        if (t.size() != y.size()) throw InvalidArgument("fit_decay: t and y differ in length");
-        const DecayFit f = fit_decay(Series{t, y}, tau_guess, beta_guess, t_from);
+        const DecayFit f = fit_decay(series(t, y, "fit_decay"), tau_guess, beta_guess, t_from);
         py::dict d;
         d["e0"] = f.e0;
         d["tau"] = f.tau;
@@ -523,8 +527,7 @@ PYBIND11_MODULE(_polydem, m) {
   m.def(
       "fit_power_law",
       [](const std::vector<double>& t, const std::vector<double>& y, double t_from, double t_to) {
-        if (t.size() != y.size()) throw InvalidArgument("fit_power_law: t and y differ in length");
-        const PowerLaw p = fit_power_law(Series{t, y}, t_from, t_to);
+        const PowerLaw p = fit_power_law(series(t, y, "fit_power_law"), t_from, t_to);
         return py::make_tuple(p.exponent, p.error, p.points);
       },
       py::arg("t"), py::arg("y"), py::arg("t_from"), py::arg("t_to"),

@@ -1,7 +1,11 @@
 #include "polydem/core/text.hpp"
 
+#include "polydem/core/error.hpp"
+
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 namespace polydem {
 
@@ -46,6 +50,28 @@ std::string printable(std::string_view text) {
   for (char& c : out)
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
   return out;
+}
+
+std::string read_text_file(const std::string& path, const std::string& kind, std::size_t max_bytes) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw InvalidArgument(path + ": cannot open the " + kind + " file (no such file)");
+  if (!std::filesystem::is_regular_file(status))
+    throw InvalidArgument(path + ": is not a regular file (a folder, device or pipe); give a " + kind + " file");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InvalidArgument(path + ": cannot open the " + kind + " file");
+  // In chunks, so that a huge file is refused after max_bytes + 1 bytes
+  // (and a /proc file, whose size reads 0, is read whole).
+  std::string text;
+  char chunk[1 << 16];
+  while (f.read(chunk, sizeof chunk), f.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(f.gcount()));
+    if (text.size() > max_bytes)
+      throw InvalidArgument(path + ": more than " + std::to_string(max_bytes >> 20) + " MiB; " + kind +
+                            " files are refused above that");
+  }
+  return text;
 }
 
 }  // namespace polydem

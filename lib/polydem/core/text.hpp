@@ -18,4 +18,11 @@ std::string text_problem(std::string_view text, bool line_breaks, std::size_t* o
 /// `text` with each control character replaced by '?': for messages.
 std::string printable(std::string_view text);
 
+/// The contents of a regular file of at most `max_bytes` bytes; `kind`
+/// ("scene", "state", ...) names it in messages. Throws InvalidArgument
+/// ("PATH: cannot open the scene file (no such file)", "PATH: is not a
+/// regular file ...", "PATH: more than N MiB; ..."): devices, pipes and
+/// huge files are refused before they are read.
+std::string read_text_file(const std::string& path, const std::string& kind, std::size_t max_bytes);
+
 }  // namespace polydem

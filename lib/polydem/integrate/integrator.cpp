@@ -28,6 +28,22 @@ const char* to_string(IntegratorKind k) {
   return "?";
 }
 
+const char* short_name(IntegratorKind k) {
+  switch (k) {
+    case IntegratorKind::gear_pc5: return "gear";
+    case IntegratorKind::velocity_verlet: return "verlet";
+    case IntegratorKind::semi_implicit_euler: return "euler";
+  }
+  return "?";
+}
+
+std::optional<IntegratorKind> integrator_named(std::string_view name) {
+  for (const IntegratorKind k :
+       {IntegratorKind::gear_pc5, IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler})
+    if (name == short_name(k)) return k;
+  return std::nullopt;
+}
+
 std::unique_ptr<Integrator> make_integrator(IntegratorKind kind) {
   switch (kind) {
     case IntegratorKind::gear_pc5: return std::make_unique<GearPC5>();

@@ -18,7 +18,9 @@
 #include <iosfwd>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace polydem {
@@ -32,6 +34,11 @@ enum class IntegratorKind : std::uint8_t {
 
 /// Its name ("gear_pc5", ...).
 const char* to_string(IntegratorKind k);
+/// Its short name as scene files and the programs' options write it:
+/// "gear", "verlet", "euler".
+const char* short_name(IntegratorKind k);
+/// The scheme of a short name; empty for any other text.
+std::optional<IntegratorKind> integrator_named(std::string_view name);
 
 /// The particles a stage works on: the slots [begin, end), or the listed ones.
 struct Selection {

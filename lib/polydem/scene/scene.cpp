@@ -239,7 +239,7 @@ void plan_start(const Scene& s, Plan& p) {
   // The velocities' spread per component, for the fastest pair's estimate.
   p.sigma = std::sqrt(v2 / (2.0 * static_cast<double>(p.n)));
   if (s.energy_per_particle) {
-    const double e = 0.5 * p.density * p.solid / static_cast<double>(p.n) * 2.0 * p.sigma * p.sigma;
+    const double e = p.density * p.solid / static_cast<double>(p.n) * p.sigma * p.sigma;  // mean m sigma^2 (two components)
     if (!(e > 0.0))
       throw InvalidArgument("scene: gas.energy_per_particle cannot scale the velocities of gas.start " + s.start +
                             ": its particles are at rest");

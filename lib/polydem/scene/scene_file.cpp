@@ -331,9 +331,7 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
     Reader r(*in, "", origin, lines);
     r.set_prefix("integration");
     const std::string integ = r.choice("integrator", "gear", {"gear", "verlet", "euler"});
-    s.integrator = integ == "gear" ? IntegratorKind::gear_pc5
-                   : integ == "verlet" ? IntegratorKind::velocity_verlet
-                                       : IntegratorKind::semi_implicit_euler;
+    s.integrator = *integrator_named(integ);  // one of the three: choice() checked it
     if (r.has("dt")) {
       const toml::value& v = in->as_table().at("dt");
       if (v.is_string()) {

@@ -98,9 +98,7 @@ std::string to_toml(const Scene& s) {
     }, s.contact.tangential);
     o << "areal_density = " << s.areal_density << "\n";
   }
-  const char* integ = s.integrator == IntegratorKind::gear_pc5 ? "gear"
-                      : s.integrator == IntegratorKind::velocity_verlet ? "verlet" : "euler";
-  o << "\n[integration]\nintegrator = \"" << integ << "\"\ndt = ";
+  o << "\n[integration]\nintegrator = \"" << short_name(s.integrator) << "\"\ndt = ";
   if (s.dt) o << *s.dt; else o << "\"auto\"";
   o << "\nrotation = " << (s.rotation ? "true" : "false") << "\nskin = " << s.skin << "\nthreads = " << s.threads
     << "\nteam_min_particles = " << s.team_min_particles << "\nstepping = \"" << to_string(s.stepping) << "\"\n";

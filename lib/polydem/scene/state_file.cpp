@@ -1,14 +1,13 @@
 #include "polydem/scene/state_file.hpp"
 
 #include "polydem/core/error.hpp"
+#include "polydem/core/text.hpp"
 #include "polydem/scene/scene.hpp"
 #include "polydem/simulation/system.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <tuple>
 #include <unistd.h>
@@ -175,25 +174,15 @@ GasState parse_state_csv(const std::string& text, const std::string& origin) {
   return g;
 }
 
-GasState read_state_file(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec))
-    throw InvalidArgument(path + ": " + (fs::exists(path, ec) ? "is not a regular file (a folder, device or pipe)" : "no such file") +
-                          "; give a state file (state_tTTTT.TTT.csv of a run)");
+std::string read_state_text(const std::string& path) {
   // At most a quarter of the machine's memory (the particles then take
   // about as much again), and 1e8 particles of about 200 bytes each.
   const double pages = static_cast<double>(::sysconf(_SC_PHYS_PAGES)), page = static_cast<double>(::sysconf(_SC_PAGESIZE));
   const double limit = std::min(2e10, pages > 0 && page > 0 ? pages * page / 4 : 2e10);
-  if (const double bytes = static_cast<double>(fs::file_size(path, ec)); !ec && bytes > limit)
-    throw InvalidArgument(path + ": " + format_significant(bytes / 1e9, 3) + " GB; allowed: at most " +
-                          format_significant(limit / 1e9, 3) + " GB for a state file on this machine");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidArgument(path + ": cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_state_csv(text.str(), path);
+  return read_text_file(path, "state", static_cast<std::size_t>(limit));
 }
+
+GasState read_state_file(const std::string& path) { return parse_state_csv(read_state_text(path), path); }
 
 GasState gas_state(const System& system, const Scene& scene) {
   // The scene's shapes are registered species by species (build_system):

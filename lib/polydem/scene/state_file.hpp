@@ -54,7 +54,12 @@ std::string state_csv(const GasState& state);
 /// ("ORIGIN:LINE: what is wrong"). Throws InvalidArgument.
 GasState parse_state_csv(const std::string& text, const std::string& origin);
 
-/// Reads and parses a state file (a regular file). Throws InvalidArgument.
+/// A state file's text, unparsed: a regular file of at most a quarter of
+/// the machine's memory (and 20 GB). Throws InvalidArgument.
+std::string read_state_text(const std::string& path);
+
+/// Reads and parses a state file (read_state_text, parse_state_csv).
+/// Throws InvalidArgument.
 GasState read_state_file(const std::string& path);
 
 /// The state of `system`, a System built from `scene` by build_system():

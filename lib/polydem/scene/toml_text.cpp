@@ -89,24 +89,9 @@ toml::value parse_toml(const std::string& text, const std::string& origin) {
   }
 }
 
-// Reads a regular file of at most kMaxFileBytes (a device, a pipe or a
-// folder is refused: /dev/zero would never end).
-std::string read_file(const std::string& path, const char* kind) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) throw InvalidArgument(path + ": cannot open the " + std::string(kind) + " file");
-  if (!std::filesystem::is_regular_file(status))
-    throw InvalidArgument(path + ": is not a regular file (a folder, device or pipe); give a " + std::string(kind) + " file");
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InvalidArgument(path + ": cannot open the " + std::string(kind) + " file");
-  std::string text(kMaxFileBytes + 1, '\0');
-  f.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(f.gcount()));
-  if (text.size() > kMaxFileBytes)
-    throw InvalidArgument(path + ": more than " + std::to_string(kMaxFileBytes >> 20) + " MiB; " + kind +
-                          " files are refused above that");
-  return text;
-}
+// A regular file of at most kMaxFileBytes (a device, a pipe or a folder is
+// refused: /dev/zero would never end).
+std::string read_file(const std::string& path, const char* kind) { return read_text_file(path, kind, kMaxFileBytes); }
 
 
 }  // namespace polydem::detail
