@@ -425,4 +425,43 @@ BOOST_AUTO_TEST_CASE(separating_axis_gap_matches_known_distances) {
   BOOST_TEST(!ov(r, Pose(0, 0, 0), r, Pose(0, 1.0, 0)).touching);  // touching faces: zero area
 }
 
+// Point-symmetric polygons are projected on half their axes (the other half
+// negated). Against the same rectangles with the symmetry broken by one ulp
+// in one vertex (projected on every axis): the same gaps, the same contact,
+// to round-off, over random near pairs of a rod and a square, both ways.
+BOOST_AUTO_TEST_CASE(symmetric_polygons_give_the_plain_separating_axis_test) {
+  const ConvexPolygon rod = paper_rectangle(5.0), square = paper_rectangle(1.0);
+  auto broken = [](const ConvexPolygon& p) {
+    std::vector<Vec2> v(p.vertices().begin(), p.vertices().end());
+    v[0].x() = std::nextafter(v[0].x(), -1e300);
+    return ConvexPolygon(v);
+  };
+  const ConvexPolygon rod_b = broken(rod), square_b = broken(square);
+  BOOST_TEST(rod.symmetric());
+  BOOST_TEST(square.symmetric());
+  BOOST_TEST(!rod_b.symmetric());
+  BOOST_TEST(!square_b.symmetric());
+  Rng rng(7);
+  int touching = 0, apart = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const ConvexPolygon& a = k % 2 ? rod : square;
+    const ConvexPolygon& b = k % 4 < 2 ? rod : square;
+    const ConvexPolygon& ab = k % 2 ? rod_b : square_b;
+    const ConvexPolygon& bb = k % 4 < 2 ? rod_b : square_b;
+    const Pose pa(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-M_PI, M_PI));
+    const Pose pb = near_pose(rng, a, b);
+    const double g = separating_axis_gap(a, pa, b, pb), gb = separating_axis_gap(ab, pa, bb, pb);
+    BOOST_TEST(std::abs(g - gb) < 1e-13, "gap " << g << " against " << gb << " at pair " << k);
+    const ContactGeometry c = ov(a, pa, b, pb), cb = ov(ab, pa, bb, pb);
+    if (c.touching != cb.touching) continue;  // a contact of zero width one way (allowed by round-off)
+    (c.touching ? touching : apart) += 1;
+    if (c.touching) {
+      BOOST_TEST(std::abs(c.area - cb.area) <= 1e-12 * std::max(1.0, c.area));
+      BOOST_TEST((c.normal - cb.normal).norm() < 1e-6);
+    }
+  }
+  BOOST_TEST(touching > 400);
+  BOOST_TEST(apart > 400);
+}
+
 BOOST_AUTO_TEST_SUITE_END()

@@ -131,4 +131,20 @@ BOOST_AUTO_TEST_CASE(signed_area_of_loops) {
   BOOST_TEST(signed_area(far) == 2.0);
 }
 
+// symmetric(): exactly point-symmetric as stored, and nothing else.
+BOOST_AUTO_TEST_CASE(point_symmetry_is_recognised_exactly) {
+  BOOST_TEST(paper_rectangle(5.0).symmetric());
+  BOOST_TEST(paper_rectangle(1.0).symmetric());
+  BOOST_TEST(!ConvexPolygon(std::vector<Vec2>{{0, 0}, {1, 0}, {0, 1}}).symmetric());  // odd count
+  BOOST_TEST(!ConvexPolygon(std::vector<Vec2>{{0, 0}, {2, 0}, {1.5, 1}, {0.5, 1}}).symmetric());  // trapezium
+  for (const ConvexPolygon& p : {paper_rectangle(3.0), ConvexPolygon(std::vector<Vec2>{{0, 0}, {2, 0}, {3, 1}, {1, 1}})}) {
+    if (!p.symmetric()) continue;
+    const int n = p.size();
+    for (int k = 0; k < n / 2; ++k) {
+      BOOST_TEST(p.vertex(k + n / 2).x() == -p.vertex(k).x());
+      BOOST_TEST(p.normals()[static_cast<std::size_t>(k + n / 2)].y() == -p.normals()[static_cast<std::size_t>(k)].y());
+    }
+  }
+}
+
 BOOST_AUTO_TEST_SUITE_END()

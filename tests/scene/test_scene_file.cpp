@@ -188,6 +188,43 @@ BOOST_AUTO_TEST_CASE(sweep_override_of_gamma_n) {
   f.check_refused({"-1.0", "2e9"});
 }
 
+BOOST_AUTO_TEST_CASE(sweep_override_of_integrator_and_dt) {
+  // The time-step study (docs/TIME_STEP.md) runs the same scenes under
+  // another scheme and step: members say so in their name; "auto" restores
+  // the advice; a step the scene refuses (above its stability limit) is
+  // refused by check_run with the scene's message, before anything runs.
+  const OverrideSweeps fi("polydem_test_sweep_integrator", "integrator");
+  const Scene base = load_scene(fi.scene);
+  BOOST_REQUIRE((base.integrator == IntegratorKind::gear_pc5));
+  const Scene v = sweep_member(load_sweep(fi.write("good.toml", "\"verlet\"")), 0, 3);
+  BOOST_TEST((v.integrator == IntegratorKind::velocity_verlet));
+  BOOST_TEST(v.name.find("(verlet in this sweep)") != std::string::npos, v.name);
+  for (const char* bad : {"\"rk4\"", "3"}) {
+    try {
+      load_sweep(fi.write("bad.toml", bad));
+      BOOST_ERROR("accepted integrator = " << bad);
+    } catch (const InvalidArgument& e) {
+      BOOST_TEST(std::string(e.what()).find("override.integrator") != std::string::npos, e.what());
+    }
+  }
+  const OverrideSweeps fd("polydem_test_sweep_dt", "dt");
+  const Scene d = sweep_member(load_sweep(fd.write("good.toml", "2e-5")), 0, 3);
+  BOOST_REQUIRE(d.dt.has_value());
+  BOOST_TEST(*d.dt == 2e-5);
+  BOOST_TEST(d.name.find("(dt = 2e-05 s in this sweep)") != std::string::npos, d.name);
+  BOOST_TEST(build_system(d).params().dt == 2e-5);
+  const Scene a = sweep_member(load_sweep(fd.write("auto.toml", "\"auto\"")), 0, 3);
+  BOOST_TEST(!a.dt.has_value());
+  BOOST_TEST(build_system(a).params().dt == build_system(base).params().dt);
+  fd.check_refused({"0.0", "-1e-5", "2.0"});
+  try {
+    check_run(sweep_member(load_sweep(fd.write("unstable.toml", "0.5")), 0, 3));
+    BOOST_ERROR("accepted dt = 0.5 s");
+  } catch (const InvalidArgument& e) {
+    BOOST_TEST(std::string(e.what()).find("stability limit") != std::string::npos, e.what());
+  }
+}
+
 BOOST_AUTO_TEST_CASE(round_trip_through_toml) {
   Scene s = default_scene();
   s.species = {Species{}, Species{}, Species{}};

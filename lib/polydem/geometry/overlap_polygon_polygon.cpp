@@ -43,19 +43,40 @@ void make_local(const ConvexPolygon& b, const Transform& xa, const Transform& xb
 // early_exit the first positive gap found is returned (enough to reject).
 // If cutting is given, bit e is set when a's edge line e comes within snap
 // of b's interior, i.e. when clipping b by it can change anything.
+//
+// Point-symmetric polygons (ConvexPolygon::symmetric) are projected on half
+// their axes: along -n the projections are the negated ones along n, and
+// negation is exact in floating point (products and sums of negated
+// operands round to the negated result), so the extremes along axis
+// e + n/2 are those along axis e, negated and exchanged; for a symmetric a,
+// the least projection of its vertices on any axis is minus the largest
+// |projection| of its first half. Every axis is still visited in order
+// with the same early exit, so the gap, the mask and the early return are
+// those of the plain loops (up to the sign of a zero, which no test reads).
 double sat_gap_local(const ConvexPolygon& a, const ConvexPolygon& b, const LocalPair& lp,
                      bool early_exit, double snap = 0.0, std::uint64_t* cutting = nullptr) {
   double gap = -std::numeric_limits<double>::infinity();
   const Vec2* an = a.normals().data();
   const double* ao = a.offsets().data();
   const int na = a.size(), nb = lp.nb;
+  const int ha = a.symmetric() ? na / 2 : na;
+  std::array<double, kMax> lo_a, hi_a;  // a's first ha axes: extremes of b's projections
   for (int e = 0; e < na; ++e) {
-    const double nx = an[e].x(), ny = an[e].y();
-    double lo = nx * lp.bx[0] + ny * lp.by[0], hi = lo;
-    for (int k = 1; k < nb; ++k) {
-      const double s = nx * lp.bx[k] + ny * lp.by[k];
-      lo = std::min(lo, s);
-      hi = std::max(hi, s);
+    double lo, hi;
+    if (e < ha) {
+      const double nx = an[e].x(), ny = an[e].y();
+      lo = nx * lp.bx[0] + ny * lp.by[0];
+      hi = lo;
+      for (int k = 1; k < nb; ++k) {
+        const double s = nx * lp.bx[k] + ny * lp.by[k];
+        lo = std::min(lo, s);
+        hi = std::max(hi, s);
+      }
+      lo_a[e] = lo;
+      hi_a[e] = hi;
+    } else {
+      lo = -hi_a[e - ha];
+      hi = -lo_a[e - ha];
     }
     gap = std::max(gap, lo - ao[e]);
     if (cutting && hi >= ao[e] - snap) *cutting |= std::uint64_t{1} << e;
@@ -64,12 +85,39 @@ double sat_gap_local(const ConvexPolygon& a, const ConvexPolygon& b, const Local
   const Vec2* bn = b.normals().data();
   const Vec2* av = a.vertices().data();
   const double c = lp.rel.c, sn = lp.rel.s;
+  const int hb = b.symmetric() ? nb / 2 : nb;
+  const int va = a.symmetric() ? na / 2 : na;  // a's vertices to project
+  std::array<double, kMax> lo_b;
+  std::array<double, kMax> hi_b;
   for (int e = 0; e < nb; ++e) {
-    const double mx = bn[e].x(), my = bn[e].y();
-    const double nx = c * mx - sn * my, ny = sn * mx + c * my;
+    double nx, ny, lo;
+    if (e < hb) {
+      const double mx = bn[e].x(), my = bn[e].y();
+      nx = c * mx - sn * my;
+      ny = sn * mx + c * my;
+      if (va < na) {
+        double m = std::abs(nx * av[0].x() + ny * av[0].y());
+        for (int k = 1; k < va; ++k) m = std::max(m, std::abs(nx * av[k].x() + ny * av[k].y()));
+        lo = -m;
+        hi_b[e] = m;
+      } else {
+        lo = nx * av[0].x() + ny * av[0].y();
+        double hi = lo;
+        for (int k = 1; k < na; ++k) {
+          const double s = nx * av[k].x() + ny * av[k].y();
+          lo = std::min(lo, s);
+          hi = std::max(hi, s);
+        }
+        hi_b[e] = hi;
+      }
+      lo_b[e] = lo;
+    } else {
+      const double mx = bn[e - hb].x(), my = bn[e - hb].y();
+      nx = -(c * mx - sn * my);
+      ny = -(sn * mx + c * my);
+      lo = -hi_b[e - hb];
+    }
     const double off = nx * lp.bx[e] + ny * lp.by[e];
-    double lo = nx * av[0].x() + ny * av[0].y();
-    for (int k = 1; k < na; ++k) lo = std::min(lo, nx * av[k].x() + ny * av[k].y());
     gap = std::max(gap, lo - off);
     if (early_exit && gap > 0.0) return gap;
   }
@@ -175,21 +223,14 @@ bool overlap_local(const ConvexPolygon& a, const ConvexPolygon& b, const LocalPa
   const double area = signed_area(std::span<const Vec2>(cp.v.data(), cp.count));
   if (!(area > 0.0)) return false;
 
-  // Chord vector: a's share of the boundary (ties half), and the centroid.
+  // Chord vector: a's share of the boundary (ties half).
   Vec2 chord = Vec2::Zero();
-  Vec2 centroid = Vec2::Zero();
-  double twice = 0.0;
-  const Vec2 o = cp.v[0];
   for (int k = 0; k < cp.count; ++k) {
     const Vec2& p = cp.v[k];
     const Vec2& q = cp.v[k + 1 == cp.count ? 0 : k + 1];
     if (cp.owner[k] == EdgeOwner::first) chord += q - p;
     else if (cp.owner[k] == EdgeOwner::both) chord += 0.5 * (q - p);
-    const double w = cross(p - o, q - o);
-    twice += w;
-    centroid += w * ((p - o) + (q - o));
   }
-  centroid = o + centroid / (3.0 * twice);
 
   find_crossings(cp, tol.edge_min * scale, xs);
 
@@ -206,11 +247,23 @@ bool overlap_local(const ConvexPolygon& a, const ConvexPolygon& b, const LocalPa
     c.normal_source = NormalSource::body_axis;
   }
 
-  Vec2 point = centroid;
+  // The contact point: the crossings' mean, or without crossings (one
+  // polygon inside the other) the overlap's centroid.
+  Vec2 point = Vec2::Zero();
   if (xs.count > 0) {
-    point = Vec2::Zero();
     for (int k = 0; k < xs.count; ++k) point += xs.p[k];
     point /= xs.count;
+  } else {
+    double twice = 0.0;
+    const Vec2 o = cp.v[0];
+    for (int k = 0; k < cp.count; ++k) {
+      const Vec2& p = cp.v[k];
+      const Vec2& q = cp.v[k + 1 == cp.count ? 0 : k + 1];
+      const double w = cross(p - o, q - o);
+      twice += w;
+      point += w * ((p - o) + (q - o));
+    }
+    point = o + point / (3.0 * twice);
   }
   c.touching = true;
   c.area = area;

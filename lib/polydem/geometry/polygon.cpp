@@ -128,6 +128,11 @@ ConvexPolygon::ConvexPolygon(std::span<const Vec2> in) {
   const double spread = std::hypot(iyy - ixx, 2.0 * ixy);
   principal_angle_ = spread > 1e-12 * polar_moment_ ? 0.5 * std::atan2(2.0 * ixy, iyy - ixx) : 0.0;
   if (principal_angle_ <= -M_PI / 2) principal_angle_ += M_PI;
+  symmetric_ = n % 2 == 0;
+  for (std::size_t k = 0; symmetric_ && k < n / 2; ++k) {
+    const std::size_t m = k + n / 2;
+    symmetric_ = vertices_[m] == -vertices_[k] && normals_[m] == -normals_[k] && offsets_[m] == offsets_[k];
+  }
 }
 
 double ConvexPolygon::moment_of_inertia(double areal_density) const {

@@ -55,6 +55,13 @@ class ConvexPolygon {
   /// Where the input's centroid was in the input's coordinates [m]: the
   /// amount the constructor subtracted from every vertex.
   const Vec2& input_centroid() const { return input_centroid_; }
+  /// Whether the polygon is exactly point-symmetric about its centroid, as
+  /// stored: an even number of vertices with vertex k + n/2 = -vertex k,
+  /// normal k + n/2 = -normal k and equal offsets, bit for bit (rectangles
+  /// and regular polygons with an even count centred as given). The narrow
+  /// phase then projects on half the axes and negates, which gives the same
+  /// numbers as projecting on all of them.
+  bool symmetric() const { return symmetric_; }
 
  private:
   std::vector<Vec2> vertices_;
@@ -64,6 +71,7 @@ class ConvexPolygon {
   double polar_moment_ = 0.0;
   double bounding_radius_ = 0.0;
   double principal_angle_ = 0.0;
+  bool symmetric_ = false;
   Vec2 input_centroid_ = Vec2::Zero();
 };
 

@@ -453,8 +453,17 @@ Sweep load_sweep(const std::string& path) {
     if (q.has("stepping"))
       w.stepping = q.choice("stepping", "activity", {"activity", "brute_force"}) == "activity" ? Stepping::activity
                                                                                              : Stepping::brute_force;
-    q.finish({"n", "end_time", "end_energy_ratio", "velocity_sigma", "gamma_n", "samples", "stepping", "quantities",
-              "times"});
+    if (q.has("integrator")) w.integrator = *integrator_named(q.choice("integrator", "gear", {"gear", "verlet", "euler"}));
+    if (q.has("dt")) {
+      if (q.at("dt").is_string()) {
+        q.choice("dt", "auto", {"auto"});
+        w.dt = std::optional<double>{};
+      } else {
+        w.dt = q.number("dt", 0.0);
+      }
+    }
+    q.finish({"n", "end_time", "end_energy_ratio", "velocity_sigma", "gamma_n", "samples", "stepping", "integrator", "dt",
+              "quantities", "times"});
   }
   r.finish({"name", "scenes", "seeds", "override"});
   return w;
@@ -497,6 +506,14 @@ Scene sweep_member(const Sweep& w, std::size_t k, std::uint64_t seed) {
   if (w.end_energy_ratio) s.end_energy_ratio = *w.end_energy_ratio;
   if (w.samples) s.samples = *w.samples;
   if (w.stepping) s.stepping = *w.stepping;
+  if (w.integrator && *w.integrator != s.integrator) {
+    s.name += std::string(" (") + short_name(*w.integrator) + " in this sweep)";
+    s.integrator = *w.integrator;
+  }
+  if (w.dt && *w.dt != s.dt) {
+    s.name += " (dt = " + (*w.dt ? format_number(**w.dt) + " s" : std::string("auto")) + " in this sweep)";
+    s.dt = *w.dt;
+  }
   if (w.observe) s.observe = *w.observe;
   if (w.times) s.snapshot_times = *w.times;
   try {

@@ -39,6 +39,8 @@ struct Sweep {
   std::optional<double> gamma_n;             ///< [override] contact gamma_n [1/s] (stronger or weaker damping)
   std::optional<int> samples;                ///< [override] samples of the time series
   std::optional<Stepping> stepping;          ///< [override]
+  std::optional<IntegratorKind> integrator;  ///< [override] the time-stepping scheme
+  std::optional<std::optional<double>> dt;   ///< [override] [s]; an empty inner value: "auto"
   std::optional<std::vector<Observable>> observe;  ///< [override] quantities
   std::optional<std::vector<double>> times;         ///< [override] snapshot times [s]
 };

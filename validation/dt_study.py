@@ -1,0 +1,173 @@
+#!/usr/bin/env python3
+"""Compares the time-step study's variants with its references.
+
+Reads OUT/VARIANT/SCENE/seed_S/{energy,clusters,nematic}.csv and each
+variant's members.csv, as validation/dt_study.sh leaves them (VARIANT is
+INTEGRATOR_tcK: dt = t_c/K). At fixed times it takes, for every member, E/E0,
+R/R0, the fraction of particles in clusters and S (log-interpolated in time
+between samples), and compares each variant's mean over the seeds with the
+reference's, the mean of both schemes at the smallest dt (t_c/200):
+
+  dev   the relative deviation of the variant's mean from the reference [%]
+  z     that deviation in units of the seed scatter: the difference of the
+        two means over the standard error of the reference's mean (its
+        seeds' standard deviation / sqrt(seeds))
+
+A member that stopped (an instability caught by a guard) has no values after
+its stop; the variant is reported as unstable there. Writes OUT/dt_study.csv
+(every comparison) and OUT/dt_study.md (the tables docs/TIME_STEP.md shows).
+
+Usage: dt_study.py OUT [REFERENCE_K]   (REFERENCE_K default 200)
+"""
+import csv
+import math
+import os
+import re
+import sys
+
+TIMES = [0.1, 0.3, 1.0, 2.0, 5.0]
+QUANTITIES = [
+    ("E/E0", "energy.csv", "E_over_E0", True),
+    ("R/R0", "energy.csv", "R_over_R0", True),
+    ("in clusters", "clusters.csv", "fraction_in_clusters", False),
+    ("S", "nematic.csv", "S", False),
+]
+
+
+def read_table(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return rows
+
+
+def value_at(rows, column, t, log):
+    """The column at time t, interpolated between the samples around it
+    (in log of the value when `log`); None beyond the last sample."""
+    times = [float(r["time_s"]) for r in rows]
+    values = [float(r[column]) for r in rows]
+    if not times or t > times[-1] * (1 + 1e-9):
+        return None
+    for k in range(1, len(times)):
+        if times[k] >= t:
+            t0, t1, v0, v1 = times[k - 1], times[k], values[k - 1], values[k]
+            w = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
+            if log and v0 > 0 and v1 > 0:
+                return math.exp((1 - w) * math.log(v0) + w * math.log(v1))
+            return (1 - w) * v0 + w * v1
+    return values[-1]
+
+
+def mean_se(xs):
+    n = len(xs)
+    if n == 0:
+        return None, None
+    m = sum(xs) / n
+    if n < 2:
+        return m, 0.0
+    var = sum((x - m) ** 2 for x in xs) / (n - 1)
+    return m, math.sqrt(var / n)
+
+
+def main():
+    if len(sys.argv) < 2:
+        sys.exit("usage: dt_study.py OUT [REFERENCE_K]")
+    out = sys.argv[1]
+    ref_k = int(sys.argv[2]) if len(sys.argv) > 2 else 200
+    variants = {}
+    for name in sorted(os.listdir(out)):
+        m = re.fullmatch(r"([a-z]+)_tc(\d+)", name)
+        if m and os.path.isfile(os.path.join(out, name, "members.csv")):
+            variants[name] = (m.group(1), int(m.group(2)))
+    if not variants:
+        sys.exit(f"dt_study.py: no finished variant in {out}")
+    # values[(variant, scene)][(quantity, t)] = {seed: value}
+    values, status, walls, ends = {}, {}, {}, {}
+    scenes = set()
+    for v in variants:
+        for row in read_table(os.path.join(out, v, "members.csv")):
+            scene, seed = row["scene"], int(row["seed"])
+            scenes.add(scene)
+            key = (v, scene)
+            status.setdefault(key, {})[seed] = row["status"]
+            walls.setdefault(key, {})[seed] = float(row["wall_s"]) if row["wall_s"] not in ("", "nan") else math.nan
+            ends.setdefault(key, {})[seed] = float(row["end_time_s"]) if row["end_time_s"] not in ("", "nan") else math.nan
+            folder = os.path.join(out, v, scene, f"seed_{seed}")
+            for qname, file, column, log in QUANTITIES:
+                path = os.path.join(folder, file)
+                if not os.path.isfile(path):
+                    continue
+                rows = read_table(path)
+                for t in TIMES:
+                    x = value_at(rows, column, t, log)
+                    if x is not None:
+                        values.setdefault(key, {}).setdefault((qname, t), {})[seed] = x
+    refs = [v for v, (_, k) in variants.items() if k == ref_k]
+    if not refs:
+        sys.exit(f"dt_study.py: no variant at t_c/{ref_k} in {out}")
+    lines_csv = ["scene,integrator,k,dt_s,quantity,time_s,members,mean,ref_mean,ref_se,dev_percent,z"]
+    md = []
+    for scene in sorted(scenes):
+        # The reference: every reference member's value, pooled per seed
+        # (the mean of the schemes' values for each seed).
+        ref = {}
+        for (qname, t) in [(q[0], t) for q in QUANTITIES for t in TIMES]:
+            per_seed = {}
+            for r in refs:
+                for seed, x in values.get((r, scene), {}).get((qname, t), {}).items():
+                    per_seed.setdefault(seed, []).append(x)
+            xs = [sum(v) / len(v) for v in per_seed.values()]
+            ref[(qname, t)] = mean_se(xs)
+        md.append(f"### {scene}\n")
+        md.append("Reference (t_c/%d, %s): " % (ref_k, " and ".join(variants[r][0] for r in refs)) + "; ".join(
+            "%s %s" % (q[0], ", ".join("%.4g ± %.2g" % ref[(q[0], t)] if ref[(q[0], t)][0] is not None else "-"
+                                       for t in TIMES)) for q in QUANTITIES) + f" at t = {TIMES} s.\n")
+        head = "| scheme | dt | members done | wall per member [s] | " + " | ".join(
+            f"{q[0]} at {t:g} s" for q in QUANTITIES for t in TIMES if q[0] in ("E/E0", "in clusters")) + " | max \\|z\\| (E, R, clusters, S) |"
+        md.append(head)
+        md.append("|" + "---|" * (head.count("|") - 1))
+        order = sorted(variants, key=lambda v: (variants[v][0], variants[v][1]))
+        for v in order:
+            integ, k = variants[v]
+            key = (v, scene)
+            if key not in status:
+                continue
+            st = status[key]
+            done = sum(1 for s in st.values() if s == "done")
+            w = [x for x in walls[key].values() if not math.isnan(x)]
+            wall = sorted(w)[len(w) // 2] if w else math.nan
+            cells, zmax = [], 0.0
+            for qname, _, _, _ in QUANTITIES:
+                for t in TIMES:
+                    xs = list(values.get(key, {}).get((qname, t), {}).values())
+                    m, _ = mean_se(xs)
+                    rm, rse = ref[(qname, t)]
+                    dev = z = None
+                    if m is not None and rm is not None and len(xs) == len(st):
+                        dev = 100.0 * (m - rm) / rm if rm != 0 else None
+                        z = (m - rm) / rse if rse and rse > 0 else None
+                        if z is not None:
+                            zmax = max(zmax, abs(z))
+                    lines_csv.append(",".join(str(x) for x in [
+                        scene, integ, k, "%.6g" % (1.1825e-3 / k), qname, t, len(xs),
+                        "" if m is None else "%.8g" % m, "" if rm is None else "%.8g" % rm,
+                        "" if rse is None else "%.4g" % rse, "" if dev is None else "%.4g" % dev,
+                        "" if z is None else "%.3g" % z]))
+                    if qname in ("E/E0", "in clusters"):
+                        if m is None or len(xs) < len(st):
+                            stops = [ends[key][s] for s in st if st[s] != "done"]
+                            cells.append("stopped" + (f" (t = {min(stops):.3g} s)" if stops else ""))
+                        else:
+                            cells.append(f"{dev:+.1f}% ({z:+.1f})" if dev is not None and z is not None else
+                                         (f"{m:.3g}" if dev is None else f"{dev:+.1f}%"))
+            md.append(f"| {integ} | t_c/{k} | {done}/{len(st)} | {wall:.0f} | " + " | ".join(cells) +
+                      f" | {zmax:.1f} |")
+        md.append("")
+    with open(os.path.join(out, "dt_study.csv"), "w") as f:
+        f.write("\n".join(lines_csv) + "\n")
+    with open(os.path.join(out, "dt_study.md"), "w") as f:
+        f.write("\n".join(md))
+    print("\n".join(md))
+
+
+if __name__ == "__main__":
+    main()

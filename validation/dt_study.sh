@@ -1,0 +1,33 @@
+#!/bin/sh
+# The time-step study of the strongly damped gas (docs/TIME_STEP.md): every
+# sweep in data/sweeps/dt_study/ (an integrator at one dt; each the rods
+# d = 1 and d = 5, 3 seeds), then the comparison of each with the t_c/200
+# runs, written to OUT/dt_study.md and OUT/dt_study.csv.
+#
+# Usage: validation/dt_study.sh BUILD OUT [RANKS]
+#   BUILD  the build folder (holding apps/polydem-sweep)
+#   OUT    where the sweeps' folders go (created; a killed study resumes:
+#          the sweeps pick up their finished members and checkpoints)
+#   RANKS  MPI ranks per sweep (default 1: no mpirun)
+# Variants run cheapest last, the references (t_c/200) first, so that a
+# study cut short still has what the others are compared with.
+set -eu
+build=$1
+out=$2
+ranks=${3:-1}
+here=$(cd "$(dirname "$0")" && pwd)
+sweeps="$here/../data/sweeps/dt_study"
+mkdir -p "$out"
+for k in 200 100 50 25 10; do
+  for integ in verlet gear; do
+    v="${integ}_tc$k"
+    echo "dt_study: $v"
+    if [ "$ranks" -gt 1 ]; then
+      mpirun --allow-run-as-root --oversubscribe -np "$ranks" "$build/apps/polydem-sweep" --quiet \
+        --out "$out/$v" "$sweeps/$v.toml" || echo "dt_study: $v exited with $?"
+    else
+      "$build/apps/polydem-sweep" --quiet --out "$out/$v" "$sweeps/$v.toml" || echo "dt_study: $v exited with $?"
+    fi
+  done
+done
+python3 "$here/dt_study.py" "$out"
