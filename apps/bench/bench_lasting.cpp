@@ -22,12 +22,21 @@
 // collision) and how many contacts began: whether steps that grow while
 // every contact is soft would pay.
 //
-// Usage: bench_lasting [N] [evolve s] [steps] [repeats] [state file]
-//        (defaults 3000 20 2000 5, no file)
+// Then, for each SCHEME given (INTEGRATOR/K: gear, verlet or euler at
+// dt = t_c/K), activity-aware stepping on 1 and 2 threads from the same
+// particles (the history restarted, as for brute force): the speed of
+// another scheme and step on the same state, its ratio to the default
+// (Gear at t_c/50) on one thread measured in the same run. Which of them
+// is accurate enough is the time-step study's answer (docs/TIME_STEP.md),
+// not this bench's.
+//
+// Usage: bench_lasting [N] [evolve s] [steps] [repeats] [state file] [SCHEME...]
+//        (defaults 3000 20 2000 5, no file, no scheme; e.g. verlet/20)
 #include "paper_gas.hpp"
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -70,13 +79,15 @@ double quantile(std::vector<double> v, double f) {
   return v[static_cast<std::size_t>(f * static_cast<double>(v.size() - 1))];
 }
 
-// The same particles (positions, velocities, shapes) for brute force on
-// `threads` threads: Gear's history and the springs start afresh, so the
-// trajectory is not activity-aware stepping's, only its cost per step is
-// comparable.
-System brute_copy(const System& a, int threads, bool choose) {
+// The same particles (positions, velocities, shapes) for another stepping,
+// scheme or step on `threads` threads: the integrator's history and the
+// springs start afresh, so the trajectory is not the original's, only its
+// cost is comparable.
+System copy_as(const System& a, Stepping stepping, IntegratorKind integrator, double dt, int threads, bool choose) {
   SystemParams sp = a.params();
-  sp.stepping = Stepping::brute_force;
+  sp.stepping = stepping;
+  sp.integrator = integrator;
+  sp.dt = dt;
   sp.threads.count = threads;
   if (!choose) sp.threads.probe_every = 0;
   System s(sp);
@@ -113,8 +124,28 @@ int main(int argc, char** argv) {
     const int steps = argc > 3 ? std::atoi(argv[3]) : 2000;
     const int repeats = argc > 4 ? std::atoi(argv[4]) : 5;
     const std::string file = argc > 5 ? argv[5] : "";
+    struct Scheme {
+      IntegratorKind kind;
+      double k;  // dt = t_c / k
+      std::string text;
+    };
+    std::vector<Scheme> schemes;
+    for (int a = 6; a < argc; ++a) {
+      const std::string t = argv[a];
+      const auto slash = t.find('/');
+      const auto kind = integrator_named(t.substr(0, slash == std::string::npos ? t.size() : slash));
+      char* end = nullptr;
+      const double k = slash == std::string::npos ? 0.0 : std::strtod(t.c_str() + slash + 1, &end);
+      if (!kind || slash == std::string::npos || end == t.c_str() + slash + 1 || *end != '\0' || !(k >= 2.0 && k <= 1e4)) {
+        std::fprintf(stderr, "bench_lasting: scheme '%s': expected INTEGRATOR/K (gear, verlet or euler; dt = t_c/K, "
+                     "K from 2 to 10000), e.g. verlet/20\n", t.c_str());
+        return 2;
+      }
+      schemes.push_back({*kind, k, t});
+    }
     if (n < 2 || !(evolve >= 0.0) || steps < 1 || repeats < 1) {
-      std::fprintf(stderr, "usage: bench_lasting [N >= 2] [evolve >= 0 s] [steps >= 1] [repeats >= 1] [state file]\n");
+      std::fprintf(stderr, "usage: bench_lasting [N >= 2] [evolve >= 0 s] [steps >= 1] [repeats >= 1] [state file] "
+                   "[INTEGRATOR/K...]\n");
       return 2;
     }
     std::string state;
@@ -184,7 +215,7 @@ int main(int argc, char** argv) {
         System a = make_paper_gas(strong_gas(n, 1));
         std::istringstream in(state);
         a.load_state(in);
-        System s = brute_copy(a, threads, code > 0);
+        System s = copy_as(a, Stepping::brute_force, a.params().integrator, a.params().dt, threads, code > 0);
         s.run(1);  // the first step prepares (forces at the start)
         const double t_start = s.time();
         const auto t0 = std::chrono::steady_clock::now();
@@ -205,6 +236,39 @@ int main(int argc, char** argv) {
                   n, label(code), med, speed.front(), speed.back(), med / base, static_cast<unsigned long long>(hash));
       if (threads > 1) std::printf("; %.0f%% of the steps by the team", team);
       std::printf("\n");
+    }
+    // Other schemes and steps from the same particles, activity-aware, for
+    // as many simulated seconds as the default's `steps`.
+    const double tc = PaperGas{}.tc;
+    for (const Scheme& sc : schemes) {
+      for (int threads : {1, 2}) {
+        std::vector<double> speed;
+        std::uint64_t hash = 0;
+        double awake = 0.0;
+        const double dt = tc / sc.k;
+        const auto count = static_cast<std::uint64_t>(std::ceil(steps * (tc / 50.0) / dt));
+        for (int r = 0; r < repeats; ++r) {
+          System a = make_paper_gas(strong_gas(n, 1));
+          std::istringstream in(state);
+          a.load_state(in);
+          System s = copy_as(a, Stepping::activity, sc.kind, dt, threads, true);
+          s.run(1);  // the first step prepares (forces at the start)
+          const double t_start = s.time();
+          const double a0 = s.activity_stats().awake_steps;
+          const auto t0 = std::chrono::steady_clock::now();
+          s.run(count);
+          const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          speed.push_back((s.time() - t_start) / wall);
+          awake = (s.activity_stats().awake_steps - a0) / (static_cast<double>(count) * n);
+          hash = state_hash(s);
+        }
+        std::sort(speed.begin(), speed.end());
+        const double med = speed[speed.size() / 2];
+        std::printf("N = %d, the same particles by %s at dt = t_c/%g, activity-aware: %s %.4f simulated s per wall s "
+                    "(min %.4f, max %.4f) ratio %.3f to gear/50 on 1 thread; awake %.1f%%; state %016llx\n",
+                    n, short_name(sc.kind), sc.k, label(threads), med, speed.front(), speed.back(), med / base,
+                    100.0 * awake, static_cast<unsigned long long>(hash));
+      }
     }
     System s = make_paper_gas(strong_gas(n, 1));
     std::istringstream in(state);
