@@ -6,12 +6,14 @@ variant's members.csv, as validation/dt_study.sh leaves them (VARIANT is
 INTEGRATOR_tcK: dt = t_c/K). At fixed times it takes, for every member, E/E0,
 R/R0, the fraction of particles in clusters and S (log-interpolated in time
 between samples), and compares each variant's mean over the seeds with the
-reference's, the mean of both schemes at the smallest dt (t_c/200):
+reference's, the mean of both schemes' means at the smallest dt (t_c/200);
+the two reference rows' own deviations show how far apart those are:
 
-  dev   the relative deviation of the variant's mean from the reference [%]
+  dev   the deviation of the variant's mean from the reference: relative [%]
+        for E/E0 and R/R0, absolute for the cluster share and S
   z     that deviation in units of the seed scatter: the difference of the
-        two means over the standard error of the reference's mean (its
-        seeds' standard deviation / sqrt(seeds))
+        two means over the standard error of a reference's mean (its seeds'
+        standard deviation / sqrt(seeds); the larger of the two schemes')
 
 A member that stopped (an instability caught by a guard) has no values after
 its stop; the variant is reported as unstable there. Writes OUT/dt_study.csv
@@ -42,11 +44,15 @@ def read_table(path):
 
 def value_at(rows, column, t, log):
     """The column at time t, interpolated between the samples around it
-    (in log of the value when `log`); None beyond the last sample."""
+    (in log of the value when `log`); None beyond the last sample (a
+    member's samples fall on step boundaries, so the end may lie a step
+    short of the nominal end time)."""
     times = [float(r["time_s"]) for r in rows]
     values = [float(r[column]) for r in rows]
-    if not times or t > times[-1] * (1 + 1e-9):
+    if not times or t > times[-1] * (1 + 1e-3):
         return None
+    if t >= times[-1]:  # the last sample, taken at the step that reached the end (within a step of it)
+        return values[-1]
     for k in range(1, len(times)):
         if times[k] >= t:
             t0, t1, v0, v1 = times[k - 1], times[k], values[k - 1], values[k]
@@ -81,8 +87,9 @@ def main():
     if not variants:
         sys.exit(f"dt_study.py: no finished variant in {out}")
     # values[(variant, scene)][(quantity, t)] = {seed: value}
-    values, status, walls, ends = {}, {}, {}, {}
+    values, status, walls, ends, reasons = {}, {}, {}, {}, {}
     scenes = set()
+    logs = {q[0]: q[3] for q in QUANTITIES}
     for v in variants:
         for row in read_table(os.path.join(out, v, "members.csv")):
             scene, seed = row["scene"], int(row["seed"])
@@ -92,6 +99,17 @@ def main():
             walls.setdefault(key, {})[seed] = float(row["wall_s"]) if row["wall_s"] not in ("", "nan") else math.nan
             ends.setdefault(key, {})[seed] = float(row["end_time_s"]) if row["end_time_s"] not in ("", "nan") else math.nan
             folder = os.path.join(out, v, scene, f"seed_{seed}")
+            stop = os.path.join(folder, "stopped.txt")
+            if row["status"] != "done" and os.path.isfile(stop):
+                # "... at t = 0.0843 s ...": when the guard stopped it, and which guard
+                with open(stop) as f:
+                    text = f.read()
+                m = re.search(r"at t = ([0-9.eE+-]+) s", text)
+                if m:
+                    ends[key][seed] = float(m.group(1))
+                why = "overlap" if "overlap" in text else "energy" if "energy" in text else \
+                    "non-finite" if "non-finite" in text else "other"
+                reasons.setdefault(key, set()).add(why)
             for qname, file, column, log in QUANTITIES:
                 path = os.path.join(folder, file)
                 if not os.path.isfile(path):
@@ -104,27 +122,28 @@ def main():
     refs = [v for v, (_, k) in variants.items() if k == ref_k]
     if not refs:
         sys.exit(f"dt_study.py: no variant at t_c/{ref_k} in {out}")
-    lines_csv = ["scene,integrator,k,dt_s,quantity,time_s,members,mean,ref_mean,ref_se,dev_percent,z"]
+    lines_csv = ["scene,integrator,k,dt_s,quantity,time_s,members,mean,ref_mean,ref_se,dev,z"]
     md = []
     for scene in sorted(scenes):
-        # The reference: every reference member's value, pooled per seed
-        # (the mean of the schemes' values for each seed).
+        # The reference: the mean of the schemes' means at the smallest dt;
+        # its yardstick, the larger of their standard errors over the seeds.
         ref = {}
         for (qname, t) in [(q[0], t) for q in QUANTITIES for t in TIMES]:
-            per_seed = {}
+            means, ses = [], []
             for r in refs:
-                for seed, x in values.get((r, scene), {}).get((qname, t), {}).items():
-                    per_seed.setdefault(seed, []).append(x)
-            xs = [sum(v) / len(v) for v in per_seed.values()]
-            ref[(qname, t)] = mean_se(xs)
+                m, se = mean_se(list(values.get((r, scene), {}).get((qname, t), {}).values()))
+                if m is not None:
+                    means.append(m)
+                    ses.append(se)
+            ref[(qname, t)] = (sum(means) / len(means), max(ses)) if means else (None, None)
         md.append(f"### {scene}\n")
         md.append("Reference (t_c/%d, %s): " % (ref_k, " and ".join(variants[r][0] for r in refs)) + "; ".join(
             "%s %s" % (q[0], ", ".join("%.4g ± %.2g" % ref[(q[0], t)] if ref[(q[0], t)][0] is not None else "-"
                                        for t in TIMES)) for q in QUANTITIES) + f" at t = {TIMES} s.\n")
-        head = "| scheme | dt | members done | wall per member [s] | " + " | ".join(
-            f"{q[0]} at {t:g} s" for q in QUANTITIES for t in TIMES if q[0] in ("E/E0", "in clusters")) + " | max \\|z\\| (E, R, clusters, S) |"
-        md.append(head)
-        md.append("|" + "---|" * (head.count("|") - 1))
+        shown = [("E/E0", t) for t in TIMES] + [("in clusters", 1.0), ("in clusters", 5.0), ("R/R0", 5.0), ("S", 5.0)]
+        md.append("| scheme | dt | members done | wall per member [s] | " +
+                  " | ".join(f"{q} at {t:g} s" for q, t in shown) + " | largest \\|z\\| |")
+        md.append("|" + "---|" * (5 + len(shown)))
         order = sorted(variants, key=lambda v: (variants[v][0], variants[v][1]))
         for v in order:
             integ, k = variants[v]
@@ -143,7 +162,8 @@ def main():
                     rm, rse = ref[(qname, t)]
                     dev = z = None
                     if m is not None and rm is not None and len(xs) == len(st):
-                        dev = 100.0 * (m - rm) / rm if rm != 0 else None
+                        # E and R: relative [%]; the cluster share and S: absolute
+                        dev = (100.0 * (m - rm) / rm if rm != 0 else None) if logs[qname] else m - rm
                         z = (m - rm) / rse if rse and rse > 0 else None
                         if z is not None:
                             zmax = max(zmax, abs(z))
@@ -152,14 +172,24 @@ def main():
                         "" if m is None else "%.8g" % m, "" if rm is None else "%.8g" % rm,
                         "" if rse is None else "%.4g" % rse, "" if dev is None else "%.4g" % dev,
                         "" if z is None else "%.3g" % z]))
-                    if qname in ("E/E0", "in clusters"):
+                    if (qname, t) in shown:
                         if m is None or len(xs) < len(st):
                             stops = [ends[key][s] for s in st if st[s] != "done"]
-                            cells.append("stopped" + (f" (t = {min(stops):.3g} s)" if stops else ""))
+                            stops = [x for x in stops if not math.isnan(x)]
+                            cell = "stopped" + (f" by the {'/'.join(sorted(reasons.get(key, [])))} guard" if
+                                                reasons.get(key) else "") + \
+                                   (f" from t = {min(stops):.3g} s" if stops else "")
+                        elif dev is None:
+                            cell = f"{m:.3g}"
                         else:
-                            cells.append(f"{dev:+.1f}% ({z:+.1f})" if dev is not None and z is not None else
-                                         (f"{m:.3g}" if dev is None else f"{dev:+.1f}%"))
-            md.append(f"| {integ} | t_c/{k} | {done}/{len(st)} | {wall:.0f} | " + " | ".join(cells) +
+                            cell = (f"{dev:+.1f}%" if logs[qname] else f"{dev:+.3f}") + (f" ({z:+.1f})" if z is not None else "")
+                        cells.append((shown.index((qname, t)), cell))
+            cells = [c for _, c in sorted(cells)]
+            if done == 0:  # every member stopped: say it once
+                first = next((c for c in cells if c.startswith("stopped")), "stopped")
+                cells = [first + " (every member)"] + ["-"] * (len(cells) - 1)
+            wall_text = "-" if math.isnan(wall) else f"{wall:.0f}"
+            md.append(f"| {integ} | t_c/{k} | {done}/{len(st)} | {wall_text} | " + " | ".join(cells) +
                       f" | {zmax:.1f} |")
         md.append("")
     with open(os.path.join(out, "dt_study.csv"), "w") as f:

@@ -2,7 +2,8 @@
 # The time-step study of the strongly damped gas (docs/TIME_STEP.md): every
 # sweep in data/sweeps/dt_study/ (an integrator at one dt; each the rods
 # d = 1 and d = 5, 3 seeds), then the comparison of each with the t_c/200
-# runs, written to OUT/dt_study.md and OUT/dt_study.csv.
+# runs (Gear and Verlet; Euler, first order, is not run there), written to
+# OUT/dt_study.md and OUT/dt_study.csv.
 #
 # Usage: validation/dt_study.sh BUILD OUT [RANKS]
 #   BUILD  the build folder (holding apps/polydem-sweep)
@@ -18,9 +19,10 @@ ranks=${3:-1}
 here=$(cd "$(dirname "$0")" && pwd)
 sweeps="$here/../data/sweeps/dt_study"
 mkdir -p "$out"
-for k in 200 100 50 25 10; do
-  for integ in verlet gear; do
+for k in 200 100 50 25 20 15 10; do
+  for integ in verlet gear euler; do
     v="${integ}_tc$k"
+    [ -f "$sweeps/$v.toml" ] || continue
     echo "dt_study: $v"
     if [ "$ranks" -gt 1 ]; then
       mpirun --allow-run-as-root --oversubscribe -np "$ranks" "$build/apps/polydem-sweep" --quiet \

@@ -6,6 +6,7 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace polydem;
@@ -128,6 +129,54 @@ BOOST_AUTO_TEST_CASE(step_advice_matches_the_oscillator) {
   // Overdamped: the fast rate gamma/2 + sqrt(gamma^2/4 - w0^2) governs.
   const StepAdvice o = advise_step(100.0, 1.0, 1000.0, "test");
   BOOST_TEST(std::abs(o.rate - (500.0 + std::sqrt(500.0 * 500.0 - 100.0))) < 1e-9);
+}
+
+namespace {
+
+// Per-step growth of the velocity of a pure damping mode v' = -lambda v
+// (no spring) at x = lambda dt: the ratio |v_n / v_(n-1)| once the
+// dominant mode has taken over.
+double damped_growth(IntegratorKind kind, double x) {
+  Particles p;
+  p.push_back(0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0);
+  auto in = make_integrator(kind);
+  in->reset(p);
+  const double dt = 1e-3, lambda = x / dt;
+  p.fx[0] = -lambda * p.vx[0];
+  in->initialize(p, dt, false);
+  double before = 1.0;
+  for (int s = 0; s < 120; ++s) {
+    before = p.vx[0];
+    in->predict(p, dt, false);
+    p.fx[0] = -lambda * p.vx[0];  // at the predicted velocity, as DEM damping
+    in->correct(p, dt, false);
+  }
+  return std::abs(p.vx[0] / before);
+}
+
+}  // namespace
+
+// Where each scheme turns unstable on a damped mode (docs/TIME_STEP.md):
+// strong damping in clusters has modes several times gamma_N, so this, not
+// the collision time, limits the step there. Velocity Verlet (the force at
+// the extrapolated velocity) maps (v, a dt) by [[1 - x/2, (1 - x)/2],
+// [-x, -x]], spectral radius < 1 for x = lambda dt < 1; semi-implicit Euler
+// by 1 - x (stable to x < 2); Gear PC5 turns unstable near x = 0.19.
+BOOST_AUTO_TEST_CASE(damped_modes_are_stable_below_each_schemes_limit) {
+  for (const double x : {0.1, 0.3, 0.6, 0.9, 0.99, 1.05, 1.5}) {
+    const double tr = 1.0 - 1.5 * x, det = -0.5 * x, disc = tr * tr - 4.0 * det;
+    const double radius = std::max(std::abs(0.5 * (tr + std::sqrt(disc))), std::abs(0.5 * (tr - std::sqrt(disc))));
+    const double v = damped_growth(IntegratorKind::velocity_verlet, x);
+    BOOST_TEST(v == radius, boost::test_tools::tolerance(1e-6));
+    BOOST_TEST((v < 1.0) == (x < 1.0), "Verlet at lambda dt = " << x << ": growth " << v);
+  }
+  for (const double x : {0.1, 0.5, 1.5, 1.9, 2.1}) {
+    const double e = damped_growth(IntegratorKind::semi_implicit_euler, x);
+    BOOST_TEST(e == std::abs(1.0 - x), boost::test_tools::tolerance(1e-9));
+  }
+  BOOST_TEST(damped_growth(IntegratorKind::gear_pc5, 0.10) < 1.0);
+  BOOST_TEST(damped_growth(IntegratorKind::gear_pc5, 0.15) < 1.0);
+  BOOST_TEST(damped_growth(IntegratorKind::gear_pc5, 0.25) > 1.0);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

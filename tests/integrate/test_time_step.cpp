@@ -64,4 +64,41 @@ BOOST_AUTO_TEST_CASE(a_system_is_advised_by_its_stiffest_contact) {
   BOOST_TEST(t.step_advice().stiffest == "tangential spring");
 }
 
+BOOST_AUTO_TEST_CASE(each_scheme_is_advised_by_its_own_rule) {
+  // The same contact: the collision time and the limit are the contact's,
+  // the recommended step the scheme's (t_c / steps, at most damped_step /
+  // gamma), and each rule keeps gamma dt at least 6 times below the
+  // scheme's damped-mode limit.
+  const double k = 400.0, m = 1e-4, w0 = std::sqrt(k / m);
+  for (const double gamma : {0.0, 100.0, 3000.0}) {
+    const StepAdvice g = advise_step(k, m, gamma, "damped");
+    for (const IntegratorKind kind :
+         {IntegratorKind::gear_pc5, IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
+      const StepRule r = step_rule(kind);
+      const StepAdvice a = for_scheme(g, kind);
+      BOOST_TEST(a.collision_time == g.collision_time);
+      BOOST_TEST(a.limit_dt == g.limit_dt);
+      double want = M_PI / w0 / r.steps_per_collision;
+      if (gamma > 0.0) want = std::min(want, r.damped_step / gamma);
+      BOOST_TEST(a.recommended_dt == want, boost::test_tools::tolerance(1e-15));
+      BOOST_TEST(a.recommended_dt < a.limit_dt);
+      BOOST_TEST(r.damped_step * 6.0 <= r.damped_limit * (1.0 + 1e-12));
+      BOOST_TEST(advise_step(k, m, gamma, "damped", kind).recommended_dt == a.recommended_dt);
+    }
+  }
+  BOOST_TEST(step_rule(IntegratorKind::gear_pc5).steps_per_collision == 50.0);  // the paper's step
+  BOOST_TEST(step_rule(IntegratorKind::velocity_verlet).steps_per_collision == 20.0);
+  // A System is advised by its own scheme's rule.
+  SystemParams sp;
+  AreaLaw::Params law;
+  law.k_n = 400.0;
+  law.gamma_n = 1e3;
+  sp.contact.normal = law;
+  sp.integrator = IntegratorKind::velocity_verlet;
+  System s(sp);
+  s.add_shape(paper_rectangle(5.0), 0.1);
+  const StepAdvice a = s.step_advice();
+  BOOST_TEST(a.recommended_dt == std::min(a.collision_time / 20.0, 0.15 / 1e3), boost::test_tools::tolerance(1e-15));
+}
+
 BOOST_AUTO_TEST_SUITE_END()

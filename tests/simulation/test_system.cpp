@@ -455,8 +455,9 @@ BOOST_AUTO_TEST_CASE(damping_beyond_gears_limit_is_named) {
   // PC5's limit (about 0.16) while the stiffness is well resolved: the run
   // must stop, and the message must point at the damping with a dt to try.
   // The same pair at gamma_N dt = 0.03 runs without a word.
-  auto pair = [](double gamma) {
+  auto pair = [](double gamma, IntegratorKind scheme = IntegratorKind::gear_pc5) {
     SystemParams sp;
+    sp.integrator = scheme;
     LinearDepthLaw::Params lp;
     lp.k_n = 10.0;
     lp.gamma_n = gamma;
@@ -480,6 +481,12 @@ BOOST_AUTO_TEST_CASE(damping_beyond_gears_limit_is_named) {
   BOOST_TEST(what.find("0.018 / gamma_N = 6e-05 s") != std::string::npos, what);
   System good = pair(30.0);
   BOOST_CHECK_NO_THROW(good.run(20000));
+  // Velocity Verlet is stable on a damped mode to lambda dt = 1: the pair
+  // that stopped Gear runs, and ends apart and slower than it came.
+  System verlet = pair(300.0, IntegratorKind::velocity_verlet);
+  BOOST_CHECK_NO_THROW(verlet.run(20000));
+  BOOST_TEST(std::isfinite(verlet.translational_energy()));
+  BOOST_TEST(verlet.translational_energy() < 0.04 * 0.5 * 2.0);
 }
 
 BOOST_AUTO_TEST_CASE(dissipative_gas_never_trips_the_energy_guard) {

@@ -57,23 +57,28 @@ void System::throw_non_finite(std::size_t i) const {
   throw SimulationError(m.str());
 }
 
-// Strong damping: Gear PC5 is stable for a damped mode only while its rate
-// times dt stays below about 0.16 (the scheme's linear analysis; 0.14-0.16
-// for omega0 dt = 0.3-0.05). A particle pressed by several neighbours in a
-// cluster has modes several times faster than one contact's gamma_N: in the
-// paper's gas at gamma_N = 3000 1/s, dt = 2.4e-5 s (gamma_N dt = 0.07) blew
-// up once clusters formed in 6 runs of 6, 1.2e-5 s (0.036) in 3 of 4, and
-// 6e-6 s (0.018) ran. Hence the hint for gamma_N dt > 0.018 (empty
-// otherwise; the paper's strong damping runs at 0.024, which is one of the
-// possible causes then, not the likely one).
+// Strong damping: each scheme is stable on a damped mode v' = -lambda v
+// only while lambda dt stays below its limit (step_rule(): Gear PC5 about
+// 0.16, velocity Verlet 1, semi-implicit Euler 2; tested on that mode). A
+// particle pressed by several neighbours in a cluster has modes several
+// times faster than one contact's gamma_N: in the paper's gas at gamma_N =
+// 3000 1/s, Gear at dt = 2.4e-5 s (gamma_N dt = 0.07) blew up once clusters
+// formed in 6 runs of 6, at 1.2e-5 s (0.036) in 3 of 4, and 6e-6 s (0.018)
+// ran. Hence the hint once gamma_N dt exceeds about a ninth of the scheme's
+// limit (StepRule::damped_hint, Gear: 0.018; empty below; the paper's strong
+// damping runs Gear at 0.024, where it is one of the possible causes, not
+// the likely one).
 std::string System::damping_advice() const {
   const double gamma = s_.params.contact.damping_rate();
-  if (!(gamma * s_.params.dt > 0.018)) return "";
-  char m[320];
+  const StepRule rule = step_rule(s_.params.integrator);
+  const double hint = rule.damped_hint;
+  if (!(gamma * s_.params.dt > hint)) return "";
+  char m[400];
   std::snprintf(m, sizeof m,
                 ", or too large for damping this strong (gamma_N dt = %.3g; in a cluster the fastest modes are several "
-                "times gamma_N and Gear PC5 needs their rate x dt below about 0.16: try dt <= 0.018 / gamma_N = %.3g s)",
-                gamma * s_.params.dt, 0.018 / gamma);
+                "times gamma_N and %s needs their rate x dt below about %.2g: try dt <= %.3g / gamma_N = %.3g s%s)",
+                gamma * s_.params.dt, to_string(s_.params.integrator), rule.damped_limit, hint, hint / gamma,
+                s_.params.integrator == IntegratorKind::gear_pc5 ? ", or velocity Verlet, stable to 1" : "");
   return m;
 }
 

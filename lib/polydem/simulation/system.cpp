@@ -154,7 +154,7 @@ StepAdvice System::step_advice() const {
   c.heaviest_mass = m_max;
   c.longest_edge = longest;
   c.peak_speed = s_.params.peak_speed;
-  return s_.params.contact.advice(c);
+  return for_scheme(s_.params.contact.advice(c), s_.params.integrator);
 }
 
 // The activity list's skin: wide, since it bounds how long a sleeper may go
