@@ -94,7 +94,7 @@ BOOST_AUTO_TEST_CASE(shipped_scenes_parse_and_build) {
 
 BOOST_AUTO_TEST_CASE(shipped_sweeps_parse_and_their_members_validate) {
   int count = 0;
-  for (const auto& e : fs::directory_iterator(fs::path(POLYDEM_SOURCE_DIR) / "data" / "sweeps")) {
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(POLYDEM_SOURCE_DIR) / "data" / "sweeps")) {  // dt_study/ too
     if (e.path().extension() != ".toml") continue;
     ++count;
     BOOST_TEST_CONTEXT(e.path()) {
@@ -107,6 +107,10 @@ BOOST_AUTO_TEST_CASE(shipped_sweeps_parse_and_their_members_validate) {
         if (w.n) BOOST_TEST(s.n == *w.n);
         if (w.end_time) BOOST_TEST(s.end_time == *w.end_time);
         if (w.velocity_sigma) BOOST_TEST(s.velocity_sigma == *w.velocity_sigma);
+        if (w.dt) {  // a step the sweep sets must be within the scene's stability limit
+          BOOST_TEST((s.dt == *w.dt));
+          BOOST_CHECK_NO_THROW(check_run(s));
+        }
         // A member whose N the sweep changes says so in its name (pictures, summaries).
         if (w.n && load_scene(w.scenes[k]).n != *w.n)
           BOOST_TEST(s.name.find("(N = " + std::to_string(*w.n) + " in this sweep)") != std::string::npos);
