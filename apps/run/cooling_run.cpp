@@ -600,7 +600,8 @@ std::string CoolingRun::status(const fs::path& out) {
   }
   // Read-only: no lock taken, nothing written. A checkpoint is renamed into
   // place whole, so a running run's latest one is read whole.
-  const CoolingRun r = resume(files::OutputFolder::read_only(out), 0);
+  CoolingRun r = resume(files::OutputFolder::read_only(out), 0);
+  --r.resumed_;  // reading a checkpoint for its status is not a resume
   return std::string("status of the run in ") + out.string() + "/ (" +
          (running ? "running now" : m->state == "stopped" ? "stopped by its guard" : "not running: stopped or killed") +
          "), at its last checkpoint:\n" + r.summary();

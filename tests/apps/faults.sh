@@ -148,8 +148,9 @@ echo "--force: old results kept aside until the new run finished; a file of the 
 grep -q "is finished" "$work/st.txt" || fail "--status on a finished run: $(head -2 "$work/st.txt")"
 "$run" --status --out "$stopped" > "$work/st.txt" || fail "--status on a stopped run failed"
 grep -q "not running" "$work/st.txt" || fail "--status on a killed run: $(head -2 "$work/st.txt")"
+! grep -q "resumed" "$work/st.txt" || fail "--status on a run never resumed counts a resume: $(grep resumed "$work/st.txt")"
 grep -q "running now" "$work/status.txt" || fail "--status while running: $(head -2 "$work/status.txt")"
-cases=$((cases + 3))
+cases=$((cases + 4))
 
 # 6. Hostile names.
 hostile="$work/it's \`touch PWNED1\` \$(touch PWNED2); -q"
