@@ -87,8 +87,7 @@ double sat_gap_local(const ConvexPolygon& a, const ConvexPolygon& b, const Local
   const double c = lp.rel.c, sn = lp.rel.s;
   const int hb = b.symmetric() ? nb / 2 : nb;
   const int va = a.symmetric() ? na / 2 : na;  // a's vertices to project
-  std::array<double, kMax> lo_b;
-  std::array<double, kMax> hi_b;
+  std::array<double, kMax> hi_b;  // b's first hb axes: the largest projection of a's vertices
   for (int e = 0; e < nb; ++e) {
     double nx, ny, lo;
     if (e < hb) {
@@ -110,7 +109,6 @@ double sat_gap_local(const ConvexPolygon& a, const ConvexPolygon& b, const Local
         }
         hi_b[e] = hi;
       }
-      lo_b[e] = lo;
     } else {
       const double mx = bn[e - hb].x(), my = bn[e - hb].y();
       nx = -(c * mx - sn * my);
