@@ -115,6 +115,39 @@ PaperGas strong_gas(int n, int threads, bool choose = true) {
 // A variant's threads (-2: two, always the team) and its label.
 const char* label(int code) { return code == 1 ? "1 thread " : code == 2 ? "2 threads" : "2 threads, always the team"; }
 
+// One variant timed `repeats` times: `make` builds a System ready to step,
+// which then takes `count` steps; the speeds sorted, the rest as the last
+// run ended. `after(system, repeat)` sees each run once it is timed.
+struct Timed {
+  std::vector<double> speed;   // simulated s per wall s, ascending
+  double awake = 0.0;          // share of the particle-steps integrated
+  double team = 0.0;           // % of the steps by the team
+  std::size_t contacts = 0;
+  std::uint64_t hash = 0;
+  double median() const { return speed[speed.size() / 2]; }
+};
+
+template <class Make, class After>
+Timed time_variant(int repeats, std::uint64_t count, int n, Make make, After after) {
+  Timed t;
+  for (int r = 0; r < repeats; ++r) {
+    System s = make();
+    const double t_start = s.time();
+    const double a0 = s.activity_stats().awake_steps;
+    const auto t0 = std::chrono::steady_clock::now();
+    s.run(count);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    t.speed.push_back((s.time() - t_start) / wall);
+    t.awake = (s.activity_stats().awake_steps - a0) / (static_cast<double>(count) * n);
+    t.contacts = s.contact_stats().contacts;
+    t.hash = state_hash(s);
+    t.team = 100.0 * s.team_use().team_fraction();
+    after(s, r);
+  }
+  std::sort(t.speed.begin(), t.speed.end());
+  return t;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -172,107 +205,71 @@ int main(int argc, char** argv) {
         if (!out) throw std::runtime_error("cannot write the state file '" + file + "'");
       }
     }
+    // The evolved state in a System of `threads` threads (stepping and
+    // choice as strong_gas gives them).
+    auto loaded = [&](int threads, bool choose) {
+      System s = make_paper_gas(strong_gas(n, threads, choose));
+      std::istringstream in(state);
+      s.load_state(in);
+      return s;
+    };
+    auto nothing = [](System&, int) {};
+    const auto count = static_cast<std::uint64_t>(steps);
     double base = 0.0;
     for (int code : {1, 2, -2}) {
       const int threads = std::abs(code);
-      std::vector<double> speed;
-      std::uint64_t hash = 0;
-      double awake = 0.0, team = 0.0;
-      std::size_t contacts = 0;
-      for (int r = 0; r < repeats; ++r) {
-        System s = make_paper_gas(strong_gas(n, threads, code > 0));
-        std::istringstream in(state);
-        s.load_state(in);
-        const double t_start = s.time();
-        const double a0 = s.activity_stats().awake_steps;
-        const auto t0 = std::chrono::steady_clock::now();
-        s.run(static_cast<std::uint64_t>(steps));
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        speed.push_back((s.time() - t_start) / wall);
-        awake = (s.activity_stats().awake_steps - a0) / (static_cast<double>(steps) * n);
-        contacts = s.contact_stats().contacts;
-        hash = state_hash(s);
-        team = 100.0 * s.team_use().team_fraction();
-      }
-      std::sort(speed.begin(), speed.end());
-      const double med = speed[speed.size() / 2];
-      if (threads == 1) base = med;
+      const Timed t = time_variant(repeats, count, n, [&] { return loaded(threads, code > 0); }, nothing);
+      if (threads == 1) base = t.median();
       std::printf("N = %d, gamma_N 1e3 1/s, from t = %.1f s, %d steps x %d: %s %.4f simulated s per wall s "
                   "(min %.4f, max %.4f) ratio %.3f; awake %.1f%%, %zu contacts; state %016llx",
-                  n, evolve, steps, repeats, label(code), med, speed.front(), speed.back(), med / base, 100.0 * awake,
-                  contacts, static_cast<unsigned long long>(hash));
-      if (threads > 1) std::printf("; %.0f%% of the steps by the team", team);
+                  n, evolve, steps, repeats, label(code), t.median(), t.speed.front(), t.speed.back(),
+                  t.median() / base, 100.0 * t.awake, t.contacts, static_cast<unsigned long long>(t.hash));
+      if (threads > 1) std::printf("; %.0f%% of the steps by the team", t.team);
       std::printf("\n");
     }
     // Brute force from the same particles: its cost per step when half the
     // gas is awake in lasting contacts, on 1 and 2 threads.
     for (int code : {1, 2, -2}) {
       const int threads = std::abs(code);
-      std::vector<double> speed;
-      std::uint64_t hash = 0;
-      double team = 0.0;
-      for (int r = 0; r < repeats; ++r) {
-        System a = make_paper_gas(strong_gas(n, 1));
-        std::istringstream in(state);
-        a.load_state(in);
+      auto make = [&] {
+        const System a = loaded(1, true);
         System s = copy_as(a, Stepping::brute_force, a.params().integrator, a.params().dt, threads, code > 0);
         s.run(1);  // the first step prepares (forces at the start)
-        const double t_start = s.time();
-        const auto t0 = std::chrono::steady_clock::now();
-        s.run(static_cast<std::uint64_t>(steps));
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        speed.push_back((s.time() - t_start) / wall);
-        hash = state_hash(s);
-        team = 100.0 * s.team_use().team_fraction();
-        if (threads > 1 && r == 0) {
-          const auto ps = s.particle_shares(), qs = s.pair_shares();
-          std::printf("  [shares of particles %.3f/%.3f, of pairs %.3f/%.3f]\n", ps[0], ps[1], qs[0], qs[1]);
-        }
-      }
-      std::sort(speed.begin(), speed.end());
-      const double med = speed[speed.size() / 2];
+        return s;
+      };
+      auto shares = [&](System& s, int r) {
+        if (threads == 1 || r > 0) return;
+        const auto ps = s.particle_shares(), qs = s.pair_shares();
+        std::printf("  [shares of particles %.3f/%.3f, of pairs %.3f/%.3f]\n", ps[0], ps[1], qs[0], qs[1]);
+      };
+      const Timed t = time_variant(repeats, count, n, make, shares);
       std::printf("N = %d, the same particles by brute force (Gear restarted): %s %.4f simulated s per wall s "
                   "(min %.4f, max %.4f) ratio %.3f to activity-aware on 1 thread; state %016llx",
-                  n, label(code), med, speed.front(), speed.back(), med / base, static_cast<unsigned long long>(hash));
-      if (threads > 1) std::printf("; %.0f%% of the steps by the team", team);
+                  n, label(code), t.median(), t.speed.front(), t.speed.back(), t.median() / base,
+                  static_cast<unsigned long long>(t.hash));
+      if (threads > 1) std::printf("; %.0f%% of the steps by the team", t.team);
       std::printf("\n");
     }
     // Other schemes and steps from the same particles, activity-aware, for
     // as many simulated seconds as the default's `steps`.
     const double tc = PaperGas{}.tc;
     for (const Scheme& sc : schemes) {
+      const double dt = tc / sc.k;
+      const auto scheme_count = static_cast<std::uint64_t>(std::ceil(steps * (tc / 50.0) / dt));
       for (int threads : {1, 2}) {
-        std::vector<double> speed;
-        std::uint64_t hash = 0;
-        double awake = 0.0;
-        const double dt = tc / sc.k;
-        const auto count = static_cast<std::uint64_t>(std::ceil(steps * (tc / 50.0) / dt));
-        for (int r = 0; r < repeats; ++r) {
-          System a = make_paper_gas(strong_gas(n, 1));
-          std::istringstream in(state);
-          a.load_state(in);
-          System s = copy_as(a, Stepping::activity, sc.kind, dt, threads, true);
+        auto make = [&] {
+          System s = copy_as(loaded(1, true), Stepping::activity, sc.kind, dt, threads, true);
           s.run(1);  // the first step prepares (forces at the start)
-          const double t_start = s.time();
-          const double a0 = s.activity_stats().awake_steps;
-          const auto t0 = std::chrono::steady_clock::now();
-          s.run(count);
-          const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          speed.push_back((s.time() - t_start) / wall);
-          awake = (s.activity_stats().awake_steps - a0) / (static_cast<double>(count) * n);
-          hash = state_hash(s);
-        }
-        std::sort(speed.begin(), speed.end());
-        const double med = speed[speed.size() / 2];
+          return s;
+        };
+        const Timed t = time_variant(repeats, scheme_count, n, make, nothing);
         std::printf("N = %d, the same particles by %s at dt = t_c/%g, activity-aware: %s %.4f simulated s per wall s "
                     "(min %.4f, max %.4f) ratio %.3f to gear/50 on 1 thread; awake %.1f%%; state %016llx\n",
-                    n, short_name(sc.kind), sc.k, label(threads), med, speed.front(), speed.back(), med / base,
-                    100.0 * awake, static_cast<unsigned long long>(hash));
+                    n, short_name(sc.kind), sc.k, label(threads), t.median(), t.speed.front(), t.speed.back(),
+                    t.median() / base, 100.0 * t.awake, static_cast<unsigned long long>(t.hash));
       }
     }
-    System s = make_paper_gas(strong_gas(n, 1));
-    std::istringstream in(state);
-    s.load_state(in);
+    System s = loaded(1, true);
     const Census c = census(s);
     std::printf("contacts at t = %.1f s: %zu; chord [m] quantiles 0/0.1/0.5/0.9/0.99/1: %.2e %.2e %.2e %.2e %.2e %.2e; "
                 "normal speed [m/s] median %.2e, largest %.2e\n",

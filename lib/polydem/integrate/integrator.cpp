@@ -19,28 +19,36 @@
 
 namespace polydem {
 
+namespace {
+// Every scheme's names, in one table: what to_string() and short_name()
+// give and what integrator_named() reads.
+struct SchemeNames {
+  IntegratorKind kind;
+  const char* name;
+  const char* short_name;
+};
+constexpr SchemeNames kSchemes[] = {
+    {IntegratorKind::gear_pc5, "gear_pc5", "gear"},
+    {IntegratorKind::velocity_verlet, "velocity_verlet", "verlet"},
+    {IntegratorKind::semi_implicit_euler, "semi_implicit_euler", "euler"},
+};
+}  // namespace
+
 const char* to_string(IntegratorKind k) {
-  switch (k) {
-    case IntegratorKind::gear_pc5: return "gear_pc5";
-    case IntegratorKind::velocity_verlet: return "velocity_verlet";
-    case IntegratorKind::semi_implicit_euler: return "semi_implicit_euler";
-  }
+  for (const SchemeNames& s : kSchemes)
+    if (s.kind == k) return s.name;
   return "?";
 }
 
 const char* short_name(IntegratorKind k) {
-  switch (k) {
-    case IntegratorKind::gear_pc5: return "gear";
-    case IntegratorKind::velocity_verlet: return "verlet";
-    case IntegratorKind::semi_implicit_euler: return "euler";
-  }
+  for (const SchemeNames& s : kSchemes)
+    if (s.kind == k) return s.short_name;
   return "?";
 }
 
 std::optional<IntegratorKind> integrator_named(std::string_view name) {
-  for (const IntegratorKind k :
-       {IntegratorKind::gear_pc5, IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler})
-    if (name == short_name(k)) return k;
+  for (const SchemeNames& s : kSchemes)
+    if (name == s.short_name) return s.kind;
   return std::nullopt;
 }
 

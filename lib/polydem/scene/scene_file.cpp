@@ -85,6 +85,19 @@ class Reader {
       if (a == s) return s;
     fail(v, key, "\"" + s + "\" is not allowed; allowed: " + list(allowed));
   }
+  // integrator = "gear" | "verlet" | "euler" (scene files and sweeps' overrides).
+  IntegratorKind integrator(const std::string& key, IntegratorKind fallback) {
+    if (!has(key)) return fallback;
+    return *integrator_named(choice(key, "gear", {"gear", "verlet", "euler"}));  // choice() checked it
+  }
+  // dt = "auto" (empty) or a number [s]; the key must be present.
+  std::optional<double> step(const std::string& key) {
+    if (at(key).is_string()) {
+      choice(key, "auto", {"auto"});
+      return std::nullopt;
+    }
+    return number(key, 0.0);
+  }
   std::vector<double> numbers(const std::string& key) {
     std::vector<double> out;
     if (!has(key)) return out;
@@ -330,16 +343,8 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
   if (const toml::value* in = top.table("integration")) {
     Reader r(*in, "", origin, lines);
     r.set_prefix("integration");
-    const std::string integ = r.choice("integrator", "gear", {"gear", "verlet", "euler"});
-    s.integrator = *integrator_named(integ);  // one of the three: choice() checked it
-    if (r.has("dt")) {
-      const toml::value& v = in->as_table().at("dt");
-      if (v.is_string()) {
-        if (r.choice("dt", "auto", {"auto"}) == "auto") s.dt.reset();
-      } else {
-        s.dt = r.number("dt", 0.0);
-      }
-    }
+    s.integrator = r.integrator("integrator", IntegratorKind::gear_pc5);
+    if (r.has("dt")) s.dt = r.step("dt");
     s.rotation = r.boolean("rotation", s.rotation);
     s.skin = r.number("skin", s.skin);
     s.threads = static_cast<int>(r.integer("threads", s.threads, 1, 1024));
@@ -453,15 +458,8 @@ Sweep load_sweep(const std::string& path) {
     if (q.has("stepping"))
       w.stepping = q.choice("stepping", "activity", {"activity", "brute_force"}) == "activity" ? Stepping::activity
                                                                                              : Stepping::brute_force;
-    if (q.has("integrator")) w.integrator = *integrator_named(q.choice("integrator", "gear", {"gear", "verlet", "euler"}));
-    if (q.has("dt")) {
-      if (q.at("dt").is_string()) {
-        q.choice("dt", "auto", {"auto"});
-        w.dt = std::optional<double>{};
-      } else {
-        w.dt = q.number("dt", 0.0);
-      }
-    }
+    if (q.has("integrator")) w.integrator = q.integrator("integrator", IntegratorKind::gear_pc5);
+    if (q.has("dt")) w.dt = q.step("dt");
     q.finish({"n", "end_time", "end_energy_ratio", "velocity_sigma", "gamma_n", "samples", "stepping", "integrator", "dt",
               "quantities", "times"});
   }
