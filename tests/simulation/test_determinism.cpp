@@ -130,7 +130,7 @@ struct Expected {
 
 constexpr int kSteps = 5000;
 
-// The hashes after kSteps steps (run(kSteps)), the same for 1 and 2 threads.
+// The hashes after kSteps steps (run(kSteps)), the same for 1, 2 and 3 threads.
 // Updated on purpose only; say why in the commit and the changelog.
 const Expected kExpected[] = {
     {Scene::mixed_periodic, IntegratorKind::gear_pc5, Stepping::brute_force, 0x3c8e83769b4de135ull},
@@ -163,7 +163,7 @@ std::string label(const Expected& e, int threads) {
 BOOST_AUTO_TEST_CASE(every_scene_integrator_and_stepping_ends_in_its_checked_in_state) {
   const bool print = std::getenv("POLYDEM_PRINT_HASHES") != nullptr;
   for (const Expected& e : kExpected) {
-    for (int threads : {1, 2}) {
+    for (int threads : {1, 2, 3}) {  // 3: a slice gets its forces from two earlier ones
       System s = make(e.scene, e.integrator, e.stepping, threads);
       s.run(kSteps);
       const std::uint64_t h = state_hash(s);

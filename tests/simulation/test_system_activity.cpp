@@ -31,6 +31,7 @@ struct GasSpec {
   std::size_t min_awake = 256;
   int probe_every = 0;  // 0: the team takes every step it may (1: it alternates with one thread)
   int window = 256;
+  int balance_every = 64;  // the team's shares follow its threads' timings every this many team steps
   bool reorder = false;  // slots in cell order at every list build (this gas is too small for the default)
   double skin = 0.0;  // activity-aware list skin [m]; 0: the default (the largest bounding diameter)
   double dt = 0.0;  // [s]; 0: t_c / 50; otherwise a step beyond any limit, with only the every-step guards
@@ -55,6 +56,7 @@ System gas(const GasSpec& g, Stepping stepping) {
   sp.threads.min_awake = g.min_awake;
   sp.threads.probe_every = g.probe_every;
   sp.threads.window = g.window;
+  sp.threads.balance_every = g.balance_every;
   sp.activity.skin = g.skin;
   if (g.reorder) {
     sp.neighbours.reorder_every = 1;
@@ -188,7 +190,8 @@ BOOST_AUTO_TEST_CASE(matches_brute_force) {
 }
 
 // With enough particles awake a team of threads steps them; any thread count
-// gives the same bits (every integrator, periodic and walled boxes).
+// gives the same bits (every integrator, periodic and walled boxes), in the
+// state and in every step's contact statistics.
 BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
   std::vector<std::pair<std::string, GasSpec>> cases;
   for (IntegratorKind k : {IntegratorKind::gear_pc5, IntegratorKind::velocity_verlet, IntegratorKind::semi_implicit_euler}) {
@@ -212,34 +215,49 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
   for (auto& [name, spec] : cases) {
     BOOST_TEST_CONTEXT(name) {
       std::vector<std::vector<double>> finals;
-      // 1, 2 and 3 threads, and 2 threads whose team alternates with one
-      // thread in windows of 7 steps (TeamChoice, as a slow team would).
-      for (int threads : {1, 2, 3, -2}) {
+      // 1, 2 and 3 threads, 2 threads whose team alternates with one
+      // thread in windows of 7 steps (TeamChoice, as a slow team would), and
+      // 3 threads whose shares move at every step (three threads on two
+      // cores are never equally fast).
+      for (int threads : {1, 2, 3, -2, -3}) {
         GasSpec g = spec;
         g.threads = std::abs(threads);
-        if (threads < 0) {
+        if (threads == -2) {
           g.probe_every = 1;
           g.window = 7;
         }
+        if (threads == -3) g.balance_every = 1;
         System s = gas(g, Stepping::activity);
         std::size_t contacts = 0;
+        std::vector<double> stats;
         for (int k = 0; k < 10000; ++k) {
           s.step();
-          contacts += s.contact_stats().contacts;
+          const ContactStats& c = s.contact_stats();
+          contacts += c.contacts;
+          stats.insert(stats.end(), {double(c.candidates), double(c.contacts), double(c.sliding), double(c.started),
+                                     c.elastic_bound, c.max_depth_ratio, double(c.deepest_i), double(c.deepest_j),
+                                     double(s.collisions())});
         }
         if (threads != 1) BOOST_TEST(s.team_use().team > 1000u);  // the team did step them, in contact
-        if (threads < 0) BOOST_TEST(s.team_use().one_thread > 1000u);
+        if (threads == -2) BOOST_TEST(s.team_use().one_thread > 1000u);
+        if (threads == -3) {  // the shares did move
+          const auto shares = s.awake_shares();
+          BOOST_TEST(shares.size() == 3u);
+          BOOST_TEST((shares[0] != shares[1] || shares[1] != shares[2]));
+        }
         BOOST_TEST(contacts > 1000u);
         BOOST_TEST(s.activity_stats().late_wakes == 0u);
         std::vector<double> v;
         const Particles& p = s.particles();
         for (const auto* q : {&p.x, &p.y, &p.angle, &p.vx, &p.vy, &p.omega})
           for (std::uint32_t id = 0; id < p.size(); ++id) v.push_back((*q)[s.index_of(id)]);
+        v.insert(v.end(), stats.begin(), stats.end());
         finals.push_back(v);
       }
       BOOST_TEST(finals[0] == finals[1]);  // exact equality of every double
       BOOST_TEST(finals[0] == finals[2]);
       BOOST_TEST(finals[0] == finals[3]);
+      BOOST_TEST(finals[0] == finals[4]);
     }
   }
 }

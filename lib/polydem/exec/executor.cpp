@@ -15,6 +15,7 @@ Executor::Executor(int threads, int probe_every)
       choice_(probe_every) {
   shares_->particles.reset(slots_.size());
   shares_->pairs.reset(slots_.size());
+  shares_->awake.reset(slots_.size());
 }
 
 void Executor::warm_up() {
@@ -53,6 +54,13 @@ void Executor::rebalance() {
   shares_->pairs.rebalance(pair_busy);
 }
 
+void Executor::rebalance_awake() {
+  std::vector<double> busy(slots_.size());
+  for (std::size_t u = 0; u < slots_.size(); ++u)
+    busy[u] = std::exchange(slots_[u].particle_busy, 0.0) + std::exchange(slots_[u].pair_busy, 0.0);
+  shares_->awake.rebalance(busy);
+}
+
 bool Executor::window_team(std::uint64_t length) {
   if (!window_.open) window_ = Window{true, choice_.team(), length, 0.0, 0.0};
   return window_.team;
@@ -89,18 +97,19 @@ double Team::max(double mine) {
   return worst;
 }
 
+// A team of one has no shares to balance: its clocks stay off.
 void Team::mark() {
-  if (exec_->timing_) exec_->slots_[rank_].mark = seconds_now();
+  if (exec_->timing_ && size_ > 1) exec_->slots_[rank_].mark = seconds_now();
 }
 
 void Team::charge_particles() {
-  if (!exec_->timing_) return;
+  if (!exec_->timing_ || size_ == 1) return;
   Executor::Slot& s = exec_->slots_[rank_];
   s.particle_busy += seconds_now() - s.mark;
 }
 
 void Team::charge_pairs() {
-  if (!exec_->timing_) return;
+  if (!exec_->timing_ || size_ == 1) return;
   Executor::Slot& s = exec_->slots_[rank_];
   s.pair_busy += seconds_now() - s.mark;
 }

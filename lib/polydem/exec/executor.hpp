@@ -101,6 +101,9 @@ class Executor {
   const TeamShare& particle_share() const { return shares_->particles; }
   /// The brute-force team's shares of the pairs.
   const TeamShare& pair_share() const { return shares_->pairs; }
+  /// The activity-aware team's shares of the awake list (each thread's
+  /// particles and their pairs in every stage).
+  const TeamShare& awake_share() const { return shares_->awake; }
   /// Whether the team's threads time their work (between two rebalance()s).
   void set_timing(bool on);
   /// Whether they do now.
@@ -108,6 +111,9 @@ class Executor {
   /// Moves the shares towards the threads' measured speeds and restarts the
   /// clocks (called by one thread while the others wait).
   void rebalance();
+  /// The same for the awake share, from each thread's particle and pair
+  /// work together (called outside the team).
+  void rebalance_awake();
 
   /// Windows of steps that a team could take, each to the team or to one
   /// thread (TeamChoice: whichever did more work per second lately).
@@ -136,7 +142,7 @@ class Executor {
   int threads_;
   std::vector<Slot> slots_;
   struct Shares {
-    TeamShare particles, pairs;
+    TeamShare particles, pairs, awake;
   };
   std::unique_ptr<Shares> shares_;          // on the heap: a movable Executor keeps its address
   std::unique_ptr<TeamBarrier> barrier_;    // likewise

@@ -97,7 +97,9 @@ void System::apply(const CandidatePair& c, const ContactResult& r, std::size_t b
   }
 }
 
-// Stages 4-5 for the calling thread of the team. 4: each thread takes its
+// Stages 4-5 for the calling thread of the team (brute force, and
+// activity-aware stepping in a walled box; without walls the activity-aware
+// stepper's pass is awake_contacts(), below). 4: each thread takes its
 // pairs (brute force: its share of the pair list, consecutive and ascending
 // runs in thread order; activity-aware: the pairs (i, j > i) of the awake
 // particles in its slice whose j is awake too, which is again a run of the
@@ -113,6 +115,10 @@ void System::apply(const CandidatePair& c, const ContactResult& r, std::size_t b
 // after).
 template <class Normal, class Tangential>
 void System::contacts(Team& tm, bool aware, const typename Normal::Params& np, const typename Tangential::Params& tp) {
+  if (aware && s_.params.box.kind != BoundaryKind::walls) {
+    awake_contacts<Normal, Tangential>(tm, np, tp);
+    return;
+  }
   auto& list = s_.pairs.pairs();
   const std::size_t team = tm.size(), me = tm.rank();
   TeamSlot& slot = team_[me];
@@ -124,7 +130,7 @@ void System::contacts(Team& tm, bool aware, const typename Normal::Params& np, c
   tm.mark();
   if (aware) {
     const Activity& a = *act_;
-    const auto [k0, k1] = tm.slice(a.active.size());  // the same slice as in every stage of the step
+    const auto [k0, k1] = tm.slice(executor_.awake_share(), a.active.size());  // the same slice as in every stage
     std::size_t candidates = 0;
     for (std::size_t k = k0; k < k1; ++k) {
       const std::uint32_t i = a.active[k];
@@ -188,6 +194,130 @@ void System::contacts(Team& tm, bool aware, const typename Normal::Params& np, c
   const ContactStats st = add_touches(begin, end, me == 0);
   slot.deepest = deepest;
   if (me == 0) publish(st);
+}
+
+// Stages 4-5, activity-aware, without walls. Thread t takes the pairs
+// (i, j > i) of the awake particles in its slice whose j is awake too, a
+// run of the pair list after those of threads 0 to t - 1; a particle of
+// t's slice therefore gets its forces from pairs of threads 0 to t, in that
+// order. Thread 0 adds each touching pair's result at once (every term of
+// its particles is its own); a later thread holds its results until the
+// earlier threads are done, then adds what they handed over for its
+// particles and then its own. Each particle's sum runs in the order of the
+// pair list, as with one thread (bit-identical results), and no thread
+// reads another's results but the few pairs that cross from one slice to
+// the next: every thread reading all results (as contacts() does) moved
+// each touching pair's cache lines from core to core at every step, and
+// two threads ran the clustered gas no faster than one.
+template <class Normal, class Tangential>
+void System::awake_contacts(Team& tm, const typename Normal::Params& np, const typename Tangential::Params& tp) {
+  auto& list = s_.pairs.pairs();
+  Activity& a = *act_;
+  const std::size_t team = tm.size(), me = tm.rank();
+  TeamSlot& slot = team_[me];
+  const auto [k0, k1] = tm.slice(executor_.awake_share(), a.active.size());  // the same slice as in every stage
+  // The slots of this slice's particles lie in [begin, end).
+  const std::size_t begin = k0 == k1 ? 0 : a.active[k0];
+  const std::size_t end = k0 == k1 ? 0 : std::size_t{a.active[k1 - 1]} + 1;
+  const bool rotation = s_.params.rotation;
+  const bool first = me == 0;
+  slot.handoff.clear();
+  slot.held.clear();
+  slot.bounds.clear();
+  ContactStats st = no_contacts();
+  ContactResult r;
+  std::size_t candidates = 0;
+  tm.mark();
+  double* fx = s_.p.fx.data();
+  double* fy = s_.p.fy.data();
+  double* tq = s_.p.torque.data();
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::uint32_t i = a.active[k];
+    for (std::uint32_t e = a.own_start[i]; e < a.own_start[i + 1]; ++e) {  // the pairs (i, j > i)
+      CandidatePair& c = list[e];
+      const std::uint32_t j = c.j;
+      if (a.awake[j] != Activity::kAwake) continue;  // asleep, or one woken in this step
+      ++candidates;
+      if (!pair_force<Normal, Tangential>(c, r, np, tp)) continue;
+      if (first) {
+        tally<Normal>(st, c, r);
+      } else {
+        // The counts and the deepest contact merge in thread order as they
+        // would have been found; the sums go through `bounds` in order.
+        const double bound = st.elastic_bound, energy = st.elastic_energy;
+        tally<Normal>(st, c, r);
+        st.elastic_bound = bound;
+        st.elastic_energy = energy;
+        slot.bounds.push_back(r.elastic_bound);
+        if constexpr (Normal::has_potential) slot.bounds.push_back(r.elastic_energy);
+      }
+      const bool later = j >= end;  // j is summed by a later thread
+      if (later) slot.handoff.push_back({j, r.force.x(), r.force.y(), rotation ? r.torque_j : 0.0});
+      if (first) {
+        apply(c, r, begin, end);
+        a.touching[i] = 1;
+        if (!later) a.touching[j] = 1;
+      } else {
+        slot.held.push_back({i, later ? Held::kHandedOff : j, r.force.x(), r.force.y(), r.torque_i, r.torque_j});
+      }
+    }
+  }
+  slot.candidates = candidates;
+  if (team == 1) {
+    st.candidates = candidates;
+    s_.collisions += st.started;
+    s_.stats = st;
+    return;
+  }
+  slot.partial = st;
+  tm.charge_pairs();
+  tm.barrier();
+  tm.mark();
+  if (!first) {
+    // What the earlier threads handed over for this slice, in thread order,
+    // then this thread's own results.
+    for (std::size_t t = 0; t < me; ++t)
+      for (const Handoff& h : team_[t].handoff) {
+        if (h.j < begin || h.j >= end) continue;
+        fx[h.j] += h.fx;
+        fy[h.j] += h.fy;
+        if (rotation) tq[h.j] += h.torque;
+        a.touching[h.j] = 1;
+      }
+    for (const Held& h : slot.held) {
+      fx[h.i] -= h.fx;
+      fy[h.i] -= h.fy;
+      if (rotation) tq[h.i] += h.torque_i;
+      a.touching[h.i] = 1;
+      if (h.j == Held::kHandedOff) continue;
+      fx[h.j] += h.fx;
+      fy[h.j] += h.fy;
+      if (rotation) tq[h.j] += h.torque_j;
+      a.touching[h.j] = 1;
+    }
+    return;
+  }
+  // Thread 0: the statistics of the later threads, merged in thread order.
+  st.candidates = candidates;
+  for (std::size_t t = 1; t < team; ++t) {
+    const TeamSlot& u = team_[t];
+    const ContactStats& q = u.partial;
+    st.candidates += u.candidates;
+    st.contacts += q.contacts;
+    st.sliding += q.sliding;
+    st.started += q.started;
+    if (q.max_depth_ratio > st.max_depth_ratio) {
+      st.max_depth_ratio = q.max_depth_ratio;
+      st.deepest_i = q.deepest_i;
+      st.deepest_j = q.deepest_j;
+    }
+    for (std::size_t b = 0; b < u.bounds.size();) {
+      st.elastic_bound += u.bounds[b++];
+      if constexpr (Normal::has_potential) st.elastic_energy += u.bounds[b++];
+    }
+  }
+  s_.collisions += st.started;
+  s_.stats = st;
 }
 
 // Rigid walls: the box's four sides as immobile half-planes. A wall is body

@@ -81,9 +81,10 @@ struct ActivitySettings {
 /// thread. docs/PERFORMANCE.md gives the measurements behind the defaults.
 struct ThreadSettings {
   int count = 1;  ///< threads of the team (1 to 1024)
-  /// Brute force: every this many steps of run() the threads' shares of the
-  /// particles and of the pair list move towards their measured speeds (a
-  /// shared host's cores may differ by half); 0 keeps equal shares [steps].
+  /// Every this many steps taken by the team, the threads' shares (brute
+  /// force: of the particles and of the pair list; activity-aware: of the
+  /// awake list) move towards their measured speeds (a shared host's cores
+  /// may differ by half); 0 keeps equal shares [steps].
   int balance_every = 64;
   /// Brute force: systems of fewer particles are stepped by one thread (the
   /// team's waits cost more than they save there) [particles].

@@ -138,7 +138,7 @@ Selection System::own_run(Team& team) {
 
 // Activity-aware: this thread's slice of the awake list.
 Selection System::awake_slice(Team& team) {
-  const auto [k0, k1] = team.slice(act_->active.size());
+  const auto [k0, k1] = team.slice(executor_.awake_share(), act_->active.size());
   return Selection::of(std::span<const std::uint32_t>(act_->active).subspan(k0, k1 - k0));
 }
 
@@ -382,8 +382,20 @@ void System::activity_step() {
   // Not `parallel if (team)`: even a team of one costs libgomp a team's
   // set-up per step (about 9 us here: five times a dilute gas's whole step).
   integrator_->prepare_step(s_.p, dt, true);
-  if (team) executor_.run_team([&](Team& tm) { stages(tm, t1); });
-  else executor_.run_serial([&](Team& tm) { stages(tm, t1); });
+  if (team) {
+    // The team's shares of the awake list follow the threads' measured
+    // work (stages 1-2, the pair loop, and stages 5-6a from the wait after
+    // it), every threads.balance_every team steps.
+    const auto balance = static_cast<std::uint64_t>(s_.params.threads.balance_every);
+    if (balance > 0 && !executor_.timing()) executor_.set_timing(true);
+    executor_.run_team([&](Team& tm) {
+      stages(tm, t1);
+      tm.charge_particles();
+    });
+    if (balance > 0 && ++a.team_steps % balance == 0) executor_.rebalance_awake();
+  } else {
+    executor_.run_serial([&](Team& tm) { stages(tm, t1); });
+  }
   // 6. schedule: checks, wake-ups, sleep
   activity_schedule(t1);
   activity_merge_woken();

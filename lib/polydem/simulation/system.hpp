@@ -61,10 +61,13 @@ class System {
   ///               guards.interval steps (referenced to the start)
   void step();
   /// The threads' current shares of the particles and of the pairs
-  /// (brute force; fractions in thread order, see team_balance_every).
+  /// (brute force; fractions in thread order, see threads.balance_every).
   std::vector<double> particle_shares() const { return executor_.particle_share().shares(); }
   /// The threads' current shares of the pairs (see particle_shares()).
   std::vector<double> pair_shares() const { return executor_.pair_share().shares(); }
+  /// The threads' current shares of the awake list (activity-aware; see
+  /// particle_shares()).
+  std::vector<double> awake_shares() const { return executor_.awake_share().shares(); }
   /// How many steps that a team could take went to the team and to one
   /// thread (SystemParams::threads.probe_every).
   const TeamUse& team_use() const { return executor_.use(); }
@@ -157,6 +160,8 @@ class System {
   template <class Normal, class Tangential>
   void contacts(Team& team, bool aware, const typename Normal::Params& np, const typename Tangential::Params& tp);
   template <class Normal, class Tangential>
+  void awake_contacts(Team& team, const typename Normal::Params& np, const typename Tangential::Params& tp);
+  template <class Normal, class Tangential>
   bool pair_force(CandidatePair& c, ContactResult& out, const typename Normal::Params& np,
                   const typename Tangential::Params& tp, std::size_t cache_begin = 0,
                   std::size_t cache_end = SIZE_MAX);
@@ -214,10 +219,27 @@ class System {
     std::size_t k = 0;  // its place in the pair list
     ContactResult r;
   };
+  // Activity-aware stepping without walls (awake_contacts()): j's side of
+  // a touching pair whose j a later thread of the team sums.
+  struct Handoff {
+    std::uint32_t j = 0;
+    double fx = 0.0, fy = 0.0, torque = 0.0;
+  };
+  // The same, a touching pair's result held by a thread after the first
+  // until the earlier threads' handoffs are in.
+  struct Held {
+    static constexpr std::uint32_t kHandedOff = 0xffffffffu;  // j: j's side went to a later thread
+    std::uint32_t i = 0, j = 0;
+    double fx = 0.0, fy = 0.0, torque_i = 0.0, torque_j = 0.0;
+  };
   // What each thread of a team keeps during a step (slot 0 when serial),
   // a cache line apart so that the threads never write to the same line.
   struct alignas(64) TeamSlot {
     std::vector<Touch> touches;  // touching pairs found, in the order found
+    std::vector<Handoff> handoff;  // activity-aware: for later threads' particles, in list order
+    std::vector<Held> held;        // activity-aware, threads after the first: their own results, in list order
+    std::vector<double> bounds;    // the same threads: each touching pair's elastic bound and energy, in list order
+    ContactStats partial;          // the same threads: their statistics but for the sums of bounds
     std::size_t candidates = 0;  // pairs this thread looked at in the contacts stage
     std::size_t own_begin = 0, own_end = 0;  // brute force: the slots whose forces this thread sums
     std::size_t first_bad = SIZE_MAX;  // brute force in run(): its first non-finite slot after correct (SIZE_MAX: none)
