@@ -19,7 +19,9 @@ A member that stopped (an instability caught by a guard) has no values after
 its stop; the variant is reported as unstable there. Writes OUT/dt_study.csv
 (every comparison) and OUT/dt_study.md (the tables docs/TIME_STEP.md shows).
 
-Usage: dt_study.py OUT [REFERENCE_K]   (REFERENCE_K default 200)
+Usage: dt_study.py OUT [REFERENCE_K] [--times T1,T2,...]
+       (REFERENCE_K default 200; times default 0.1,0.3,1,2,5 s: the 2 cm
+       reading's study; the metre reading's gas is about 50 times slower)
 """
 import csv
 import math
@@ -75,10 +77,28 @@ def mean_se(xs):
 
 
 def main():
-    if len(sys.argv) < 2:
-        sys.exit("usage: dt_study.py OUT [REFERENCE_K]")
-    out = sys.argv[1]
-    ref_k = int(sys.argv[2]) if len(sys.argv) > 2 else 200
+    global TIMES
+    args = sys.argv[1:]
+    if "--times" in args:
+        k = args.index("--times")
+        if k + 1 >= len(args):
+            sys.exit("dt_study.py: --times needs a list of times [s], e.g. --times 5,15,50")
+        try:
+            TIMES = [float(x) for x in args[k + 1].split(",")]
+        except ValueError:
+            sys.exit(f"dt_study.py: --times '{args[k + 1]}': not a comma-separated list of numbers")
+        if not TIMES or any(not (t > 0 and math.isfinite(t)) for t in TIMES) or TIMES != sorted(TIMES):
+            sys.exit(f"dt_study.py: --times '{args[k + 1]}': the times must be positive, finite and ascending")
+        del args[k:k + 2]
+    if len(args) < 1 or len(args) > 2:
+        sys.exit("usage: dt_study.py OUT [REFERENCE_K] [--times T1,T2,...]")
+    out = args[0]
+    if not os.path.isdir(out):
+        sys.exit(f"dt_study.py: OUT '{out}' is not a folder (the study's sweeps go there)")
+    try:
+        ref_k = int(args[1]) if len(args) > 1 else 200
+    except ValueError:
+        sys.exit(f"dt_study.py: REFERENCE_K '{args[1]}' is not an integer (the reference's dt = t_c/K)")
     variants = {}
     for name in sorted(os.listdir(out)):
         m = re.fullmatch(r"([a-z]+)_tc(\d+)", name)
@@ -140,7 +160,8 @@ def main():
         md.append("Reference (t_c/%d, %s): " % (ref_k, " and ".join(variants[r][0] for r in refs)) + "; ".join(
             "%s %s" % (q[0], ", ".join("%.4g ± %.2g" % ref[(q[0], t)] if ref[(q[0], t)][0] is not None else "-"
                                        for t in TIMES)) for q in QUANTITIES) + f" at t = {TIMES} s.\n")
-        shown = [("E/E0", t) for t in TIMES] + [("in clusters", 1.0), ("in clusters", 5.0), ("R/R0", 5.0), ("S", 5.0)]
+        mid, last = TIMES[len(TIMES) // 2], TIMES[-1]
+        shown = [("E/E0", t) for t in TIMES] + [("in clusters", mid), ("in clusters", last), ("R/R0", last), ("S", last)]
         md.append("| scheme | dt | members done | wall per member [s] | " +
                   " | ".join(f"{q} at {t:g} s" for q, t in shown) + " | largest \\|z\\| |")
         md.append("|" + "---|" * (5 + len(shown)))
