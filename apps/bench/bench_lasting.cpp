@@ -23,10 +23,12 @@
 // every contact is soft would pay.
 //
 // Then, for each SCHEME given (INTEGRATOR/K: gear, verlet or euler at
-// dt = t_c/K), activity-aware stepping on 1 and 2 threads from the same
-// particles (the history restarted, as for brute force): the speed of
-// another scheme and step on the same state, its ratio to the default
-// (Gear at t_c/50) on one thread measured in the same run. Which of them
+// dt = t_c/K), activity-aware stepping on 1 and 2 threads (as the System
+// chooses, and always the team: a short run's choice gives a third of its
+// steps to the one thread it times first) from the same particles (the
+// history restarted, as for brute force): the speed of another scheme and
+// step on the same state, its ratio to the default (Gear at t_c/50) on one
+// thread measured in the same run. Which of them
 // is accurate enough is the time-step study's answer (docs/TIME_STEP.md),
 // not this bench's.
 //
@@ -256,16 +258,17 @@ int main(int argc, char** argv) {
     for (const Scheme& sc : schemes) {
       const double dt = tc / sc.k;
       const auto scheme_count = static_cast<std::uint64_t>(std::ceil(steps * (tc / 50.0) / dt));
-      for (int threads : {1, 2}) {
+      for (int code : {1, 2, -2}) {
+        const int threads = std::abs(code);
         auto make = [&] {
-          System s = copy_as(loaded(1, true), Stepping::activity, sc.kind, dt, threads, true);
+          System s = copy_as(loaded(1, true), Stepping::activity, sc.kind, dt, threads, code > 0);
           s.run(1);  // the first step prepares (forces at the start)
           return s;
         };
         const Timed t = time_variant(repeats, scheme_count, n, make, nothing);
         std::printf("N = %d, the same particles by %s at dt = t_c/%g, activity-aware: %s %.4f simulated s per wall s "
                     "(min %.4f, max %.4f) ratio %.3f to gear/50 on 1 thread; awake %.1f%%; state %016llx\n",
-                    n, short_name(sc.kind), sc.k, label(threads), t.median(), t.speed.front(), t.speed.back(),
+                    n, short_name(sc.kind), sc.k, label(code), t.median(), t.speed.front(), t.speed.back(),
                     t.median() / base, 100.0 * t.awake, static_cast<unsigned long long>(t.hash));
       }
     }
