@@ -27,6 +27,7 @@ import sys
 
 WINDOWS = [(10 ** (k / 2), 10 ** ((k + 1) / 2)) for k in range(0, 5)]  # [1, 3.16] ... [100, 316] s
 COVER = 0.8
+MIN_SEEDS_Z = 3
 BANDS = [(10 ** (-k / 2), 10 ** (-(k + 1) / 2)) for k in range(2, 6)]  # E/E0 in [0.1, 0.0316] ... [0.00316, 0.001]
 
 
@@ -152,7 +153,7 @@ def report(folder, out):
             bs = [b for b in (local_exponent(s, lo, hi) for _, s, _ in ms) if b is not None]
             m, se = mean_se(bs)
             cells.append(fmt(m, se) + (f" [{len(bs)}]" if bs and len(bs) != len(ms) else ""))
-            if m is not None and se:
+            if m is not None and se and len(bs) >= MIN_SEEDS_Z:
                 zrows.append((scene, f"t [{lo:.3g}, {hi:.3g}] s", m, se, len(bs)))
         last = mean_se([b for b in (local_exponent(s, s[-1][0] / 10, s[-1][0]) for _, s, _ in ms) if b is not None])
         share = mean_se([sh[-1][1] for _, _, sh in ms if sh])
@@ -165,6 +166,7 @@ def report(folder, out):
     head = "| scene | " + " | ".join(f"β for E/E0 in [{lo:.2g}, {hi:.2g}]" for hi, lo in BANDS) + " |"
     lines.append(head)
     lines.append("|" + "---|" * (head.count("|") - 1))
+    seed_rows = {}
     for scene, ms in sorted(members.items()):
         cells = []
         for hi, lo in BANDS:
@@ -176,13 +178,34 @@ def report(folder, out):
             t0 = statistics.fmean(f[1] for f in fits)
             t1 = statistics.fmean(f[2] for f in fits)
             cells.append(fmt(m, se) + f" (t {t0:.3g}-{t1:.3g} s)" + (f" [{len(fits)}]" if len(fits) != len(ms) else ""))
-            if se:
+            if se and len(fits) >= MIN_SEEDS_Z:
                 zrows.append((scene, f"E/E0 {lo:.2g}-{hi:.2g}", m, se, len(fits)))
+            seed_rows.setdefault(scene, []).append(", ".join(f"{f[0]:.3f}" for f in fits))
+        lines.append(f"| {scene} | " + " | ".join(cells) + " |")
+    if len(members) > 1:
+        # Every member of every scene together: whether a trend with E holds
+        # across the shapes (their differences then count as scatter).
+        cells = []
+        for hi, lo in BANDS:
+            fits = [f for ms in members.values() for f in (band_exponent(s, hi, lo) for _, s, _ in ms) if f is not None]
+            m, se = mean_se([f[0] for f in fits])
+            cells.append(fmt(m, se) + f" [{len(fits)} members]" if m is not None else "-")
+            if se and len(fits) >= MIN_SEEDS_Z:
+                zrows.append(("every scene", f"E/E0 {lo:.2g}-{hi:.2g}", m, se, len(fits)))
+        lines.append("| every scene together | " + " | ".join(cells) + " |")
+    lines.append("")
+    lines.append("Each seed's β in the same bands (seeds in the order of the first table):")
+    lines.append("")
+    head = "| scene | " + " | ".join(f"E/E0 in [{lo:.2g}, {hi:.2g}]" for hi, lo in BANDS) + " |"
+    lines.append(head)
+    lines.append("|" + "---|" * (head.count("|") - 1))
+    for scene, cells in sorted(seed_rows.items()):
         lines.append(f"| {scene} | " + " | ".join(cells) + " |")
     lines.append("")
     lines.append("β: E ~ t^-β fitted over the window's samples of each seed, mean ± standard error over the seeds "
                  "([k]: only k seeds span 80% of the window). z from the hydrodynamic t^-1 and from the paper's "
-                 "t^-1.2, in standard errors across seeds:")
+                 f"t^-1.2, in standard errors across seeds (with {MIN_SEEDS_Z} seeds or more: fewer do not "
+                 "estimate a standard error):")
     lines.append("")
     lines.append("| scene | window | β | seeds | z from 1 | z from 1.2 |")
     lines.append("|---|---|---|---|---|---|")
