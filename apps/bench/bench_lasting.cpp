@@ -241,8 +241,8 @@ int main(int argc, char** argv) {
       };
       auto shares = [&](System& s, int r) {
         if (threads == 1 || r > 0) return;
-        const auto ps = s.particle_shares(), qs = s.pair_shares();
-        std::printf("  [shares of particles %.3f/%.3f, of pairs %.3f/%.3f]\n", ps[0], ps[1], qs[0], qs[1]);
+        const auto ps = s.particle_shares();  // each thread takes its own particles' pairs (periodic box)
+        std::printf("  [shares of the particles and their pairs %.3f/%.3f]\n", ps[0], ps[1]);
       };
       const Timed t = time_variant(repeats, count, n, make, shares);
       std::printf("N = %d, the same particles by brute force (Gear restarted): %s %.4f simulated s per wall s "

@@ -601,9 +601,20 @@ BOOST_AUTO_TEST_CASE(thread_count_does_not_change_a_single_bit) {
           // cores are never equally fast) and change no bit.
           System skewed = busy_gas(3, 3, kind, walls, [](SystemParams& sp) { sp.threads.balance_every = 1; });
           skewed.run(3000);
-          const auto shares = skewed.pair_shares();
-          BOOST_TEST(shares.size() == 3u);
-          BOOST_TEST((shares[0] != shares[1] || shares[1] != shares[2]));
+          // Periodic: each thread takes its own particles' pairs, and the
+          // particle share moves; walled: both shares move on their own.
+          std::vector<std::vector<double>> moving{skewed.particle_shares()};
+          if (walls) moving.push_back(skewed.pair_shares());
+          for (const auto& shares : moving) {
+            BOOST_TEST(shares.size() == 3u);
+            double moved = 0.0;  // from equal shares (which differ from each other by round-off only)
+            for (const double x : shares) moved = std::max(moved, std::abs(x - 1.0 / 3.0));
+            BOOST_TEST(moved > 1e-3);
+          }
+          if (!walls) {
+            const auto pairs = skewed.pair_shares();  // not used: left equal
+            for (const double x : pairs) BOOST_TEST(std::abs(x - 1.0 / 3.0) < 1e-12);
+          }
           BOOST_TEST(state_by_id(skewed) == state);
           BOOST_TEST(double(skewed.collisions()) == collisions);
         }

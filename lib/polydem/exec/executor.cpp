@@ -44,11 +44,16 @@ void Executor::set_timing(bool on) {
   for (Slot& s : slots_) s.particle_busy = s.pair_busy = 0.0;
 }
 
-void Executor::rebalance() {
+void Executor::rebalance(bool pairs_follow) {
   std::vector<double> particle_busy(slots_.size()), pair_busy(slots_.size());
   for (std::size_t u = 0; u < slots_.size(); ++u) {
     particle_busy[u] = std::exchange(slots_[u].particle_busy, 0.0);
     pair_busy[u] = std::exchange(slots_[u].pair_busy, 0.0);
+  }
+  if (pairs_follow) {
+    for (std::size_t u = 0; u < slots_.size(); ++u) particle_busy[u] += pair_busy[u];
+    shares_->particles.rebalance(particle_busy);
+    return;
   }
   shares_->particles.rebalance(particle_busy);
   shares_->pairs.rebalance(pair_busy);

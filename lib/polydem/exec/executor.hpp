@@ -108,9 +108,12 @@ class Executor {
   void set_timing(bool on);
   /// Whether they do now.
   bool timing() const { return timing_; }
-  /// Moves the shares towards the threads' measured speeds and restarts the
-  /// clocks (called by one thread while the others wait).
-  void rebalance();
+  /// Moves the brute-force shares towards the threads' measured speeds and
+  /// restarts the clocks (called by one thread while the others wait).
+  /// `pairs_follow`: each thread takes the pairs of its own particles, so the
+  /// particle share moves by particle and pair work together (the pair
+  /// share is left as it is); otherwise each share by its own work.
+  void rebalance(bool pairs_follow);
   /// The same for the awake share, from each thread's particle and pair
   /// work together (called outside the team).
   void rebalance_awake();

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace polydem {
 
@@ -97,26 +98,21 @@ void System::apply(const CandidatePair& c, const ContactResult& r, std::size_t b
   }
 }
 
-// Stages 4-5 for the calling thread of the team (brute force, and
-// activity-aware stepping in a walled box; without walls the activity-aware
-// stepper's pass is awake_contacts(), below). 4: each thread takes its
-// pairs (brute force: its share of the pair list, consecutive and ascending
-// runs in thread order; activity-aware: the pairs (i, j > i) of the awake
+// Stages 4-5 for the calling thread of the team; without walls the pass is
+// owned_contacts(), below. In a walled box: 4, each thread takes its pairs
+// (brute force: its share of the pair list, consecutive and ascending runs
+// in thread order; activity-aware: the pairs (i, j > i) of the awake
 // particles in its slice whose j is awake too, which is again a run of the
 // list in thread order), computes their contacts, advancing each pair's
-// own spring, and keeps the touching pairs' results. 5: after a wait,
-// every thread goes through all the threads' results in thread order (the
-// order of the pair list) and adds each to those of the pair's particles
-// that it owns (the ones it predicted and will correct); thread 0 also adds
-// up the statistics. Each particle's sum therefore runs in the order of the
-// pair list whatever the thread count and the shares (bit-identical
-// results), and no thread waits for another after the contacts. Walled
-// boxes: one thread adds everything and the walls' contacts (with a wait
-// after).
+// own spring, and keeps the touching pairs' results; 5, after a wait, one
+// thread adds them all in thread order (the order of the pair list) and
+// then the walls' contacts, while the others wait. Each particle's sum
+// runs in that order whatever the thread count and the shares
+// (bit-identical results).
 template <class Normal, class Tangential>
 void System::contacts(Team& tm, bool aware, const typename Normal::Params& np, const typename Tangential::Params& tp) {
-  if (aware && s_.params.box.kind != BoundaryKind::walls) {
-    awake_contacts<Normal, Tangential>(tm, np, tp);
+  if (s_.params.box.kind != BoundaryKind::walls) {
+    owned_contacts<Normal, Tangential>(tm, aware, np, tp);
     return;
   }
   auto& list = s_.pairs.pairs();
@@ -157,68 +153,60 @@ void System::contacts(Team& tm, bool aware, const typename Normal::Params& np, c
   tm.charge_pairs();
   tm.barrier();
   tm.mark();
-  // 5. Every touching pair's result, thread after thread, added to its
-  // particles in [first, last); with `statistics` also to the statistics.
-  double deepest = 0.0;  // every thread's own copy of the pass's deepest overlap (no wait needed to read it)
-  auto add_touches = [&](std::size_t first, std::size_t last, bool statistics) {
+  // 5. One thread adds every touching pair's result, thread after thread
+  // (the order of the pair list), then the walls' contacts, and the
+  // statistics with them; the others wait.
+  tm.once([&] {
     ContactStats st = no_contacts();
     for (std::size_t t = 0; t < team; ++t) {
-      if (statistics) st.candidates += team_[t].candidates;
+      st.candidates += team_[t].candidates;
       for (const Touch& x : team_[t].touches) {
         const CandidatePair& c = list[x.k];
-        if (statistics) tally<Normal>(st, c, x.r);
-        deepest = std::max(deepest, x.r.depth_ratio);
-        apply(c, x.r, first, last);
-        if (aware) {
-          if (c.i >= first && c.i < last) act_->touching[c.i] = 1;
-          if (c.j >= first && c.j < last) act_->touching[c.j] = 1;
-        }
+        tally<Normal>(st, c, x.r);
+        apply(c, x.r, 0, s_.p.size());
+        if (aware) act_->touching[c.i] = act_->touching[c.j] = 1;
       }
     }
-    return st;
-  };
-  auto publish = [&](const ContactStats& st) {
+    if (aware) wall_pass<Normal, Tangential>(np, tp, st, act_->active.data(), act_->active.size());
+    else wall_pass<Normal, Tangential>(np, tp, st, nullptr, s_.p.size());
     s_.collisions += st.started;
     s_.stats = st;
-  };
-  if (s_.params.box.kind == BoundaryKind::walls) {
-    tm.once([&] {
-      ContactStats st = add_touches(0, s_.p.size(), true);
-      if (aware) wall_pass<Normal, Tangential>(np, tp, st, act_->active.data(), act_->active.size());
-      else wall_pass<Normal, Tangential>(np, tp, st, nullptr, s_.p.size());
-      publish(st);
-    });
-    slot.deepest = s_.stats.max_depth_ratio;  // read after once()'s wait
-    return;
-  }
-  const ContactStats st = add_touches(begin, end, me == 0);
-  slot.deepest = deepest;
-  if (me == 0) publish(st);
+  });
+  slot.deepest = s_.stats.max_depth_ratio;  // read after once()'s wait
 }
 
-// Stages 4-5, activity-aware, without walls. Thread t takes the pairs
-// (i, j > i) of the awake particles in its slice whose j is awake too, a
-// run of the pair list after those of threads 0 to t - 1; a particle of
-// t's slice therefore gets its forces from pairs of threads 0 to t, in that
+// Stages 4-5 without walls, for both steppers. Thread t takes the pairs
+// (i, j > i) of its own particles (brute force: its run of slots;
+// activity-aware: its slice of the awake list, with an awake j), a run of
+// the pair list after those of threads 0 to t - 1; a particle of t's
+// particles therefore gets its forces from pairs of threads 0 to t, in that
 // order. Thread 0 adds each touching pair's result at once (every term of
 // its particles is its own); a later thread holds its results until the
 // earlier threads are done, then adds what they handed over for its
 // particles and then its own. Each particle's sum runs in the order of the
 // pair list, as with one thread (bit-identical results), and no thread
-// reads another's results but the few pairs that cross from one slice to
-// the next: every thread reading all results (as contacts() does) moved
-// each touching pair's cache lines from core to core at every step, and
-// two threads ran the clustered gas no faster than one.
+// reads another's results but the few pairs that cross from one thread's
+// particles to the next's: every thread reading all results (as contacts()
+// does for walled boxes) moved each touching pair's cache lines from core
+// to core at every step, and two threads ran the clustered gas no faster
+// than one.
 template <class Normal, class Tangential>
-void System::awake_contacts(Team& tm, const typename Normal::Params& np, const typename Tangential::Params& tp) {
+void System::owned_contacts(Team& tm, bool aware, const typename Normal::Params& np,
+                            const typename Tangential::Params& tp) {
   auto& list = s_.pairs.pairs();
-  Activity& a = *act_;
   const std::size_t team = tm.size(), me = tm.rank();
   TeamSlot& slot = team_[me];
-  const auto [k0, k1] = tm.slice(executor_.awake_share(), a.active.size());  // the same slice as in every stage
-  // The slots of this slice's particles lie in [begin, end).
-  const std::size_t begin = k0 == k1 ? 0 : a.active[k0];
-  const std::size_t end = k0 == k1 ? 0 : std::size_t{a.active[k1 - 1]} + 1;
+  // This thread's particles lie in the slots [begin, end).
+  std::size_t k0 = 0, k1 = 0, begin = 0, end = s_.p.size();
+  if (aware) {
+    std::tie(k0, k1) = tm.slice(executor_.awake_share(), act_->active.size());  // the same slice as in every stage
+    begin = k0 == k1 ? 0 : act_->active[k0];
+    end = k0 == k1 ? 0 : std::size_t{act_->active[k1 - 1]} + 1;
+  } else if (team > 1) {
+    begin = slot.own_begin;
+    end = slot.own_end;
+  }
+  std::uint8_t* touching = aware ? act_->touching.data() : nullptr;
   const bool rotation = s_.params.rotation;
   const bool first = me == 0;
   slot.handoff.clear();
@@ -231,69 +219,95 @@ void System::awake_contacts(Team& tm, const typename Normal::Params& np, const t
   double* fx = s_.p.fx.data();
   double* fy = s_.p.fy.data();
   double* tq = s_.p.torque.data();
-  for (std::size_t k = k0; k < k1; ++k) {
-    const std::uint32_t i = a.active[k];
-    for (std::uint32_t e = a.own_start[i]; e < a.own_start[i + 1]; ++e) {  // the pairs (i, j > i)
-      CandidatePair& c = list[e];
-      const std::uint32_t j = c.j;
-      if (a.awake[j] != Activity::kAwake) continue;  // asleep, or one woken in this step
-      ++candidates;
-      if (!pair_force<Normal, Tangential>(c, r, np, tp)) continue;
-      if (first) {
-        tally<Normal>(st, c, r);
-      } else {
-        // The counts and the deepest contact merge in thread order as they
-        // would have been found; the sums go through `bounds` in order.
-        const double bound = st.elastic_bound, energy = st.elastic_energy;
-        tally<Normal>(st, c, r);
-        st.elastic_bound = bound;
-        st.elastic_energy = energy;
-        slot.bounds.push_back(r.elastic_bound);
-        if constexpr (Normal::has_potential) slot.bounds.push_back(r.elastic_energy);
+  // A touching pair's result: into the statistics, and added, handed over
+  // or held.
+  auto touched = [&](const CandidatePair& c) {
+    const std::uint32_t i = c.i, j = c.j;
+    if (first) {
+      tally<Normal>(st, c, r);
+    } else {
+      // The counts and the deepest contact merge in thread order as they
+      // would have been found; the sums go through `bounds` in order.
+      const double bound = st.elastic_bound, energy = st.elastic_energy;
+      tally<Normal>(st, c, r);
+      st.elastic_bound = bound;
+      st.elastic_energy = energy;
+      slot.bounds.push_back(r.elastic_bound);
+      if constexpr (Normal::has_potential) slot.bounds.push_back(r.elastic_energy);
+    }
+    const bool later = j >= end;  // j is summed by a later thread
+    if (later) slot.handoff.push_back({j, r.force.x(), r.force.y(), rotation ? r.torque_j : 0.0});
+    if (first) {
+      apply(c, r, begin, end);
+      if (touching) {
+        touching[i] = 1;
+        if (!later) touching[j] = 1;
       }
-      const bool later = j >= end;  // j is summed by a later thread
-      if (later) slot.handoff.push_back({j, r.force.x(), r.force.y(), rotation ? r.torque_j : 0.0});
-      if (first) {
-        apply(c, r, begin, end);
-        a.touching[i] = 1;
-        if (!later) a.touching[j] = 1;
-      } else {
-        slot.held.push_back({i, later ? Held::kHandedOff : j, r.force.x(), r.force.y(), r.torque_i, r.torque_j});
+    } else {
+      slot.held.push_back({i, later ? Held::kHandedOff : j, r.force.x(), r.force.y(), r.torque_i, r.torque_j});
+    }
+  };
+  if (aware) {
+    const Activity& a = *act_;
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::uint32_t i = a.active[k];
+      for (std::uint32_t e = a.own_start[i]; e < a.own_start[i + 1]; ++e) {  // the pairs (i, j > i)
+        CandidatePair& c = list[e];
+        if (a.awake[c.j] != Activity::kAwake) continue;  // asleep, or one woken in this step
+        ++candidates;
+        if (pair_force<Normal, Tangential>(c, r, np, tp, begin, end)) touched(c);
       }
     }
+  } else {
+    // The list is sorted by (i, j): this thread's pairs are one run of it.
+    auto from = [&](std::size_t slot_i) {
+      return static_cast<std::size_t>(
+          std::partition_point(list.begin(), list.end(), [&](const CandidatePair& c) { return c.i < slot_i; }) -
+          list.begin());
+    };
+    const std::size_t e0 = from(begin), e1 = from(end);
+    for (std::size_t e = e0; e < e1; ++e)
+      if (pair_force<Normal, Tangential>(list[e], r, np, tp, begin, end)) touched(list[e]);
+    candidates = e1 - e0;
   }
   slot.candidates = candidates;
+  slot.partial = st;
   if (team == 1) {
     st.candidates = candidates;
+    slot.deepest = st.max_depth_ratio;
     s_.collisions += st.started;
     s_.stats = st;
     return;
   }
-  slot.partial = st;
   tm.charge_pairs();
   tm.barrier();
   tm.mark();
+  // Every thread's copy of the pass's deepest overlap (brute force's team
+  // decides from it, every thread alike, whether to leave its region).
+  double deepest = 0.0;
+  for (std::size_t t = 0; t < team; ++t) deepest = std::max(deepest, team_[t].partial.max_depth_ratio);
+  slot.deepest = deepest;
   if (!first) {
-    // What the earlier threads handed over for this slice, in thread order,
-    // then this thread's own results.
+    // What the earlier threads handed over for this thread's particles, in
+    // thread order, then this thread's own results.
     for (std::size_t t = 0; t < me; ++t)
       for (const Handoff& h : team_[t].handoff) {
         if (h.j < begin || h.j >= end) continue;
         fx[h.j] += h.fx;
         fy[h.j] += h.fy;
         if (rotation) tq[h.j] += h.torque;
-        a.touching[h.j] = 1;
+        if (touching) touching[h.j] = 1;
       }
     for (const Held& h : slot.held) {
       fx[h.i] -= h.fx;
       fy[h.i] -= h.fy;
       if (rotation) tq[h.i] += h.torque_i;
-      a.touching[h.i] = 1;
+      if (touching) touching[h.i] = 1;
       if (h.j == Held::kHandedOff) continue;
       fx[h.j] += h.fx;
       fy[h.j] += h.fy;
       if (rotation) tq[h.j] += h.torque_j;
-      a.touching[h.j] = 1;
+      if (touching) touching[h.j] = 1;
     }
     return;
   }

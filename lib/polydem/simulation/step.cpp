@@ -186,12 +186,16 @@ double System::wrap_run(Team& team, const Selection& run) {
   return moved;
 }
 
-// Stage 2 for a list of slots (the awake particles); a team computes the
-// transforms here, since its force pass cannot fill the lazy cache.
+// Stage 2 for a list of slots (the awake particles); a team in a walled box
+// computes the transforms here, since its force pass cannot fill the lazy
+// cache.
 double System::wrap_list(Team& team, const Selection& list) {
   Activity& a = *act_;
   const Box& box = s_.params.box;
-  const bool periodic = box.is_periodic(), cache = team.size() > 1;
+  // Walled boxes: every thread reads every particle's transform in the
+  // force pass (contacts()); elsewhere each thread caches only its own
+  // particles' there, lazily (owned_contacts()).
+  const bool periodic = box.is_periodic(), cache = team.size() > 1 && box.kind == BoundaryKind::walls;
   double moved = 0.0;  // [m^2]
   for (const std::uint32_t i : list.list) {
     if (periodic) box.wrap(s_.p.x[i], s_.p.y[i], s_.p.image_x[i], s_.p.image_y[i]);
@@ -277,7 +281,8 @@ std::uint64_t System::team_steps(std::uint64_t n) {
       }
       if (executor_.timing() && k % balance == 0) {
         tm.barrier();  // every thread is done with this step's shares
-        tm.once([&] { executor_.rebalance(); });
+        // Without walls each thread takes its own particles' pairs (owned_contacts()).
+        tm.once([&] { executor_.rebalance(s_.params.box.kind != BoundaryKind::walls); });
       }
     }
   });

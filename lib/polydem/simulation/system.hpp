@@ -63,7 +63,9 @@ class System {
   /// The threads' current shares of the particles and of the pairs
   /// (brute force; fractions in thread order, see threads.balance_every).
   std::vector<double> particle_shares() const { return executor_.particle_share().shares(); }
-  /// The threads' current shares of the pairs (see particle_shares()).
+  /// The threads' current shares of the pairs (see particle_shares()): in a
+  /// walled box; elsewhere each thread takes its own particles' pairs and
+  /// these stay equal.
   std::vector<double> pair_shares() const { return executor_.pair_share().shares(); }
   /// The threads' current shares of the awake list (activity-aware; see
   /// particle_shares()).
@@ -160,7 +162,7 @@ class System {
   template <class Normal, class Tangential>
   void contacts(Team& team, bool aware, const typename Normal::Params& np, const typename Tangential::Params& tp);
   template <class Normal, class Tangential>
-  void awake_contacts(Team& team, const typename Normal::Params& np, const typename Tangential::Params& tp);
+  void owned_contacts(Team& team, bool aware, const typename Normal::Params& np, const typename Tangential::Params& tp);
   template <class Normal, class Tangential>
   bool pair_force(CandidatePair& c, ContactResult& out, const typename Normal::Params& np,
                   const typename Tangential::Params& tp, std::size_t cache_begin = 0,
@@ -219,7 +221,7 @@ class System {
     std::size_t k = 0;  // its place in the pair list
     ContactResult r;
   };
-  // Activity-aware stepping without walls (awake_contacts()): j's side of
+  // Without walls (owned_contacts()): j's side of
   // a touching pair whose j a later thread of the team sums.
   struct Handoff {
     std::uint32_t j = 0;
@@ -236,14 +238,14 @@ class System {
   // a cache line apart so that the threads never write to the same line.
   struct alignas(64) TeamSlot {
     std::vector<Touch> touches;  // touching pairs found, in the order found
-    std::vector<Handoff> handoff;  // activity-aware: for later threads' particles, in list order
-    std::vector<Held> held;        // activity-aware, threads after the first: their own results, in list order
+    std::vector<Handoff> handoff;  // without walls: for later threads' particles, in list order
+    std::vector<Held> held;        // without walls, threads after the first: their own results, in list order
     std::vector<double> bounds;    // the same threads: each touching pair's elastic bound and energy, in list order
     ContactStats partial;          // the same threads: their statistics but for the sums of bounds
     std::size_t candidates = 0;  // pairs this thread looked at in the contacts stage
     std::size_t own_begin = 0, own_end = 0;  // brute force: the slots whose forces this thread sums
     std::size_t first_bad = SIZE_MAX;  // brute force in run(): its first non-finite slot after correct (SIZE_MAX: none)
-    double deepest = 0.0;        // brute force: the force pass's deepest overlap (each thread's own copy)
+    double deepest = 0.0;        // the force pass's deepest overlap (each thread's own copy; brute force's team reads it)
     // Activity-aware: its run of the awake list was finite after this
     // step's correction (stage 6a; check_finite() reads it).
     bool finite = true;
