@@ -14,6 +14,25 @@
 
 namespace polydem {
 
+// Activity-aware stepping's pairs of the awake particles active[k0, k1):
+// the pairs (i, j > i) whose j is awake too (not asleep, nor woken in this
+// step), in list order: f(its place in the list, the pair). Returns how many.
+template <class F>
+std::size_t System::for_awake_pairs(const Activity& a, std::vector<CandidatePair>& list, std::size_t k0,
+                                    std::size_t k1, F&& f) {
+  std::size_t count = 0;
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::uint32_t i = a.active[k];
+    for (std::uint32_t e = a.own_start[i]; e < a.own_start[i + 1]; ++e) {
+      CandidatePair& c = list[e];
+      if (a.awake[c.j] != Activity::kAwake) continue;
+      ++count;
+      f(e, c);
+    }
+  }
+  return count;
+}
+
 // One listed pair: its contact, force on j, torques and energy terms into
 // `out`, its spring advanced; returns whether it touches.
 template <class Normal, class Tangential>
@@ -127,17 +146,9 @@ void System::contacts(Team& tm, bool aware, const typename Normal::Params& np, c
   if (aware) {
     const Activity& a = *act_;
     const auto [k0, k1] = tm.slice(executor_.awake_share(), a.active.size());  // the same slice as in every stage
-    std::size_t candidates = 0;
-    for (std::size_t k = k0; k < k1; ++k) {
-      const std::uint32_t i = a.active[k];
-      for (std::uint32_t e = a.own_start[i]; e < a.own_start[i + 1]; ++e) {  // the pairs (i, j > i)
-        CandidatePair& c = list[e];
-        if (a.awake[c.j] != Activity::kAwake) continue;  // asleep, or one woken in this step
-        ++candidates;
-        if (pair_force<Normal, Tangential>(c, r, np, tp)) mine.push_back({e, r});
-      }
-    }
-    slot.candidates = candidates;
+    slot.candidates = for_awake_pairs(a, list, k0, k1, [&](std::size_t e, CandidatePair& c) {
+      if (pair_force<Normal, Tangential>(c, r, np, tp)) mine.push_back({e, r});
+    });
     begin = k0 == k1 ? 0 : a.active[k0];
     end = k0 == k1 ? 0 : std::size_t{a.active[k1 - 1]} + 1;
   } else {
@@ -248,16 +259,9 @@ void System::owned_contacts(Team& tm, bool aware, const typename Normal::Params&
     }
   };
   if (aware) {
-    const Activity& a = *act_;
-    for (std::size_t k = k0; k < k1; ++k) {
-      const std::uint32_t i = a.active[k];
-      for (std::uint32_t e = a.own_start[i]; e < a.own_start[i + 1]; ++e) {  // the pairs (i, j > i)
-        CandidatePair& c = list[e];
-        if (a.awake[c.j] != Activity::kAwake) continue;  // asleep, or one woken in this step
-        ++candidates;
-        if (pair_force<Normal, Tangential>(c, r, np, tp, begin, end)) touched(c);
-      }
-    }
+    candidates = for_awake_pairs(*act_, list, k0, k1, [&](std::size_t, CandidatePair& c) {
+      if (pair_force<Normal, Tangential>(c, r, np, tp, begin, end)) touched(c);
+    });
   } else {
     // The list is sorted by (i, j): this thread's pairs are one run of it.
     auto from = [&](std::size_t slot_i) {

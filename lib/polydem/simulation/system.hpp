@@ -191,6 +191,9 @@ class System {
 
   // The activity-aware stepper (activity.cpp).
   struct Activity;
+  template <class F>
+  static std::size_t for_awake_pairs(const Activity& a, std::vector<CandidatePair>& list, std::size_t k0,
+                                     std::size_t k1, F&& f);
   void activity_prepare();
   double activity_list_skin() const;
   void settle(Team& team, const Selection& mine);
