@@ -55,7 +55,7 @@ def extract(sweeps, to):
                 if not m or not os.path.isfile(os.path.join(mdir, "energy.csv")):
                     continue
                 manifest = os.path.join(mdir, "polydem-manifest.txt")
-                if not os.path.isfile(manifest) or "finished" not in open(manifest).read():
+                if not os.path.isfile(manifest) or not re.search(r"^state = finished$", open(manifest).read(), re.M):
                     print(f"strong_decay.py: {mdir} is not finished; left out", file=sys.stderr)
                     continue
                 energy = read_csv(os.path.join(mdir, "energy.csv"))

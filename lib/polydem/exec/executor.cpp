@@ -45,25 +45,24 @@ void Executor::set_timing(bool on) {
 }
 
 void Executor::rebalance(bool pairs_follow) {
-  std::vector<double> particle_busy(slots_.size()), pair_busy(slots_.size());
-  for (std::size_t u = 0; u < slots_.size(); ++u) {
-    particle_busy[u] = std::exchange(slots_[u].particle_busy, 0.0);
-    pair_busy[u] = std::exchange(slots_[u].pair_busy, 0.0);
-  }
   if (pairs_follow) {
-    for (std::size_t u = 0; u < slots_.size(); ++u) particle_busy[u] += pair_busy[u];
-    shares_->particles.rebalance(particle_busy);
+    shares_->particles.rebalance(take_busy(true, true));
     return;
   }
-  shares_->particles.rebalance(particle_busy);
-  shares_->pairs.rebalance(pair_busy);
+  // Each share by its own work.
+  shares_->particles.rebalance(take_busy(true, false));
+  shares_->pairs.rebalance(take_busy(false, true));
 }
 
-void Executor::rebalance_awake() {
-  std::vector<double> busy(slots_.size());
-  for (std::size_t u = 0; u < slots_.size(); ++u)
-    busy[u] = std::exchange(slots_[u].particle_busy, 0.0) + std::exchange(slots_[u].pair_busy, 0.0);
-  shares_->awake.rebalance(busy);
+void Executor::rebalance_awake() { shares_->awake.rebalance(take_busy(true, true)); }
+
+std::vector<double> Executor::take_busy(bool particles, bool pairs) {
+  std::vector<double> busy(slots_.size(), 0.0);
+  for (std::size_t u = 0; u < slots_.size(); ++u) {
+    if (particles) busy[u] += std::exchange(slots_[u].particle_busy, 0.0);
+    if (pairs) busy[u] += std::exchange(slots_[u].pair_busy, 0.0);
+  }
+  return busy;
 }
 
 bool Executor::window_team(std::uint64_t length) {

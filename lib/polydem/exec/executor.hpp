@@ -142,6 +142,9 @@ class Executor {
     double particle_busy = 0.0, pair_busy = 0.0, mark = 0.0;  // [s]
   };
   void barrier(std::size_t team);
+  // Each thread's particle and/or pair seconds since the clocks started;
+  // the clocks taken restart.
+  std::vector<double> take_busy(bool particles, bool pairs);
   int threads_;
   std::vector<Slot> slots_;
   struct Shares {

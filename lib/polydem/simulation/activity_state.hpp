@@ -46,7 +46,6 @@ struct System::Activity {
   std::vector<std::uint32_t> awake_near;      // scratch: awake neighbours of a particle falling asleep
   std::vector<PairGap> gaps;                  // scratch: gaps of an awake particle to its sleepers
   ActivityStats stats;
-  std::uint64_t team_steps = 0;  // steps taken by a team (for the rebalancing of its shares; not state)
 
   // The per-particle reals, for sizing.
   std::array<std::vector<double>*, 11> reals() {

@@ -104,16 +104,23 @@ void System::tally(ContactStats& st, const CandidatePair& c, const ContactResult
 // A touching pair's force and torques, added to those of its two particles
 // that lie in the slots [begin, end).
 void System::apply(const CandidatePair& c, const ContactResult& r, std::size_t begin, std::size_t end) {
-  const std::uint32_t i = c.i, j = c.j;
-  if (j >= begin && j < end) {
-    s_.p.fx[j] += r.force.x();
-    s_.p.fy[j] += r.force.y();
-    if (s_.params.rotation) s_.p.torque[j] += r.torque_j;
+  add_forces({c.i, c.j, r.force.x(), r.force.y(), r.torque_i, r.torque_j}, begin, end, nullptr);
+}
+
+// The same for a pair's result kept for later; with `touching`, the
+// particles it reaches in [begin, end) are marked as touching.
+void System::add_forces(const PairForce& f, std::size_t begin, std::size_t end, std::uint8_t* touching) {
+  if (f.j >= begin && f.j < end) {
+    s_.p.fx[f.j] += f.fx;
+    s_.p.fy[f.j] += f.fy;
+    if (s_.params.rotation) s_.p.torque[f.j] += f.torque_j;
+    if (touching) touching[f.j] = 1;
   }
-  if (i >= begin && i < end) {
-    s_.p.fx[i] -= r.force.x();
-    s_.p.fy[i] -= r.force.y();
-    if (s_.params.rotation) s_.p.torque[i] += r.torque_i;
+  if (f.i >= begin && f.i < end) {
+    s_.p.fx[f.i] -= f.fx;
+    s_.p.fy[f.i] -= f.fy;
+    if (s_.params.rotation) s_.p.torque[f.i] += f.torque_i;
+    if (touching) touching[f.i] = 1;
   }
 }
 
@@ -174,8 +181,8 @@ void System::contacts(Team& tm, bool aware, const typename Normal::Params& np, c
       for (const Touch& x : team_[t].touches) {
         const CandidatePair& c = list[x.k];
         tally<Normal>(st, c, x.r);
-        apply(c, x.r, 0, s_.p.size());
-        if (aware) act_->touching[c.i] = act_->touching[c.j] = 1;
+        add_forces({c.i, c.j, x.r.force.x(), x.r.force.y(), x.r.torque_i, x.r.torque_j}, 0, s_.p.size(),
+                   aware ? act_->touching.data() : nullptr);
       }
     }
     if (aware) wall_pass<Normal, Tangential>(np, tp, st, act_->active.data(), act_->active.size());
@@ -218,7 +225,6 @@ void System::owned_contacts(Team& tm, bool aware, const typename Normal::Params&
     end = slot.own_end;
   }
   std::uint8_t* touching = aware ? act_->touching.data() : nullptr;
-  const bool rotation = s_.params.rotation;
   const bool first = me == 0;
   slot.handoff.clear();
   slot.held.clear();
@@ -227,36 +233,19 @@ void System::owned_contacts(Team& tm, bool aware, const typename Normal::Params&
   ContactResult r;
   std::size_t candidates = 0;
   tm.mark();
-  double* fx = s_.p.fx.data();
-  double* fy = s_.p.fy.data();
-  double* tq = s_.p.torque.data();
-  // A touching pair's result: into the statistics, and added, handed over
-  // or held.
+  // A touching pair's result: into the statistics, and added (the first
+  // thread) or held; handed over too when a later thread sums j. A later
+  // thread's sums of bounds merge from `bounds`, in order.
   auto touched = [&](const CandidatePair& c) {
-    const std::uint32_t i = c.i, j = c.j;
-    if (first) {
-      tally<Normal>(st, c, r);
-    } else {
-      // The counts and the deepest contact merge in thread order as they
-      // would have been found; the sums go through `bounds` in order.
-      const double bound = st.elastic_bound, energy = st.elastic_energy;
-      tally<Normal>(st, c, r);
-      st.elastic_bound = bound;
-      st.elastic_energy = energy;
+    tally<Normal>(st, c, r);
+    if (!first) {
       slot.bounds.push_back(r.elastic_bound);
       if constexpr (Normal::has_potential) slot.bounds.push_back(r.elastic_energy);
     }
-    const bool later = j >= end;  // j is summed by a later thread
-    if (later) slot.handoff.push_back({j, r.force.x(), r.force.y(), rotation ? r.torque_j : 0.0});
-    if (first) {
-      apply(c, r, begin, end);
-      if (touching) {
-        touching[i] = 1;
-        if (!later) touching[j] = 1;
-      }
-    } else {
-      slot.held.push_back({i, later ? Held::kHandedOff : j, r.force.x(), r.force.y(), r.torque_i, r.torque_j});
-    }
+    const PairForce f{c.i, c.j, r.force.x(), r.force.y(), r.torque_i, r.torque_j};
+    if (c.j >= end) slot.handoff.push_back(f);
+    if (first) add_forces(f, begin, end, touching);
+    else slot.held.push_back(f);
   };
   if (aware) {
     candidates = for_awake_pairs(*act_, list, k0, k1, [&](std::size_t, CandidatePair& c) {
@@ -292,27 +281,12 @@ void System::owned_contacts(Team& tm, bool aware, const typename Normal::Params&
   for (std::size_t t = 0; t < team; ++t) deepest = std::max(deepest, team_[t].partial.max_depth_ratio);
   slot.deepest = deepest;
   if (!first) {
-    // What the earlier threads handed over for this thread's particles, in
-    // thread order, then this thread's own results.
+    // What the earlier threads handed over for this thread's particles (j's
+    // side: their i lie before `begin`), in thread order, then this
+    // thread's own results.
     for (std::size_t t = 0; t < me; ++t)
-      for (const Handoff& h : team_[t].handoff) {
-        if (h.j < begin || h.j >= end) continue;
-        fx[h.j] += h.fx;
-        fy[h.j] += h.fy;
-        if (rotation) tq[h.j] += h.torque;
-        if (touching) touching[h.j] = 1;
-      }
-    for (const Held& h : slot.held) {
-      fx[h.i] -= h.fx;
-      fy[h.i] -= h.fy;
-      if (rotation) tq[h.i] += h.torque_i;
-      if (touching) touching[h.i] = 1;
-      if (h.j == Held::kHandedOff) continue;
-      fx[h.j] += h.fx;
-      fy[h.j] += h.fy;
-      if (rotation) tq[h.j] += h.torque_j;
-      if (touching) touching[h.j] = 1;
-    }
+      for (const PairForce& f : team_[t].handoff) add_forces(f, begin, end, touching);
+    for (const PairForce& f : slot.held) add_forces(f, begin, end, touching);
     return;
   }
   // Thread 0: the statistics of the later threads, merged in thread order.

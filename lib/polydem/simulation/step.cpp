@@ -397,7 +397,7 @@ void System::activity_step() {
       stages(tm, t1);
       tm.charge_particles();
     });
-    if (balance > 0 && ++a.team_steps % balance == 0) executor_.rebalance_awake();
+    if (balance > 0 && (executor_.use().team + 1) % balance == 0) executor_.rebalance_awake();  // window_add() counts it below
   } else {
     executor_.run_serial([&](Team& tm) { stages(tm, t1); });
   }

@@ -173,6 +173,8 @@ class System {
   template <class Normal>
   static void tally(ContactStats& st, const CandidatePair& c, const ContactResult& r);
   void apply(const CandidatePair& c, const ContactResult& r, std::size_t begin, std::size_t end);
+  struct PairForce;
+  void add_forces(const PairForce& f, std::size_t begin, std::size_t end, std::uint8_t* touching);
   ContactStats no_contacts() const;
 
   // Stage 7, the guards (guards.cpp).
@@ -224,27 +226,24 @@ class System {
     std::size_t k = 0;  // its place in the pair list
     ContactResult r;
   };
-  // Without walls (owned_contacts()): j's side of
-  // a touching pair whose j a later thread of the team sums.
-  struct Handoff {
-    std::uint32_t j = 0;
-    double fx = 0.0, fy = 0.0, torque = 0.0;
-  };
-  // The same, a touching pair's result held by a thread after the first
-  // until the earlier threads' handoffs are in.
-  struct Held {
-    static constexpr std::uint32_t kHandedOff = 0xffffffffu;  // j: j's side went to a later thread
+  // A touching pair's force on j (-force on i) and torques [N, N m], kept
+  // for adding later (owned_contacts(): held by a thread after the first,
+  // or handed over to the later thread that sums j).
+  struct PairForce {
     std::uint32_t i = 0, j = 0;
     double fx = 0.0, fy = 0.0, torque_i = 0.0, torque_j = 0.0;
   };
   // What each thread of a team keeps during a step (slot 0 when serial),
   // a cache line apart so that the threads never write to the same line.
   struct alignas(64) TeamSlot {
-    std::vector<Touch> touches;  // touching pairs found, in the order found
-    std::vector<Handoff> handoff;  // without walls: for later threads' particles, in list order
-    std::vector<Held> held;        // without walls, threads after the first: their own results, in list order
-    std::vector<double> bounds;    // the same threads: each touching pair's elastic bound and energy, in list order
-    ContactStats partial;          // the same threads: their statistics but for the sums of bounds
+    std::vector<Touch> touches;  // walled boxes: touching pairs found, in the order found
+    // Without walls: the touching pairs whose j a later thread sums, and (a
+    // thread after the first) its own results and each one's elastic bound
+    // and energy, all in list order; its statistics (their sums of bounds
+    // are not used: thread 0 adds `bounds` in order).
+    std::vector<PairForce> handoff, held;
+    std::vector<double> bounds;
+    ContactStats partial;
     std::size_t candidates = 0;  // pairs this thread looked at in the contacts stage
     std::size_t own_begin = 0, own_end = 0;  // brute force: the slots whose forces this thread sums
     std::size_t first_bad = SIZE_MAX;  // brute force in run(): its first non-finite slot after correct (SIZE_MAX: none)
