@@ -65,6 +65,21 @@ polydem_unit_test(simulation system_activity)
 # The activity tests run teams too (a sanitized CI run once took over 120 s).
 set_tests_properties(unit.simulation.system_activity PROPERTIES TIMEOUT ${polydem_team_timeout})
 
+# The analysis scripts of validation/ (strong_decay.py, dt_study.py) on
+# synthetic run folders with known answers: any python3 (standard library).
+if(DEFINED Python3_EXECUTABLE)
+  set(polydem_script_python ${Python3_EXECUTABLE})
+else()
+  find_program(polydem_script_python python3)
+endif()
+if(polydem_script_python)
+  add_test(NAME unit.scripts.validation
+           COMMAND ${polydem_script_python} -W error::ResourceWarning
+                   ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_validation_scripts.py -v)
+  set_tests_properties(unit.scripts.validation PROPERTIES LABELS unit TIMEOUT 120
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+endif()
+
 # The Python module's tests (pytest, label python): the module against the
 # C++ API (python_reference prints the state hash of a scene run from C++)
 # and against physics, its errors, and the examples in apps/python.

@@ -6,8 +6,8 @@ variant's members.csv, as validation/dt_study.sh leaves them (VARIANT is
 INTEGRATOR_tcK: dt = t_c/K). At fixed times it takes, for every member, E/E0,
 R/R0, the fraction of particles in clusters and S (log-interpolated in time
 between samples), and compares each variant's mean over the seeds with the
-reference's, the mean of both schemes' means at the smallest dt (t_c/200);
-the two reference rows' own deviations show how far apart those are:
+reference's: the mean of the schemes' means at dt = t_c/REFERENCE_K (default 200);
+where two schemes run the reference, their rows show how far apart they are:
 
   dev   the deviation of the variant's mean from the reference: relative [%]
         for E/E0 and R/R0, absolute for the cluster share and S
@@ -65,6 +65,20 @@ def value_at(rows, column, t, log):
     return values[-1]
 
 
+def variant_dt(folder):
+    """The variant's dt [s] as its sweep file sets it (polydem-sweep keeps a
+    copy, sweep.toml, in the sweep's folder); None when it is not a number."""
+    path = os.path.join(folder, "sweep.toml")
+    if not os.path.isfile(path):
+        return None
+    with open(path) as f:
+        m = re.search(r"^dt\s*=\s*([0-9.eE+-]+)\s*(#.*)?$", f.read(), re.M)
+    try:
+        return float(m.group(1)) if m else None
+    except ValueError:
+        return None
+
+
 def mean_se(xs):
     n = len(xs)
     if n == 0:
@@ -110,6 +124,7 @@ def main():
     values, status, walls, ends, reasons = {}, {}, {}, {}, {}
     scenes = set()
     logs = {q[0]: q[3] for q in QUANTITIES}
+    dts = {v: variant_dt(os.path.join(out, v)) for v in variants}
     for v in variants:
         for row in read_table(os.path.join(out, v, "members.csv")):
             scene, seed = row["scene"], int(row["seed"])
@@ -189,7 +204,7 @@ def main():
                         if z is not None:
                             zmax = max(zmax, abs(z))
                     lines_csv.append(",".join(str(x) for x in [
-                        scene, integ, k, "%.6g" % (1.1825e-3 / k), qname, t, len(xs),
+                        scene, integ, k, "" if dts[v] is None else "%.6g" % dts[v], qname, t, len(xs),
                         "" if m is None else "%.8g" % m, "" if rm is None else "%.8g" % rm,
                         "" if rse is None else "%.4g" % rse, "" if dev is None else "%.4g" % dev,
                         "" if z is None else "%.3g" % z]))
