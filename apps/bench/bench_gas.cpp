@@ -196,10 +196,11 @@ int main(int argc, char** argv) {
         }
         hash = state_hash(s);
         if (v.threads > 1 && v.stepping == Stepping::brute_force && r + 1 == repeats) {
-          const auto particles = s.particle_shares(), pairs = s.pair_shares();
-          std::printf("  [%s: shares of particles %.3f/%.3f, of pairs %.3f/%.3f at the end; %.0f%% of the steps by the "
-                      "team]\n", v.name.c_str(), particles[0], particles.size() > 1 ? particles[1] : 0.0, pairs[0],
-                      pairs.size() > 1 ? pairs[1] : 0.0,
+          // The periodic box's threads take their own particles' pairs: the
+          // pair shares (walled boxes only) stay equal and are not shown.
+          const auto particles = s.particle_shares();
+          std::printf("  [%s: shares of particles %.3f/%.3f at the end; %.0f%% of the steps by the team]\n",
+                      v.name.c_str(), particles[0], particles.size() > 1 ? particles[1] : 0.0,
                       100.0 * s.team_use().team_fraction());
         }
       }
