@@ -6,9 +6,9 @@
 //   polydem-sweep SWEEP.toml [--out DIR] [--quiet]
 //   mpirun -np K polydem-sweep SWEEP.toml --out DIR     (K members at once)
 //
-// Built with MPI (Open MPI), member k runs on rank k mod K; the same command
-// spreads them over a cluster's nodes. Without MPI, or started without
-// mpirun, the members run one after another. The same command again resumes
+// Built with MPI (Open MPI), the ranks take the members one at a time (see
+// MemberQueue); the same command spreads them over a cluster's nodes.
+// Without MPI, or started without mpirun, the members run one after another. The same command again resumes
 // a killed sweep: finished members (summary.txt) are not rerun, members with
 // a checkpoint continue from it, the others start again. Exit codes: 0 all
 // members done, 1 some member's simulation stopped (the others finish and
@@ -35,6 +35,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <thread>
 #include <unistd.h>
 
 using namespace polydem;
@@ -174,6 +175,62 @@ double median_time_at(const std::vector<sweep::SceneResult>& results, std::size_
 }
 
 #ifdef POLYDEM_HAVE_MPI
+// The members, handed out one at a time: every rank takes the next index
+// from a counter in rank 0's memory (MPI_Fetch_and_op), so a rank that
+// finishes a short member starts another at once instead of idling through
+// a share dealt in advance (a sweep's members differ in cost by 10x: the
+// squares against the long rods). Which rank runs a member changes nothing
+// in its results. On one node the counter is shared memory; where the MPI
+// library needs rank 0 to take part, a rank may wait for rank 0 to finish
+// its member (slower, never wrong).
+class MemberQueue {
+ public:
+  explicit MemberQueue(int rank) {
+    MPI_Win_allocate(rank == 0 ? sizeof(long) : 0, sizeof(long), MPI_INFO_NULL, MPI_COMM_WORLD, &count_, &win_);
+    if (rank == 0) {
+      MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, win_);
+      *count_ = 0;
+      MPI_Win_unlock(0, win_);
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+    MPI_Win_lock_all(0, win_);
+  }
+  MemberQueue(const MemberQueue&) = delete;
+  MemberQueue& operator=(const MemberQueue&) = delete;
+  /// The next member's index (past the last one when all are taken).
+  std::size_t next() {
+    const long one = 1;
+    long k = 0;
+    MPI_Fetch_and_op(&one, &k, MPI_LONG, 0, 0, MPI_SUM, win_);
+    MPI_Win_flush(0, win_);
+    return static_cast<std::size_t>(k);
+  }
+  /// Collective: every rank, once it has run out of members. (Not in a
+  /// destructor: a rank leaving by an error aborts the job instead of
+  /// waiting here for the others' members.)
+  void close() {
+    MPI_Win_unlock_all(win_);
+    MPI_Win_free(&win_);
+  }
+
+ private:
+  long* count_ = nullptr;
+  MPI_Win win_ = MPI_WIN_NULL;
+};
+
+// Waits for every rank without holding a core: Open MPI's blocking calls
+// poll, so a rank that has run out of members would spin through the
+// others' last members, taking a core from whatever else runs.
+void wait_for_every_rank() {
+  MPI_Request request;
+  MPI_Ibarrier(MPI_COMM_WORLD, &request);
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
 // Every rank's text, concatenated on rank 0 (the others get their own back).
 std::string gather_text(const std::string& mine, int rank, int ranks) {
   int length = static_cast<int>(mine.size());
@@ -270,9 +327,14 @@ int main(int argc, char** argv) {
     }
 #ifdef POLYDEM_HAVE_MPI
     MPI_Barrier(MPI_COMM_WORLD);
+    MemberQueue queue(rank);
+    auto next_member = [&] { return queue.next(); };
+#else
+    std::size_t taken = 0;
+    auto next_member = [&] { return taken++; };
 #endif
     std::string statuses;  // "k<TAB>status" lines of this rank's members
-    for (std::size_t k = static_cast<std::size_t>(rank); k < members.size(); k += static_cast<std::size_t>(ranks)) {
+    for (std::size_t k = next_member(); k < members.size(); k = next_member()) {
       const Member& m = members[k];
       const auto t0 = std::chrono::steady_clock::now();
       const std::string status = files::printable(run_member(w, m, threads, quiet));
@@ -284,6 +346,8 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
 #ifdef POLYDEM_HAVE_MPI
+    wait_for_every_rank();
+    queue.close();
     statuses = gather_text(statuses, rank, ranks);
 #endif
     std::vector<std::string> status_of(members.size(), "failed: not run");

@@ -66,6 +66,10 @@ if grep -q "built with MPI" "$work/a/summary.txt" && command -v mpirun > /dev/nu
       for s in tiny_a tiny_b; do
         cmp -s "$work/a/$s/ensemble_energy.csv" "$work/m/$s/ensemble_energy.csv" || fail "$s: 2 MPI ranks differ from 1"
       done
+      # The ranks take the members one at a time: each member once, by one rank.
+      runs=$(grep -E '^polydem-sweep \[[01]/2\]: tiny_[ab] seed [345]: ' "$work/m.stdout" | sed -E 's/^[^]]*\]: ([^:]*):.*/\1/' | sort)
+      [ "$(printf '%s\n' "$runs" | wc -l)" -eq 6 ] && [ -z "$(printf '%s\n' "$runs" | uniq -d)" ] ||
+        fail "2 MPI ranks: each of the 6 members should run once, ran: $(printf '%s\n' "$runs" | paste -sd, -)"
     fi
   else
     fail "mpirun -np 2 failed: $(tail -3 "$work/m.stdout")"
