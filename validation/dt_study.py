@@ -19,14 +19,20 @@ A member that stopped (an instability caught by a guard) has no values after
 its stop; the variant is reported as unstable there. Writes OUT/dt_study.csv
 (every comparison) and OUT/dt_study.md (the tables docs/TIME_STEP.md shows).
 
-Usage: dt_study.py OUT [REFERENCE_K] [--times T1,T2,...]
+Usage: dt_study.py OUT [REFERENCE_K] [--times T1,T2,...] [--keep DIR]
        (REFERENCE_K default 200; times default 0.1,0.3,1,2,5 s: the 2 cm
        reading's study; the metre reading's gas is about 50 times slower)
+  --keep DIR  also copies what the comparison reads (each variant's
+              sweep.toml and members.csv, each member's energy, clusters and
+              nematic series and stopped.txt) into DIR, in the same layout:
+              small files that outlive the run folders, and that a later
+              study can be compared with (dt_study.py DIR ...)
 """
 import csv
 import math
 import os
 import re
+import shutil
 import sys
 
 TIMES = [0.1, 0.3, 1.0, 2.0, 5.0]
@@ -104,8 +110,15 @@ def main():
         if not TIMES or any(not (t > 0 and math.isfinite(t)) for t in TIMES) or TIMES != sorted(TIMES):
             sys.exit(f"dt_study.py: --times '{args[k + 1]}': the times must be positive, finite and ascending")
         del args[k:k + 2]
+    keep = None
+    if "--keep" in args:
+        k = args.index("--keep")
+        if k + 1 >= len(args):
+            sys.exit("dt_study.py: --keep needs a folder to copy the compared series into")
+        keep = args[k + 1]
+        del args[k:k + 2]
     if len(args) < 1 or len(args) > 2:
-        sys.exit("usage: dt_study.py OUT [REFERENCE_K] [--times T1,T2,...]")
+        sys.exit("usage: dt_study.py OUT [REFERENCE_K] [--times T1,T2,...] [--keep DIR]")
     out = args[0]
     if not os.path.isdir(out):
         sys.exit(f"dt_study.py: OUT '{out}' is not a folder (the study's sweeps go there)")
@@ -120,6 +133,22 @@ def main():
             variants[name] = (m.group(1), int(m.group(2)))
     if not variants:
         sys.exit(f"dt_study.py: no finished variant in {out}")
+    if keep is not None:
+        if os.path.abspath(keep) == os.path.abspath(out):
+            sys.exit(f"dt_study.py: --keep '{keep}' is OUT itself")
+        for v in variants:
+            with open(os.path.join(out, v, "members.csv"), newline="") as f:
+                rows = list(csv.DictReader(f))
+            names = ["sweep.toml", "members.csv"] + [
+                os.path.join(r["scene"], f"seed_{int(r['seed'])}", n) for r in rows
+                for n in ("energy.csv", "clusters.csv", "nematic.csv", "stopped.txt")]
+            for name in names:
+                src = os.path.join(out, v, name)
+                if os.path.isfile(src):
+                    dst = os.path.join(keep, v, name)
+                    os.makedirs(os.path.dirname(dst), exist_ok=True)
+                    shutil.copyfile(src, dst + ".part")
+                    os.replace(dst + ".part", dst)
     # values[(variant, scene)][(quantity, t)] = {seed: value}
     values, status, walls, ends, reasons = {}, {}, {}, {}, {}
     scenes = set()
@@ -142,8 +171,11 @@ def main():
                 m = re.search(r"at t = ([0-9.eE+-]+) s", text)
                 if m:
                     ends[key][seed] = float(m.group(1))
-                why = "overlap" if "overlap" in text else "energy" if "energy" in text else \
-                    "non-finite" if "non-finite" in text else "other"
+                # the guard is named by the message's first clause (its
+                # "Likely cause" that follows mentions overlaps for every guard)
+                first = text.split(". Likely cause")[0]
+                why = "overlap" if "the overlap of" in first else "energy" if "kinetic energy grew" in first else \
+                    "non-finite" if "non-finite" in first else "other"
                 reasons.setdefault(key, set()).add(why)
             for qname, file, column, log in QUANTITIES:
                 path = os.path.join(folder, file)

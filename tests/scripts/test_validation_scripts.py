@@ -145,7 +145,17 @@ class StrongDecayFolders(unittest.TestCase):
             self.assertIn("no SCENE_seedS.csv files", r.stderr)
 
 
-def write_variant(out, name, dt, members):
+# The guards' messages as polydem writes them (lib/polydem/simulation/guards.cpp), shortened; the
+# "Likely cause" of each mentions overlaps.
+guard_texts = {
+    "overlap": "the overlap of particles (ids) 4 and 9 reached 21% of the narrower one's width at t = {t} s "
+               "(limit 20%). Likely cause: dt too large, or overlaps so deep that the geometry jumps\n",
+    "energy": "kinetic energy grew to 7.6 J at t = {t} s, more than 5% above the bound 0.6 J. Likely cause: "
+              "dt too large, or overlaps so deep that the contact geometry jumps (0.2 s)\n",
+}
+
+
+def write_variant(out, name, dt, members, guard="overlap"):
     """A sweep folder as polydem-sweep leaves it: sweep.toml, members.csv and
     each member's energy/clusters/nematic series. members: {seed: (scale,
     stop)}: E/E0 = scale * exp(-t), cluster share 0.1 * scale; stop = the time
@@ -172,7 +182,7 @@ def write_variant(out, name, dt, members):
                 f2.write("time_s,S\n" + "".join(f"{t},0\n" for t in times))
             if stop is not None:
                 with open(os.path.join(m, "stopped.txt"), "w") as f2:
-                    f2.write(f"stopped: a pair's overlap passed the guard at t = {stop} s\n")
+                    f2.write(guard_texts[guard].format(t=stop))
 
 
 class DtStudy(unittest.TestCase):
@@ -189,6 +199,7 @@ class DtStudy(unittest.TestCase):
             write_variant(out, "verlet_tc50", 2.365e-5, {1: (0.9, None), 2: (1.0, None), 3: (1.1, None)})
             write_variant(out, "verlet_tc10", 1.1825e-4, {1: (1.04, None), 2: (1.04, None), 3: (1.04, None)})
             write_variant(out, "gear_tc10", 1.1825e-4, {1: (1.0, 0.05), 2: (1.0, 0.07)})
+            write_variant(out, "gear_tc25", 4.73e-5, {1: (1.0, 0.5), 2: (1.0, 0.9)}, guard="energy")
             r = run_script(os.path.join(VALIDATION, "dt_study.py"), out, "50", "--times", "1,2,4")
             self.assertEqual(r.returncode, 0, r.stderr)
             rows = read_rows(os.path.join(out, "dt_study.csv"))
@@ -204,8 +215,22 @@ class DtStudy(unittest.TestCase):
             share = [r for r in rows if r["k"] == "10" and r["integrator"] == "verlet" and r["quantity"] == "in clusters"]
             self.assertAlmostEqual(float(share[0]["dev"]), 0.004, places=6)  # absolute
             md = read(os.path.join(out, "dt_study.md"))
-            self.assertIn("stopped by the overlap guard from t = 0.05 s (every member)", md)
+            self.assertIn("| gear | t_c/10 | 0/2 | 12 | stopped by the overlap guard from t = 0.05 s (every member)", md)
+            self.assertIn("| gear | t_c/25 | 0/2 | 12 | stopped by the energy guard from t = 0.5 s (every member)", md)
             self.assertIn("| verlet | t_c/50 | 3/3 |", md)
+
+    def test_kept_series_give_the_same_comparison(self):
+        with tempfile.TemporaryDirectory() as out, tempfile.TemporaryDirectory() as kept:
+            write_variant(out, "verlet_tc50", 2.365e-5, {1: (0.9, None), 2: (1.0, None), 3: (1.1, None)})
+            write_variant(out, "gear_tc10", 1.1825e-4, {1: (1.0, 0.05), 2: (1.0, 0.07)})
+            script = os.path.join(VALIDATION, "dt_study.py")
+            r = run_script(script, out, "50", "--times", "1,2,4", "--keep", kept)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            r = run_script(script, kept, "50", "--times", "1,2,4")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(read(os.path.join(out, "dt_study.csv")), read(os.path.join(kept, "dt_study.csv")))
+            self.assertEqual(read(os.path.join(out, "dt_study.md")), read(os.path.join(kept, "dt_study.md")))
+            self.assertTrue(os.path.isfile(os.path.join(kept, "gear_tc10", "rods", "seed_1", "stopped.txt")))
 
     def test_bad_arguments_are_named(self):
         with tempfile.TemporaryDirectory() as out:
@@ -213,7 +238,8 @@ class DtStudy(unittest.TestCase):
                                ([out, "--times", "a,b"], "not a comma-separated list"),
                                ([out, "x"], "not an integer"),
                                ([os.path.join(out, "none")], "is not a folder"),
-                               ([out], "no finished variant")):
+                               ([out], "no finished variant"),
+                               ([out, "--keep"], "--keep needs a folder")):
                 r = run_script(os.path.join(VALIDATION, "dt_study.py"), *args)
                 self.assertNotEqual(r.returncode, 0, args)
                 self.assertIn(says, r.stderr, args)
