@@ -99,24 +99,26 @@ def mean_se(xs):
 def main():
     global TIMES
     args = sys.argv[1:]
-    if "--times" in args:
-        k = args.index("--times")
+    def option(name, needs):
+        """The value after `name` in args (both removed), or None."""
+        if name not in args:
+            return None
+        k = args.index(name)
         if k + 1 >= len(args):
-            sys.exit("dt_study.py: --times needs a list of times [s], e.g. --times 5,15,50")
+            sys.exit(f"dt_study.py: {name} needs {needs}")
+        value = args[k + 1]
+        del args[k:k + 2]
+        return value
+
+    times = option("--times", "a list of times [s], e.g. --times 5,15,50")
+    if times is not None:
         try:
-            TIMES = [float(x) for x in args[k + 1].split(",")]
+            TIMES = [float(x) for x in times.split(",")]
         except ValueError:
-            sys.exit(f"dt_study.py: --times '{args[k + 1]}': not a comma-separated list of numbers")
+            sys.exit(f"dt_study.py: --times '{times}': not a comma-separated list of numbers")
         if not TIMES or any(not (t > 0 and math.isfinite(t)) for t in TIMES) or TIMES != sorted(TIMES):
-            sys.exit(f"dt_study.py: --times '{args[k + 1]}': the times must be positive, finite and ascending")
-        del args[k:k + 2]
-    keep = None
-    if "--keep" in args:
-        k = args.index("--keep")
-        if k + 1 >= len(args):
-            sys.exit("dt_study.py: --keep needs a folder to copy the compared series into")
-        keep = args[k + 1]
-        del args[k:k + 2]
+            sys.exit(f"dt_study.py: --times '{times}': the times must be positive, finite and ascending")
+    keep = option("--keep", "a folder to copy the compared series into")
     if len(args) < 1 or len(args) > 2:
         sys.exit("usage: dt_study.py OUT [REFERENCE_K] [--times T1,T2,...] [--keep DIR]")
     out = args[0]

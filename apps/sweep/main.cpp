@@ -8,8 +8,8 @@
 //
 // Built with MPI (Open MPI), the ranks take the members one at a time (see
 // MemberQueue); the same command spreads them over a cluster's nodes.
-// Without MPI, or started without mpirun, the members run one after another. The same command again resumes
-// a killed sweep: finished members (summary.txt) are not rerun, members with
+// Without MPI, or started without mpirun, the members run one after another.
+// The same command again resumes a killed sweep: finished members (summary.txt) are not rerun, members with
 // a checkpoint continue from it, the others start again. Exit codes: 0 all
 // members done, 1 some member's simulation stopped (the others finish and
 // are averaged), 2 bad input.
@@ -326,8 +326,7 @@ int main(int argc, char** argv) {
       folder->write("sweep.toml", text);
     }
 #ifdef POLYDEM_HAVE_MPI
-    MPI_Barrier(MPI_COMM_WORLD);
-    MemberQueue queue(rank);
+    MemberQueue queue(rank);  // collective; its barrier also waits for rank 0's folder
     auto next_member = [&] { return queue.next(); };
 #else
     std::size_t taken = 0;
