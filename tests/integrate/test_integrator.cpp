@@ -161,7 +161,7 @@ double damped_growth(IntegratorKind kind, double x) {
 // the collision time, limits the step there. Velocity Verlet (the force at
 // the extrapolated velocity) maps (v, a dt) by [[1 - x/2, (1 - x)/2],
 // [-x, -x]], spectral radius < 1 for x = lambda dt < 1; semi-implicit Euler
-// by 1 - x (stable to x < 2); Gear PC5 turns unstable near x = 0.19.
+// by 1 - x (stable to x < 2); Gear PC5 turns unstable at x = 0.164.
 BOOST_AUTO_TEST_CASE(damped_modes_are_stable_below_each_schemes_limit) {
   for (const double x : {0.1, 0.3, 0.6, 0.9, 0.99, 1.05, 1.5}) {
     const double tr = 1.0 - 1.5 * x, det = -0.5 * x, disc = tr * tr - 4.0 * det;
@@ -174,8 +174,11 @@ BOOST_AUTO_TEST_CASE(damped_modes_are_stable_below_each_schemes_limit) {
     const double e = damped_growth(IntegratorKind::semi_implicit_euler, x);
     BOOST_TEST(e == std::abs(1.0 - x), boost::test_tools::tolerance(1e-9));
   }
+  // Gear's limit, 0.164 (docs/TIME_STEP.md; step_rule()'s damped_limit 0.16
+  // sits just below it, and the lever-arm test in test_system.cpp relies on it).
   BOOST_TEST(damped_growth(IntegratorKind::gear_pc5, 0.10) < 1.0);
-  BOOST_TEST(damped_growth(IntegratorKind::gear_pc5, 0.15) < 1.0);
+  BOOST_TEST(damped_growth(IntegratorKind::gear_pc5, step_rule(IntegratorKind::gear_pc5).damped_limit) < 1.0);
+  BOOST_TEST(damped_growth(IntegratorKind::gear_pc5, 0.167) > 1.0);
   BOOST_TEST(damped_growth(IntegratorKind::gear_pc5, 0.25) > 1.0);
 }
 

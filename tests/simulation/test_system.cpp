@@ -489,6 +489,67 @@ BOOST_AUTO_TEST_CASE(damping_beyond_gears_limit_is_named) {
   BOOST_TEST(verlet.translational_energy() < 0.04 * 0.5 * 2.0);
 }
 
+BOOST_AUTO_TEST_CASE(lever_arms_raise_a_contacts_damping_rate) {
+  // The damping force is m_eff gamma_N v_n with m_eff the pair's reduced
+  // mass, but it acts at the contact point, whose normal velocity responds
+  // to it through 1/m + (r x n)^2 / I per body: a contact at distance a from
+  // each centre along two parallel 1 x d rectangles, normal across them,
+  // damps at lambda = f gamma_N with f = 1 + m a^2 / I = 1 + 12 a^2 / (d^2 +
+  // 1) (equal masses, I = m (d^2 + 1) / 12 with d in metres). Gear PC5 is
+  // stable on a damped mode to lambda dt = step_rule(gear).damped_limit, so
+  // such a pair, side by side and overlapping by 0.1 m at their ends, must
+  // turn unstable just past dt* = damped_limit / (f gamma_N) and keep its
+  // energy just below it, while one contact's own rate gamma_N is still 2-4
+  // times below Gear's limit there. (This is why the paper's rods stop Gear
+  // at t_c/25 in a dilute gas while squares run to t_c/20: docs/TIME_STEP.md.)
+  const double gamma = paper::strong_gamma, ell = 0.1;
+  const double limit = step_rule(IntegratorKind::gear_pc5).damped_limit;
+  auto pair = [&](double d, double dt, IntegratorKind scheme, bool guarded) {
+    SystemParams sp;
+    sp.integrator = scheme;
+    sp.contact = paper::contact_model(gamma);
+    sp.box = Box::periodic(100.0, 100.0);
+    sp.dt = dt;
+    if (!guarded) {
+      sp.guards.interval = 0;
+      sp.guards.max_overlap_fraction = 0.0;
+    }
+    System s(sp);
+    const auto r = s.add_shape(paper_rectangle(d), paper::areal_density());
+    s.add_particle(r, Pose(50.0, 50.0, 0.0));
+    s.add_particle(r, Pose(50.0 + d - ell, 51.0, 0.0), Vec2(0.0, -0.05));  // long sides touching, ends overlapping by ell
+    return s;
+  };
+  auto energy_after = [&](double d, double dt, IntegratorKind scheme) {
+    System s = pair(d, dt, scheme, false);
+    const double e0 = s.translational_energy() + s.rotational_energy();
+    s.run(static_cast<std::uint64_t>(std::lround(0.05 / dt)));  // the pair stays glued: a lasting contact
+    return (s.translational_energy() + s.rotational_energy()) / e0;
+  };
+  for (const double d : {1.0, 2.0, 5.0}) {
+    const double a = 0.5 * (d - ell), f = 1.0 + 12.0 * a * a / (d * d + 1.0), critical = limit / (f * gamma);
+    const double reference = energy_after(d, critical / 20.0, IntegratorKind::velocity_verlet);
+    BOOST_TEST(reference < 0.9);  // a dissipative collision
+    const double below = energy_after(d, 0.9 * critical, IntegratorKind::gear_pc5);
+    BOOST_TEST(std::abs(below - reference) < 0.015, "d = " << d << " (f = " << f << "), Gear at 0.9 dt*: " << below << " against " << reference);
+    const double above = energy_after(d, 1.15 * critical, IntegratorKind::gear_pc5);
+    BOOST_TEST(above > 1.0, "d = " << d << " (f = " << f << "), Gear at 1.15 dt*: energy ratio " << above << " should grow");
+    const double verlet = energy_after(d, 1.15 * critical, IntegratorKind::velocity_verlet);
+    BOOST_TEST(std::abs(verlet - reference) < 0.015, "d = " << d << ", Verlet at 1.15 dt*: " << verlet << " against " << reference);
+  }
+  // With the guards on, the run stops and the message names the damping
+  // and the rectangles' largest lever factor, 1 + m r^2 / I = 4.
+  System guarded = pair(5.0, 1.15 * limit / (3.77 * gamma), IntegratorKind::gear_pc5, true);
+  std::string what;
+  try {
+    guarded.run(static_cast<std::uint64_t>(std::lround(0.05 / guarded.params().dt)));
+  } catch (const SimulationError& e) {
+    what = e.what();
+  }
+  BOOST_TEST(what.find("damping this strong") != std::string::npos, what);
+  BOOST_TEST(what.find("up to 4 times (lever arms)") != std::string::npos, what);
+}
+
 BOOST_AUTO_TEST_CASE(dissipative_gas_never_trips_the_energy_guard) {
   System s = mixed_gas(Box::periodic(32.0, 22.0), IntegratorKind::gear_pc5, true, 8);
   const double e0 = s.translational_energy() + s.rotational_energy();

@@ -11,11 +11,13 @@
 // damped step over gamma. The numbers come from the time-step study of the
 // strongly damped gas (docs/TIME_STEP.md), whose reference is every scheme
 // at t_c/200, and from each scheme's stability on a damped mode
-// (x = lambda dt for v' = -lambda v): Gear PC5 turns unstable near
-// x = 0.16-0.19, velocity Verlet (the force at the extrapolated velocity) at
-// x = 1, semi-implicit Euler at x = 2. In a cluster a particle pressed by
-// several neighbours has modes several times gamma_N, so the damped step
-// keeps gamma dt a factor of about 6 below the scheme's limit.
+// (x = lambda dt for v' = -lambda v): Gear PC5 turns unstable at
+// x = 0.164, velocity Verlet (the force at the extrapolated velocity) at
+// x = 1, semi-implicit Euler at x = 2. One contact off the particles'
+// centres damps at up to (1 + m r^2 / I) gamma_N (lever arms: 4 for a
+// rectangle) and a particle pressed by several neighbours in a cluster
+// faster still, so the damped step keeps gamma dt a factor of about 6 below
+// the scheme's limit.
 #pragma once
 
 #include "polydem/integrate/integrator.hpp"
@@ -31,7 +33,7 @@ inline constexpr double kDampedStep = 0.025;
 struct StepRule {
   double steps_per_collision = 50.0;  ///< the advised dt is the collision time over this
   double damped_step = kDampedStep;   ///< ... and at most this over the damping rate gamma
-  double damped_limit = 0.16;         ///< the scheme's stability limit on lambda dt for a damped mode
+  double damped_limit = 0.16;         ///< the scheme's stability limit on lambda dt for a damped mode (just below Gear's 0.164)
   double damped_hint = 0.018;         ///< above this gamma dt a guard's message names the damping as a likely cause
 };
 

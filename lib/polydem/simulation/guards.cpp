@@ -58,10 +58,13 @@ void System::throw_non_finite(std::size_t i) const {
 }
 
 // Strong damping: each scheme is stable on a damped mode v' = -lambda v
-// only while lambda dt stays below its limit (step_rule(): Gear PC5 about
-// 0.16, velocity Verlet 1, semi-implicit Euler 2; tested on that mode). A
-// particle pressed by several neighbours in a cluster has modes several
-// times faster than one contact's gamma_N: in the paper's gas at gamma_N =
+// only while lambda dt stays below its limit (step_rule(): Gear PC5 0.164,
+// velocity Verlet 1, semi-implicit Euler 2; tested on that mode). The
+// damping force m_eff gamma_N v_n acts at the contact point, so one contact
+// off the particles' centres damps at up to (1 + m r^2 / I) gamma_N (r the
+// bounding radius: 4 for any rectangle, 3.9 at the ends of the paper's
+// rods; tested on such a pair), and a particle pressed by several
+// neighbours in a cluster faster still: in the paper's gas at gamma_N =
 // 3000 1/s, Gear at dt = 2.4e-5 s (gamma_N dt = 0.07) blew up once clusters
 // formed in 6 runs of 6, at 1.2e-5 s (0.036) in 3 of 4, and 6e-6 s (0.018)
 // ran. Hence the hint once gamma_N dt exceeds about a ninth of the scheme's
@@ -73,11 +76,20 @@ std::string System::damping_advice() const {
   const StepRule rule = step_rule(s_.params.integrator);
   const double hint = rule.damped_hint;
   if (!(gamma * s_.params.dt > hint)) return "";
-  char m[400];
+  double lever = 1.0;  // the largest 1 + m r^2 / I of the shapes (discs: normals through the centre)
+  for (std::size_t k = 0; k < s_.shapes.size(); ++k)
+    if (s_.shapes[k].kind() == ShapeKind::polygon && s_.shape_inertia[k] > 0.0) {
+      const double r = s_.shapes[k].bounding_radius();
+      lever = std::max(lever, 1.0 + s_.shape_mass[k] * r * r / s_.shape_inertia[k]);
+    }
+  char arms[96] = "";
+  if (lever > 1.01)
+    std::snprintf(arms, sizeof arms, "; one contact off the centres up to %.2g times (lever arms)", lever);
+  char m[480];
   std::snprintf(m, sizeof m,
                 ", or too large for damping this strong (gamma_N dt = %.3g; in a cluster the fastest modes are several "
-                "times gamma_N and %s needs their rate x dt below about %.2g: try dt <= %.3g / gamma_N = %.3g s%s)",
-                gamma * s_.params.dt, to_string(s_.params.integrator), rule.damped_limit, hint, hint / gamma,
+                "times gamma_N%s, and %s needs their rate x dt below about %.2g: try dt <= %.3g / gamma_N = %.3g s%s)",
+                gamma * s_.params.dt, arms, to_string(s_.params.integrator), rule.damped_limit, hint, hint / gamma,
                 s_.params.integrator == IntegratorKind::gear_pc5 ? ", or velocity Verlet, stable to 1" : "");
   return m;
 }
@@ -117,6 +129,10 @@ void System::after_step() {
     m << " at t = " << s_.time << " s (limit " << 100.0 * s_.params.guards.max_overlap_fraction
       << "%). Likely cause: an impact too fast for k_n (or k_n too soft for the speeds); raise k_n or "
          "SystemParams::guards.max_overlap_fraction";
+    // Under strong damping an unstable step also drives overlaps deep (Gear
+    // PC5 past t_c/25 in the paper's gas): name it, as the other guards do.
+    const std::string damped = damping_advice();  // ", or too large for damping ..." or empty
+    if (!damped.empty()) m << "; or dt = " << s_.params.dt << " s is" << damped.substr(4);
     throw SimulationError(m.str());
   }
   if (s_.params.guards.interval > 0 && s_.steps % static_cast<std::uint64_t>(s_.params.guards.interval) == 0) check_energy();
