@@ -504,24 +504,23 @@ BOOST_AUTO_TEST_CASE(lever_arms_raise_a_contacts_damping_rate) {
   // at t_c/25 in a dilute gas while squares run to t_c/20: docs/TIME_STEP.md.)
   const double gamma = paper::strong_gamma, ell = 0.1;
   const double limit = step_rule(IntegratorKind::gear_pc5).damped_limit;
-  auto pair = [&](double d, double dt, IntegratorKind scheme, bool guarded) {
+  enum Guards { none, all, overlap_only };
+  auto pair = [&](double d, double dt, IntegratorKind scheme, Guards guards, double speed, double side) {
     SystemParams sp;
     sp.integrator = scheme;
     sp.contact = paper::contact_model(gamma);
     sp.box = Box::periodic(100.0, 100.0);
     sp.dt = dt;
-    if (!guarded) {
-      sp.guards.interval = 0;
-      sp.guards.max_overlap_fraction = 0.0;
-    }
+    if (guards != all) sp.guards.interval = 0;
+    if (guards == none) sp.guards.max_overlap_fraction = 0.0;
     System s(sp);
     const auto r = s.add_shape(paper_rectangle(d), paper::areal_density());
     s.add_particle(r, Pose(50.0, 50.0, 0.0));
-    s.add_particle(r, Pose(50.0 + d - ell, 51.0, 0.0), Vec2(0.0, -0.05));  // long sides touching, ends overlapping by ell
+    s.add_particle(r, Pose(50.0 + d - side, 51.0, 0.0), Vec2(0.0, -speed));  // long sides touching, ends overlapping by `side`
     return s;
   };
   auto energy_after = [&](double d, double dt, IntegratorKind scheme) {
-    System s = pair(d, dt, scheme, false);
+    System s = pair(d, dt, scheme, none, 0.05, ell);
     const double e0 = s.translational_energy() + s.rotational_energy();
     s.run(static_cast<std::uint64_t>(std::lround(0.05 / dt)));  // the pair stays glued: a lasting contact
     return (s.translational_energy() + s.rotational_energy()) / e0;
@@ -538,16 +537,23 @@ BOOST_AUTO_TEST_CASE(lever_arms_raise_a_contacts_damping_rate) {
     BOOST_TEST(std::abs(verlet - reference) < 0.015, "d = " << d << ", Verlet at 1.15 dt*: " << verlet << " against " << reference);
   }
   // With the guards on, the run stops and the message names the damping
-  // and the rectangles' largest lever factor, 1 + m r^2 / I = 4.
-  System guarded = pair(5.0, 1.15 * limit / (3.77 * gamma), IntegratorKind::gear_pc5, true);
-  std::string what;
-  try {
-    guarded.run(static_cast<std::uint64_t>(std::lround(0.05 / guarded.params().dt)));
-  } catch (const SimulationError& e) {
-    what = e.what();
+  // and the rectangles' largest lever factor, 1 + m r^2 / I = 4: the
+  // energy guard's here, and the overlap guard's for a face-on impact too
+  // fast for k_n (2000 m/s at the advised step, gamma_N dt = 0.024), where
+  // the damping is a possible cause as well.
+  for (const Guards g : {all, overlap_only}) {
+    System guarded = g == all ? pair(5.0, 1.15 * limit / (3.77 * gamma), IntegratorKind::gear_pc5, g, 0.05, ell)
+                              : pair(5.0, 0.02365e-3, IntegratorKind::gear_pc5, g, 2000.0, 5.0);  // face-on
+    std::string what;
+    try {
+      guarded.run(static_cast<std::uint64_t>(std::lround(0.2 / guarded.params().dt)));
+    } catch (const SimulationError& e) {
+      what = e.what();
+    }
+    BOOST_TEST(what.find(g == all ? "kinetic energy grew" : "the overlap of particles") == 0u, what);
+    BOOST_TEST(what.find("damping this strong") != std::string::npos, what);
+    BOOST_TEST(what.find("up to 4 times (lever arms)") != std::string::npos, what);
   }
-  BOOST_TEST(what.find("damping this strong") != std::string::npos, what);
-  BOOST_TEST(what.find("up to 4 times (lever arms)") != std::string::npos, what);
 }
 
 BOOST_AUTO_TEST_CASE(dissipative_gas_never_trips_the_energy_guard) {
