@@ -499,9 +499,10 @@ BOOST_AUTO_TEST_CASE(lever_arms_raise_a_contacts_damping_rate) {
   // stable on a damped mode to lambda dt = step_rule(gear).damped_limit, so
   // such a pair, side by side and overlapping by 0.1 m at their ends, must
   // turn unstable just past dt* = damped_limit / (f gamma_N) and keep its
-  // energy just below it, while one contact's own rate gamma_N is still 2-4
+  // energy just below it, while one contact's own rate gamma_N is still 2-3.5
   // times below Gear's limit there. (This is why the paper's rods stop Gear
-  // at t_c/25 in a dilute gas while squares run to t_c/20: docs/TIME_STEP.md.)
+  // at t_c/25 in a dilute gas while a pair of squares is stable to t_c/18:
+  // docs/TIME_STEP.md.)
   const double gamma = paper::strong_gamma, ell = 0.1;
   const double limit = step_rule(IntegratorKind::gear_pc5).damped_limit;
   enum Guards { none, all, overlap_only };
@@ -525,8 +526,9 @@ BOOST_AUTO_TEST_CASE(lever_arms_raise_a_contacts_damping_rate) {
     s.run(static_cast<std::uint64_t>(std::lround(0.05 / dt)));  // the pair stays glued: a lasting contact
     return (s.translational_energy() + s.rotational_energy()) / e0;
   };
+  auto lever = [&](double d) { return 1.0 + 3.0 * (d - ell) * (d - ell) / (d * d + 1.0); };  // f at a = (d - ell) / 2
   for (const double d : {1.0, 2.0, 5.0}) {
-    const double a = 0.5 * (d - ell), f = 1.0 + 12.0 * a * a / (d * d + 1.0), critical = limit / (f * gamma);
+    const double f = lever(d), critical = limit / (f * gamma);
     const double reference = energy_after(d, critical / 20.0, IntegratorKind::velocity_verlet);
     BOOST_TEST(reference < 0.9);  // a dissipative collision
     const double below = energy_after(d, 0.9 * critical, IntegratorKind::gear_pc5);
@@ -542,7 +544,7 @@ BOOST_AUTO_TEST_CASE(lever_arms_raise_a_contacts_damping_rate) {
   // fast for k_n (2000 m/s at the advised step, gamma_N dt = 0.024), where
   // the damping is a possible cause as well.
   for (const Guards g : {all, overlap_only}) {
-    System guarded = g == all ? pair(5.0, 1.15 * limit / (3.77 * gamma), IntegratorKind::gear_pc5, g, 0.05, ell)
+    System guarded = g == all ? pair(5.0, 1.15 * limit / (lever(5.0) * gamma), IntegratorKind::gear_pc5, g, 0.05, ell)
                               : pair(5.0, 0.02365e-3, IntegratorKind::gear_pc5, g, 2000.0, 5.0);  // face-on
     std::string what;
     try {
