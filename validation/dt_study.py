@@ -138,12 +138,11 @@ def main():
     if keep is not None:
         if os.path.abspath(keep) == os.path.abspath(out):
             sys.exit(f"dt_study.py: --keep '{keep}' is OUT itself")
+        member_files = sorted({q[1] for q in QUANTITIES}) + ["stopped.txt"]
         for v in variants:
-            with open(os.path.join(out, v, "members.csv"), newline="") as f:
-                rows = list(csv.DictReader(f))
             names = ["sweep.toml", "members.csv"] + [
-                os.path.join(r["scene"], f"seed_{int(r['seed'])}", n) for r in rows
-                for n in ("energy.csv", "clusters.csv", "nematic.csv", "stopped.txt")]
+                os.path.join(r["scene"], f"seed_{int(r['seed'])}", n)
+                for r in read_table(os.path.join(out, v, "members.csv")) for n in member_files]
             for name in names:
                 src = os.path.join(out, v, name)
                 if os.path.isfile(src):

@@ -545,7 +545,8 @@ BOOST_AUTO_TEST_CASE(lever_arms_raise_a_contacts_damping_rate) {
   // the damping is a possible cause as well.
   for (const Guards g : {all, overlap_only}) {
     System guarded = g == all ? pair(5.0, 1.15 * limit / (lever(5.0) * gamma), IntegratorKind::gear_pc5, g, 0.05, ell)
-                              : pair(5.0, 0.02365e-3, IntegratorKind::gear_pc5, g, 2000.0, 5.0);  // face-on
+                              : pair(5.0, 1e-6, IntegratorKind::gear_pc5, g, 2000.0, 5.0);  // face-on
+    if (g == overlap_only) guarded.set_dt(guarded.step_advice().recommended_dt);
     std::string what;
     try {
       guarded.run(static_cast<std::uint64_t>(std::lround(0.2 / guarded.params().dt)));

@@ -3,6 +3,7 @@
 // that names the particles, the time and the likely cause.
 #include "polydem/simulation/system.hpp"
 
+#include "polydem/core/error.hpp"
 #include "polydem/simulation/activity_state.hpp"
 
 #include <algorithm>
@@ -53,7 +54,7 @@ void System::throw_non_finite(std::size_t i) const {
     if (c.in_contact && (c.i == i || c.j == i)) m << ' ' << s_.p.id[c.i == i ? c.j : c.i];
   const StepAdvice a = step_advice();
   m << ". Likely cause: dt = " << s_.params.dt << " s is too large for the stiffest contact (limit " << a.limit_dt
-    << " s)" << damping_advice() << " or an overlap grew deep enough to turn the force law unstable";
+    << " s)" << damping_advice(", or ") << " or an overlap grew deep enough to turn the force law unstable";
   throw SimulationError(m.str());
 }
 
@@ -70,8 +71,9 @@ void System::throw_non_finite(std::size_t i) const {
 // ran. Hence the hint once gamma_N dt exceeds about a ninth of the scheme's
 // limit (StepRule::damped_hint, Gear: 0.018; empty below; the paper's strong
 // damping runs Gear at 0.024, where it is one of the possible causes, not
-// the likely one).
-std::string System::damping_advice() const {
+// the likely one). The clause follows `lead`, which joins it to the
+// message before it.
+std::string System::damping_advice(const std::string& lead) const {
   const double gamma = s_.params.contact.damping_rate();
   const StepRule rule = step_rule(s_.params.integrator);
   const double hint = rule.damped_hint;
@@ -87,11 +89,11 @@ std::string System::damping_advice() const {
     std::snprintf(arms, sizeof arms, "; one contact off the centres up to %.2g times (lever arms)", lever);
   char m[480];
   std::snprintf(m, sizeof m,
-                ", or too large for damping this strong (gamma_N dt = %.3g; in a cluster the fastest modes are several "
+                "too large for damping this strong (gamma_N dt = %.3g; in a cluster the fastest modes are several "
                 "times gamma_N%s, and %s needs their rate x dt below about %.2g: try dt <= %.3g / gamma_N = %.3g s%s)",
                 gamma * s_.params.dt, arms, to_string(s_.params.integrator), rule.damped_limit, hint, hint / gamma,
                 s_.params.integrator == IntegratorKind::gear_pc5 ? ", or velocity Verlet, stable to 1" : "");
-  return m;
+  return lead + m;
 }
 
 void System::check_energy() {
@@ -108,7 +110,7 @@ void System::check_energy() {
     const double advised = step_advice().recommended_dt;
     if (s_.params.dt > advised * (1.0 + 1e-12)) m << "(advised " << advised << " s)";
     else m << "for this state, though it is the step advised for one contact (" << advised << " s): set a smaller dt";
-    m << damping_advice() << ", or overlaps so deep that the contact geometry jumps";
+    m << damping_advice(", or ") << ", or overlaps so deep that the contact geometry jumps";
     throw SimulationError(m.str());
   }
   s_.guard_energy = bound;
@@ -131,8 +133,7 @@ void System::after_step() {
          "SystemParams::guards.max_overlap_fraction";
     // Under strong damping an unstable step also drives overlaps deep (Gear
     // PC5 past t_c/25 in the paper's gas): name it, as the other guards do.
-    const std::string damped = damping_advice();  // ", or too large for damping ..." or empty
-    if (!damped.empty()) m << "; or dt = " << s_.params.dt << " s is" << damped.substr(4);
+    m << damping_advice("; or dt = " + format_number(s_.params.dt) + " s is ");
     throw SimulationError(m.str());
   }
   if (s_.params.guards.interval > 0 && s_.steps % static_cast<std::uint64_t>(s_.params.guards.interval) == 0) check_energy();

@@ -182,7 +182,7 @@ class System {
   void check_finite() const;
   std::size_t first_non_finite(std::size_t begin, std::size_t end) const;
   [[noreturn]] void throw_non_finite(std::size_t i) const;
-  std::string damping_advice() const;
+  std::string damping_advice(const std::string& lead) const;  // `lead` + the clause, or empty
 
   // The state as a whole (system_state.cpp).
   bool reorder_due() const;
