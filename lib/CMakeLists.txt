@@ -40,6 +40,7 @@ add_library(polydem
   polydem/simulation/step.cpp
   polydem/simulation/system.cpp
   polydem/simulation/system_state.cpp
+  polydem/simulation/transfer.cpp
   polydem/state/box.cpp
   polydem/state/particles.cpp
 )
@@ -78,12 +79,36 @@ add_library(polydem::analysis ALIAS polydem_analysis)
 set_target_properties(polydem_analysis PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME analysis)
 target_link_libraries(polydem_analysis PUBLIC polydem PRIVATE GSL::gsl $<BUILD_INTERFACE:polydem_warnings>)
 
+# polydem::parallel: one system spread over MPI ranks (Open MPI and Zoltan,
+# Debian's libopenmpi-dev and libtrilinos-zoltan-dev; built when both are
+# found and POLYDEM_MPI is on). Build tree only for now: not installed.
+set(POLYDEM_HAVE_PARALLEL OFF PARENT_SCOPE)
+if(POLYDEM_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  # Zoltan's own CMake package names Scotch's development files, which the
+  # library does not need at link time: its header and library directly.
+  find_path(ZOLTAN_INCLUDE_DIR zoltan.h PATH_SUFFIXES trilinos)
+  find_library(ZOLTAN_LIBRARY NAMES trilinos_zoltan zoltan)
+  if(MPI_CXX_FOUND AND ZOLTAN_INCLUDE_DIR AND ZOLTAN_LIBRARY)
+    add_library(polydem_parallel polydem/parallel/partition.cpp polydem/parallel/domain.cpp)
+    add_library(polydem::parallel ALIAS polydem_parallel)
+    target_include_directories(polydem_parallel SYSTEM PRIVATE ${ZOLTAN_INCLUDE_DIR})
+    target_link_libraries(polydem_parallel PUBLIC polydem MPI::MPI_CXX PRIVATE ${ZOLTAN_LIBRARY}
+                          $<BUILD_INTERFACE:polydem_warnings>)
+    set(POLYDEM_HAVE_PARALLEL ON PARENT_SCOPE)
+    message(STATUS "polydem::parallel: with MPI and Zoltan (${ZOLTAN_LIBRARY})")
+  else()
+    message(STATUS "polydem::parallel: not built (needs MPI and Zoltan: libopenmpi-dev, libtrilinos-zoltan-dev)")
+  endif()
+endif()
+
 install(TARGETS polydem polydem_scene polydem_analysis EXPORT polydemTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY polydem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp"
         PATTERN "toml_text.hpp" EXCLUDE        # internal: needs toml11
-        PATTERN "activity_state.hpp" EXCLUDE)  # internal: System's private stepper state
+        PATTERN "activity_state.hpp" EXCLUDE   # internal: System's private stepper state
+        PATTERN "parallel" EXCLUDE)            # polydem::parallel is not installed yet
 set(polydem_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/polydem)
 install(EXPORT polydemTargets NAMESPACE polydem:: DESTINATION ${polydem_cmake_dir})
 configure_package_config_file(cmake/polydemConfig.cmake.in

@@ -91,3 +91,22 @@ if(POLYDEM_HAVE_PYTHON)
   set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT ${polydem_app_timeout}
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;POLYDEM_REFERENCE=$<TARGET_FILE:python_reference>;POLYDEM_SOURCE=${PROJECT_SOURCE_DIR};POLYDEM_PYTHON=${Python3_EXECUTABLE};MPLBACKEND=Agg")
 endif()
+
+# One system over MPI ranks (label mpi): the determinism scenes on 1 to 4
+# ranks, oversubscribed on this machine's cores, with 1 and 2 threads per
+# rank, must end in the state of one process (tests/parallel/test_domain.cpp).
+if(POLYDEM_HAVE_PARALLEL)
+  add_executable(test_parallel_domain parallel/test_domain.cpp)
+  target_include_directories(test_parallel_domain PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(test_parallel_domain PRIVATE polydem::parallel polydem_warnings)
+  foreach(ranks 1 2 3 4)
+    foreach(threads 1 2)
+      set(name mpi.domain.ranks${ranks}_threads${threads})
+      add_test(NAME ${name}
+               COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root ${MPIEXEC_NUMPROC_FLAG} ${ranks}
+                       $<TARGET_FILE:test_parallel_domain> --threads ${threads})
+      set_tests_properties(${name} PROPERTIES LABELS mpi TIMEOUT ${polydem_team_timeout}
+        ENVIRONMENT "OMP_WAIT_POLICY=passive;OMPI_MCA_mpi_yield_when_idle=1")
+    endforeach()
+  endforeach()
+endif()

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "../common/output_folder.hpp"
+#include "gas.hpp"
 #include "output_files.hpp"
 #include "polydem/scene/scene.hpp"
 
@@ -42,6 +43,8 @@ class CoolingRun {
   /// `start_text`, read before the folder was claimed: it is kept in the
   /// folder as start_state.csv, which the folder's scene.toml then names.
   CoolingRun(const Scene& scene, files::OutputFolder folder, System system, const std::string& start_text = "");
+  /// The same for a gas spread over MPI ranks (spread_gas(); rank 0 only).
+  CoolingRun(const Scene& scene, files::OutputFolder folder, std::unique_ptr<Gas> gas, const std::string& start_text = "");
   /// Resumes from the folder's checkpoint (checkpoint.bin, or the previous
   /// one when that is damaged; the scene is the one stored in it, and the
   /// folder's scene.toml must still say the same; threads > 0 replaces its
@@ -65,15 +68,18 @@ class CoolingRun {
   const Scene& scene() const { return scene_; }
   /// The folder the run writes into.
   const files::OutputFolder& folder() const { return folder_; }
-  const System& system() const { return system_; }
-  double time() const { return system_.time() - t_offset_; }
+  /// The whole system as of the last sample, snapshot or summary.
+  const System& system() const { return gas_->last(); }
+  /// The gas the run steps.
+  Gas& gas() { return *gas_; }
+  double time() const { return gas_->time() - t_offset_; }
   double wall_seconds() const { return wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
   /// The summary text (also written to summary.txt by finish()).
   std::string summary() const;
 
  private:
   struct Restored {};  // the state comes next, from a checkpoint
-  CoolingRun(const Scene& scene, files::OutputFolder folder, System system, Restored);
+  CoolingRun(const Scene& scene, files::OutputFolder folder, std::unique_ptr<Gas> gas, Restored);
   void sample();
   void snapshot(double t);
   void write_checkpoint();
@@ -82,7 +88,7 @@ class CoolingRun {
 
   Scene scene_;
   files::OutputFolder folder_;
-  System system_;
+  std::unique_ptr<Gas> gas_;
   double t_offset_ = 0.0, e0_ = 0.0, r0_ = 0.0;
   bool warmed_ = false, done_ = false;
   int next_sample_ = 0;           // 0 is t = 0

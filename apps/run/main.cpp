@@ -9,6 +9,11 @@
 // 2 bad input (nothing written), 3 the run finished but some outputs could
 // not be written (summary.txt names them). The output folder's rules are in
 // ../common/output_folder.hpp and docs/OUTPUT_FOLDERS.md.
+//
+// Under mpirun (built with polydem::parallel) the ranks share one system
+// (docs/PARALLEL.md): every rank reads the scene and builds it, rank 0
+// alone touches the output folder and prints; brute-force stepping only,
+// and no checkpoints yet.
 #include "cooling_run.hpp"
 #include "polydem/core/error.hpp"
 #include "polydem/scene/scene_file.hpp"
@@ -17,13 +22,57 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <unistd.h>
+
+#ifdef POLYDEM_HAVE_PARALLEL
+#include <mpi.h>
+#endif
 
 using namespace polydem;
 using namespace polydem::run;
 
+namespace {
+
+// The program with this process's rank among `ranks` (1: no mpirun).
+int run_main(int argc, char** argv, int rank, int ranks);
+int finish_run(CoolingRun& run, const fs::path& dir, bool quiet);
+
+}  // namespace
+
+namespace {
+// Whether mpirun (Open MPI's, or a PMI launcher's) started this process.
+bool under_mpirun() {
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
+    if (std::getenv(var)) return true;
+  return false;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  int rank = 0, ranks = 1;
+  // MPI only under mpirun: its start-up alone (half a second here) would
+  // slow every plain run.
+  [[maybe_unused]] const bool mpi = under_mpirun() && ranks_available();
+#ifdef POLYDEM_HAVE_PARALLEL
+  if (mpi) {
+    int provided = 0;
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  }
+#endif
+  const int code = run_main(argc, argv, rank, ranks);
+#ifdef POLYDEM_HAVE_PARALLEL
+  if (mpi) MPI_Finalize();
+#endif
+  return code;
+}
+
+namespace {
+
+int run_main(int argc, char** argv, int rank, int ranks) {
   CLI::App app{"polydem-run: free cooling of a granular gas of polygons (paper section 3); SI units"};
   std::string scene_path, out = "results";
   bool force = false, resume = false, quiet = false, print_scene = false, status = false;
@@ -45,9 +94,33 @@ int main(int argc, char** argv) {
   app.add_flag("--status", status,
                "print how far the stopped or running run in the output folder has got (from its last checkpoint) and "
                "exit; writes nothing");
-  CLI11_PARSE(app, argc, argv);
-
   try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (rank != 0) return e.get_exit_code();
+    return app.exit(e);
+  }
+  // Under mpirun only rank 0 speaks; the others stop with the same code.
+  FILE* err = rank == 0 ? stderr : nullptr;
+  auto say = [&](const char* fmt, const char* what) {
+    if (err) std::fprintf(err, fmt, what);
+  };
+  std::unique_ptr<Gas> spread;  // rank 0 of a run over ranks
+  try {
+    if (!ranks_available())
+      for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+        if (const char* n = std::getenv(var); n && std::atoi(n) > 1)
+          throw InvalidArgument(std::string("started by mpirun with ") + n +
+                                " processes, but this polydem-run was built without polydem::parallel; run it "
+                                "without mpirun, or rebuild with Open MPI and Zoltan installed (libopenmpi-dev, "
+                                "libtrilinos-zoltan-dev)");
+    if (ranks > 1 && (status || print_scene)) {
+      if (rank != 0) return 0;  // one answer, from rank 0
+      ranks = 1;
+    }
+    if (ranks > 1 && resume)
+      throw InvalidArgument("--resume: a run over MPI ranks writes no checkpoints yet, so none can be resumed; "
+                            "resume a run of one process without mpirun");
     if (force && resume) throw InvalidArgument("--force and --resume exclude each other");
     if (status && (force || resume || print_scene || !scene_path.empty()))
       throw InvalidArgument("--status reads the checkpoint in --out; give no scene file, --force, --resume or --print-scene");
@@ -63,6 +136,9 @@ int main(int argc, char** argv) {
     Scene scene = scene_path.empty() ? default_scene() : load_scene(scene_path);
     if (threads > 0) scene.threads = threads;
     if (!stepping.empty()) scene.stepping = stepping == "activity" ? Stepping::activity : Stepping::brute_force;
+    if (ranks > 1 && scene.stepping != Stepping::brute_force && !print_scene)
+      throw InvalidArgument("run.stepping = \"activity\" does not run over MPI ranks yet: set run.stepping = "
+                            "\"brute_force\" in the scene (or --stepping brute_force), or run without mpirun");
     if (print_scene) {
       std::fputs(to_toml(scene).c_str(), stdout);
       return 0;
@@ -77,27 +153,70 @@ int main(int argc, char** argv) {
       if (!scene.start.empty()) start_text = read_state_text(scene.start);
     }
     using Claim = files::OutputFolder::Claim;
+    if (ranks > 1) {
+      // Rank 0 claims the folder; the others learn whether it could.
+      std::string refused;
+      std::optional<files::OutputFolder> claimed;
+      if (rank == 0) {
+        try {
+          claimed.emplace(files::OutputFolder::claim(dir, files::FolderKind::run, force ? Claim::replace : Claim::fresh,
+                                                     "polydem-run"));
+        } catch (const InvalidArgument& e) {
+          refused = e.what();
+        }
+      }
+      int ok = refused.empty() ? 1 : 0;
+#ifdef POLYDEM_HAVE_PARALLEL
+      MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
+#endif
+      if (!ok) {
+        if (rank == 0) throw InvalidArgument(refused);
+        return 2;
+      }
+      if (rank != 0) return serve(scene, std::move(*system));
+      spread = spread_gas(scene, std::move(*system));
+      CoolingRun run(scene, std::move(*claimed), std::move(spread), start_text);
+      const int code = finish_run(run, dir, quiet);
+      end_ranks(run.gas(), code);
+      return code;
+    }
     files::OutputFolder folder = files::OutputFolder::claim(dir, files::FolderKind::run,
                                                             resume ? Claim::resume : force ? Claim::replace : Claim::fresh,
                                                             "polydem-run");
     std::optional<CoolingRun> run;
     if (resume) run.emplace(CoolingRun::resume(std::move(folder), threads));
     else run.emplace(scene, std::move(folder), std::move(*system), start_text);
+    return finish_run(*run, dir, quiet);
+  } catch (const InvalidArgument& e) {
+    say("polydem-run: %s\n", e.what());
+    return 2;
+  } catch (const SimulationError& e) {
+    say("polydem-run: the simulation stopped: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    say("polydem-run: %s\n", e.what());
+    return 1;
+  }
+}
+
+// Runs to the end and reports; the exit code (see the top of the file).
+int finish_run(CoolingRun& run, const fs::path& dir, bool quiet) {
+  try {
     const bool tty = !quiet && isatty(fileno(stderr));
     std::function<void(const std::string&)> progress;
     if (tty) progress = [](const std::string& line) { std::fprintf(stderr, "\r%s   ", line.c_str()); };
     try {
-      run->run(progress);
+      run.run(progress);
     } catch (const SimulationError& e) {
       if (tty) std::fputc('\n', stderr);
-      run->mark_stopped(e.what());
+      run.mark_stopped(e.what());
       throw;
     }
     if (tty) std::fputc('\n', stderr);
-    std::fputs(run->summary().c_str(), stdout);
+    std::fputs(run.summary().c_str(), stdout);
     std::printf("  results in %s/\n", files::printable(dir.string()).c_str());
-    if (!run->missing().empty()) {
-      for (const std::string& m : run->missing()) std::fprintf(stderr, "polydem-run: not written: %s\n", m.c_str());
+    if (!run.missing().empty()) {
+      for (const std::string& m : run.missing()) std::fprintf(stderr, "polydem-run: not written: %s\n", m.c_str());
       return 3;
     }
   } catch (const InvalidArgument& e) {
@@ -112,3 +231,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace

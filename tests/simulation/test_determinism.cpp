@@ -13,7 +13,7 @@
 #include "polydem/geometry/voronoi.hpp"
 #include "polydem/simulation/state_hash.hpp"
 #include "polydem/simulation/system.hpp"
-#include "support/random_pairs.hpp"
+#include "support/determinism_scenes.hpp"
 
 #include <boost/test/unit_test.hpp>
 
@@ -25,101 +25,9 @@
 #include <string>
 
 using namespace polydem;
-using polydem::testing::Rng;
+using namespace polydem::testing;
 
 namespace {
-
-enum class Scene { mixed_periodic, discs_walls, hertz_discs };
-
-const char* name(Scene s) {
-  switch (s) {
-    case Scene::mixed_periodic: return "mixed_periodic";
-    case Scene::discs_walls: return "discs_walls";
-    case Scene::hertz_discs: return "hertz_discs";
-  }
-  return "?";
-}
-
-// Team settings that make a team of `threads` take every step it can.
-void force_team(SystemParams& sp, int threads) {
-  sp.threads.count = threads;
-  sp.threads.min_particles = 0;
-  sp.threads.min_awake = 1;
-  sp.threads.probe_every = 0;  // always the team, never timed against one thread
-}
-
-// A dense gas on a loose grid, random velocities and spins from `seed`.
-void add_grid_gas(System& s, const std::vector<std::uint32_t>& shapes, int n, int cols, double pitch, double speed,
-                  std::uint64_t seed) {
-  Rng rng(seed);
-  for (int k = 0; k < n; ++k) {
-    const double x = pitch * (k % cols) + 0.5 * pitch, y = pitch * (k / cols) + 0.5 * pitch;
-    s.add_particle(shapes[static_cast<std::size_t>(k) % shapes.size()], Pose(x, y, rng.uniform(-M_PI, M_PI)),
-                   Vec2(rng.uniform(-speed, speed), rng.uniform(-speed, speed)), rng.uniform(-2, 2));
-  }
-}
-
-System make(Scene scene, IntegratorKind integ, Stepping stepping, int threads) {
-  SystemParams sp;
-  sp.integrator = integ;
-  sp.stepping = stepping;
-  force_team(sp, threads);
-  sp.guards.interval = 50;
-  switch (scene) {
-    case Scene::mixed_periodic: {
-      // The paper's laws on rectangles, a Voronoi cell and a disc; slots
-      // reordered every two list builds.
-      sp.box = Box::periodic(32.0, 24.0);
-      AreaLaw::Params law;
-      law.k_n = 4e2;
-      law.gamma_n = 50.0;
-      sp.contact.normal = law;
-      sp.contact.tangential = CundallStrack::Params{40.0, 50.0 / 3.0, 0.25};
-      sp.dt = 2e-4;
-      sp.neighbours.skin = 0.3;
-      sp.neighbours.reorder_every = 2;
-      sp.neighbours.reorder_min_particles = 0;
-      System s(sp);
-      VoronoiParams vp;
-      vp.seed = 7;
-      const auto cells = voronoi_polygons(vp);
-      const std::vector<std::uint32_t> shapes{s.add_shape(paper_rectangle(1.0), 0.1),
-                                              s.add_shape(paper_rectangle(3.0), 0.1), s.add_shape(cells[3], 0.1),
-                                              s.add_shape(Disc(0.6), 0.1)};
-      add_grid_gas(s, shapes, 48, 8, 3.6, 6.0, 11);
-      return s;
-    }
-    case Scene::discs_walls: {
-      // Linear spring-dashpot discs of two sizes in a walled box, with friction.
-      sp.box = Box::walls(12.0, 12.0);
-      LinearDepthLaw::Params law;
-      law.k_n = 1e3;
-      law.gamma_n = 20.0;
-      sp.contact.normal = law;
-      sp.contact.tangential = CundallStrack::Params{300.0, 5.0, 0.4};
-      sp.dt = 1e-4;
-      System s(sp);
-      const std::vector<std::uint32_t> shapes{s.add_shape(Disc(0.5), 1.0), s.add_shape(Disc(0.35), 1.0)};
-      add_grid_gas(s, shapes, 36, 6, 1.3, 4.0, 23);
-      return s;
-    }
-    case Scene::hertz_discs: {
-      // Viscoelastic Hertz discs, frictionless, periodic.
-      sp.box = Box::periodic(10.0, 10.0);
-      HertzLaw::Params law;
-      law.rho = 1e5;
-      law.dissipation = 1e-3;
-      sp.contact.normal = law;
-      sp.dt = 5e-5;
-      sp.peak_speed = 5.0;
-      System s(sp);
-      const std::vector<std::uint32_t> shapes{s.add_shape(Disc(0.5), 1.0)};
-      add_grid_gas(s, shapes, 25, 5, 1.15, 3.0, 31);
-      return s;
-    }
-  }
-  throw std::logic_error("unknown scene");
-}
 
 struct Expected {
   Scene scene;
@@ -130,15 +38,19 @@ struct Expected {
 
 constexpr int kSteps = 5000;
 
-// The hashes after kSteps steps (run(kSteps)), the same for 1, 2 and 3 threads.
-// Updated on purpose only; say why in the commit and the changelog.
+// The hashes after kSteps steps (run(kSteps)), the same for 1, 2 and 3 threads
+// (and, for brute force, on any number of MPI ranks: tests/parallel).
+// Updated on purpose only; say why in the commit and the changelog. Last
+// change (2026-12-23): mixed_periodic's reorder sorts the slots by (cell,
+// id) instead of keeping the previous order within a cell, so that every
+// process of a system spread over MPI ranks orders its particles alike.
 const Expected kExpected[] = {
-    {Scene::mixed_periodic, IntegratorKind::gear_pc5, Stepping::brute_force, 0x3c8e83769b4de135ull},
-    {Scene::mixed_periodic, IntegratorKind::gear_pc5, Stepping::activity, 0x18e76f1f07a8502full},
-    {Scene::mixed_periodic, IntegratorKind::velocity_verlet, Stepping::brute_force, 0x752d343c26bcf624ull},
-    {Scene::mixed_periodic, IntegratorKind::velocity_verlet, Stepping::activity, 0xafc75840356e5cebull},
-    {Scene::mixed_periodic, IntegratorKind::semi_implicit_euler, Stepping::brute_force, 0x51cb80c380cd4fb8ull},
-    {Scene::mixed_periodic, IntegratorKind::semi_implicit_euler, Stepping::activity, 0xf63907a12e793e1full},
+    {Scene::mixed_periodic, IntegratorKind::gear_pc5, Stepping::brute_force, 0xefa1094b22774ea9ull},
+    {Scene::mixed_periodic, IntegratorKind::gear_pc5, Stepping::activity, 0xbd2927bbef0cd8d8ull},
+    {Scene::mixed_periodic, IntegratorKind::velocity_verlet, Stepping::brute_force, 0x711c1340083e42d7ull},
+    {Scene::mixed_periodic, IntegratorKind::velocity_verlet, Stepping::activity, 0xbebf34b06a254e02ull},
+    {Scene::mixed_periodic, IntegratorKind::semi_implicit_euler, Stepping::brute_force, 0x5a06f1807bfdb3d8ull},
+    {Scene::mixed_periodic, IntegratorKind::semi_implicit_euler, Stepping::activity, 0x343cca35de6e22ddull},
     {Scene::discs_walls, IntegratorKind::gear_pc5, Stepping::brute_force, 0xf13e5651a54d803cull},
     {Scene::discs_walls, IntegratorKind::gear_pc5, Stepping::activity, 0xa8aeb8c7b14690f7ull},
     {Scene::discs_walls, IntegratorKind::velocity_verlet, Stepping::brute_force, 0x040459c1c32f07c5ull},

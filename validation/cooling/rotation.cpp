@@ -17,8 +17,10 @@
 //    (k_n and gamma_N set for e = 0.9 and t_c = 5 ms face-on) and the same
 //    friction. Vertex contacts follow F ~ delta^2 and restitute differently,
 //    so the hexagons' exponents are expected near, not at, 2.
-// Each gas runs 5 Haff times; fits E0 / (1 + t/tau)^beta (gsl_multifit_nlinear)
-// to E over the whole run and to R over t >= tau_E (after the transient).
+// Each gas runs 5 Haff times (the discs: the mean of 4 gases from 4 seeds;
+// the hexagons: one); fits E0 / (1 + t/tau)^beta (gsl_multifit_nlinear)
+// to E and to R over t >= tau_E (after the transient; tau_E from a first
+// fit of E over the whole run, which the transient pulls to beta = 1.87).
 // Required for the discs: |beta - 2| <= 2 sd + 0.1 for E and R, and a
 // plateau: R/E over the last half of the run within 15% of its mean (the
 // scatter of a finite gas). Reported for the hexagons.
@@ -48,7 +50,10 @@ struct Outcome {
   double plateau_mean = 0, plateau_spread = 0, wall = 0, particle_steps = 0;
 };
 
-Outcome run_gas(const Shape& shape, const ContactModel& model, double dt, int n) {
+// `members` gases from warm-up seeds 5, 6, ...: E(t) and R(t) are their
+// means at common times (one gas's exponent scatters by about 0.06 from
+// seed to seed, the fits' own errors are a tenth of that).
+Outcome run_gas(const Shape& shape, const ContactModel& model, double dt, int n, int members) {
   const double phi = 0.07, areal = 1.0, sv = 10.0;
   const double side = std::sqrt(n * shape.area() / phi);
   SystemParams warm_p;
@@ -60,45 +65,63 @@ Outcome run_gas(const Shape& shape, const ContactModel& model, double dt, int n)
   warm_p.dt = dt;
   warm_p.neighbours.skin = 1.0;
   warm_p.guards.interval = 5000;
-  System warm(warm_p);
-  warm.add_shape(shape, areal);
-  GasParams gp;
-  gp.seed = 5;
-  gp.velocity_sigma = sv;
-  add_random_gas(warm, std::vector<std::uint32_t>(static_cast<std::size_t>(n), 0), gp);
-  while (2.0 * static_cast<double>(warm.collisions()) / n < 5.0) warm.step();
-
   SystemParams sp = warm_p;
   sp.contact = model;
-  System s(sp);
-  s.add_shape(shape, areal);
-  const Particles& w = warm.particles();
-  for (std::size_t i = 0; i < w.size(); ++i) s.add_particle(0, Pose(w.x[i], w.y[i], w.angle[i]), Vec2(w.vx[i], w.vy[i]), 0.0);
+  std::vector<System> gases;
+  double omega = 0.0;  // the members' mean collision rate per particle in the warm-up [1/s]
+  for (int m = 0; m < members; ++m) {
+    System warm(warm_p);
+    warm.add_shape(shape, areal);
+    GasParams gp;
+    gp.seed = 5 + static_cast<std::uint64_t>(m);
+    gp.velocity_sigma = sv;
+    add_random_gas(warm, std::vector<std::uint32_t>(static_cast<std::size_t>(n), 0), gp);
+    while (2.0 * static_cast<double>(warm.collisions()) / n < 5.0) warm.step();
+    System& s = gases.emplace_back(sp);
+    s.add_shape(shape, areal);
+    const Particles& w = warm.particles();
+    for (std::size_t i = 0; i < w.size(); ++i) s.add_particle(0, Pose(w.x[i], w.y[i], w.angle[i]), Vec2(w.vx[i], w.vy[i]), 0.0);
+    omega += 2.0 * static_cast<double>(warm.collisions()) / n / warm.time() / members;
+  }
   // Size the run from the measured collision rate of the warm-up and the
   // Haff time of constant restitution e = 0.9: tau = 2 / ((1 - e^2) omega / 2).
-  const double omega = 2.0 * static_cast<double>(warm.collisions()) / n / warm.time();
   const double tau = 4.0 / ((1.0 - 0.81) * omega);
   const double t_end = 5.0 * tau;
   Outcome o;
   const auto steps = static_cast<std::uint64_t>(t_end / dt);
   const std::uint64_t every = std::max<std::uint64_t>(1, steps / 250);
   const auto start = std::chrono::steady_clock::now();
-  for (std::uint64_t k = 0; k <= steps; ++k) {
-    if (k % every == 0 && k > 0) {
-      const double e = s.translational_energy() / n, r = s.rotational_energy() / n;
-      o.e.t.push_back(s.time());
-      o.e.y.push_back(e);
-      o.r.t.push_back(s.time());
-      o.r.y.push_back(r);
-      o.ratio.t.push_back(s.time());
-      o.ratio.y.push_back(r / e);
+  for (System& s : gases) {
+    std::size_t row = 0;
+    for (std::uint64_t k = 0; k <= steps; ++k) {
+      if (k % every == 0 && k > 0) {
+        const double e = s.translational_energy() / n / members, r = s.rotational_energy() / n / members;
+        if (row == o.e.t.size()) {
+          for (Series* x : {&o.e, &o.r}) {
+            x->t.push_back(s.time());
+            x->y.push_back(0.0);
+          }
+        }
+        o.e.y[row] += e;
+        o.r.y[row] += r;
+        ++row;
+      }
+      s.step();
     }
-    s.step();
+  }
+  for (std::size_t k = 0; k < o.e.t.size(); ++k) {
+    o.ratio.t.push_back(o.e.t[k]);
+    o.ratio.y.push_back(o.r.y[k] / o.e.y[k]);
   }
   o.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  o.particle_steps = double(n) * static_cast<double>(steps);
-  o.fe = fit_decay(o.e, tau, 2.0);
-  o.fr = fit_decay(o.r, tau, 2.0, o.fe.ok ? o.fe.tau : tau);
+  o.particle_steps = double(n) * static_cast<double>(steps) * members;
+  // Both after the transient (t >= tau_E of a fit over the whole run): while
+  // R/E climbs from 0 to its plateau, translation feeds rotation and E's
+  // decay is slower than Haff's.
+  const DecayFit whole = fit_decay(o.e, tau, 2.0);
+  const double t_from = whole.ok ? whole.tau : tau;
+  o.fe = fit_decay(o.e, tau, 2.0, t_from);
+  o.fr = fit_decay(o.r, tau, 2.0, t_from);
   double lo = INFINITY, hi = 0.0, sum = 0.0;
   int cnt = 0;
   for (std::size_t k = o.ratio.t.size() / 2; k < o.ratio.t.size(); ++k) {
@@ -140,14 +163,14 @@ int main(int argc, char** argv) {
         kn_contact = ap.k_n * side;
       }
       model.tangential = CundallStrack::Params{2.0 / 7.0 * kn_contact, g, 0.5};
-      const Outcome o = run_gas(shape, model, tc / 50.0, discs ? 2000 : 1500);
+      const Outcome o = run_gas(shape, model, tc / 50.0, discs ? 2000 : 1500, discs ? 4 : 1);
       const std::string name = discs ? "discs" : "hexagons";
       const double tol = 0.1;
       const bool be = o.fe.ok && std::abs(o.fe.beta - 2.0) <= 2.0 * o.fe.beta_err + tol;
       const bool br = o.fr.ok && std::abs(o.fr.beta - 2.0) <= 2.0 * o.fr.beta_err + tol;
       const bool plateau = o.plateau_spread <= 0.15;
       const std::string ps = fmt("%.3g", o.particle_steps);
-      rep.row({name, "beta of E", "2", fmt("%.4f", o.fe.beta) + fmt(" +- %.4f", o.fe.beta_err), fmt("%.2e", o.fe.beta / 2 - 1),
+      rep.row({name, "beta of E (t >= tau_E)", "2", fmt("%.4f", o.fe.beta) + fmt(" +- %.4f", o.fe.beta_err), fmt("%.2e", o.fe.beta / 2 - 1),
                discs ? "2 sd + 0.1" : "reported", fmt("%.1f", o.wall), ps},
               be || !discs);
       rep.row({name, "beta of R (t >= tau_E)", "2", fmt("%.4f", o.fr.beta) + fmt(" +- %.4f", o.fr.beta_err),

@@ -223,6 +223,26 @@ void GearPC5::permute(std::span<const std::uint32_t> order) {
   refresh_quiet();
 }
 
+void GearPC5::for_each_slot_array(const std::function<void(std::vector<double>&)>& f) {
+  for (auto& coord : d_)
+    for (auto& deriv : coord) f(deriv);
+}
+
+void GearPC5::slots_changed(std::size_t i) {
+  const std::size_t n = d_[0][0].size();
+  if (i == SIZE_MAX) {
+    refresh_quiet();
+    return;
+  }
+  const std::size_t b = i / kBlock;
+  for (std::size_t c = 0; c < 3; ++c) {
+    if (b >= quiet_[c].size()) continue;
+    const auto& r = d_[c];
+    quiet_[c][b] = block_is_zero(b * kBlock, std::min(n, (b + 1) * kBlock), r[0].data(), r[1].data(), r[2].data(),
+                                 r[3].data());
+  }
+}
+
 void GearPC5::save(std::ostream& out) const {
   binary::put(out, dt_);
   for (const auto& coord : d_)
@@ -335,6 +355,11 @@ void VelocityVerlet::prepare_step(const Particles& p, double, bool) {
   hvx_.resize(p.size());
   hvy_.resize(p.size());
   homega_.resize(p.size());
+}
+
+void VelocityVerlet::permute(std::span<const std::uint32_t> order) {
+  std::vector<double> scratch;
+  for (auto* v : {&hvx_, &hvy_, &homega_}) permute_slots(*v, order, scratch);  // unsized arrays are left alone
 }
 
 namespace {

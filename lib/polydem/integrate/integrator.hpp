@@ -17,6 +17,7 @@
 #include <array>
 #include <iosfwd>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -90,6 +91,13 @@ class Integrator {
   virtual void load(std::istream&, std::size_t /*particles*/) {}
   /// Order of accuracy in dt of the trajectory.
   virtual int order() const = 0;
+  /// Its per-particle arrays, history and the values a step keeps between
+  /// predict and correct, in a fixed order: f(array) for each (the layer
+  /// that moves particles between processes packs them; none by default).
+  virtual void for_each_slot_array(const std::function<void(std::vector<double>&)>& /*f*/) {}
+  /// Entries of those arrays were written from outside: slot i's, or any
+  /// (i = SIZE_MAX; the arrays may also have changed length).
+  virtual void slots_changed(std::size_t /*i*/) {}
 
   /// A whole step's two halves for every particle, on the calling thread.
   void predict(Particles& p, double dt, bool rotation) {
@@ -131,6 +139,8 @@ class GearPC5 final : public Integrator {
   void save(std::ostream& out) const override;
   void load(std::istream& in, std::size_t particles) override;
   int order() const override { return 5; }
+  void for_each_slot_array(const std::function<void(std::vector<double>&)>& f) override;
+  void slots_changed(std::size_t i) override;
   std::size_t block() const override { return kBlock; }
   /// Particles per block of the kernels (a block whose history is all zero
   /// is predicted by x += v dt alone).
@@ -172,6 +182,15 @@ class VelocityVerlet final : public Integrator {
   void correct(Particles& p, const Selection& which, double dt, bool rotation) override;
   void reset(const Particles&) override {}
   int order() const override { return 2; }
+  /// Mid-step (a reorder of slots between processes' hand-overs) the
+  /// half-step velocities follow their particles.
+  void permute(std::span<const std::uint32_t> order) override;
+  /// The half-step velocities (a step's, from predict to correct).
+  void for_each_slot_array(const std::function<void(std::vector<double>&)>& f) override {
+    f(hvx_);
+    f(hvy_);
+    f(homega_);
+  }
 
  private:
   std::vector<double> hvx_, hvy_, homega_;  // half-step velocities

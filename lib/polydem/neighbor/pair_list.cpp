@@ -25,11 +25,13 @@ bool key_less(const CandidatePair& a, const CandidatePair& b) {
 
 std::vector<CandidatePair> brute_force_pairs(const Box& box, std::span<const double> x,
                                              std::span<const double> y,
-                                             std::span<const double> radius, double skin) {
+                                             std::span<const double> radius, double skin,
+                                             std::span<const std::uint8_t> ghost) {
   std::vector<CandidatePair> out;
   const std::size_t n = x.size();
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
+      if (!ghost.empty() && ghost[i] && ghost[j]) continue;
       const double r = radius[i] + radius[j] + skin;
       if (separation(box, x[j] - x[i], y[j] - y[i]).squaredNorm() < r * r)
         out.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), 0.0, false});
@@ -39,7 +41,7 @@ std::vector<CandidatePair> brute_force_pairs(const Box& box, std::span<const dou
 
 void cell_list_pairs(const Box& box, std::span<const double> x, std::span<const double> y,
                      std::span<const double> radius, double skin,
-                     std::vector<CandidatePair>& out) {
+                     std::vector<CandidatePair>& out, std::span<const std::uint8_t> ghost) {
   out.clear();
   const std::size_t n = x.size();
   if (n < 2) return;
@@ -70,7 +72,7 @@ void cell_list_pairs(const Box& box, std::span<const double> x, std::span<const 
   // A periodic axis with fewer than 3 cells would meet the same neighbour
   // cell twice; such small systems are served by brute force.
   if (periodic && (nx < 3 || ny < 3)) {
-    out = brute_force_pairs(box, x, y, radius, skin);
+    out = brute_force_pairs(box, x, y, radius, skin, ghost);
     return;
   }
   const double cx = nx / std::max(extent.x(), std::numeric_limits<double>::min());
@@ -107,7 +109,7 @@ void cell_list_pairs(const Box& box, std::span<const double> x, std::span<const 
         const int c = yy * nx + xx;
         for (int m = start[static_cast<std::size_t>(c)]; m < start[static_cast<std::size_t>(c) + 1]; ++m) {
           const std::uint32_t j = members[static_cast<std::size_t>(m)];
-          if (j <= i) continue;
+          if (j <= i || (!ghost.empty() && ghost[i] && ghost[j])) continue;
           const double r = radius[i] + radius[j] + skin;
           if (separation(box, x[j] - x[i], y[j] - y[i]).squaredNorm() < r * r)
             out.push_back({static_cast<std::uint32_t>(i), j, 0.0, false});
@@ -145,6 +147,18 @@ void PairList::permute(std::span<const std::uint32_t> order) {
   std::vector<double> scratch;
   permute_slots(x0_, order, scratch);
   permute_slots(y0_, order, scratch);
+}
+
+void PairList::restore(std::vector<CandidatePair> pairs, std::vector<double> x0, std::vector<double> y0,
+                       std::uint64_t builds) {
+  require(x0.size() == y0.size(), "PairList::restore", "the build positions' x and y differ in length");
+  for (const CandidatePair& p : pairs)
+    require(p.i < p.j && p.j < x0.size(), "PairList::restore", "a pair is not (i < j) of the particles");
+  require(std::is_sorted(pairs.begin(), pairs.end(), key_less), "PairList::restore", "the pairs are not sorted");
+  pairs_ = std::move(pairs);
+  x0_ = std::move(x0);
+  y0_ = std::move(y0);
+  builds_ = builds;
 }
 
 void PairList::save(std::ostream& out) const {
@@ -190,8 +204,8 @@ void PairList::load(std::istream& in, std::size_t particles) {
 }
 
 void PairList::build(const Box& box, std::span<const double> x, std::span<const double> y,
-                     std::span<const double> radius) {
-  cell_list_pairs(box, x, y, radius, skin_, scratch_);
+                     std::span<const double> radius, std::span<const std::uint8_t> ghost) {
+  cell_list_pairs(box, x, y, radius, skin_, scratch_, ghost);
   // Carry the springs over: both lists are sorted by (i, j).
   std::size_t o = 0;
   for (CandidatePair& p : scratch_) {

@@ -54,13 +54,20 @@ class PairList {
   bool moved_beyond_skin(double moved_sq) const { return moved_sq > 0.25 * skin_ * skin_; }
 
   /// Rebuilds with a cell list (brute force for tiny systems), keeping the
-  /// springs of pairs that stay listed and were in contact.
+  /// springs of pairs that stay listed and were in contact. With `ghost`
+  /// (one flag per particle), pairs of two ghosts are left out: no process
+  /// needs them (System::attach_halo()).
   void build(const Box& box, std::span<const double> x, std::span<const double> y,
-             std::span<const double> radius);
+             std::span<const double> radius, std::span<const std::uint8_t> ghost = {});
 
   /// Follows Particles::permute: new slot k holds old slot order[k]. The
   /// list stays valid (same pairs, relabelled and re-sorted, springs kept).
   void permute(std::span<const std::uint32_t> order);
+
+  /// Puts a list in place as it was built elsewhere: its pairs (sorted by
+  /// (i, j), i < j), the build positions per particle [m] and the count of
+  /// builds (a system spread over processes takes its part of the list).
+  void restore(std::vector<CandidatePair> pairs, std::vector<double> x0, std::vector<double> y0, std::uint64_t builds);
 
   /// Checkpoints: the list, its springs and the build positions.
   void save(std::ostream& out) const;
@@ -105,11 +112,13 @@ class PairList {
 /// force, sorted: the reference the cell list is tested against.
 std::vector<CandidatePair> brute_force_pairs(const Box& box, std::span<const double> x,
                                              std::span<const double> y,
-                                             std::span<const double> radius, double skin);
+                                             std::span<const double> radius, double skin,
+                                             std::span<const std::uint8_t> ghost = {});
 
-/// The same with a cell list: O(N) for a homogeneous gas.
+/// The same with a cell list: O(N) for a homogeneous gas. With `ghost`,
+/// both leave out the pairs of two flagged particles.
 void cell_list_pairs(const Box& box, std::span<const double> x, std::span<const double> y,
                      std::span<const double> radius, double skin,
-                     std::vector<CandidatePair>& out);
+                     std::vector<CandidatePair>& out, std::span<const std::uint8_t> ghost = {});
 
 }  // namespace polydem

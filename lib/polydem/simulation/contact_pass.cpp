@@ -180,7 +180,7 @@ void System::contacts(Team& tm, bool aware, const typename Normal::Params& np, c
       st.candidates += team_[t].candidates;
       for (const Touch& x : team_[t].touches) {
         const CandidatePair& c = list[x.k];
-        tally<Normal>(st, c, x.r);
+        if (!halo_ || !s_.ghost[c.i]) tally<Normal>(st, c, x.r);  // counted by the owner of its i
         add_forces({c.i, c.j, x.r.force.x(), x.r.force.y(), x.r.torque_i, x.r.torque_j}, 0, s_.p.size(),
                    aware ? act_->touching.data() : nullptr);
       }
@@ -236,8 +236,11 @@ void System::owned_contacts(Team& tm, bool aware, const typename Normal::Params&
   // A touching pair's result: into the statistics, and added (the first
   // thread) or held; handed over too when a later thread sums j. A later
   // thread's sums of bounds merge from `bounds`, in order.
+  // Spread over processes, a pair is counted by the owner of its i.
+  const std::uint8_t* ghost = halo_ ? s_.ghost.data() : nullptr;
   auto touched = [&](const CandidatePair& c) {
-    tally<Normal>(st, c, r);
+    if (!ghost || !ghost[c.i]) tally<Normal>(st, c, r);
+    else r.elastic_bound = r.elastic_energy = 0.0;  // its bounds are its owner's
     if (!first) {
       slot.bounds.push_back(r.elastic_bound);
       if constexpr (Normal::has_potential) slot.bounds.push_back(r.elastic_energy);
@@ -325,6 +328,7 @@ void System::wall_pass(const typename Normal::Params& np, const typename Tangent
   s_.wall_spring.resize(s_.p.size());
   for (std::size_t k = 0; k < count; ++k) {
     const std::uint32_t i = which ? which[k] : static_cast<std::uint32_t>(k);
+    if (s_.ghost[i]) continue;  // its owner's: refreshed after the step
     const double r = s_.radius[i];
     const double reach[4] = {b.lower.x() + r - s_.p.x[i], s_.p.x[i] + r - offsets[1], b.lower.y() + r - s_.p.y[i],
                              s_.p.y[i] + r - offsets[3]};

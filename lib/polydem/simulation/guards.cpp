@@ -97,8 +97,10 @@ std::string System::damping_advice(const std::string& lead) const {
 }
 
 void System::check_energy() {
+  // Spread over processes: the sums are every process's (the same on all),
+  // so every process takes the same decision.
   const double e = translational_energy() + rotational_energy();
-  const double bound = e + s_.stats.elastic_bound;
+  const double bound = e + owned_sum(s_.stats.elastic_bound);
   // Without external forces, kinetic energy can only come from elastic
   // energy already stored, which elastic force x depth bounds from above.
   const double tolerance = s_.params.contact.has_potential() ? s_.params.guards.energy_tolerance : s_.params.guards.energy_tolerance_area;
@@ -117,8 +119,28 @@ void System::check_energy() {
   s_.guard_time = s_.time;
 }
 
-// 6. guards
+// 7. guards. Spread over processes, every process checks its own slots and
+// contacts; a guard that trips on one stops all with its message (the
+// first process's, in process order), and the energy check runs on the
+// processes' sums.
 void System::after_step() {
+  if (halo_) {
+    std::string stop;
+    try {
+      local_guards();
+    } catch (const SimulationError& e) {
+      stop = e.what();
+    }
+    stop = agreed(stop);
+    if (!stop.empty()) throw SimulationError(stop);
+  } else {
+    local_guards();
+  }
+  if (s_.params.guards.interval > 0 && s_.steps % static_cast<std::uint64_t>(s_.params.guards.interval) == 0) check_energy();
+}
+
+// The non-finite state and the overlap depth.
+void System::local_guards() {
   check_finite();
   if (s_.params.guards.max_overlap_fraction > 0.0 && s_.stats.max_depth_ratio > s_.params.guards.max_overlap_fraction) {
     std::ostringstream m;
@@ -136,7 +158,6 @@ void System::after_step() {
     m << damping_advice("; or dt = " + format_number(s_.params.dt) + " s is ");
     throw SimulationError(m.str());
   }
-  if (s_.params.guards.interval > 0 && s_.steps % static_cast<std::uint64_t>(s_.params.guards.interval) == 0) check_energy();
 }
 
 }  // namespace polydem

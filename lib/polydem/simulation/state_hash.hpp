@@ -6,6 +6,7 @@
 #include "polydem/simulation/system.hpp"
 
 #include <cstdint>
+#include <span>
 
 namespace polydem {
 
@@ -15,5 +16,10 @@ namespace polydem {
 /// integrator history and springs are not included: they show up in the
 /// positions one step later.
 std::uint64_t state_hash(const System& system);
+
+/// The same hash from the six arrays, each in the order of the ids (a
+/// system gathered from the processes it was spread over).
+std::uint64_t state_hash(std::span<const double> x, std::span<const double> y, std::span<const double> angle,
+                         std::span<const double> vx, std::span<const double> vy, std::span<const double> omega);
 
 }  // namespace polydem

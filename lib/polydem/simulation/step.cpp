@@ -45,7 +45,10 @@ void System::prepare() {
   // derivative need them. Springs are restored afterwards so that this extra
   // pass does not advance them.
   reset_move_bounds();
-  if (s_.pairs.needs_rebuild(s_.params.box, s_.p.x, s_.p.y)) build_pairs();
+  double worst = 0.0;  // spread over processes, all must take the same decision
+  if (s_.pairs.tracks(s_.p.size()))
+    for (std::size_t i = 0; i < s_.p.size(); ++i) worst = std::max(worst, s_.pairs.moved_squared(s_.params.box, i, s_.p.x[i], s_.p.y[i]));
+  if (!s_.pairs.tracks(s_.p.size()) || s_.pairs.moved_beyond_skin(owned_max(worst))) build_pairs();
   std::vector<double> springs;
   for (const CandidatePair& c : s_.pairs.pairs()) springs.push_back(c.spring);
   const auto wall_springs = s_.wall_spring;
@@ -61,9 +64,10 @@ void System::prepare() {
   drop_certificates();
   s_.wall_spring = wall_springs;
   integrator_->initialize(s_.p, s_.params.dt, s_.params.rotation);
+  if (halo_) halo_->refresh(*this);  // the ghosts' forces and history are their owners'
   // The energy guard's first reference is the start, so that a blow-up
   // before the first periodic check is caught too.
-  s_.guard_energy = translational_energy() + rotational_energy() + s_.stats.elastic_bound;
+  s_.guard_energy = translational_energy() + rotational_energy() + owned_sum(s_.stats.elastic_bound);
   s_.guard_time = s_.time;
   if (act_) activity_prepare();
   s_.prepared = true;
@@ -80,6 +84,7 @@ void System::step() {
     integrator_->prepare_step(s_.p, s_.params.dt, false);
     if (team_pays()) executor_.run_team([&](Team& team) { stages(team, s_.time + s_.params.dt); });
     else executor_.run_serial([&](Team& team) { stages(team, s_.time + s_.params.dt); });
+    if (halo_) halo_->refresh(*this);  // the ghosts as their owners corrected them
   }
   s_.time += s_.params.dt;
   ++s_.steps;
@@ -102,7 +107,7 @@ bool System::stages(Team& team, double t1) {
   const double dt = s_.params.dt;
   const bool rotation = s_.params.rotation;
   team.mark();
-  const Selection mine = act_ ? awake_slice(team) : own_run(team);
+  Selection mine = act_ ? awake_slice(team) : own_run(team);
   // Read before the first wait: once past it, one thread may already be
   // rebuilding (which moves the expiry), and all must take the same decision.
   const bool expired = act_ && t1 >= act_->list_expiry;
@@ -111,14 +116,20 @@ bool System::stages(Team& team, double t1) {
   // 2. wrap, clear the forces, and bound the moves since the list was built
   const double moved = mine.listed ? wrap_list(team, mine) : wrap_run(team, mine);
   team.charge_particles();
-  // 3. neighbours: every thread has the same largest move, so all or none enter
-  const double worst = team.max(moved);
+  // 3. neighbours: every thread (and, spread over processes, every
+  // process) has the same largest move, so all or none enter
+  double worst = team.max(moved);
+  if (halo_) {
+    team.once([&] { halo_worst_ = halo_->max(worst); });
+    worst = halo_worst_;
+  }
   for (std::size_t u = 0; u < team.size(); ++u)
     if (team_[u].first_bad != SIZE_MAX) return false;
   if (act_) {
     if (expired || s_.pairs.moved_beyond_skin(worst)) team.once([&] { activity_rebuild(t1); });
   } else if (!s_.pairs.tracks(s_.p.size()) || s_.pairs.moved_beyond_skin(worst)) {
     team.once([&] { build_pairs(); });
+    if (halo_) mine = own_run(team);  // the slots changed: particles came and went
   }
   // 4-5. contacts and their forces applied (contact_pass.cpp)
   compute_forces(team, act_ != nullptr);
@@ -309,7 +320,7 @@ std::uint64_t System::one_thread_steps(std::uint64_t n) {
 }
 
 void System::run(std::uint64_t n) {
-  if (!act_ && team_pays()) {
+  if (!act_ && team_pays() && !halo_) {
     // Windows of threads.window steps, each to the team or to one thread
     // (TeamChoice: whichever was faster lately); the same bits either way.
     for (std::uint64_t k = 0; k < n;) {

@@ -82,7 +82,11 @@ std::size_t System::add_particle(std::uint32_t shape, const Pose& pose, const Ve
           "System::add_particle", "position, angle and velocities must be finite");
   s_.p.push_back(shape, s_.shape_mass[shape], s_.shape_inertia[shape], pose.position.x(), pose.position.y(),
                pose.angle, v.x(), v.y(), omega);
+  require(!halo_, "System::add_particle", "a System spread over processes takes no new particles");
   s_.slot_of.push_back(static_cast<std::uint32_t>(s_.p.size() - 1));
+  s_.key.push_back(s_.p.id.back());
+  s_.ghost.push_back(0);
+  s_.total = s_.p.size();
   s_.radius.push_back(s_.shapes[shape].bounding_radius());
   s_.size.push_back(std::sqrt(s_.shapes[shape].area()));
   if (s_.params.box.is_periodic()) {
@@ -96,6 +100,8 @@ std::size_t System::add_particle(std::uint32_t shape, const Pose& pose, const Ve
 std::size_t System::index_of(std::uint32_t id) const {
   require(id < s_.slot_of.size(), "System::index_of",
           "id " + std::to_string(id) + " is not a particle (" + std::to_string(s_.slot_of.size()) + " particles)");
+  require(s_.slot_of[id] != SystemState::kNotHere, "System::index_of",
+          "id " + std::to_string(id) + " is held by another process");
   return s_.slot_of[id];
 }
 
@@ -190,30 +196,37 @@ void System::set_dt(double dt) {
   s_.params.dt = dt;
 }
 
+// The conserved quantities sum the particles this process owns (a ghost is
+// another's) and, spread over processes, add up the processes' sums.
+double System::owned_sum(double local) const { return halo_ ? halo_->sum(local) : local; }
+
 double System::translational_energy() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < s_.p.size(); ++i) e += 0.5 * s_.p.mass[i] * (s_.p.vx[i] * s_.p.vx[i] + s_.p.vy[i] * s_.p.vy[i]);
-  return e;
+  for (std::size_t i = 0; i < s_.p.size(); ++i)
+    if (!s_.ghost[i]) e += 0.5 * s_.p.mass[i] * (s_.p.vx[i] * s_.p.vx[i] + s_.p.vy[i] * s_.p.vy[i]);
+  return owned_sum(e);
 }
 
 double System::rotational_energy() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < s_.p.size(); ++i) e += 0.5 * s_.p.inertia[i] * s_.p.omega[i] * s_.p.omega[i];
-  return e;
+  for (std::size_t i = 0; i < s_.p.size(); ++i)
+    if (!s_.ghost[i]) e += 0.5 * s_.p.inertia[i] * s_.p.omega[i] * s_.p.omega[i];
+  return owned_sum(e);
 }
 
 Vec2 System::momentum() const {
   Vec2 m = Vec2::Zero();
-  for (std::size_t i = 0; i < s_.p.size(); ++i) m += s_.p.mass[i] * Vec2(s_.p.vx[i], s_.p.vy[i]);
-  return m;
+  for (std::size_t i = 0; i < s_.p.size(); ++i)
+    if (!s_.ghost[i]) m += s_.p.mass[i] * Vec2(s_.p.vx[i], s_.p.vy[i]);
+  return Vec2(owned_sum(m.x()), owned_sum(m.y()));
 }
 
 double System::angular_momentum() const {
   if (s_.stale) materialize();
   double l = 0.0;
   for (std::size_t i = 0; i < s_.p.size(); ++i)
-    l += s_.p.mass[i] * (s_.p.x[i] * s_.p.vy[i] - s_.p.y[i] * s_.p.vx[i]) + s_.p.inertia[i] * s_.p.omega[i];
-  return l;
+    if (!s_.ghost[i]) l += s_.p.mass[i] * (s_.p.x[i] * s_.p.vy[i] - s_.p.y[i] * s_.p.vx[i]) + s_.p.inertia[i] * s_.p.omega[i];
+  return owned_sum(l);
 }
 
 }  // namespace polydem

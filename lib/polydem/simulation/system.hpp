@@ -17,10 +17,12 @@
 #include "polydem/neighbor/pair_list.hpp"
 #include "polydem/state/box.hpp"
 #include "polydem/state/particles.hpp"
+#include "polydem/simulation/halo.hpp"
 #include "polydem/simulation/settings.hpp"
 #include "polydem/simulation/system_state.hpp"
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
@@ -142,6 +144,64 @@ class System {
   Vec2 momentum() const;                ///< [kg m/s]
   /// About the origin [kg m^2/s]: orbital plus spin (meaningful in an open box).
   double angular_momentum() const;
+  // Spread over processes, these four sum the owned particles of every
+  // process (collective: every process calls them).
+
+  // --- One system spread over processes (lib/polydem/parallel,
+  // docs/PARALLEL.md). The parallel layer calls these; a program uses
+  // polydem::parallel::DomainSystem instead.
+
+  /// Attaches the layer that spreads this System over processes (not owned;
+  /// it must outlive the System's steps; nullptr detaches). Brute-force
+  /// stepping only (throws InvalidArgument otherwise).
+  void attach_halo(Halo* halo);
+  /// The attached halo (nullptr: the whole system is here).
+  Halo* halo() const { return halo_; }
+  /// Particles in the whole system, over all processes.
+  std::size_t total_particles() const { return s_.total; }
+  /// Whether slot i holds a ghost (a copy of another process's particle).
+  bool is_ghost(std::size_t i) const { return s_.ghost[i] != 0; }
+  /// Marks slot i a ghost or owned (the first split, before any step).
+  void set_ghost(std::size_t i, bool ghost);
+  /// The bytes of one slot's record: every value a particle carries from
+  /// step to step and from predict to correct (state, key, springs to the
+  /// walls, the integrator's history), the same layout on every process.
+  std::size_t record_bytes();
+  /// Writes slot i's record (record_bytes() bytes) to `out`.
+  void pack_record(std::size_t i, std::byte* out);
+  /// Overwrites slot i with a record (a ghost's refresh; the id must match).
+  void unpack_record(std::size_t i, const std::byte* in);
+  /// The clocks of `from` (time, steps, dt, the guards' reference, the
+  /// next reorder), with these collisions and contact statistics: a copy
+  /// of a system spread over processes (DomainSystem::gather()) takes
+  /// them from its parts.
+  void set_clocks(const System& from, std::uint64_t collisions, const ContactStats& stats);
+  /// A listed pair's contact history, by the particles' ids.
+  struct SpringRecord {
+    std::uint32_t a = 0, b = 0;  ///< the particles' ids
+    double spring = 0.0;         ///< the tangential spring [m]
+    std::uint8_t touching = 0;   ///< touched at the last force pass
+  };
+  /// Appends the histories of the listed pairs (with one) that have a
+  /// particle in a marked slot.
+  void springs_of(std::span<const std::uint8_t> marked, std::vector<SpringRecord>& out) const;
+  /// The slots anew: keeps slot i where keep[i] != 0 (1 owned, 2 as a
+  /// ghost), appends `records` (record k a ghost where record_ghost[k]),
+  /// and sorts all by key; the pair list then carries the springs of the
+  /// kept pairs and of `springs` into the build that must follow.
+  /// With `keep_list` (no records then) the pair list and its build
+  /// positions stay as they are for the kept slots, and no build follows
+  /// (a checkpoint's list, split over processes).
+  void redistribute(std::span<const std::uint8_t> keep, std::span<const std::byte> records,
+                    std::span<const std::uint8_t> record_ghost, std::span<const SpringRecord> springs,
+                    bool keep_list = false);
+  /// Appends every listed pair, by the particles' ids, with its history.
+  void listed_pairs(std::vector<SpringRecord>& out) const;
+  /// Puts a pair list in place without a build: the pairs (by ids; those
+  /// of particles not here, or of two ghosts, are left out), each slot's
+  /// position at the list's build [m] and the count of builds so far.
+  void restore_pair_list(std::span<const SpringRecord> pairs, std::vector<double> x0, std::vector<double> y0,
+                         std::uint64_t builds);
 
  private:
   // The step (step.cpp): preparation, the stage list, the drivers.
@@ -186,6 +246,14 @@ class System {
 
   // The state as a whole (system_state.cpp).
   bool reorder_due() const;
+  void permute_all(std::span<const std::uint32_t> order);
+  void derive_from_shape(std::size_t k);
+  double owned_sum(double local) const;
+  double owned_max(double local) const;
+  std::string agreed(const std::string& mine) const { return halo_ ? halo_->agree(mine) : mine; }
+  void local_guards();
+  template <class F>
+  void for_each_moving_array(F&& f);
   void build_pairs();
   void reset_move_bounds();
   void drop_certificates();
@@ -254,6 +322,8 @@ class System {
   };
   std::vector<TeamSlot> team_;
   std::unique_ptr<Integrator> integrator_;
+  Halo* halo_ = nullptr;  // the other processes (none: the whole system is here)
+  double halo_worst_ = 0.0;  // stage 3's largest move over the processes, for every thread
 };
 
 }  // namespace polydem

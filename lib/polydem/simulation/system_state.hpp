@@ -61,7 +61,19 @@ struct SystemState {
   std::vector<double> moved;
   std::vector<double> angle0;          ///< per slot, its angle when the list was built [rad]
   std::vector<std::array<double, 4>> wall_spring;  ///< springs against the four walls (walled boxes) [m]
-  std::vector<std::uint32_t> slot_of;              ///< id -> slot
+  std::vector<std::uint32_t> slot_of;              ///< id -> slot (kNotHere: held by another process)
+  /// Per slot, its place in the order of the slots: slots ascend in key.
+  /// A particle's key is its id until the first reorder(), then its cell
+  /// (in a grid fixed by the whole system) times 2^32 plus its id, so that
+  /// every process that holds a particle sorts it alike and each particle's
+  /// forces are summed in the order of its partners' keys however the
+  /// system is spread (lib/polydem/parallel).
+  std::vector<std::uint64_t> key;
+  /// Per slot, 1 for a ghost: a copy of a particle that another process
+  /// owns, refreshed from it after every step (System::attach_halo()).
+  std::vector<std::uint8_t> ghost;
+  std::size_t total = 0;               ///< particles in the whole system (all processes)
+  static constexpr std::uint32_t kNotHere = 0xffffffffu;  ///< slot_of of a particle this process does not hold
   ContactStats stats;                  ///< the last pass's tallies
   double time = 0.0;                   ///< [s]
   std::uint64_t steps = 0;             ///< steps taken
@@ -134,6 +146,8 @@ struct SystemState {
     f(s.p.image_x, Kept::saved);
     f(s.p.image_y, Kept::saved);
     f(s.wall_spring, Kept::saved_or_empty);
+    f(s.key, Kept::derived);    // the slot order itself: a checkpoint's slots are in key order
+    f(s.ghost, Kept::derived);  // none in a checkpoint
     for (auto* v : {&s.p.mass, &s.p.inertia, &s.p.inv_mass, &s.p.inv_inertia}) f(*v, Kept::derived);
     for (auto* v : {&s.radius, &s.size, &s.moved, &s.angle0}) f(*v, Kept::derived);
   }

@@ -1,0 +1,70 @@
+// bench_ranks: the paper's gas spread over the ranks of mpirun
+// (polydem::parallel), brute force. Prints, from rank 0, the speed of the
+// timed steps and what the decomposition sent: bytes and messages per step
+// and rank (counted, not timed), the ghosts' share, the imbalance and the
+// state hash (the same on any number of ranks).
+//   mpirun -np K bench_ranks N STEPS [threads] [gamma_n] [warm-up steps]
+// apps/bench/ranks.sh runs it beside the host's ceiling (two one-rank runs
+// side by side) and reports medians.
+#include "paper_gas.hpp"
+#include "polydem/parallel/domain.hpp"
+
+#include <mpi.h>
+
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <cstdlib>
+
+using namespace polydem;
+
+int main(int argc, char** argv) {
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  if (argc < 3) {
+    if (rank == 0) std::fprintf(stderr, "usage: bench_ranks N STEPS [threads] [gamma_n] [warm-up steps]\n");
+    MPI_Finalize();
+    return 2;
+  }
+  bench::PaperGas g;
+  g.n = std::atoi(argv[1]);
+  const std::uint64_t steps = std::strtoull(argv[2], nullptr, 10);
+  g.threads = argc > 3 ? std::atoi(argv[3]) : 1;
+  g.gamma_n = argc > 4 ? std::atof(argv[4]) : 1.0;
+  const std::uint64_t warm = argc > 5 ? std::strtoull(argv[5], nullptr, 10) : 100;
+  int code = 0;
+  try {
+    parallel::DomainSystem gas(bench::make_paper_gas(g), MPI_COMM_WORLD);
+    gas.run(warm);  // the first split and the first list builds are not timed
+    const parallel::DomainStats before = gas.stats();
+    MPI_Barrier(MPI_COMM_WORLD);
+    const auto t0 = std::chrono::steady_clock::now();
+    gas.run(steps);
+    MPI_Barrier(MPI_COMM_WORLD);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const parallel::DomainStats after = gas.stats();
+    unsigned long long mine[4] = {after.bytes_sent - before.bytes_sent, after.messages_sent - before.messages_sent,
+                                  after.ghosts, after.rebuilds - before.rebuilds};
+    unsigned long long sum[4] = {}, most[4] = {};
+    MPI_Reduce(mine, sum, 4, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
+    MPI_Reduce(mine, most, 4, MPI_UNSIGNED_LONG_LONG, MPI_MAX, 0, MPI_COMM_WORLD);
+    const double imbalance = gas.imbalance();
+    const std::uint64_t hash = gas.state_hash();
+    if (rank == 0) {
+      const double s = static_cast<double>(steps), k = ranks;
+      std::printf("ranks %d threads %d N %d steps %" PRIu64 " wall %.3f s  %.4g particle-steps/s  "
+                  "bytes/step/rank mean %.4g max %.4g  messages/step/rank %.3g  ghosts/N %.4f  rebuilds %llu  "
+                  "imbalance %.3f  hash 0x%016" PRIx64 "\n",
+                  ranks, g.threads, g.n, steps, wall, g.n * s / wall, sum[0] / s / k, most[0] / s, sum[1] / s / k,
+                  static_cast<double>(sum[2]) / g.n, most[3], imbalance, hash);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_ranks (rank %d): %s\n", rank, e.what());
+    code = 1;
+  }
+  MPI_Finalize();
+  return code;
+}

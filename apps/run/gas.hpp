@@ -1,0 +1,62 @@
+// Gas: how a CoolingRun advances its system and looks at it. On one
+// process the Gas is the System itself. Under mpirun (polydem::parallel)
+// rank 0 runs the CoolingRun and its Gas tells the other ranks, which wait
+// in serve(), what to do: step together, or send their particles to rank 0,
+// where whole() assembles a copy of the whole system, slot for slot the
+// System one process would hold, for the samples, snapshots and summary.
+#pragma once
+
+#include "polydem/scene/scene.hpp"
+#include "polydem/simulation/system.hpp"
+
+#include <cstdint>
+#include <memory>
+
+namespace polydem::run {
+
+/// A run's system, on one process or spread over MPI ranks (above).
+class Gas {
+ public:
+  /// The whole system on this process.
+  explicit Gas(System system) : view_(std::move(system)) {}
+  virtual ~Gas() = default;
+  Gas(const Gas&) = delete;
+  Gas& operator=(const Gas&) = delete;
+
+  /// Steps (over ranks: all of them, together).
+  virtual void run(std::uint64_t steps) { view_.run(steps); }
+  /// The whole system now (over ranks: gathered on rank 0 first).
+  virtual const System& whole() { return view_; }
+  /// The whole system as of the last whole() (one process: now): its
+  /// settings, shapes and particle count never change.
+  const System& last() const { return view_; }
+  /// The simulated time now [s].
+  virtual double time() const { return view_.time(); }
+  /// Steps taken so far.
+  virtual std::uint64_t steps() const { return view_.steps(); }
+  /// Pair collisions so far (over all ranks).
+  virtual std::uint64_t collisions() const { return view_.collisions(); }
+  /// MPI ranks it is spread over (1: this process alone).
+  virtual int ranks() const { return 1; }
+  /// The System to save and load checkpoints with; nullptr over ranks
+  /// (checkpoints of a run over ranks are not written yet).
+  virtual System* checkpointable() { return &view_; }
+  /// Whether checkpoints are written (see checkpointable()).
+  virtual bool keeps_checkpoints() const { return true; }
+
+ protected:
+  System view_;  // one process: the system; over ranks, rank 0's gathered copy
+};
+
+/// Whether this polydem-run can spread one system over MPI ranks.
+bool ranks_available();
+/// Rank 0's Gas over every rank of MPI_COMM_WORLD, for `scene` built as
+/// `system` on every rank (the others call serve() with theirs).
+std::unique_ptr<Gas> spread_gas(const Scene& scene, System system);
+/// The other ranks: steps and sends as rank 0's Gas says, until its run
+/// ends; returns the exit code rank 0 gives.
+int serve(const Scene& scene, System system);
+/// Rank 0, at the end: the other ranks leave serve() with `code`.
+void end_ranks(Gas& gas, int code);
+
+}  // namespace polydem::run

@@ -1,0 +1,107 @@
+// DomainSystem: one System spread over the ranks of an MPI communicator by
+// domain decomposition (docs/PARALLEL.md). Each rank owns the particles in
+// its region of the plane (Zoltan's recursive coordinate bisection,
+// Partition) and holds ghosts, copies of the other ranks' particles within
+// reach of its region (two bounding radii plus the skin, periodic images
+// included). At each list build particles move to their new owners (with
+// their integrator history and their pairs' springs) and the ghosts are
+// fetched anew; after every step each ghost is overwritten with its
+// owner's state. Every rank steps its particles and ghosts with the same
+// stages as one process, and every particle's forces are summed in the
+// order of its partners' keys whatever the split, so the state is the same
+// bit for bit on any number of ranks and threads, rebalances included.
+//
+// Every member is collective (all ranks call it, in the same order) unless
+// it says otherwise. Brute-force stepping only, for now.
+#pragma once
+
+#include "polydem/parallel/partition.hpp"
+#include "polydem/simulation/system.hpp"
+
+#include <mpi.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <iosfwd>
+#include <memory>
+#include <vector>
+
+namespace polydem::parallel {
+
+/// How a DomainSystem splits the system and keeps it balanced.
+struct DomainParams {
+  /// New cuts every this many list builds (0: only by imbalance_limit).
+  int rebalance_every = 0;
+  /// New cuts at a list build once the largest rank owns more than this
+  /// many times the mean number of particles (0: never by imbalance).
+  double imbalance_limit = 1.25;
+};
+
+/// This rank's counts (not collective; DomainSystem::stats()).
+struct DomainStats {
+  std::size_t owned = 0;          ///< particles this rank owns
+  std::size_t ghosts = 0;         ///< ghosts it holds
+  std::uint64_t rebuilds = 0;     ///< list builds with particles handed over
+  std::uint64_t cuts = 0;         ///< partitions computed (the first split included)
+  std::uint64_t refreshes = 0;    ///< ghost refreshes (one per step)
+  std::uint64_t bytes_sent = 0;   ///< to other ranks since the start [bytes]
+  std::uint64_t messages_sent = 0;  ///< to other ranks since the start (one per rank and exchange with data)
+};
+
+class Domain;
+
+/// One System over the ranks of a communicator (above).
+class DomainSystem {
+ public:
+  /// Spreads `whole`, built alike on every rank (same particles, same
+  /// settings: a scene built from the same file and seed, or the same
+  /// checkpoint loaded on every rank), over the ranks of `comm`. Throws
+  /// InvalidArgument for activity-aware stepping.
+  DomainSystem(System whole, MPI_Comm comm, const DomainParams& params = {});
+  ~DomainSystem();
+  DomainSystem(const DomainSystem&) = delete;
+  DomainSystem& operator=(const DomainSystem&) = delete;
+
+  /// Steps, as System::run (a guard that stops one rank stops all with the
+  /// same SimulationError).
+  void run(std::uint64_t steps);
+  /// This rank's part: its owned particles and its ghosts
+  /// (System::is_ghost()). Its sums (energies, momentum) are collective
+  /// and cover the whole system.
+  System& local() { return system_; }
+  /// This rank's part (see above).
+  const System& local() const { return system_; }
+  /// The state hash of the whole system (polydem::state_hash() of the same
+  /// system on one process gives the same number).
+  std::uint64_t state_hash();
+  /// The whole system on rank 0: `view`, a System built like the one
+  /// given to the constructor (same scene), becomes it, slot for slot as
+  /// one process would hold it (its energies are one process's to the
+  /// bit), with the clocks and the contact counts of all ranks; the other
+  /// ranks' `view` is left alone.
+  void gather(System& view);
+  /// Writes, on rank 0, the checkpoint of the whole system
+  /// (System::save_state()'s format; `view` a System of the same scene
+  /// becomes the whole system first): loaded into a System on one process,
+  /// or on every rank of another DomainSystem of any size, it continues as
+  /// this one would. Other ranks write nothing.
+  void save_state(System& view, std::ostream& out);
+  /// Pair collisions since the start, over all ranks.
+  std::uint64_t collisions();
+  /// The largest rank's owned particles over the mean.
+  double imbalance();
+  /// This rank's counts (not collective).
+  DomainStats stats() const;
+  /// This rank's place in the communicator (not collective).
+  int rank() const;
+  /// The number of ranks (not collective).
+  int ranks() const;
+
+ private:
+  std::vector<std::byte> gather_bytes(const std::vector<std::byte>& mine);
+  ContactStats stats_over_ranks();
+  std::unique_ptr<Domain> domain_;  // declared first: the System's halo outlives it
+  System system_;
+};
+
+}  // namespace polydem::parallel

@@ -1,0 +1,160 @@
+// One system over MPI ranks gives the state of one process, bit for bit.
+// Run under mpirun with any number of ranks (ctest: 1 to 4, with 1 and 2
+// threads per rank): each determinism scene (tests/support) is stepped by a
+// plain System on every rank and by a DomainSystem spread over the ranks,
+// with new cuts every two list builds (so particles change hands during the
+// run, the split changes under them, and the ranks that own a particle
+// change many times); the two state hashes must agree. Each case also
+// checks that the ranks own every particle exactly once (the hash's
+// gather), that the collisions counted over the ranks equal one process's
+// and that the particles did change hands.
+//   mpirun -np 3 build/tests/test_parallel_domain [--threads T] [--steps N]
+#include "polydem/parallel/domain.hpp"
+#include "polydem/simulation/state_hash.hpp"
+#include "support/determinism_scenes.hpp"
+
+#include <mpi.h>
+
+#include <cinttypes>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <string>
+
+using namespace polydem;
+using namespace polydem::testing;
+
+namespace {
+
+struct Case {
+  Scene scene;
+  IntegratorKind integrator;
+};
+
+const Case kCases[] = {
+    {Scene::mixed_periodic, IntegratorKind::gear_pc5},  {Scene::mixed_periodic, IntegratorKind::velocity_verlet},
+    {Scene::discs_walls, IntegratorKind::gear_pc5},     {Scene::discs_walls, IntegratorKind::velocity_verlet},
+    {Scene::hertz_discs, IntegratorKind::gear_pc5},     {Scene::hertz_discs, IntegratorKind::velocity_verlet},
+    {Scene::mixed_periodic, IntegratorKind::semi_implicit_euler},
+};
+
+// The mixed gas at 25 times its stability limit (allowed on purpose): a
+// copy of the determinism scene with that step.
+System make_unstable(int threads) {
+  const System s = make(Scene::mixed_periodic, IntegratorKind::velocity_verlet, Stepping::brute_force, threads);
+  SystemParams sp = s.params();
+  sp.dt = 25.0 * s.step_advice().limit_dt;
+  sp.allow_unstable_dt = true;
+  System u(sp);
+  for (std::uint32_t k = 0; k < s.shape_count(); ++k) {
+    const std::size_t i = s.particles().size();
+    double mass = 0.0;
+    for (std::size_t j = 0; j < i; ++j)
+      if (s.particles().shape[j] == k) mass = s.particles().mass[j];
+    u.add_shape(s.shape(k), mass / s.shape(k).area());
+  }
+  const Particles& p = s.particles();
+  for (std::size_t j = 0; j < p.size(); ++j)
+    u.add_particle(p.shape[j], Pose(p.x[j], p.y[j], p.angle[j]), Vec2(p.vx[j], p.vy[j]), p.omega[j]);
+  return u;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  int threads = 1;
+  std::uint64_t steps = 3000;
+  for (int a = 1; a + 1 < argc; a += 2) {
+    if (std::strcmp(argv[a], "--threads") == 0) threads = std::atoi(argv[a + 1]);
+    else if (std::strcmp(argv[a], "--steps") == 0) steps = std::strtoull(argv[a + 1], nullptr, 10);
+  }
+  if (provided < MPI_THREAD_FUNNELED && threads > 1) {
+    if (rank == 0) std::printf("MPI gives no MPI_THREAD_FUNNELED: threads > 1 cannot be tested\n");
+    MPI_Finalize();
+    return 1;
+  }
+  int passed = 0, failed = 0;
+  for (const Case& c : kCases) {
+    const std::string label = std::string(name(c.scene)) + " / " + to_string(c.integrator) + " / " +
+                              std::to_string(ranks) + " ranks x " + std::to_string(threads) + " threads";
+    bool ok = true;
+    std::string why;
+    try {
+      System one = make(c.scene, c.integrator, Stepping::brute_force, threads);
+      one.run(steps);
+      const std::uint64_t want = state_hash(one);
+      parallel::DomainParams dp;
+      dp.rebalance_every = 2;
+      parallel::DomainSystem spread(make(c.scene, c.integrator, Stepping::brute_force, threads), MPI_COMM_WORLD, dp);
+      spread.run(steps);
+      const std::uint64_t got = spread.state_hash();
+      const std::uint64_t collisions = spread.collisions();
+      const parallel::DomainStats st = spread.stats();
+      unsigned long long moved = st.bytes_sent, all_moved = 0;
+      MPI_Allreduce(&moved, &all_moved, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+      if (got != want) {
+        ok = false;
+        char m[160];
+        std::snprintf(m, sizeof m, "state hash 0x%016" PRIx64 " on %d ranks, 0x%016" PRIx64 " on one process", got,
+                      ranks, want);
+        why = m;
+      } else if (collisions != one.collisions()) {
+        ok = false;
+        why = "collisions " + std::to_string(collisions) + " over the ranks, " + std::to_string(one.collisions()) +
+              " on one process";
+      } else if (one.collisions() == 0) {
+        ok = false;
+        why = "the scene did not collide";
+      } else if (ranks > 1 && (all_moved == 0 || st.cuts < 2)) {
+        ok = false;
+        why = "no particle changed hands, or no rebalance ran (" + std::to_string(st.cuts) + " cuts)";
+      }
+    } catch (const std::exception& e) {
+      ok = false;
+      why = e.what();
+    }
+    // Every rank's verdict counts.
+    int mine = ok ? 1 : 0, all = 0;
+    MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (!ok) std::printf("rank %d: %s: %s\n", rank, label.c_str(), why.c_str());
+    if (rank == 0) std::printf("%s: %s\n", label.c_str(), all ? "same state" : "FAILED");
+    (all ? passed : failed) += 1;
+  }
+  // A guard that trips on one rank stops all with one message: the mixed
+  // gas at 25 times its stability limit (allowed on purpose) blows up; every
+  // rank must throw SimulationError, with the same text as every other.
+  {
+    std::string message;
+    try {
+      parallel::DomainSystem spread(make_unstable(threads), MPI_COMM_WORLD);
+      spread.run(steps);
+      message = "(no guard tripped)";
+    } catch (const SimulationError& e) {
+      message = e.what();
+    } catch (const std::exception& e) {
+      message = std::string("(not a SimulationError) ") + e.what();
+    }
+    // The same message on every rank: compare lengths and rank 0's text.
+    int length = static_cast<int>(message.size()), longest = 0, shortest = 0;
+    MPI_Allreduce(&length, &longest, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Allreduce(&length, &shortest, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    std::string first = message;
+    first.resize(static_cast<std::size_t>(longest));
+    MPI_Bcast(first.data(), longest, MPI_CHAR, 0, MPI_COMM_WORLD);
+    int same = longest == shortest && first == message && message[0] != '(' ? 1 : 0, all = 0;
+    MPI_Allreduce(&same, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (rank == 0)
+      std::printf("guard on %d ranks: %s (%s)\n", ranks, all ? "every rank stopped alike" : "FAILED",
+                  message.substr(0, 80).c_str());
+    (all ? passed : failed) += 1;
+  }
+  if (rank == 0) std::printf("%d passed, %d failed\n", passed, failed);
+  MPI_Finalize();
+  return failed == 0 ? 0 : 1;
+}
