@@ -139,6 +139,10 @@ std::string scene_file_text(const Scene& scene) {
 }
 
 CoolingRun CoolingRun::resume(files::OutputFolder folder, int threads) {
+  return resume(std::move(folder), threads, [](const Scene&, System system) { return std::make_unique<Gas>(std::move(system)); });
+}
+
+CoolingRun CoolingRun::resume(files::OutputFolder folder, int threads, const GasMaker& make) {
   const fs::path dir = folder.path();
   // The newest checkpoint that proves itself, else the one before it.
   std::string errors;
@@ -190,7 +194,8 @@ CoolingRun CoolingRun::resume(files::OutputFolder folder, int threads) {
     }
   }
   if (threads > 0) scene.threads = threads;
-  CoolingRun r(scene, std::move(folder), std::make_unique<Gas>(build_system(scene)), Restored{});
+  CoolingRun r(scene, std::move(folder), nullptr, Restored{});
+  System system = build_system(scene);
   binary::get(in, r.t_offset_);
   binary::get(in, r.e0_);
   binary::get(in, r.r0_);
@@ -208,12 +213,13 @@ CoolingRun CoolingRun::resume(files::OutputFolder folder, int threads) {
   get_table(in, r.energy_);
   get_table(in, r.clusters_);
   get_table(in, r.nematic_);
-  r.gas_->checkpointable()->load_state(in);
+  system.load_state(in);
   std::uint64_t magic = 0;
   binary::get(in, magic);
   if (magic != kRunMagic) throw InvalidArgument("'" + (dir / kCheckpoint).string() + "' is corrupted (bad end marker)");
   if (r.next_sample_ < 0 || r.next_sample_ > r.scene_.samples + 1 || r.next_snapshot_ > r.scene_.snapshot_times.size())
     throw InvalidArgument("'" + (dir / kCheckpoint).string() + "' is corrupted (sample counters out of range)");
+  r.gas_ = make(r.scene_, std::move(system));
   if (!r.folder_.read_only()) {
     r.folder_.set_identity(file->scene_hash);
     if (!fs::exists(toml_path) || threads > 0) r.folder_.write("scene.toml", scene_file_text(r.scene_));
@@ -238,7 +244,7 @@ void CoolingRun::write_checkpoint() {
   put_table(o, energy_);
   put_table(o, clusters_);
   put_table(o, nematic_);
-  gas_->checkpointable()->save_state(o);
+  gas_->save_state(o);
   binary::put(o, kRunMagic);
   const std::string payload = o.str();
   std::ostringstream head(std::ios::binary);

@@ -58,7 +58,7 @@ void CoolingRun::run(const std::function<void(const std::string&)>& progress) {
     if (k < 256) return;
     k = 0;
     const auto now = std::chrono::steady_clock::now();
-    if (scene_.checkpoint_every > 0.0 && gas_->checkpointable() &&
+    if (scene_.checkpoint_every > 0.0 &&
         std::chrono::duration<double>(now - last_checkpoint_).count() >= scene_.checkpoint_every)
       write_checkpoint();
     if (progress && now - last_print > std::chrono::milliseconds(500)) {

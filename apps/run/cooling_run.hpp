@@ -51,6 +51,11 @@ class CoolingRun {
   /// thread count, which changes no result). Throws InvalidArgument saying
   /// what is wrong with a damaged, foreign or contradicted checkpoint.
   static CoolingRun resume(files::OutputFolder folder, int threads = 0);
+  /// Makes the Gas of a resumed run from its scene and its System, loaded
+  /// from the checkpoint (over MPI ranks: spread_resumed()).
+  using GasMaker = std::function<std::unique_ptr<Gas>(const Scene&, System)>;
+  /// The same with a Gas of `make`'s.
+  static CoolingRun resume(files::OutputFolder folder, int threads, const GasMaker& make);
   /// What `polydem-run --status` prints for the folder: the state, and how
   /// far the run got from its last checkpoint; reads only.
   static std::string status(const fs::path& out);

@@ -1,6 +1,7 @@
 #include "gas.hpp"
 
 #include "polydem/core/error.hpp"
+#include "polydem/scene/scene_file.hpp"
 
 #ifdef POLYDEM_HAVE_PARALLEL
 #include "polydem/parallel/domain.hpp"
@@ -9,6 +10,9 @@
 #endif
 
 #include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
 
 namespace polydem::run {
 
@@ -20,13 +24,18 @@ std::unique_ptr<Gas> spread_gas(const Scene&, System) {
 }
 int serve(const Scene&, System) { return 1; }
 void end_ranks(Gas&, int) {}
+std::unique_ptr<Gas> spread_resumed(const Scene&, System) {
+  throw InvalidArgument("this polydem-run was built without polydem::parallel (Open MPI and Zoltan)");
+}
+void cancel_resume() {}
+int serve_resumed() { return 1; }
 
 #else
 
 namespace {
 
 // What rank 0 asks of the others.
-enum Order : int { kRun = 1, kGather = 2, kEnd = 3 };
+enum Order : int { kRun = 1, kGather = 2, kEnd = 3, kCheckpoint = 4 };
 struct Command {
   int order = kEnd;
   int code = 0;                // kEnd: the exit code
@@ -42,12 +51,16 @@ void broadcast(Command& c) {
 parallel::DomainParams domain_params(const Scene&) { return {}; }
 
 // One step of the protocol on every rank: the order's collective part.
-void obey(const Command& c, parallel::DomainSystem& d, System& view, std::uint64_t& collisions) {
+void obey(const Command& c, parallel::DomainSystem& d, System& view, std::uint64_t& collisions,
+          std::ostream* out = nullptr) {
   if (c.order == kRun) {
     d.run(c.steps);
     collisions = d.collisions();
   } else if (c.order == kGather) {
     d.gather(view);
+  } else if (c.order == kCheckpoint) {
+    std::ostringstream none;  // the other ranks write nothing
+    d.save_state(view, out ? *out : none);
   }
 }
 
@@ -81,8 +94,12 @@ class SpreadGas final : public Gas {
   std::uint64_t steps() const override { return domain_.local().steps(); }
   std::uint64_t collisions() const override { return collisions_; }
   int ranks() const override { return ranks_; }
-  System* checkpointable() override { return nullptr; }
-  bool keeps_checkpoints() const override { return false; }
+  void save_state(std::ostream& out) override {
+    Command c;
+    c.order = kCheckpoint;
+    broadcast(c);
+    obey(c, domain_, view_, collisions_, &out);
+  }
   void end(int code) {
     Command c;
     c.order = kEnd;
@@ -125,6 +142,55 @@ int serve(const Scene& scene, System system) {
 
 void end_ranks(Gas& gas, int code) {
   if (auto* s = dynamic_cast<SpreadGas*>(&gas)) s->end(code);
+}
+
+namespace {
+// A resumed run's scene (as TOML) and state (System::save_state()), from
+// rank 0 to the others; `ok` 0: the resume failed, nothing follows.
+void broadcast_resume(int& ok, std::string& scene, std::string& state) {
+  MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (!ok) return;
+  for (std::string* s : {&scene, &state}) {
+    unsigned long long size = s->size();
+    MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+    s->resize(static_cast<std::size_t>(size));
+    for (std::size_t at = 0; at < s->size(); at += 1u << 30)  // pieces under MPI's int counts
+      MPI_Bcast(s->data() + at, static_cast<int>(std::min<std::size_t>(s->size() - at, 1u << 30)), MPI_CHAR, 0,
+                MPI_COMM_WORLD);
+  }
+}
+}  // namespace
+
+std::unique_ptr<Gas> spread_resumed(const Scene& scene, System system) {
+  if (scene.stepping != Stepping::brute_force) {
+    cancel_resume();
+    throw InvalidArgument("run.stepping = \"activity\" does not run over MPI ranks yet: this run resumes on one "
+                          "process (without mpirun)");
+  }
+  std::ostringstream state(std::ios::binary);
+  system.save_state(state);
+  int ok = 1;
+  std::string text = to_toml(scene), bytes = state.str();
+  broadcast_resume(ok, text, bytes);
+  return spread_gas(scene, std::move(system));
+}
+
+void cancel_resume() {
+  int ok = 0;
+  std::string none;
+  broadcast_resume(ok, none, none);
+}
+
+int serve_resumed() {
+  int ok = 0;
+  std::string text, bytes;
+  broadcast_resume(ok, text, bytes);
+  if (!ok) return 2;
+  const Scene scene = parse_scene(text, "the resumed run's scene (from rank 0)");
+  System system = build_system(scene);
+  std::istringstream in(bytes, std::ios::binary);
+  system.load_state(in);
+  return serve(scene, std::move(system));
 }
 
 #endif

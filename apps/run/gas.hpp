@@ -10,6 +10,7 @@
 #include "polydem/simulation/system.hpp"
 
 #include <cstdint>
+#include <iosfwd>
 #include <memory>
 
 namespace polydem::run {
@@ -38,11 +39,10 @@ class Gas {
   virtual std::uint64_t collisions() const { return view_.collisions(); }
   /// MPI ranks it is spread over (1: this process alone).
   virtual int ranks() const { return 1; }
-  /// The System to save and load checkpoints with; nullptr over ranks
-  /// (checkpoints of a run over ranks are not written yet).
-  virtual System* checkpointable() { return &view_; }
-  /// Whether checkpoints are written (see checkpointable()).
-  virtual bool keeps_checkpoints() const { return true; }
+  /// Writes the whole system's checkpoint (System::save_state(); over
+  /// ranks: gathered on rank 0, in the same format, so that a run
+  /// checkpointed on K ranks resumes on any number).
+  virtual void save_state(std::ostream& out) { view_.save_state(out); }
 
  protected:
   System view_;  // one process: the system; over ranks, rank 0's gathered copy
@@ -58,5 +58,14 @@ std::unique_ptr<Gas> spread_gas(const Scene& scene, System system);
 int serve(const Scene& scene, System system);
 /// Rank 0, at the end: the other ranks leave serve() with `code`.
 void end_ranks(Gas& gas, int code);
+/// Rank 0 of a resumed run over ranks: sends the scene and the loaded
+/// System to the other ranks (in serve_resumed()) and spreads it.
+std::unique_ptr<Gas> spread_resumed(const Scene& scene, System system);
+/// Rank 0, when a resume fails before spread_resumed(): the other ranks
+/// leave serve_resumed() with exit code 2.
+void cancel_resume();
+/// The other ranks of a resumed run: receive the scene and the state, then
+/// serve(); returns the exit code rank 0 gives.
+int serve_resumed();
 
 }  // namespace polydem::run

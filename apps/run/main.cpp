@@ -38,6 +38,7 @@ namespace {
 // The program with this process's rank among `ranks` (1: no mpirun).
 int run_main(int argc, char** argv, int rank, int ranks);
 int finish_run(CoolingRun& run, const fs::path& dir, bool quiet);
+int resume_over_ranks(const fs::path& dir, int threads, bool quiet, int rank);
 
 }  // namespace
 
@@ -118,9 +119,6 @@ int run_main(int argc, char** argv, int rank, int ranks) {
       if (rank != 0) return 0;  // one answer, from rank 0
       ranks = 1;
     }
-    if (ranks > 1 && resume)
-      throw InvalidArgument("--resume: a run over MPI ranks writes no checkpoints yet, so none can be resumed; "
-                            "resume a run of one process without mpirun");
     if (force && resume) throw InvalidArgument("--force and --resume exclude each other");
     if (status && (force || resume || print_scene || !scene_path.empty()))
       throw InvalidArgument("--status reads the checkpoint in --out; give no scene file, --force, --resume or --print-scene");
@@ -133,6 +131,7 @@ int run_main(int argc, char** argv, int rank, int ranks) {
     if (resume && !stepping.empty())
       throw InvalidArgument("--stepping cannot change on --resume (the checkpoint holds the state of the run's "
                             "own stepping); --threads can");
+    if (ranks > 1 && resume) return resume_over_ranks(fs::path(out), threads, quiet, rank);
     Scene scene = scene_path.empty() ? default_scene() : load_scene(scene_path);
     if (threads > 0) scene.threads = threads;
     if (!stepping.empty()) scene.stepping = stepping == "activity" ? Stepping::activity : Stepping::brute_force;
@@ -196,6 +195,28 @@ int run_main(int argc, char** argv, int rank, int ranks) {
   } catch (const std::exception& e) {
     say("polydem-run: %s\n", e.what());
     return 1;
+  }
+}
+
+// A run over ranks resumed from its checkpoint (written on any number of
+// ranks, or on one process): rank 0 claims the folder and reads it, the
+// others receive the scene and the state from it.
+int resume_over_ranks(const fs::path& dir, int threads, bool quiet, int rank) {
+  if (rank != 0) return serve_resumed();
+  bool sent = false;  // spread_resumed() has told the other ranks
+  try {
+    files::OutputFolder folder =
+        files::OutputFolder::claim(dir, files::FolderKind::run, files::OutputFolder::Claim::resume, "polydem-run");
+    CoolingRun run = CoolingRun::resume(std::move(folder), threads, [&](const Scene& scene, System system) {
+      sent = true;
+      return spread_resumed(scene, std::move(system));
+    });
+    const int code = finish_run(run, dir, quiet);
+    end_ranks(run.gas(), code);
+    return code;
+  } catch (...) {
+    if (!sent) cancel_resume();
+    throw;
   }
 }
 

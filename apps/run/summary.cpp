@@ -66,8 +66,6 @@ std::string CoolingRun::summary() const {
     << scene_.threads << " thread(s)"
     << (gas_->ranks() > 1 ? " on each of " + std::to_string(gas_->ranks()) + " MPI ranks" : std::string())
     << (resumed_ ? ", resumed " + std::to_string(resumed_) + " time(s)" : "") << ")\n";
-  if (!gas_->keeps_checkpoints() && scene_.checkpoint_every > 0.0)
-    o << "  no checkpoints: a run over MPI ranks writes none yet, so it cannot be resumed\n";
   if (scene_.stepping == Stepping::activity) {
     const ActivityStats& a = whole.activity_stats();
     o << "  activity-aware: " << fmt(100.0 * a.awake_steps / std::max(1.0, p.size() * static_cast<double>(gas_->steps())), 3)

@@ -6,6 +6,9 @@
 # note). Then the doors: activity-aware stepping and --resume are refused
 # under mpirun with a non-zero exit, the message once and nothing written.
 # (A guard that stops one rank stops all: tests/parallel/test_domain.cpp.)
+# Last, checkpoints: a run on 3 ranks whose one rank is killed (SIGKILL)
+# ends, and resumed on 2 ranks it writes the files of the uninterrupted
+# run of one process; one killed on 2 ranks resumes on one process alike.
 # usage: ranks_run.sh POLYDEM_RUN MPIEXEC SCENE WORK_DIR
 set -euo pipefail
 run=$1 mpiexec=$2 scene=$3 work=$4
@@ -39,7 +42,45 @@ set +e
 mpi 2 "$run" --out "$work/one" --resume --quiet > "$work/res.out" 2>&1
 code=$?
 set -e
-[ "$code" -ne 0 ] || fail "--resume over ranks was not refused"
-grep -q "no checkpoints yet" "$work/res.out" || fail "the --resume refusal does not say why"
+[ "$code" -ne 0 ] || fail "--resume of a finished run over ranks was not refused"
+[ "$(grep -c 'Nothing to resume' "$work/res.out")" -eq 1 ] || fail "the --resume refusal is not said exactly once"
+# Checkpoints every 0.3 s of wall time.
+sed -e 's/^checkpoint_every = .*/checkpoint_every = 0.3/' "$scene" > "$work/ck.toml"
+"$run" "$work/ck.toml" --out "$work/ck_one" --stepping brute_force --quiet > /dev/null
+# kill_a_rank K DIR: runs ck.toml on K ranks into DIR, kills one rank (not
+# mpirun) once two checkpoints exist, and expects the job to end.
+kill_a_rank() {
+  local k=$1 dir=$2
+  mpi "$k" "$run" "$work/ck.toml" --out "$dir" --stepping brute_force --quiet > "$dir.out" 2>&1 &
+  local job=$!
+  for _ in $(seq 400); do
+    [ -f "$dir/checkpoint.bin" ] && [ -f "$dir/checkpoint.prev.bin" ] && break
+    sleep 0.05
+  done
+  local victim
+  victim=$(pgrep -f "^$run $work/ck.toml --out $dir" | tail -1)
+  [ -n "$victim" ] || fail "no rank to kill (the run on $k ranks finished first?)"
+  kill -9 "$victim"
+  set +e
+  timeout 60 tail --pid="$job" -f /dev/null
+  wait "$job"
+  local code=$?
+  set -e
+  [ "$code" -ne 0 ] || fail "the job on $k ranks went on after a rank was killed"
+  [ ! -e "$dir/summary.txt" ] || fail "the killed run on $k ranks wrote a summary"
+}
+kill_a_rank 3 "$work/ck3"
+mpi 2 "$run" --out "$work/ck3" --resume --quiet > "$work/ck3.resume" 2>&1 || fail "the resume on 2 ranks failed"
+kill_a_rank 2 "$work/ck2"
+"$run" --out "$work/ck2" --resume --quiet > "$work/ck2.resume" 2>&1 || fail "the resume on one process failed"
+for d in ck3 ck2; do
+  n=0
+  for f in "$work"/ck_one/*.csv "$work"/ck_one/*.vtk; do
+    cmp -s "$f" "$work/$d/$(basename "$f")" || fail "$(basename "$f") differs after the kill and resume of $d"
+    n=$((n + 1))
+  done
+  grep -q "resumed 1 time" "$work/$d/summary.txt" || fail "$d's summary does not say it was resumed"
+  echo "$d: killed, resumed, $n files identical to the uninterrupted run of one process"
+done
 echo "refusals: as promised"
 echo "ranks_run: 1 passed, 0 failed"

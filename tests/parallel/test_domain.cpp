@@ -4,7 +4,9 @@
 // plain System on every rank and by a DomainSystem spread over the ranks,
 // with new cuts every two list builds (so particles change hands during the
 // run, the split changes under them, and the ranks that own a particle
-// change many times); the two state hashes must agree. Each case also
+// change many times); the two state hashes must agree. Then each scene is
+// checkpointed halfway on all the ranks and resumed on two of them and on
+// one process, and a guard must stop every rank alike. Each case also
 // checks that the ranks own every particle exactly once (the hash's
 // gather), that the collisions counted over the ranks equal one process's
 // and that the particles did change hands.
@@ -20,6 +22,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <sstream>
 #include <string>
 
 using namespace polydem;
@@ -120,6 +123,72 @@ int main(int argc, char** argv) {
       why = e.what();
     }
     // Every rank's verdict counts.
+    int mine = ok ? 1 : 0, all = 0;
+    MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (!ok) std::printf("rank %d: %s: %s\n", rank, label.c_str(), why.c_str());
+    if (rank == 0) std::printf("%s: %s\n", label.c_str(), all ? "same state" : "FAILED");
+    (all ? passed : failed) += 1;
+  }
+  // Checkpoints: each scene checkpointed on all the ranks halfway resumes
+  // on the first two of them (a communicator of its own) and on one
+  // process; both must end in the uninterrupted run's state.
+  for (const Case& c : kCases) {
+    if (c.integrator == IntegratorKind::semi_implicit_euler) continue;
+    const std::string label = std::string(name(c.scene)) + " / " + to_string(c.integrator) + ": checkpoint on " +
+                              std::to_string(ranks) + " ranks, resumed on " + std::to_string(std::min(ranks, 2)) +
+                              " and on 1";
+    bool ok = true;
+    std::string why;
+    try {
+      System one = make(c.scene, c.integrator, Stepping::brute_force, threads);
+      one.run(steps);
+      const std::uint64_t want = state_hash(one);
+      std::string bytes;
+      {
+        parallel::DomainParams dp;
+        dp.rebalance_every = 3;
+        parallel::DomainSystem spread(make(c.scene, c.integrator, Stepping::brute_force, threads), MPI_COMM_WORLD, dp);
+        spread.run(steps / 2);
+        System view = make(c.scene, c.integrator, Stepping::brute_force, threads);
+        std::ostringstream out(std::ios::binary);
+        spread.save_state(view, out);
+        bytes = out.str();
+      }
+      unsigned long long size = bytes.size();
+      MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+      bytes.resize(static_cast<std::size_t>(size));
+      MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_CHAR, 0, MPI_COMM_WORLD);
+      // On the first two ranks.
+      MPI_Comm two = MPI_COMM_NULL;
+      MPI_Comm_split(MPI_COMM_WORLD, rank < 2 ? 0 : MPI_UNDEFINED, rank, &two);
+      if (two != MPI_COMM_NULL) {
+        System loaded = make(c.scene, c.integrator, Stepping::brute_force, threads);
+        std::istringstream in(bytes, std::ios::binary);
+        loaded.load_state(in);
+        {
+          parallel::DomainSystem resumed(std::move(loaded), two);
+          resumed.run(steps - steps / 2);
+          const std::uint64_t got = resumed.state_hash();
+          if (got != want) {
+            ok = false;
+            why = "resumed on 2 ranks: another state";
+          }
+        }
+        MPI_Comm_free(&two);
+      }
+      // On one process.
+      System alone = make(c.scene, c.integrator, Stepping::brute_force, threads);
+      std::istringstream in(bytes, std::ios::binary);
+      alone.load_state(in);
+      alone.run(steps - steps / 2);
+      if (state_hash(alone) != want) {
+        ok = false;
+        why += (why.empty() ? "" : "; ") + std::string("resumed on one process: another state");
+      }
+    } catch (const std::exception& e) {
+      ok = false;
+      why = e.what();
+    }
     int mine = ok ? 1 : 0, all = 0;
     MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     if (!ok) std::printf("rank %d: %s: %s\n", rank, label.c_str(), why.c_str());

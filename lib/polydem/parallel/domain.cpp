@@ -357,6 +357,8 @@ void Domain::adopt(System& s) {
     }
   }
   s.redistribute(keep, {}, {}, {}, true);
+  // The tallies were the whole system's on every rank: rank 0 keeps them.
+  if (rank_ != 0) s.set_clocks(s, 0, ContactStats{});
   stats.owned = stats.ghosts = 0;
   for (std::size_t i = 0; i < s.particles().size(); ++i) (s.is_ghost(i) ? stats.ghosts : stats.owned) += 1;
 }
