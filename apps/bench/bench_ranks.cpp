@@ -52,14 +52,17 @@ int main(int argc, char** argv) {
     MPI_Reduce(mine, sum, 4, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
     MPI_Reduce(mine, most, 4, MPI_UNSIGNED_LONG_LONG, MPI_MAX, 0, MPI_COMM_WORLD);
     const double imbalance = gas.imbalance();
+    const parallel::DomainStats mine_stats = gas.stats();
     const std::uint64_t hash = gas.state_hash();
     if (rank == 0) {
       const double s = static_cast<double>(steps), k = ranks;
       std::printf("ranks %d threads %d N %d steps %" PRIu64 " wall %.3f s  %.4g particle-steps/s  "
                   "bytes/step/rank mean %.4g max %.4g  messages/step/rank %.3g  ghosts/N %.4f  rebuilds %llu  "
-                  "imbalance %.3f  hash 0x%016" PRIx64 "\n",
+                  "owned imbalance %.3f  work imbalance %.3f  cuts %llu (by work %llu)  hash 0x%016" PRIx64 "\n",
                   ranks, g.threads, g.n, steps, wall, g.n * s / wall, sum[0] / s / k, most[0] / s, sum[1] / s / k,
-                  static_cast<double>(sum[2]) / g.n, most[3], imbalance, hash);
+                  static_cast<double>(sum[2]) / g.n, most[3], imbalance, mine_stats.work_imbalance,
+                  static_cast<unsigned long long>(mine_stats.cuts), static_cast<unsigned long long>(mine_stats.work_cuts),
+                  hash);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_ranks (rank %d): %s\n", rank, e.what());

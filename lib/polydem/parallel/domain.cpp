@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstring>
@@ -39,6 +40,21 @@ T read(const std::byte* in) {
 }  // namespace
 
 class Domain final : public Halo {
+  // The seconds between the halo's calls are this rank's own work; a
+  // Scope marks a call (the exchanges and the waits for other ranks).
+  using Clock = std::chrono::steady_clock;
+  struct Scope {
+    explicit Scope(Domain& d) : d_(d) {
+      if (d_.depth_++ == 0) d_.busy_ += std::chrono::duration<double>(Clock::now() - d_.left_).count();
+    }
+    ~Scope() {
+      if (--d_.depth_ == 0) d_.left_ = Clock::now();
+    }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+    Domain& d_;
+  };
+
  public:
   Domain(MPI_Comm comm, const DomainParams& params) : params_(params), partition_(comm) {
     MPI_Comm_dup(comm, &comm_);
@@ -50,12 +66,14 @@ class Domain final : public Halo {
   ~Domain() override { MPI_Comm_free(&comm_); }
 
   double max(double mine) override {
+    Scope busy(*this);
     double all = 0.0;
     MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE, MPI_MAX, comm_);
     return all;
   }
   // Gathered and added in rank order, so that every rank gets the same bits.
   double sum(double mine) override {
+    Scope busy(*this);
     std::vector<double> all(static_cast<std::size_t>(ranks_));
     MPI_Allgather(&mine, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, comm_);
     double s = 0.0;
@@ -63,11 +81,13 @@ class Domain final : public Halo {
     return s;
   }
   std::uint64_t sum(std::uint64_t mine) override {
+    Scope busy(*this);
     unsigned long long in = mine, all = 0;
     MPI_Allreduce(&in, &all, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm_);
     return all;
   }
   std::string agree(const std::string& mine) override {
+    Scope busy(*this);
     int first = mine.empty() ? INT_MAX : rank_, lowest = INT_MAX;
     MPI_Allreduce(&first, &lowest, 1, MPI_INT, MPI_MIN, comm_);
     if (lowest == INT_MAX) return "";
@@ -114,6 +134,10 @@ class Domain final : public Halo {
   std::vector<std::vector<std::uint32_t>> send_ids_, recv_ids_;
   std::vector<std::vector<std::byte>> out_, in_;  // the refresh's buffers, kept from step to step
   static constexpr int kRefreshTag = 7101;
+  double busy_ = 0.0;                    // this rank's own work since the last cut [s]
+  Clock::time_point left_ = Clock::now();  // when the halo's last call returned
+  std::uint64_t builds_since_cut_ = 0;
+  int depth_ = 0;  // Scopes open (a call within a call counts once)
   double reach_ = 0.0;  // the ghosts' reach beyond a region: 2 r_max + skin [m]
 };
 
@@ -174,6 +198,7 @@ void Domain::ghost_ranks(const System& s, double x, double y, int owner, std::ve
 }
 
 void Domain::rebuild(System& s) {
+  Scope busy(*this);
   double rmax = 0.0;
   for (std::size_t k = 0; k < s.shape_count(); ++k) rmax = std::max(rmax, s.shape(static_cast<std::uint32_t>(k)).bounding_radius());
   reach_ = 2.0 * rmax + s.pair_list().skin();  // the longest listed pair
@@ -190,6 +215,45 @@ void Domain::rebuild(System& s) {
     const double mean = static_cast<double>(s.total_particles()) / static_cast<double>(ranks_);
     recut = most > params_.imbalance_limit * mean;
   }
+  // Each particle's estimated work (1 + its contacts), and each rank's
+  // measured seconds for its share: a rank that is slower per unit of work
+  // (a slower core, a busier host) gets less of it.
+  std::vector<float> weight;
+  std::vector<float> shares;
+  if (cut_) {
+    std::vector<float> contacts(n, 0.0f);
+    for (const CandidatePair& c : s.pair_list().pairs())
+      if (c.in_contact) {
+        contacts[c.i] += 1.0f;
+        contacts[c.j] += 1.0f;
+      }
+    double work = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!s.is_ghost(i)) {
+        weight.push_back(1.0f + contacts[i]);
+        work += weight.back();
+      }
+    std::vector<double> mine = {busy_, work}, all(2 * static_cast<std::size_t>(ranks_));
+    MPI_Allgather(mine.data(), 2, MPI_DOUBLE, all.data(), 2, MPI_DOUBLE, comm_);
+    double most = 0.0, mean = 0.0;
+    for (int r = 0; r < ranks_; ++r) {
+      most = std::max(most, all[2 * static_cast<std::size_t>(r)]);
+      mean += all[2 * static_cast<std::size_t>(r)] / ranks_;
+    }
+    stats.work_imbalance = mean > 0.0 ? most / mean : 1.0;
+    const bool by_work = params_.work_imbalance_limit > 0.0 && builds_since_cut_ >= 1 && mean > 0.0 &&
+                         stats.work_imbalance > params_.work_imbalance_limit;
+    if (by_work || recut) {
+      for (int r = 0; r < ranks_; ++r) {
+        const double secs = all[2 * static_cast<std::size_t>(r)], w = all[2 * static_cast<std::size_t>(r) + 1];
+        shares.push_back(secs > 0.0 && w > 0.0 ? static_cast<float>(w / secs) : 0.0f);  // weight per second
+      }
+      const float fastest = *std::max_element(shares.begin(), shares.end());
+      for (float& v : shares) v = fastest > 0.0f ? std::max(v, 0.05f * fastest) : 1.0f;
+      if (by_work && !recut) ++stats.work_cuts;
+      recut = true;
+    }
+  }
   if (recut) {
     std::vector<double> x, y;
     std::vector<std::uint32_t> ids;
@@ -199,10 +263,13 @@ void Domain::rebuild(System& s) {
         y.push_back(p.y[i]);
         ids.push_back(p.id[i]);
       }
-    partition_.cut(x, y, ids, {});
+    partition_.cut(x, y, ids, weight, shares);
     cut_ = true;
     ++stats.cuts;
+    busy_ = 0.0;
+    builds_since_cut_ = 0;
   }
+  ++builds_since_cut_;
   // 1. Each owned particle to the owner of its region, with its pairs' springs.
   std::vector<std::uint8_t> keep(n, 0), leaving(n, 0);
   std::vector<int> dest(n, -1);
@@ -366,6 +433,7 @@ void Domain::adopt(System& s) {
 // Point to point with the ranks that share ghosts with this one: the
 // counts are known from the last hand-over, so no collective is needed.
 void Domain::refresh(System& s) {
+  Scope busy(*this);
   const std::size_t k = static_cast<std::size_t>(ranks_), width = s.record_bytes();
   out_.resize(k);
   in_.resize(k);

@@ -35,6 +35,12 @@ struct DomainParams {
   /// New cuts at a list build once the largest rank owns more than this
   /// many times the mean number of particles (0: never by imbalance).
   double imbalance_limit = 1.25;
+  /// New cuts at a list build once the busiest rank's measured work (its
+  /// seconds outside the exchanges since the last cut) exceeds the mean by
+  /// this factor: the cuts then weigh each particle by 1 + its contacts
+  /// and give each rank a share of that weight in proportion to its
+  /// measured speed (0: never by work).
+  double work_imbalance_limit = 1.1;
 };
 
 /// This rank's counts (not collective; DomainSystem::stats()).
@@ -43,6 +49,8 @@ struct DomainStats {
   std::size_t ghosts = 0;         ///< ghosts it holds
   std::uint64_t rebuilds = 0;     ///< list builds with particles handed over
   std::uint64_t cuts = 0;         ///< partitions computed (the first split included)
+  std::uint64_t work_cuts = 0;    ///< of those, by measured work
+  double work_imbalance = 1.0;    ///< the busiest rank's work over the mean at the last list build (1: even)
   std::uint64_t refreshes = 0;    ///< ghost refreshes (one per step)
   std::uint64_t bytes_sent = 0;   ///< to other ranks since the start [bytes]
   std::uint64_t messages_sent = 0;  ///< to other ranks since the start (one per rank and exchange with data)

@@ -75,7 +75,12 @@ Partition::Partition(MPI_Comm comm) {
 Partition::~Partition() { Zoltan_Destroy(&zz_); }
 
 void Partition::cut(std::span<const double> x, std::span<const double> y, std::span<const std::uint32_t> ids,
-                    std::span<const float> weight) {
+                    std::span<const float> weight, std::span<const float> part_sizes) {
+  std::vector<int> parts(static_cast<std::size_t>(ranks_)), index(static_cast<std::size_t>(ranks_), 0);
+  std::vector<float> sizes(static_cast<std::size_t>(ranks_), 1.0f);
+  for (int k = 0; k < ranks_; ++k) parts[static_cast<std::size_t>(k)] = k;
+  if (part_sizes.size() == sizes.size()) sizes.assign(part_sizes.begin(), part_sizes.end());
+  check(Zoltan_LB_Set_Part_Sizes(zz_, 1, ranks_, parts.data(), index.data(), sizes.data()), "Zoltan_LB_Set_Part_Sizes");
   x_ = x;
   y_ = y;
   ids_ = ids;

@@ -24,10 +24,12 @@ class Partition {
   Partition& operator=(const Partition&) = delete;
 
   /// New cuts for the points this process owns (x, y [m], their ids, and
-  /// each one's weight: its measured work; empty for equal weights).
-  /// Collective.
+  /// each one's weight: its estimated work; empty for equal weights), and
+  /// each process's share of the total weight (`part_sizes`, one per
+  /// process, the same on all; empty for equal shares: a faster process
+  /// takes more). Collective.
   void cut(std::span<const double> x, std::span<const double> y, std::span<const std::uint32_t> ids,
-           std::span<const float> weight);
+           std::span<const float> weight, std::span<const float> part_sizes = {});
   /// The process whose region holds (x, y) [m].
   int owner(double x, double y) const;
   /// The processes whose regions meet the rectangle [x0, x1] x [y0, y1] [m],
