@@ -83,6 +83,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   int passed = 0, failed = 0;
+  // Every rank's verdict counts; rank 0 prints it.
+  auto verdict = [&](bool ok, const std::string& label, const std::string& why) {
+    int mine = ok ? 1 : 0, all = 0;
+    MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (!ok) std::printf("rank %d: %s: %s\n", rank, label.c_str(), why.c_str());
+    if (rank == 0) std::printf("%s: %s\n", label.c_str(), all ? "same state" : "FAILED");
+    (all ? passed : failed) += 1;
+  };
   for (const Case& c : kCases) {
     const std::string label = std::string(name(c.scene)) + " / " + to_string(c.integrator) + " / " +
                               std::to_string(ranks) + " ranks x " + std::to_string(threads) + " threads";
@@ -122,12 +130,7 @@ int main(int argc, char** argv) {
       ok = false;
       why = e.what();
     }
-    // Every rank's verdict counts.
-    int mine = ok ? 1 : 0, all = 0;
-    MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-    if (!ok) std::printf("rank %d: %s: %s\n", rank, label.c_str(), why.c_str());
-    if (rank == 0) std::printf("%s: %s\n", label.c_str(), all ? "same state" : "FAILED");
-    (all ? passed : failed) += 1;
+    verdict(ok, label, why);
   }
   // Checkpoints: each scene checkpointed on all the ranks halfway resumes
   // on the first two of them (a communicator of its own) and on one
@@ -189,11 +192,7 @@ int main(int argc, char** argv) {
       ok = false;
       why = e.what();
     }
-    int mine = ok ? 1 : 0, all = 0;
-    MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-    if (!ok) std::printf("rank %d: %s: %s\n", rank, label.c_str(), why.c_str());
-    if (rank == 0) std::printf("%s: %s\n", label.c_str(), all ? "same state" : "FAILED");
-    (all ? passed : failed) += 1;
+    verdict(ok, label, why);
   }
   // A guard that trips on one rank stops all with one message: the mixed
   // gas at 25 times its stability limit (allowed on purpose) blows up; every

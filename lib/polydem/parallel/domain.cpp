@@ -104,6 +104,7 @@ class Domain final : public Halo {
   // rank): each rank keeps its region's particles and the ghosts within
   // reach of them since the list's build, and the list as it is.
   void adopt(System& s);
+  void cut_owned(const System& s, std::span<const float> weight, std::span<const float> shares);
 
   // The first split: rank r owns the r-th of K equal runs of the slots and
   // treats the rest as ghosts until the first list build hands them over.
@@ -254,21 +255,7 @@ void Domain::rebuild(System& s) {
       recut = true;
     }
   }
-  if (recut) {
-    std::vector<double> x, y;
-    std::vector<std::uint32_t> ids;
-    for (std::size_t i = 0; i < n; ++i)
-      if (!s.is_ghost(i)) {
-        x.push_back(p.x[i]);
-        y.push_back(p.y[i]);
-        ids.push_back(p.id[i]);
-      }
-    partition_.cut(x, y, ids, weight, shares);
-    cut_ = true;
-    ++stats.cuts;
-    busy_ = 0.0;
-    builds_since_cut_ = 0;
-  }
+  if (recut) cut_owned(s, weight, shares);
   ++builds_since_cut_;
   // 1. Each owned particle to the owner of its region, with its pairs' springs.
   std::vector<std::uint8_t> keep(n, 0), leaving(n, 0);
@@ -385,6 +372,25 @@ void Domain::rebuild(System& s) {
   for (std::size_t i = 0; i < s.particles().size(); ++i) (s.is_ghost(i) ? stats.ghosts : stats.owned) += 1;
 }
 
+// New cuts from the particles this rank owns (collective); the work
+// measured since the last cut starts again.
+void Domain::cut_owned(const System& s, std::span<const float> weight, std::span<const float> shares) {
+  const Particles& p = s.particles();
+  std::vector<double> x, y;
+  std::vector<std::uint32_t> ids;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!s.is_ghost(i)) {
+      x.push_back(p.x[i]);
+      y.push_back(p.y[i]);
+      ids.push_back(p.id[i]);
+    }
+  partition_.cut(x, y, ids, weight, shares);
+  cut_ = true;
+  ++stats.cuts;
+  busy_ = 0.0;
+  builds_since_cut_ = 0;
+}
+
 void Domain::adopt(System& s) {
   double rmax = 0.0;
   for (std::size_t k = 0; k < s.shape_count(); ++k) rmax = std::max(rmax, s.shape(static_cast<std::uint32_t>(k)).bounding_radius());
@@ -393,19 +399,7 @@ void Domain::adopt(System& s) {
   reach_ = 2.0 * rmax + 2.0 * s.pair_list().skin();
   const Particles& p = s.particles();
   const std::size_t n = p.size();
-  {
-    std::vector<double> x, y;
-    std::vector<std::uint32_t> ids;
-    for (std::size_t i = 0; i < n; ++i)
-      if (!s.is_ghost(i)) {
-        x.push_back(p.x[i]);
-        y.push_back(p.y[i]);
-        ids.push_back(p.id[i]);
-      }
-    partition_.cut(x, y, ids, {});
-    cut_ = true;
-    ++stats.cuts;
-  }
+  cut_owned(s, {}, {});
   // Every rank holds every particle, in the same order: each finds alike
   // who owns what and who holds which ghost, with no message.
   for (auto& ids : send_ids_) ids.clear();

@@ -18,6 +18,7 @@ namespace polydem::parallel {
 /// Regions of the plane, one per process of a communicator (above).
 class Partition {
  public:
+  /// No cuts yet, for the processes of `comm` (collective).
   explicit Partition(MPI_Comm comm);
   ~Partition();
   Partition(const Partition&) = delete;

@@ -178,7 +178,8 @@ class System {
   void set_clocks(const System& from, std::uint64_t collisions, const ContactStats& stats);
   /// A listed pair's contact history, by the particles' ids.
   struct SpringRecord {
-    std::uint32_t a = 0, b = 0;  ///< the particles' ids
+    std::uint32_t a = 0;         ///< one particle's id
+    std::uint32_t b = 0;         ///< the other's id
     double spring = 0.0;         ///< the tangential spring [m]
     std::uint8_t touching = 0;   ///< touched at the last force pass
   };
@@ -248,6 +249,7 @@ class System {
   bool reorder_due() const;
   void permute_all(std::span<const std::uint32_t> order);
   void derive_from_shape(std::size_t k);
+  std::vector<CandidatePair> pairs_here(std::span<const SpringRecord> records) const;
   double owned_sum(double local) const;
   double owned_max(double local) const;
   std::string agreed(const std::string& mine) const { return halo_ ? halo_->agree(mine) : mine; }

@@ -86,15 +86,11 @@ void System::set_clocks(const System& from, std::uint64_t collisions, const Cont
   if (s_.prepared) integrator_->prepare_step(s_.p, s_.params.dt, false);  // the history's time step is dt
 }
 
-void System::listed_pairs(std::vector<SpringRecord>& out) const {
-  for (const CandidatePair& c : s_.pairs.pairs())
-    out.push_back({s_.p.id[c.i], s_.p.id[c.j], c.spring, static_cast<std::uint8_t>(c.in_contact)});
-}
-
-void System::restore_pair_list(std::span<const SpringRecord> pairs, std::vector<double> x0, std::vector<double> y0,
-                               std::uint64_t builds) {
+// The pairs of `records` whose particles are both here and not both ghosts,
+// in slots (i < j), sorted, each once.
+std::vector<CandidatePair> System::pairs_here(std::span<const SpringRecord> records) const {
   std::vector<CandidatePair> list;
-  for (const SpringRecord& h : pairs) {
+  for (const SpringRecord& h : records) {
     const std::uint32_t a = s_.slot_of[h.a], b = s_.slot_of[h.b];
     if (a == SystemState::kNotHere || b == SystemState::kNotHere || (s_.ghost[a] && s_.ghost[b])) continue;
     CandidatePair c;
@@ -104,9 +100,22 @@ void System::restore_pair_list(std::span<const SpringRecord> pairs, std::vector<
     c.in_contact = h.touching != 0;
     list.push_back(c);
   }
-  std::sort(list.begin(), list.end(),
-            [](const CandidatePair& x, const CandidatePair& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
-  s_.pairs.restore(std::move(list), std::move(x0), std::move(y0), builds);
+  auto less = [](const CandidatePair& x, const CandidatePair& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; };
+  std::sort(list.begin(), list.end(), less);
+  list.erase(std::unique(list.begin(), list.end(),
+                         [](const CandidatePair& x, const CandidatePair& y) { return x.i == y.i && x.j == y.j; }),
+             list.end());
+  return list;
+}
+
+void System::listed_pairs(std::vector<SpringRecord>& out) const {
+  for (const CandidatePair& c : s_.pairs.pairs())
+    out.push_back({s_.p.id[c.i], s_.p.id[c.j], c.spring, static_cast<std::uint8_t>(c.in_contact)});
+}
+
+void System::restore_pair_list(std::span<const SpringRecord> pairs, std::vector<double> x0, std::vector<double> y0,
+                               std::uint64_t builds) {
+  s_.pairs.restore(pairs_here(pairs), std::move(x0), std::move(y0), builds);
   drop_certificates();
 }
 
@@ -196,22 +205,7 @@ void System::redistribute(std::span<const std::uint8_t> keep, std::span<const st
     reset_move_bounds();
     return;
   }
-  std::vector<CandidatePair>& list = s_.pairs.pairs();
-  for (const SpringRecord& h : history) {
-    const std::uint32_t a = s_.slot_of[h.a], b = s_.slot_of[h.b];
-    if (a == SystemState::kNotHere || b == SystemState::kNotHere) continue;
-    CandidatePair c;
-    c.i = std::min(a, b);
-    c.j = std::max(a, b);
-    c.spring = h.spring;
-    c.in_contact = h.touching != 0;
-    list.push_back(c);
-  }
-  std::sort(list.begin(), list.end(),
-            [](const CandidatePair& x, const CandidatePair& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
-  list.erase(std::unique(list.begin(), list.end(),
-                         [](const CandidatePair& x, const CandidatePair& y) { return x.i == y.i && x.j == y.j; }),
-             list.end());
+  s_.pairs.pairs() = pairs_here(history);  // the build that follows carries them over
 }
 
 }  // namespace polydem
