@@ -90,7 +90,8 @@ if(POLYDEM_MPI)
   find_path(ZOLTAN_INCLUDE_DIR zoltan.h PATH_SUFFIXES trilinos)
   find_library(ZOLTAN_LIBRARY NAMES trilinos_zoltan zoltan)
   if(MPI_CXX_FOUND AND ZOLTAN_INCLUDE_DIR AND ZOLTAN_LIBRARY)
-    add_library(polydem_parallel polydem/parallel/partition.cpp polydem/parallel/domain.cpp)
+    add_library(polydem_parallel polydem/parallel/partition.cpp polydem/parallel/domain.cpp
+                polydem/parallel/domain_system.cpp)
     add_library(polydem::parallel ALIAS polydem_parallel)
     target_include_directories(polydem_parallel SYSTEM PRIVATE ${ZOLTAN_INCLUDE_DIR})
     target_link_libraries(polydem_parallel PUBLIC polydem MPI::MPI_CXX PRIVATE ${ZOLTAN_LIBRARY}

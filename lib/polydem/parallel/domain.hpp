@@ -56,7 +56,9 @@ struct DomainStats {
   std::uint64_t messages_sent = 0;  ///< to other ranks since the start (one per rank and exchange with data)
 };
 
+namespace detail {
 class Domain;
+}
 
 /// One System over the ranks of a communicator (above).
 class DomainSystem {
@@ -108,7 +110,7 @@ class DomainSystem {
  private:
   std::vector<std::byte> gather_bytes(const std::vector<std::byte>& mine);
   ContactStats stats_over_ranks();
-  std::unique_ptr<Domain> domain_;  // declared first: the System's halo outlives it
+  std::unique_ptr<detail::Domain> domain_;  // declared first: the System's halo outlives it
   System system_;
 };
 

@@ -1,0 +1,145 @@
+// The halo of a System spread over MPI ranks (internal to polydem::parallel:
+// domain.cpp implements it, domain_system.cpp drives it): the reductions,
+// the hand-over of particles at a list build, the ghosts' refresh after
+// each step, and the cuts.
+#pragma once
+
+#include "polydem/parallel/domain.hpp"
+#include "polydem/simulation/settings.hpp"
+
+#include <mpi.h>
+
+#include <chrono>
+#include <climits>
+#include <cstddef>
+#include <cstring>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace polydem::parallel::detail {
+
+// What travels ahead of each particle's record: its position (the receiver
+// finds the particle's ghost ranks from it) and its id.
+struct Header {
+  double x = 0.0, y = 0.0;  // [m]
+  std::uint32_t id = 0, pad = 0;
+};
+
+template <class T>
+inline void append(std::vector<std::byte>& out, const T& v) {
+  const auto* b = reinterpret_cast<const std::byte*>(&v);
+  out.insert(out.end(), b, b + sizeof(T));
+}
+
+template <class T>
+inline T read(const std::byte* in) {
+  T v;
+  std::memcpy(&v, in, sizeof(T));
+  return v;
+}
+
+class Domain final : public Halo {
+  // The seconds between the halo's calls are this rank's own work; a
+  // Scope marks a call (the exchanges and the waits for other ranks).
+  using Clock = std::chrono::steady_clock;
+  struct Scope {
+    explicit Scope(Domain& d) : d_(d) {
+      if (d_.depth_++ == 0) d_.busy_ += std::chrono::duration<double>(Clock::now() - d_.left_).count();
+    }
+    ~Scope() {
+      if (--d_.depth_ == 0) d_.left_ = Clock::now();
+    }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+    Domain& d_;
+  };
+
+ public:
+  Domain(MPI_Comm comm, const DomainParams& params) : params_(params), partition_(comm) {
+    MPI_Comm_dup(comm, &comm_);
+    MPI_Comm_rank(comm_, &rank_);
+    MPI_Comm_size(comm_, &ranks_);
+    send_ids_.resize(static_cast<std::size_t>(ranks_));
+    recv_ids_.resize(static_cast<std::size_t>(ranks_));
+  }
+  ~Domain() override { MPI_Comm_free(&comm_); }
+
+  double max(double mine) override {
+    Scope busy(*this);
+    double all = 0.0;
+    MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    return all;
+  }
+  // Gathered and added in rank order, so that every rank gets the same bits.
+  double sum(double mine) override {
+    Scope busy(*this);
+    std::vector<double> all(static_cast<std::size_t>(ranks_));
+    MPI_Allgather(&mine, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, comm_);
+    double s = 0.0;
+    for (double v : all) s += v;
+    return s;
+  }
+  std::uint64_t sum(std::uint64_t mine) override {
+    Scope busy(*this);
+    unsigned long long in = mine, all = 0;
+    MPI_Allreduce(&in, &all, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm_);
+    return all;
+  }
+  std::string agree(const std::string& mine) override {
+    Scope busy(*this);
+    int first = mine.empty() ? INT_MAX : rank_, lowest = INT_MAX;
+    MPI_Allreduce(&first, &lowest, 1, MPI_INT, MPI_MIN, comm_);
+    if (lowest == INT_MAX) return "";
+    int length = static_cast<int>(mine.size());
+    MPI_Bcast(&length, 1, MPI_INT, lowest, comm_);
+    std::string text = rank_ == lowest ? mine : std::string(static_cast<std::size_t>(length), ' ');
+    MPI_Bcast(text.data(), length, MPI_CHAR, lowest, comm_);
+    return text;
+  }
+
+  void rebuild(System& s) override;
+  void refresh(System& s) override;
+  // A System whose list is built already (a checkpoint loaded on every
+  // rank): each rank keeps its region's particles and the ghosts within
+  // reach of them since the list's build, and the list as it is.
+  void adopt(System& s);
+  void cut_owned(const System& s, std::span<const float> weight, std::span<const float> shares);
+
+  // The first split: rank r owns the r-th of K equal runs of the slots and
+  // treats the rest as ghosts until the first list build hands them over.
+  void first_split(System& s) {
+    const std::size_t n = s.particles().size(), k = static_cast<std::size_t>(ranks_), r = static_cast<std::size_t>(rank_);
+    for (std::size_t i = 0; i < n; ++i) s.set_ghost(i, !(i >= n * r / k && i < n * (r + 1) / k));
+  }
+
+  int rank() const { return rank_; }
+  int ranks() const { return ranks_; }
+  MPI_Comm comm() const { return comm_; }
+  DomainStats stats;
+
+ private:
+  // Every rank sends out[q] to rank q and gets what each sent it, in rank
+  // order; `from` says where each rank's bytes begin (ranks + 1 entries).
+  std::vector<std::byte> exchange(const std::vector<std::vector<std::byte>>& out, std::vector<std::size_t>& from);
+  // The ranks other than `owner` whose regions come within reach of (x, y).
+  void ghost_ranks(const System& s, double x, double y, int owner, std::vector<int>& out) const;
+
+  DomainParams params_;
+  Partition partition_;
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  int rank_ = 0, ranks_ = 1;
+  bool cut_ = false;
+  // The refresh: the ids of this rank's particles that rank q holds as
+  // ghosts, and of the ghosts rank q sends here, both in the order sent.
+  std::vector<std::vector<std::uint32_t>> send_ids_, recv_ids_;
+  std::vector<std::vector<std::byte>> out_, in_;  // the refresh's buffers, kept from step to step
+  static constexpr int kRefreshTag = 7101;
+  double busy_ = 0.0;                    // this rank's own work since the last cut [s]
+  Clock::time_point left_ = Clock::now();  // when the halo's last call returned
+  std::uint64_t builds_since_cut_ = 0;
+  int depth_ = 0;  // Scopes open (a call within a call counts once)
+  double reach_ = 0.0;  // the ghosts' reach beyond a region: 2 r_max + skin [m]
+};
+
+}  // namespace polydem::parallel::detail
