@@ -83,6 +83,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   int passed = 0, failed = 0;
+  // One process's run of a case: the state every split must end in.
+  auto uninterrupted = [&](const Case& c) {
+    System one = make(c.scene, c.integrator, Stepping::brute_force, threads);
+    one.run(steps);
+    return one;
+  };
   // Every rank's verdict counts; rank 0 prints it.
   auto verdict = [&](bool ok, const std::string& label, const std::string& why) {
     int mine = ok ? 1 : 0, all = 0;
@@ -97,8 +103,7 @@ int main(int argc, char** argv) {
     bool ok = true;
     std::string why;
     try {
-      System one = make(c.scene, c.integrator, Stepping::brute_force, threads);
-      one.run(steps);
+      const System one = uninterrupted(c);
       const std::uint64_t want = state_hash(one);
       parallel::DomainParams dp;
       dp.rebalance_every = 2;
@@ -143,8 +148,7 @@ int main(int argc, char** argv) {
     bool ok = true;
     std::string why;
     try {
-      System one = make(c.scene, c.integrator, Stepping::brute_force, threads);
-      one.run(steps);
+      const System one = uninterrupted(c);
       const std::uint64_t want = state_hash(one);
       std::string bytes;
       {

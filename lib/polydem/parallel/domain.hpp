@@ -108,6 +108,7 @@ class DomainSystem {
   int ranks() const;
 
  private:
+  std::vector<std::byte> owned_records(bool with_build);
   std::vector<std::byte> gather_bytes(const std::vector<std::byte>& mine);
   ContactStats stats_over_ranks();
   std::unique_ptr<detail::Domain> domain_;  // declared first: the System's halo outlives it

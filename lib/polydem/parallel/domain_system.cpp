@@ -101,7 +101,9 @@ ContactStats DomainSystem::stats_over_ranks() {
   return st;
 }
 
-void DomainSystem::gather(System& view) {
+// This rank's owned particles' records, each followed (with_build) by its
+// position at the list's build and its id.
+std::vector<std::byte> DomainSystem::owned_records(bool with_build) {
   const Particles& p = system_.particles();
   const std::size_t width = system_.record_bytes();
   std::vector<std::byte> mine;
@@ -109,8 +111,17 @@ void DomainSystem::gather(System& view) {
     if (system_.is_ghost(i)) continue;
     mine.resize(mine.size() + width);
     system_.pack_record(i, mine.data() + mine.size() - width);
+    if (!with_build) continue;
+    append(mine, system_.pair_list().build_x()[i]);
+    append(mine, system_.pair_list().build_y()[i]);
+    append(mine, p.id[i]);
   }
-  const std::vector<std::byte> all = gather_bytes(mine);
+  return mine;
+}
+
+void DomainSystem::gather(System& view) {
+  const std::size_t width = system_.record_bytes();
+  const std::vector<std::byte> all = gather_bytes(owned_records(false));
   const ContactStats st = stats_over_ranks();
   const std::uint64_t collisions = this->collisions();
   if (domain_->rank() != 0) return;
@@ -127,15 +138,7 @@ void DomainSystem::save_state(System& view, std::ostream& out) {
   // pair comes once), and writes the checkpoint of `view` made whole.
   const Particles& p = system_.particles();
   const std::size_t width = system_.record_bytes();
-  std::vector<std::byte> mine;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (system_.is_ghost(i)) continue;
-    mine.resize(mine.size() + width);
-    system_.pack_record(i, mine.data() + mine.size() - width);
-    append(mine, system_.pair_list().build_x()[i]);
-    append(mine, system_.pair_list().build_y()[i]);
-    append(mine, p.id[i]);
-  }
+  const std::vector<std::byte> mine = owned_records(true);
   std::vector<std::byte> pairs;
   for (const CandidatePair& c : system_.pair_list().pairs()) {
     if (system_.is_ghost(c.i)) continue;
