@@ -1,9 +1,11 @@
 // bench_ranks: the paper's gas spread over the ranks of mpirun
-// (polydem::parallel), brute force. Prints, from rank 0, the speed of the
+// (polydem::parallel), brute force or activity-aware. Prints, from rank 0, the speed of the
 // timed steps and what the decomposition sent: bytes and messages per step
 // and rank (counted, not timed), the ghosts' share, the imbalance and the
 // state hash (the same on any number of ranks).
-//   mpirun -np K bench_ranks N STEPS [threads] [gamma_n] [warm-up steps]
+//   mpirun -np K bench_ranks N STEPS [threads] [gamma_n] [warm-up steps] [stepping]
+// (stepping: brute_force, the default, or activity; activity-aware runs
+// also print the share of particle-steps integrated)
 // apps/bench/ranks.sh runs it beside the host's ceiling (two one-rank runs
 // side by side) and reports medians.
 #include "paper_gas.hpp"
@@ -15,6 +17,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 using namespace polydem;
 
@@ -25,7 +28,8 @@ int main(int argc, char** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   if (argc < 3) {
-    if (rank == 0) std::fprintf(stderr, "usage: bench_ranks N STEPS [threads] [gamma_n] [warm-up steps]\n");
+    if (rank == 0)
+      std::fprintf(stderr, "usage: bench_ranks N STEPS [threads] [gamma_n] [warm-up steps] [brute_force|activity]\n");
     MPI_Finalize();
     return 2;
   }
@@ -35,11 +39,13 @@ int main(int argc, char** argv) {
   g.threads = argc > 3 ? std::atoi(argv[3]) : 1;
   g.gamma_n = argc > 4 ? std::atof(argv[4]) : 1.0;
   const std::uint64_t warm = argc > 5 ? std::strtoull(argv[5], nullptr, 10) : 100;
+  if (argc > 6) g.stepping = std::string(argv[6]) == "activity" ? Stepping::activity : Stepping::brute_force;
   int code = 0;
   try {
     parallel::DomainSystem gas(bench::make_paper_gas(g), MPI_COMM_WORLD);
     gas.run(warm);  // the first split and the first list builds are not timed
     const parallel::DomainStats before = gas.stats();
+    const double awake_before = gas.activity_stats().awake_steps;
     MPI_Barrier(MPI_COMM_WORLD);
     const auto t0 = std::chrono::steady_clock::now();
     gas.run(steps);
@@ -52,17 +58,19 @@ int main(int argc, char** argv) {
     MPI_Reduce(mine, sum, 4, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
     MPI_Reduce(mine, most, 4, MPI_UNSIGNED_LONG_LONG, MPI_MAX, 0, MPI_COMM_WORLD);
     const double imbalance = gas.imbalance();
+    const double awake = gas.activity_stats().awake_steps - awake_before;
     const parallel::DomainStats mine_stats = gas.stats();
     const std::uint64_t hash = gas.state_hash();
     if (rank == 0) {
       const double s = static_cast<double>(steps), k = ranks;
       std::printf("ranks %d threads %d N %d steps %" PRIu64 " wall %.3f s  %.4g particle-steps/s  "
                   "bytes/step/rank mean %.4g max %.4g  messages/step/rank %.3g  ghosts/N %.4f  rebuilds %llu  "
-                  "owned imbalance %.3f  work imbalance %.3f  cuts %llu (by work %llu)  hash 0x%016" PRIx64 "\n",
+                  "owned imbalance %.3f  work imbalance %.3f  cuts %llu (by work %llu)  integrated %.3g%%  hash 0x%016" PRIx64
+                  "\n",
                   ranks, g.threads, g.n, steps, wall, g.n * s / wall, sum[0] / s / k, most[0] / s, sum[1] / s / k,
                   static_cast<double>(sum[2]) / g.n, most[3], imbalance, mine_stats.work_imbalance,
                   static_cast<unsigned long long>(mine_stats.cuts), static_cast<unsigned long long>(mine_stats.work_cuts),
-                  hash);
+                  g.stepping == Stepping::activity ? 100.0 * awake / (g.n * s) : 100.0, hash);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_ranks (rank %d): %s\n", rank, e.what());

@@ -162,11 +162,6 @@ void broadcast_resume(int& ok, std::string& scene, std::string& state) {
 }  // namespace
 
 std::unique_ptr<Gas> spread_resumed(const Scene& scene, System system) {
-  if (scene.stepping != Stepping::brute_force) {
-    cancel_resume();
-    throw InvalidArgument("run.stepping = \"activity\" does not run over MPI ranks yet: this run resumes on one "
-                          "process (without mpirun)");
-  }
   std::ostringstream state(std::ios::binary);
   system.save_state(state);
   int ok = 1;

@@ -135,9 +135,6 @@ int run_main(int argc, char** argv, int rank, int ranks) {
     Scene scene = scene_path.empty() ? default_scene() : load_scene(scene_path);
     if (threads > 0) scene.threads = threads;
     if (!stepping.empty()) scene.stepping = stepping == "activity" ? Stepping::activity : Stepping::brute_force;
-    if (ranks > 1 && scene.stepping != Stepping::brute_force && !print_scene)
-      throw InvalidArgument("run.stepping = \"activity\" does not run over MPI ranks yet: set run.stepping = "
-                            "\"brute_force\" in the scene (or --stepping brute_force), or run without mpirun");
     if (print_scene) {
       std::fputs(to_toml(scene).c_str(), stdout);
       return 0;

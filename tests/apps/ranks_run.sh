@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
-# polydem-run over MPI ranks (label mpi): data/scenes/quick.toml by brute
-# force on one process, then under mpirun on 2 and 3 ranks, must give the
+# polydem-run over MPI ranks (label mpi): data/scenes/quick.toml on one
+# process, then under mpirun on 2 and 3 ranks, must give the
 # same files byte for byte (every series, state file, P(c), G/Q, field and
 # VTK file; the summary differs only in its wall-time line and the ranks'
-# note). Then the doors: activity-aware stepping and --resume are refused
-# under mpirun with a non-zero exit, the message once and nothing written.
+# note), by brute force and by activity-aware stepping. Then the doors: a
+# bad scene and a --resume with nothing to resume are refused under mpirun
+# with a non-zero exit, the message once and nothing written.
 # (A guard that stops one rank stops all: tests/parallel/test_domain.cpp.)
-# Last, checkpoints: a run on 3 ranks whose one rank is killed (SIGKILL)
-# ends, and resumed on 2 ranks it writes the files of the uninterrupted
-# run of one process; one killed on 2 ranks resumes on one process alike.
+# Last, checkpoints: a run on 3 ranks (activity-aware) whose one rank is
+# killed (SIGKILL) ends, and resumed on 2 ranks it writes the files of the
+# uninterrupted run of one process; one killed on 2 ranks (brute force)
+# resumes on one process alike.
 # usage: ranks_run.sh POLYDEM_RUN MPIEXEC SCENE WORK_DIR
 set -euo pipefail
 run=$1 mpiexec=$2 scene=$3 work=$4
@@ -16,42 +18,50 @@ rm -rf "$work"
 mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 mpi() { "$mpiexec" --oversubscribe --allow-run-as-root -np "$@"; }
-"$run" "$scene" --out "$work/one" --stepping brute_force --quiet > /dev/null
-for k in 2 3; do
-  mpi "$k" "$run" "$scene" --out "$work/r$k" --stepping brute_force --quiet > "$work/r$k.stdout"
-  n=0
-  for f in "$work"/one/*.csv "$work"/one/*.vtk; do
-    cmp -s "$f" "$work/r$k/$(basename "$f")" || fail "$(basename "$f") differs on $k ranks"
-    n=$((n + 1))
+# Both steppers: brute force, and activity-aware stepping (its sleepers and
+# wake-ups decided by each particle's owner and carried by the ghosts).
+for stepping in brute_force activity; do
+  "$run" "$scene" --out "$work/one_$stepping" --stepping "$stepping" --quiet > /dev/null
+  for k in 2 3; do
+    d="$work/r${k}_$stepping"
+    mpi "$k" "$run" "$scene" --out "$d" --stepping "$stepping" --quiet > "$d.stdout"
+    n=0
+    for f in "$work/one_$stepping"/*.csv "$work/one_$stepping"/*.vtk; do
+      cmp -s "$f" "$d/$(basename "$f")" || fail "$(basename "$f") differs on $k ranks ($stepping)"
+      n=$((n + 1))
+    done
+    [ "$n" -ge 10 ] || fail "only $n files compared"
+    grep -q "on each of $k MPI ranks" "$d/summary.txt" || fail "the summary does not name the $k ranks"
+    diff <(grep -v "wall time\|no checkpoints" "$work/one_$stepping/summary.txt") \
+         <(grep -v "wall time\|no checkpoints" "$d/summary.txt") || fail "the summaries differ on $k ranks ($stepping)"
+    echo "$k ranks, $stepping: $n files identical to one process's"
   done
-  [ "$n" -ge 10 ] || fail "only $n files compared"
-  grep -q "on each of $k MPI ranks" "$work/r$k/summary.txt" || fail "the summary does not name the $k ranks"
-  diff <(grep -v "wall time\|no checkpoints" "$work/one/summary.txt") \
-       <(grep -v "wall time\|no checkpoints" "$work/r$k/summary.txt") || fail "the summaries differ on $k ranks"
-  echo "$k ranks: $n files identical to one process's"
 done
 # Refused before any rank starts: nothing written, exit 2, the message once.
+sed -e 's/^dt = .*/dt = -1.0/' "$scene" > "$work/bad.toml"
 set +e
-mpi 2 "$run" "$scene" --out "$work/act" --quiet > "$work/act.out" 2>&1
+mpi 2 "$run" "$work/bad.toml" --out "$work/bad" --quiet > "$work/bad.out" 2>&1
 code=$?
 set -e
-[ "$code" -ne 0 ] || fail "activity-aware stepping over ranks was not refused"
-[ ! -e "$work/act" ] || fail "a refused run left its folder"
-[ "$(grep -c 'does not run over MPI ranks yet' "$work/act.out")" -eq 1 ] || fail "the refusal is not said exactly once"
+[ "$code" -eq 2 ] || fail "a bad scene over ranks was not refused with exit 2 (exit $code)"
+[ ! -e "$work/bad" ] || fail "a refused run left its folder"
+[ "$(grep -c 'integration.dt' "$work/bad.out")" -eq 1 ] || fail "the refusal is not said exactly once"
 set +e
-mpi 2 "$run" --out "$work/one" --resume --quiet > "$work/res.out" 2>&1
+mpi 2 "$run" --out "$work/one_brute_force" --resume --quiet > "$work/res.out" 2>&1
 code=$?
 set -e
 [ "$code" -ne 0 ] || fail "--resume of a finished run over ranks was not refused"
 [ "$(grep -c 'Nothing to resume' "$work/res.out")" -eq 1 ] || fail "the --resume refusal is not said exactly once"
 # Checkpoints every 0.3 s of wall time.
 sed -e 's/^checkpoint_every = .*/checkpoint_every = 0.3/' "$scene" > "$work/ck.toml"
-"$run" "$work/ck.toml" --out "$work/ck_one" --stepping brute_force --quiet > /dev/null
-# kill_a_rank K DIR: runs ck.toml on K ranks into DIR, kills one rank (not
-# mpirun) once two checkpoints exist, and expects the job to end.
+for stepping in brute_force activity; do
+  "$run" "$work/ck.toml" --out "$work/ck_one_$stepping" --stepping "$stepping" --quiet > /dev/null
+done
+# kill_a_rank K DIR STEPPING: runs ck.toml on K ranks into DIR, kills one
+# rank (not mpirun) once two checkpoints exist, and expects the job to end.
 kill_a_rank() {
-  local k=$1 dir=$2
-  mpi "$k" "$run" "$work/ck.toml" --out "$dir" --stepping brute_force --quiet > "$dir.out" 2>&1 &
+  local k=$1 dir=$2 stepping=$3
+  mpi "$k" "$run" "$work/ck.toml" --out "$dir" --stepping "$stepping" --quiet > "$dir.out" 2>&1 &
   local job=$!
   for _ in $(seq 400); do
     [ -f "$dir/checkpoint.bin" ] && [ -f "$dir/checkpoint.prev.bin" ] && break
@@ -69,18 +79,19 @@ kill_a_rank() {
   [ "$code" -ne 0 ] || fail "the job on $k ranks went on after a rank was killed"
   [ ! -e "$dir/summary.txt" ] || fail "the killed run on $k ranks wrote a summary"
 }
-kill_a_rank 3 "$work/ck3"
+kill_a_rank 3 "$work/ck3" activity
 mpi 2 "$run" --out "$work/ck3" --resume --quiet > "$work/ck3.resume" 2>&1 || fail "the resume on 2 ranks failed"
-kill_a_rank 2 "$work/ck2"
+kill_a_rank 2 "$work/ck2" brute_force
 "$run" --out "$work/ck2" --resume --quiet > "$work/ck2.resume" 2>&1 || fail "the resume on one process failed"
-for d in ck3 ck2; do
+for d in ck3:activity ck2:brute_force; do
+  stepping=${d#*:} d=${d%:*}
   n=0
-  for f in "$work"/ck_one/*.csv "$work"/ck_one/*.vtk; do
+  for f in "$work/ck_one_$stepping"/*.csv "$work/ck_one_$stepping"/*.vtk; do
     cmp -s "$f" "$work/$d/$(basename "$f")" || fail "$(basename "$f") differs after the kill and resume of $d"
     n=$((n + 1))
   done
   grep -q "resumed 1 time" "$work/$d/summary.txt" || fail "$d's summary does not say it was resumed"
-  echo "$d: killed, resumed, $n files identical to the uninterrupted run of one process"
+  echo "$d ($stepping): killed, resumed, $n files identical to the uninterrupted run of one process"
 done
 echo "refusals: as promised"
 echo "ranks_run: 1 passed, 0 failed"

@@ -33,13 +33,24 @@ namespace {
 struct Case {
   Scene scene;
   IntegratorKind integrator;
+  Stepping stepping = Stepping::brute_force;
 };
 
+constexpr Stepping kAware = Stepping::activity;
 const Case kCases[] = {
-    {Scene::mixed_periodic, IntegratorKind::gear_pc5},  {Scene::mixed_periodic, IntegratorKind::velocity_verlet},
-    {Scene::discs_walls, IntegratorKind::gear_pc5},     {Scene::discs_walls, IntegratorKind::velocity_verlet},
-    {Scene::hertz_discs, IntegratorKind::gear_pc5},     {Scene::hertz_discs, IntegratorKind::velocity_verlet},
+    {Scene::mixed_periodic, IntegratorKind::gear_pc5},
+    {Scene::mixed_periodic, IntegratorKind::velocity_verlet},
+    {Scene::discs_walls, IntegratorKind::gear_pc5},
+    {Scene::discs_walls, IntegratorKind::velocity_verlet},
+    {Scene::hertz_discs, IntegratorKind::gear_pc5},
+    {Scene::hertz_discs, IntegratorKind::velocity_verlet},
     {Scene::mixed_periodic, IntegratorKind::semi_implicit_euler},
+    {Scene::mixed_periodic, IntegratorKind::gear_pc5, kAware},
+    {Scene::mixed_periodic, IntegratorKind::velocity_verlet, kAware},
+    {Scene::discs_walls, IntegratorKind::gear_pc5, kAware},
+    {Scene::discs_walls, IntegratorKind::velocity_verlet, kAware},
+    {Scene::hertz_discs, IntegratorKind::gear_pc5, kAware},
+    {Scene::hertz_discs, IntegratorKind::velocity_verlet, kAware},
 };
 
 // The mixed gas at 25 times its stability limit (allowed on purpose): a
@@ -61,6 +72,12 @@ System make_unstable(int threads) {
   for (std::size_t j = 0; j < p.size(); ++j)
     u.add_particle(p.shape[j], Pose(p.x[j], p.y[j], p.angle[j]), Vec2(p.vx[j], p.vy[j]), p.omega[j]);
   return u;
+}
+
+// Activity-aware cases with a narrow list skin, so that the list is built
+// (and particles change hands) many times in the run.
+System make_case(const Case& c, int threads) {
+  return make(c.scene, c.integrator, c.stepping, threads, c.stepping == kAware ? 0.2 : 0.0);
 }
 
 }  // namespace
@@ -85,7 +102,7 @@ int main(int argc, char** argv) {
   int passed = 0, failed = 0;
   // One process's run of a case: the state every split must end in.
   auto uninterrupted = [&](const Case& c) {
-    System one = make(c.scene, c.integrator, Stepping::brute_force, threads);
+    System one = make_case(c, threads);
     one.run(steps);
     return one;
   };
@@ -99,7 +116,8 @@ int main(int argc, char** argv) {
   };
   for (const Case& c : kCases) {
     const std::string label = std::string(name(c.scene)) + " / " + to_string(c.integrator) + " / " +
-                              std::to_string(ranks) + " ranks x " + std::to_string(threads) + " threads";
+                              to_string(c.stepping) + " / " + std::to_string(ranks) + " ranks x " +
+                              std::to_string(threads) + " threads";
     bool ok = true;
     std::string why;
     try {
@@ -107,13 +125,17 @@ int main(int argc, char** argv) {
       const std::uint64_t want = state_hash(one);
       parallel::DomainParams dp;
       dp.rebalance_every = 2;
-      parallel::DomainSystem spread(make(c.scene, c.integrator, Stepping::brute_force, threads), MPI_COMM_WORLD, dp);
+      parallel::DomainSystem spread(make_case(c, threads), MPI_COMM_WORLD, dp);
       spread.run(steps);
       const std::uint64_t got = spread.state_hash();
       const std::uint64_t collisions = spread.collisions();
       const parallel::DomainStats st = spread.stats();
       unsigned long long moved = st.bytes_sent, all_moved = 0;
       MPI_Allreduce(&moved, &all_moved, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+      // Activity-aware: particles fell asleep and were woken over the ranks.
+      unsigned long long counts[2] = {spread.local().activity_stats().sleeps, spread.local().activity_stats().wakes},
+                         all_counts[2] = {0, 0};
+      MPI_Allreduce(counts, all_counts, 2, MPI_UNSIGNED_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
       if (got != want) {
         ok = false;
         char m[160];
@@ -130,6 +152,12 @@ int main(int argc, char** argv) {
       } else if (ranks > 1 && (all_moved == 0 || st.cuts < 2)) {
         ok = false;
         why = "no particle changed hands, or no rebalance ran (" + std::to_string(st.cuts) + " cuts)";
+      } else if (c.stepping == kAware && (all_counts[0] != one.activity_stats().sleeps ||
+                                          all_counts[1] != one.activity_stats().wakes || all_counts[1] == 0)) {
+        ok = false;
+        why = "sleeps " + std::to_string(all_counts[0]) + " and wakes " + std::to_string(all_counts[1]) +
+              " over the ranks, " + std::to_string(one.activity_stats().sleeps) + " and " +
+              std::to_string(one.activity_stats().wakes) + " on one process (none woken: not a test)";
       }
     } catch (const std::exception& e) {
       ok = false;
@@ -142,7 +170,8 @@ int main(int argc, char** argv) {
   // process; both must end in the uninterrupted run's state.
   for (const Case& c : kCases) {
     if (c.integrator == IntegratorKind::semi_implicit_euler) continue;
-    const std::string label = std::string(name(c.scene)) + " / " + to_string(c.integrator) + ": checkpoint on " +
+    const std::string label = std::string(name(c.scene)) + " / " + to_string(c.integrator) + " / " +
+                              to_string(c.stepping) + ": checkpoint on " +
                               std::to_string(ranks) + " ranks, resumed on " + std::to_string(std::min(ranks, 2)) +
                               " and on 1";
     bool ok = true;
@@ -154,9 +183,9 @@ int main(int argc, char** argv) {
       {
         parallel::DomainParams dp;
         dp.rebalance_every = 3;
-        parallel::DomainSystem spread(make(c.scene, c.integrator, Stepping::brute_force, threads), MPI_COMM_WORLD, dp);
+        parallel::DomainSystem spread(make_case(c, threads), MPI_COMM_WORLD, dp);
         spread.run(steps / 2);
-        System view = make(c.scene, c.integrator, Stepping::brute_force, threads);
+        System view = make_case(c, threads);
         std::ostringstream out(std::ios::binary);
         spread.save_state(view, out);
         bytes = out.str();
@@ -169,7 +198,7 @@ int main(int argc, char** argv) {
       MPI_Comm two = MPI_COMM_NULL;
       MPI_Comm_split(MPI_COMM_WORLD, rank < 2 ? 0 : MPI_UNDEFINED, rank, &two);
       if (two != MPI_COMM_NULL) {
-        System loaded = make(c.scene, c.integrator, Stepping::brute_force, threads);
+        System loaded = make_case(c, threads);
         std::istringstream in(bytes, std::ios::binary);
         loaded.load_state(in);
         {
@@ -184,7 +213,7 @@ int main(int argc, char** argv) {
         MPI_Comm_free(&two);
       }
       // On one process.
-      System alone = make(c.scene, c.integrator, Stepping::brute_force, threads);
+      System alone = make_case(c, threads);
       std::istringstream in(bytes, std::ios::binary);
       alone.load_state(in);
       alone.run(steps - steps / 2);

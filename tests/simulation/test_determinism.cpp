@@ -39,30 +39,36 @@ struct Expected {
 constexpr int kSteps = 5000;
 
 // The hashes after kSteps steps (run(kSteps)), the same for 1, 2 and 3 threads
-// (and, for brute force, on any number of MPI ranks: tests/parallel).
+// (and on any number of MPI ranks, both steppers: tests/parallel).
 // Updated on purpose only; say why in the commit and the changelog. Last
-// change (2026-12-23): mixed_periodic's reorder sorts the slots by (cell,
-// id) instead of keeping the previous order within a cell, so that every
-// process of a system spread over MPI ranks orders its particles alike.
+// changes: (2026-12-24) activity-aware stepping's schedule takes every
+// decision from the state the step left and applies them after (no
+// decision depends on the order of the particles, so that a system spread
+// over MPI ranks decides alike), and a sleeper woken by the schedule's
+// conservative bound against neighbours that fall asleep with it; all
+// activity-aware hashes changed, on every rank count the same. (2026-12-23)
+// mixed_periodic's reorder sorts the slots by (cell, id) instead of keeping
+// the previous order within a cell, so that every process of a system
+// spread over MPI ranks orders its particles alike.
 const Expected kExpected[] = {
     {Scene::mixed_periodic, IntegratorKind::gear_pc5, Stepping::brute_force, 0xefa1094b22774ea9ull},
-    {Scene::mixed_periodic, IntegratorKind::gear_pc5, Stepping::activity, 0xbd2927bbef0cd8d8ull},
+    {Scene::mixed_periodic, IntegratorKind::gear_pc5, Stepping::activity, 0xf54cbf1d92b54280ull},
     {Scene::mixed_periodic, IntegratorKind::velocity_verlet, Stepping::brute_force, 0x711c1340083e42d7ull},
-    {Scene::mixed_periodic, IntegratorKind::velocity_verlet, Stepping::activity, 0xbebf34b06a254e02ull},
+    {Scene::mixed_periodic, IntegratorKind::velocity_verlet, Stepping::activity, 0x749ab0b9459bd39aull},
     {Scene::mixed_periodic, IntegratorKind::semi_implicit_euler, Stepping::brute_force, 0x5a06f1807bfdb3d8ull},
-    {Scene::mixed_periodic, IntegratorKind::semi_implicit_euler, Stepping::activity, 0x343cca35de6e22ddull},
+    {Scene::mixed_periodic, IntegratorKind::semi_implicit_euler, Stepping::activity, 0xd57a487e3a8f18b2ull},
     {Scene::discs_walls, IntegratorKind::gear_pc5, Stepping::brute_force, 0xf13e5651a54d803cull},
-    {Scene::discs_walls, IntegratorKind::gear_pc5, Stepping::activity, 0xa8aeb8c7b14690f7ull},
+    {Scene::discs_walls, IntegratorKind::gear_pc5, Stepping::activity, 0x180da26d98ae4addull},
     {Scene::discs_walls, IntegratorKind::velocity_verlet, Stepping::brute_force, 0x040459c1c32f07c5ull},
-    {Scene::discs_walls, IntegratorKind::velocity_verlet, Stepping::activity, 0x93432a1ba913e349ull},
+    {Scene::discs_walls, IntegratorKind::velocity_verlet, Stepping::activity, 0x6161ea391c9c8e6bull},
     {Scene::discs_walls, IntegratorKind::semi_implicit_euler, Stepping::brute_force, 0x16f507164f8b539cull},
-    {Scene::discs_walls, IntegratorKind::semi_implicit_euler, Stepping::activity, 0xde0c3220de32a1b7ull},
+    {Scene::discs_walls, IntegratorKind::semi_implicit_euler, Stepping::activity, 0x0423ab7d92d18698ull},
     {Scene::hertz_discs, IntegratorKind::gear_pc5, Stepping::brute_force, 0x2747135a15548004ull},
-    {Scene::hertz_discs, IntegratorKind::gear_pc5, Stepping::activity, 0x8178c3394c855469ull},
+    {Scene::hertz_discs, IntegratorKind::gear_pc5, Stepping::activity, 0xd3984f71a8720bffull},
     {Scene::hertz_discs, IntegratorKind::velocity_verlet, Stepping::brute_force, 0x5377d018ae889ab7ull},
-    {Scene::hertz_discs, IntegratorKind::velocity_verlet, Stepping::activity, 0x6e524c283121d71full},
+    {Scene::hertz_discs, IntegratorKind::velocity_verlet, Stepping::activity, 0xf13b8682414fe6a8ull},
     {Scene::hertz_discs, IntegratorKind::semi_implicit_euler, Stepping::brute_force, 0x7519a4a7667340a5ull},
-    {Scene::hertz_discs, IntegratorKind::semi_implicit_euler, Stepping::activity, 0xf3e97f338d375610ull},
+    {Scene::hertz_discs, IntegratorKind::semi_implicit_euler, Stepping::activity, 0xcc1bb138377f658aull},
 };
 
 std::string label(const Expected& e, int threads) {

@@ -45,10 +45,13 @@ inline void add_grid_gas(System& s, const std::vector<std::uint32_t>& shapes, in
   }
 }
 
-inline System make(Scene scene, IntegratorKind integ, Stepping stepping, int threads) {
+// activity_skin: the activity-aware stepper's list skin [m] (0: its own
+// choice, wide enough that these short runs seldom rebuild).
+inline System make(Scene scene, IntegratorKind integ, Stepping stepping, int threads, double activity_skin = 0.0) {
   SystemParams sp;
   sp.integrator = integ;
   sp.stepping = stepping;
+  sp.activity.skin = activity_skin;
   force_team(sp, threads);
   sp.guards.interval = 50;
   switch (scene) {

@@ -17,6 +17,11 @@ class InvalidArgument : public std::invalid_argument {
 inline void require(bool ok, const std::string& where, const std::string& what) {
   if (!ok) throw InvalidArgument(where + ": " + what);
 }
+/// The same for fixed texts, with no string built unless it throws (for
+/// checks on paths taken at every step).
+inline void require(bool ok, const char* where, const char* what) {
+  if (!ok) throw InvalidArgument(std::string(where) + ": " + what);
+}
 
 /// Shortest round-trip text of a double, for messages.
 std::string format_number(double x);

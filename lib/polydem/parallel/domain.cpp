@@ -286,8 +286,18 @@ void Domain::adopt(System& s) {
     }
   }
   s.redistribute(keep, {}, {}, {}, true);
-  // The tallies were the whole system's on every rank: rank 0 keeps them.
-  if (rank_ != 0) s.set_clocks(s, 0, ContactStats{});
+  // The tallies were the whole system's on every rank: rank 0 keeps them
+  // (of the stepper's, the counts of particles; the rebuilds and the
+  // skipped steps are every rank's).
+  if (rank_ != 0) {
+    s.set_clocks(s, 0, ContactStats{});
+    System::ActivityClock c = s.activity_clock();
+    const ActivityStats whole = c.stats;
+    c.stats = ActivityStats{};
+    c.stats.rebuilds = whole.rebuilds;
+    c.stats.skipped_steps = whole.skipped_steps;
+    s.set_activity_clock(c);
+  }
   stats.owned = stats.ghosts = 0;
   for (std::size_t i = 0; i < s.particles().size(); ++i) (s.is_ghost(i) ? stats.ghosts : stats.owned) += 1;
 }
@@ -296,6 +306,7 @@ void Domain::adopt(System& s) {
 // counts are known from the last hand-over, so no collective is needed.
 void Domain::refresh(System& s) {
   Scope busy(*this);
+  if (s.params().stepping == Stepping::activity) return refresh_due(s);
   const std::size_t k = static_cast<std::size_t>(ranks_), width = s.record_bytes();
   out_.resize(k);
   in_.resize(k);
@@ -322,6 +333,50 @@ void Domain::refresh(System& s) {
   MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
   for (std::size_t q = 0; q < k; ++q)
     for (std::size_t m = 0; m < recv_ids_[q].size(); ++m) s.unpack_record(s.index_of(recv_ids_[q][m]), in_[q].data() + m * width);
+  ++stats.refreshes;
+}
+
+// Activity-aware: only the records that changed (System::record_due()),
+// each after its place in the list the two ranks share; every rank that
+// shares ghosts with this one sends a message, empty or not.
+void Domain::refresh_due(System& s) {
+  const std::size_t k = static_cast<std::size_t>(ranks_), width = s.record_bytes(), stride = sizeof(std::uint32_t) + width;
+  out_.resize(k);
+  in_.resize(k);
+  std::vector<MPI_Request> requests;
+  for (std::size_t q = 0; q < k; ++q) {
+    if (send_ids_[q].empty()) continue;
+    std::vector<std::byte>& o = out_[q];
+    o.clear();
+    for (std::size_t m = 0; m < send_ids_[q].size(); ++m) {
+      const std::size_t i = s.index_of(send_ids_[q][m]);
+      if (!s.record_due(i)) continue;
+      append(o, static_cast<std::uint32_t>(m));
+      o.resize(o.size() + width);
+      s.pack_record(i, o.data() + o.size() - width);
+    }
+    if (o.size() > INT_MAX) throw SimulationError("DomainSystem: more than 2 GiB of ghosts for one rank");
+    requests.emplace_back();
+    MPI_Isend(o.data(), static_cast<int>(o.size()), MPI_BYTE, static_cast<int>(q), kRefreshTag, comm_, &requests.back());
+    stats.bytes_sent += o.size();
+    ++stats.messages_sent;
+  }
+  for (std::size_t q = 0; q < k; ++q) {
+    if (recv_ids_[q].empty()) continue;
+    MPI_Status status;
+    MPI_Probe(static_cast<int>(q), kRefreshTag, comm_, &status);
+    int count = 0;
+    MPI_Get_count(&status, MPI_BYTE, &count);
+    in_[q].resize(static_cast<std::size_t>(count));
+    MPI_Recv(in_[q].data(), count, MPI_BYTE, static_cast<int>(q), kRefreshTag, comm_, MPI_STATUS_IGNORE);
+    if (in_[q].size() % stride != 0) throw SimulationError("DomainSystem: a refresh of the wrong length");
+    for (std::size_t at = 0; at < in_[q].size(); at += stride) {
+      const auto m = read<std::uint32_t>(in_[q].data() + at);
+      if (m >= recv_ids_[q].size()) throw SimulationError("DomainSystem: a refresh of a ghost not held here");
+      s.unpack_record(s.index_of(recv_ids_[q][m]), in_[q].data() + at + sizeof(std::uint32_t));
+    }
+  }
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
   ++stats.refreshes;
 }
 

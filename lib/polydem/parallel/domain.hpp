@@ -12,7 +12,9 @@
 // bit for bit on any number of ranks and threads, rebalances included.
 //
 // Every member is collective (all ranks call it, in the same order) unless
-// it says otherwise. Brute-force stepping only, for now.
+// it says otherwise. Both steppers: activity-aware stepping decides who
+// sleeps and wakes from the state each step leaves, each rank for its own
+// particles, and the ghosts carry the decisions (docs/PARALLEL.md).
 #pragma once
 
 #include "polydem/parallel/partition.hpp"
@@ -65,8 +67,7 @@ class DomainSystem {
  public:
   /// Spreads `whole`, built alike on every rank (same particles, same
   /// settings: a scene built from the same file and seed, or the same
-  /// checkpoint loaded on every rank), over the ranks of `comm`. Throws
-  /// InvalidArgument for activity-aware stepping.
+  /// checkpoint loaded on every rank), over the ranks of `comm`.
   DomainSystem(System whole, MPI_Comm comm, const DomainParams& params = {});
   ~DomainSystem();
   DomainSystem(const DomainSystem&) = delete;
@@ -98,6 +99,9 @@ class DomainSystem {
   void save_state(System& view, std::ostream& out);
   /// Pair collisions since the start, over all ranks.
   std::uint64_t collisions();
+  /// What activity-aware stepping did so far, over all ranks (zeros for
+  /// brute force).
+  ActivityStats activity_stats();
   /// The largest rank's owned particles over the mean.
   double imbalance();
   /// This rank's counts (not collective).
@@ -108,7 +112,8 @@ class DomainSystem {
   int ranks() const;
 
  private:
-  std::vector<std::byte> owned_records(bool with_build);
+  std::vector<std::byte> owned_records(bool with_build, bool stepper);
+  System::ActivityClock activity_clock();
   std::vector<std::byte> gather_bytes(const std::vector<std::byte>& mine);
   ContactStats stats_over_ranks();
   std::unique_ptr<detail::Domain> domain_;  // declared first: the System's halo outlives it

@@ -100,6 +100,7 @@ class Domain final : public Halo {
 
   void rebuild(System& s) override;
   void refresh(System& s) override;
+  void refresh_due(System& s);
   // A System whose list is built already (a checkpoint loaded on every
   // rank): each rank keeps its region's particles and the ghosts within
   // reach of them since the list's build, and the list as it is.

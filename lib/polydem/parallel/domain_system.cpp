@@ -21,8 +21,6 @@ DomainSystem::DomainSystem(System whole, MPI_Comm comm, const DomainParams& para
   require(params.rebalance_every >= 0, "DomainParams", "rebalance_every must be >= 0 list builds (0: by imbalance only)");
   require(std::isfinite(params.imbalance_limit) && (params.imbalance_limit == 0.0 || params.imbalance_limit >= 1.0),
           "DomainParams", "imbalance_limit must be 0 (off) or >= 1");
-  require(system_.params().stepping == Stepping::brute_force, "DomainSystem",
-          "stepping = \"activity\" does not run over MPI ranks yet; use stepping = \"brute_force\"");
   domain_->first_split(system_);
   system_.attach_halo(domain_.get());
   if (system_.pair_list().builds() > 0) domain_->adopt(system_);  // a checkpoint, loaded on every rank
@@ -101,16 +99,34 @@ ContactStats DomainSystem::stats_over_ranks() {
   return st;
 }
 
-// This rank's owned particles' records, each followed (with_build) by its
-// position at the list's build and its id.
-std::vector<std::byte> DomainSystem::owned_records(bool with_build) {
+System::ActivityClock DomainSystem::activity_clock() {
+  System::ActivityClock c = system_.activity_clock();
+  // Each rank's list_expiry bounds its own sleepers: the whole system's is
+  // the earliest. The build's, the rebuilds and the skipped steps are the
+  // same on every rank; the rest counts each rank's own particles.
+  c.list_expiry = -domain_->max(-c.list_expiry);
+  ActivityStats& a = c.stats;
+  a.awake = domain_->sum(std::uint64_t{a.awake});
+  a.wakes = domain_->sum(a.wakes);
+  a.sleeps = domain_->sum(a.sleeps);
+  a.late_wakes = domain_->sum(a.late_wakes);
+  a.bound_checks = domain_->sum(a.bound_checks);
+  a.awake_steps = domain_->sum(a.awake_steps);
+  return c;
+}
+
+ActivityStats DomainSystem::activity_stats() { return activity_clock().stats; }
+
+// This rank's owned particles' records (with the stepper's state: `stepper`),
+// each followed (with_build) by its position at the list's build and its id.
+std::vector<std::byte> DomainSystem::owned_records(bool with_build, bool stepper) {
   const Particles& p = system_.particles();
-  const std::size_t width = system_.record_bytes();
+  const std::size_t width = system_.record_bytes(stepper);
   std::vector<std::byte> mine;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (system_.is_ghost(i)) continue;
     mine.resize(mine.size() + width);
-    system_.pack_record(i, mine.data() + mine.size() - width);
+    system_.pack_record(i, mine.data() + mine.size() - width, stepper);
     if (!with_build) continue;
     append(mine, system_.pair_list().build_x()[i]);
     append(mine, system_.pair_list().build_y()[i]);
@@ -120,25 +136,34 @@ std::vector<std::byte> DomainSystem::owned_records(bool with_build) {
 }
 
 void DomainSystem::gather(System& view) {
-  const std::size_t width = system_.record_bytes();
-  const std::vector<std::byte> all = gather_bytes(owned_records(false));
+  // With the stepper's state once it is set (as save_state(), so that one
+  // view serves both).
+  const bool stepper = system_.record_bytes(true) != system_.record_bytes(false);
+  const std::size_t width = system_.record_bytes(stepper);
+  const std::vector<std::byte> all = gather_bytes(owned_records(false, stepper));
   const ContactStats st = stats_over_ranks();
   const std::uint64_t collisions = this->collisions();
+  const System::ActivityClock clock = activity_clock();
   if (domain_->rank() != 0) return;
+  if (stepper) view.take_stepper_records();
   if (view.record_bytes() != width || all.size() != width * system_.total_particles())
     throw SimulationError("DomainSystem::gather: the view is not a System of the same scene, or particles were lost");
   const std::vector<std::uint8_t> drop(view.particles().size(), 0), owned(system_.total_particles(), 0);
   view.redistribute(drop, all, owned, {});
   view.set_clocks(system_, collisions, st);
+  view.set_activity_clock(clock);
 }
 
 void DomainSystem::save_state(System& view, std::ostream& out) {
   // Rank 0 gathers every rank's particles (records with their build
   // positions) and the pairs whose first particle each rank owns (so every
   // pair comes once), and writes the checkpoint of `view` made whole.
+  // Activity-aware: with each particle's stepper state (once it is set,
+  // at the first step), the view taking it too.
   const Particles& p = system_.particles();
-  const std::size_t width = system_.record_bytes();
-  const std::vector<std::byte> mine = owned_records(true);
+  const bool stepper = system_.record_bytes(true) != system_.record_bytes(false);
+  const std::size_t width = system_.record_bytes(stepper);
+  const std::vector<std::byte> mine = owned_records(true, stepper);
   std::vector<std::byte> pairs;
   for (const CandidatePair& c : system_.pair_list().pairs()) {
     if (system_.is_ghost(c.i)) continue;
@@ -151,7 +176,9 @@ void DomainSystem::save_state(System& view, std::ostream& out) {
   const std::vector<std::byte> all_pairs = gather_bytes(pairs);
   const ContactStats st = stats_over_ranks();
   const std::uint64_t collisions = this->collisions();
+  const System::ActivityClock clock = activity_clock();
   if (domain_->rank() != 0) return;
+  if (stepper) view.take_stepper_records();
   const std::size_t stride = width + 2 * sizeof(double) + sizeof(std::uint32_t), n = system_.total_particles();
   if (view.record_bytes() != width || all.size() != stride * n)
     throw SimulationError("DomainSystem::save_state: the view is not a System of the same scene, or particles were lost");
@@ -184,6 +211,7 @@ void DomainSystem::save_state(System& view, std::ostream& out) {
   }
   view.restore_pair_list(histories, std::move(x0), std::move(y0), system_.pair_list().builds());
   view.set_clocks(system_, collisions, st);
+  view.set_activity_clock(clock);
   view.save_state(out);
 }
 

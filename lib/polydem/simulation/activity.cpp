@@ -37,6 +37,7 @@
 #include "polydem/geometry/separation.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -79,12 +80,19 @@ void System::activity_prepare() {
   a.ref_ix.assign(n, 0);
   a.ref_iy.assign(n, 0);
   a.epoch.assign(n, 0);
+  a.wake_at.assign(n, INFINITY);
+  a.changed.assign(n, 0);
+  a.refresh_all = true;
   a.active.resize(n);
   std::iota(a.active.begin(), a.active.end(), 0u);
   a.heap.clear();
-  a.list_expiry = INFINITY;
+  a.list_expiry = a.build_expiry = INFINITY;
   build_adjacency(s_.pairs.pairs(), n, a.adj_start, a.adj, a.own_start);
-  a.stats.awake = n;
+  a.ghosts.clear();
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (s_.ghost[i]) a.ghosts.push_back(i);
+  a.stats.awake = n - a.ghosts.size();
+  a.ready = true;
   s_.stale = false;
 }
 
@@ -127,7 +135,10 @@ void System::activity_wake(std::uint32_t i, double t, std::uint32_t by) {
   a.awake[i] = Activity::kWaking;
   a.touching[i] = 0;
   a.next_check[i] = -INFINITY;
+  a.wake_at[i] = INFINITY;
   a.woken.push_back(i);
+  a.changed[i] = 1;
+  if (s_.ghost[i]) return;  // its owner counts it
   ++a.stats.wakes;
   if (by == Activity::kNobody) return;
   // Woken by an awake neighbour: already touching it would be a contact
@@ -152,6 +163,8 @@ void System::activity_sleep(std::uint32_t i, double t, double earliest) {
   a.ref_iy[i] = s_.p.image_y[i];
   ++a.epoch[i];
   ++a.stats.sleeps;
+  a.wake_at[i] = earliest;
+  a.changed[i] = 1;
   if (std::isfinite(earliest)) {
     a.heap.push_back({earliest, i, a.epoch[i]});
     std::push_heap(a.heap.begin(), a.heap.end(), Activity::later);
@@ -176,10 +189,11 @@ System::PairGap System::pair_gap(std::uint32_t i, std::uint32_t j, double t) {
   g.speed = std::hypot(s_.p.vx[j] - s_.p.vx[i], s_.p.vy[j] - s_.p.vy[i]);
   if (s_.params.rotation) g.speed += std::abs(s_.p.omega[i]) * s_.radius[i] + std::abs(s_.p.omega[j]) * s_.radius[j];
   // The bounding circles first: past the list's expiry the pair is looked
-  // at again anyway, so a finer gap would buy nothing.
+  // at again anyway, so a finer gap would buy nothing. (The expiry as the
+  // build left it: the same on every process, whoever fell asleep since.)
   g.gap = d.norm() - s_.radius[i] - s_.radius[j];
-  if (g.gap > 0.0 && (g.speed == 0.0 || t + g.gap / g.speed >= a.list_expiry)) return g;
-  ++act_->stats.bound_checks;
+  if (g.gap > 0.0 && (g.speed == 0.0 || t + g.gap / g.speed >= a.build_expiry)) return g;
+  if (!s_.ghost[i]) ++act_->stats.bound_checks;
   const Transform ti(pi);
   const Transform tj(ti.position + d, Rot::from_angle(pj.angle));
   g.gap = separation_bound(s_.shapes[s_.p.shape[i]], ti, s_.shapes[s_.p.shape[j]], tj);
@@ -194,9 +208,10 @@ double System::pair_contact_time(std::uint32_t i, std::uint32_t j, double t) {
   return g.speed > 0.0 ? t + g.gap / g.speed : INFINITY;
 }
 
-// Awake particle i's gaps to its sleeping neighbours at time t: wakes those
-// it may reach within the margin; the others hold until next_check, or
-// until i's drift from its present velocity eats half the smallest gap.
+// Awake particle i's gaps to its sleeping neighbours at time t: those it
+// may reach within the margin are to be woken (Activity::wakes); the
+// others hold until next_check, or until i's drift from its present
+// velocity eats half the smallest gap.
 void System::activity_check_sleepers(std::uint32_t i, double t) {
   Activity& a = *act_;
   const double margin = s_.params.activity.wake_margin_steps * s_.params.dt;
@@ -209,7 +224,7 @@ void System::activity_check_sleepers(std::uint32_t i, double t) {
     if (a.awake[j] != Activity::kAsleep) continue;
     const PairGap g = pair_gap(i, j, t);
     if (g.gap <= g.speed * margin) {
-      activity_wake(j, t, i);
+      a.wakes.push_back({j, i});
       continue;
     }
     smallest = std::min(smallest, g.gap);
@@ -246,12 +261,15 @@ double System::wall_contact_time(std::uint32_t i, double t) const {
 // A new list at time t: sleepers brought to t, their wake-ups recomputed.
 void System::activity_rebuild(double t) {
   Activity& a = *act_;
-  const std::size_t n = s_.p.size();
   const double margin = s_.params.activity.wake_margin_steps * s_.params.dt;
   materialize_at(t);
-  build_pairs();
+  s_.stale = false;  // the sleepers are at t: the hand-over over processes reads them
+  build_pairs();  // spread over processes, the slots change (activity_reslot())
+  const std::size_t n = s_.p.size();
   build_adjacency(s_.pairs.pairs(), n, a.adj_start, a.adj, a.own_start);
   ++a.stats.rebuilds;
+  a.refresh_all = true;  // the wake-ups below change on every process
+  a.changed.assign(n, 0);
   a.heap.clear();
   a.list_expiry = INFINITY;
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -262,6 +280,8 @@ void System::activity_rebuild(double t) {
     const double speed = std::hypot(s_.p.vx[i], s_.p.vy[i]);
     if (speed > 0.0) a.list_expiry = std::min(a.list_expiry, t + 0.5 * s_.pairs.skin() / speed - 2.0 * s_.params.dt);
   }
+  if (halo_) a.list_expiry = -halo_->max(-a.list_expiry);  // every process's sleepers
+  a.build_expiry = a.list_expiry;
   std::vector<double> earliest(n, INFINITY);
   for (const CandidatePair& c : s_.pairs.pairs()) {
     if (a.awake[c.i] != Activity::kAsleep || a.awake[c.j] != Activity::kAsleep) continue;
@@ -270,53 +290,166 @@ void System::activity_rebuild(double t) {
     earliest[c.j] = std::min(earliest[c.j], tc);
   }
   for (std::uint32_t i = 0; i < n; ++i) {
-    if (a.awake[i] != Activity::kAsleep) continue;
+    // A ghost's pairs are not all here: its owner decides, and the
+    // refresh after the step brings the decision.
+    if (a.awake[i] != Activity::kAsleep || s_.ghost[i]) continue;
     const double e = std::min(earliest[i], wall_contact_time(i, t) - margin);
+    a.wake_at[i] = INFINITY;
     if (e <= t) {
       activity_wake(i, t, Activity::kNobody);
     } else if (std::isfinite(e)) {
       ++a.epoch[i];
       a.heap.push_back({e, i, a.epoch[i]});
+      a.wake_at[i] = e;
     }
   }
   std::make_heap(a.heap.begin(), a.heap.end(), Activity::later);
   s_.stale = false;
 }
 
-// After the correction at time t: who must be checked, woken or put to sleep.
+// After the correction at time t: who must be checked, woken or put to
+// sleep. Every decision reads the flags as the step left them and is
+// applied once all are taken, so that none depends on the order of the
+// particles nor on which process holds them (spread over processes, each
+// decides for its own particles, and for its own sleepers woken by any
+// neighbour's check; the refresh then brings every ghost's outcome).
 void System::activity_schedule(double t) {
   Activity& a = *act_;
   const double dt = s_.params.dt;
   const double margin = s_.params.activity.wake_margin_steps * dt, horizon = t + s_.params.activity.min_sleep_steps * dt;
   const auto& list = s_.pairs.pairs();
   a.staying.clear();
+  a.wakes.clear();
+  a.slept.clear();
   for (const std::uint32_t i : a.active) {
-    const bool free = a.free[i];  // and drift[i] brought up to date: stage 6a (activity_stages())
+    const bool free = a.free[i];  // and drift[i] brought up to date: stage 6a (settle())
+    const std::size_t first_wake = a.wakes.size();
+    // A ghost checks too: its wake-ups of this process's sleepers are
+    // exact (the pair is here); its own bounds are its owner's to keep.
     if (t >= a.next_check[i] || a.drift[i] > a.drift_allow[i] || (free && a.drift[i] > 0.0))
       activity_check_sleepers(i, t);
-    if (free) {
+    if (free && !s_.ghost[i]) {
       // Asleep, it must be woken before any contact: with sleepers (the
-      // exact bound of the check just made), walls and awake neighbours.
-      const double earliest = std::min(a.sleeper_bound[i], wall_contact_time(i, t) - margin);
+      // exact bound of the check just made), walls and awake neighbours
+      // (those its check wakes included). A neighbour awake now may fall
+      // asleep in this schedule too, with no bound on their pair: its
+      // contact time goes into the wake-up.
+      double earliest = std::min(a.sleeper_bound[i], wall_contact_time(i, t) - margin);
       bool can_sleep = earliest >= horizon;
-      a.awake_near.clear();
       for (std::uint32_t e = a.adj_start[i]; e < a.adj_start[i + 1] && can_sleep; ++e) {
         const CandidatePair& c = list[a.adj[e]];
         const std::uint32_t j = c.i == i ? c.j : c.i;
-        if (a.awake[j] == Activity::kAsleep) continue;
-        can_sleep = pair_contact_time(i, j, t) - margin >= horizon;
-        a.awake_near.push_back(j);
+        bool near = a.awake[j] != Activity::kAsleep;
+        for (std::size_t k = first_wake; k < a.wakes.size() && !near; ++k) near = a.wakes[k].slot == j;
+        if (!near) continue;
+        const double tc = pair_contact_time(i, j, t) - margin;
+        can_sleep = tc >= horizon;
+        earliest = std::min(earliest, tc);
       }
       if (can_sleep) {
-        activity_sleep(i, t, earliest);
-        // Its awake neighbours check their gap to it at their next step.
-        for (const std::uint32_t j : a.awake_near) a.next_check[j] = -INFINITY;
+        a.slept.push_back({i, earliest});
         continue;
       }
     }
     a.staying.push_back(i);
   }
+  // Each sleeper woken once, by its first waker in slot order (the wakes
+  // were found in that order); a ghost by its owner.
+  std::stable_sort(a.wakes.begin(), a.wakes.end(),
+                   [](const Activity::WakeBy& x, const Activity::WakeBy& y) { return x.slot < y.slot; });
+  for (std::size_t k = 0; k < a.wakes.size(); ++k)
+    if ((k == 0 || a.wakes[k].slot != a.wakes[k - 1].slot) && !s_.ghost[a.wakes[k].slot])
+      activity_wake(a.wakes[k].slot, t, a.wakes[k].by);
+  for (const Activity::Sleep& z : a.slept) activity_sleep(z.slot, t, z.earliest);
   a.active.swap(a.staying);
+  if (halo_) {
+    a.refresh_awake = false;  // those that only stepped were sent after the correction
+    halo_refresh();  // the ghosts' outcomes, from their owners
+    for (const auto& [g, before] : a.flips)
+      if (a.awake[g] == Activity::kAsleep && before != Activity::kAsleep) a.slept.push_back({g, 0.0});
+    activity_ghosts_changed();
+  }
+  // The awake neighbours of the particles that fell asleep check their gaps
+  // to them after the next step.
+  for (const Activity::Sleep& z : a.slept)
+    for (std::uint32_t e = a.adj_start[z.slot]; e < a.adj_start[z.slot + 1]; ++e) {
+      const CandidatePair& c = list[a.adj[e]];
+      const std::uint32_t j = c.i == z.slot ? c.j : c.i;
+      if (a.awake[j] != Activity::kAsleep) a.next_check[j] = -INFINITY;
+    }
+}
+
+// Spread over processes: the ghosts' refresh (what changed since the last
+// one: System::record_due()), then the awake list follows the flags it
+// changed.
+void System::halo_refresh() {
+  halo_->refresh(*this);
+  if (!act_) return;
+  Activity& a = *act_;
+  if (a.ready) {
+    std::fill(a.changed.begin(), a.changed.end(), 0);
+    a.refresh_all = false;
+    a.refresh_awake = true;
+    activity_ghosts_changed();
+  }
+}
+
+bool System::record_due(std::size_t i) const {
+  const Activity* a = act_.get();
+  if (!a || !a->ready || a->refresh_all) return true;
+  return a->changed[i] || (a->refresh_awake && a->awake[i] == Activity::kAwake);
+}
+
+// Spread over processes, after a refresh: the ghosts whose flag it changed
+// leave or join the awake list (or the woken, to join at the step's end).
+void System::activity_ghosts_changed() {
+  Activity& a = *act_;
+  if (a.flips.empty()) return;
+  std::vector<std::uint32_t> joined;
+  bool left = false;
+  for (const auto& [g, before] : a.flips) {
+    const std::uint8_t now = a.awake[g];
+    left = left || before != Activity::kAsleep;
+    if (now == Activity::kAwake) joined.push_back(g);
+    if (now == Activity::kWaking) a.woken.push_back(g);
+  }
+  a.flips.clear();
+  if (left) {
+    // Whoever is no longer what the list says leaves it.
+    auto drop = [&](std::vector<std::uint32_t>& v, std::uint8_t flag) {
+      v.erase(std::remove_if(v.begin(), v.end(), [&](std::uint32_t i) { return a.awake[i] != flag; }), v.end());
+    };
+    drop(a.active, Activity::kAwake);
+    drop(a.woken, Activity::kWaking);
+  }
+  if (!joined.empty()) {
+    std::sort(joined.begin(), joined.end());
+    const std::size_t mid = a.active.size();
+    a.active.insert(a.active.end(), joined.begin(), joined.end());
+    std::inplace_merge(a.active.begin(), a.active.begin() + static_cast<std::ptrdiff_t>(mid), a.active.end());
+    a.active.erase(std::unique(a.active.begin(), a.active.end()), a.active.end());
+  }
+  std::sort(a.woken.begin(), a.woken.end());
+  a.woken.erase(std::unique(a.woken.begin(), a.woken.end()), a.woken.end());
+}
+
+// Spread over processes, after the slots were made anew (System::
+// redistribute(), before they are sorted): the awake list and the woken
+// from the flags, the wake-ups of this process's sleepers from wake_at.
+void System::activity_reslot() {
+  Activity& a = *act_;
+  const std::size_t n = s_.p.size();
+  a.active.clear();
+  a.woken.clear();
+  a.heap.clear();
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (a.awake[i] == Activity::kAwake) a.active.push_back(i);
+    if (a.awake[i] == Activity::kWaking) a.woken.push_back(i);
+    if (a.awake[i] == Activity::kAsleep && !s_.ghost[i] && std::isfinite(a.wake_at[i]))
+      a.heap.push_back({a.wake_at[i], i, a.epoch[i]});
+  }
+  std::make_heap(a.heap.begin(), a.heap.end(), Activity::later);
+  a.flips.clear();
 }
 
 // Follows a reordering of the slots (new slot k holds old slot order[k];
@@ -336,6 +469,15 @@ void System::activity_permute(std::span<const std::uint32_t> order) {
   for (Activity::Wake& w : a.heap) w.slot = slot[w.slot];
   std::make_heap(a.heap.begin(), a.heap.end(), Activity::later);
   build_adjacency(s_.pairs.pairs(), n, a.adj_start, a.adj, a.own_start);
+  a.ghosts.clear();
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (s_.ghost[i]) a.ghosts.push_back(i);
+}
+
+// The pair list was put in place without a build: the adjacency anew.
+void System::activity_relist() {
+  Activity& a = *act_;
+  build_adjacency(s_.pairs.pairs(), s_.p.size(), a.adj_start, a.adj, a.own_start);
 }
 
 // The particles woken in this step join the awake list (kept ascending).
@@ -392,6 +534,7 @@ void System::activity_save(std::ostream& out) const {
   put(out, wake_slot);
   put(out, a.list_expiry);
   put(out, a.stats);
+  put(out, a.build_expiry);
 }
 
 void System::activity_load(std::istream& in) {
@@ -410,6 +553,14 @@ void System::activity_load(std::istream& in) {
   get(in, wake_slot, std::uint64_t{1} << 33);
   get(in, a.list_expiry);
   get(in, a.stats);
+  // Written before 2026-12-24, the state ends here (the end marker
+  // follows), and the schedule it was stepped by is not today's.
+  std::uint64_t raw = 0;
+  get(in, raw);
+  if (raw == 0x31455441'5453'4450ull)
+    throw InvalidArgument("checkpoint: written by an older polydem, whose activity-aware stepping decided in another "
+                          "order; resume it with the binary that wrote it, or start the run again");
+  std::memcpy(&a.build_expiry, &raw, sizeof raw);
   bool ok = a.awake.size() == n && a.ref_ix.size() == n && a.ref_iy.size() == n && a.epoch.size() == n &&
             wake_slot.size() == 2 * wake_time.size();
   for (const std::uint32_t i : a.active) ok = ok && i < n && a.awake[i] == Activity::kAwake;
@@ -421,7 +572,16 @@ void System::activity_load(std::istream& in) {
   if (!ok) throw InvalidArgument("checkpoint: corrupted activity-aware stepping state");
   a.touching.assign(n, 0);
   a.free.assign(n, 0);
+  a.wake_at.assign(n, INFINITY);  // the live wake-ups' times
+  a.changed.assign(n, 0);
+  a.refresh_all = true;
+  for (const Activity::Wake& w : a.heap)
+    if (a.awake[w.slot] == Activity::kAsleep && a.epoch[w.slot] == w.epoch) a.wake_at[w.slot] = w.time;
   build_adjacency(s_.pairs.pairs(), n, a.adj_start, a.adj, a.own_start);
+  a.ghosts.clear();
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (s_.ghost[i]) a.ghosts.push_back(i);
+  a.ready = true;
   s_.stale = true;
 }
 

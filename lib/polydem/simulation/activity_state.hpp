@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace polydem {
@@ -22,6 +23,7 @@ struct System::Activity {
   std::vector<double> ref_x, ref_y, ref_angle, ref_t;  // sleepers: where they were at ref_t [m, rad, s]
   std::vector<std::int32_t> ref_ix, ref_iy;            // ... and their image counts then
   std::vector<std::uint32_t> epoch;      // counts a particle's sleeps: older wake-ups are stale
+  std::vector<double> wake_at;           // sleepers: the time of their live wake-up [s] (INFINITY: none)
   // Awake: its gaps to sleeping neighbours were checked at some time with
   // velocity (check_vx, check_vy, check_omega); drift integrates how far its
   // points may since have run ahead of motion at that velocity [m], and
@@ -42,7 +44,31 @@ struct System::Activity {
   };
   std::vector<Wake> heap;
   double list_expiry = 0.0;  // [s]: a sleeper may have moved skin/2 since the build by then
+  double build_expiry = 0.0;  // [s]: list_expiry as the build left it (over all processes)
   std::vector<std::uint32_t> woken, staying;  // scratch
+  // The schedule's decisions, applied once all are taken (scratch): a
+  // sleeper woken by an awake neighbour's check, and a particle falling
+  // asleep with its earliest wake-up [s].
+  struct WakeBy {
+    std::uint32_t slot, by;
+  };
+  struct Sleep {
+    std::uint32_t slot;
+    double earliest;
+  };
+  std::vector<WakeBy> wakes;
+  std::vector<Sleep> slept;
+  // Spread over processes: the ghosts' slots (ascending), and the ghosts
+  // whose flag a refresh changed with their flag before it.
+  std::vector<std::uint32_t> ghosts;
+  std::vector<std::pair<std::uint32_t, std::uint8_t>> flips;
+  bool ready = false;  // sized and set (activity_prepare() or a checkpoint)
+  // Spread over processes: the slots whose record changed since the last
+  // refresh other than by stepping (woken, fallen asleep), whether the next
+  // refresh sends the awake too (after a step's correction) and whether it
+  // sends every record (after a list build, which moves every wake-up).
+  std::vector<std::uint8_t> changed;
+  bool refresh_awake = true, refresh_all = true;
   std::vector<std::uint32_t> awake_near;      // scratch: awake neighbours of a particle falling asleep
   std::vector<PairGap> gaps;                  // scratch: gaps of an awake particle to its sleepers
   ActivityStats stats;
@@ -65,6 +91,8 @@ struct System::Activity {
     f(epoch, Kept::saved);
     f(touching, Kept::derived);  // set again in every step
     f(free, Kept::derived);
+    f(wake_at, Kept::derived);   // from the wake-ups a checkpoint saves
+    f(changed, Kept::derived);
   }
 
   static bool later(const Wake& a, const Wake& b) { return a.time != b.time ? a.time > b.time : a.slot > b.slot; }

@@ -110,7 +110,7 @@ bool System::stages(Team& team, double t1) {
   Selection mine = act_ ? awake_slice(team) : own_run(team);
   // Read before the first wait: once past it, one thread may already be
   // rebuilding (which moves the expiry), and all must take the same decision.
-  const bool expired = act_ && t1 >= act_->list_expiry;
+  bool expired = act_ && t1 >= act_->list_expiry;
   // 1. predict
   integrator_->predict(s_.p, mine, dt, rotation);
   // 2. wrap, clear the forces, and bound the moves since the list was built
@@ -120,13 +120,19 @@ bool System::stages(Team& team, double t1) {
   // process) has the same largest move, so all or none enter
   double worst = team.max(moved);
   if (halo_) {
-    team.once([&] { halo_worst_ = halo_->max(worst); });
+    // A list expired on any process (a sleeper there may have moved
+    // skin/2) counts as a move past the skin on all.
+    team.once([&] { halo_worst_ = halo_->max(expired ? INFINITY : worst); });
     worst = halo_worst_;
+    expired = expired || worst == INFINITY;
   }
   for (std::size_t u = 0; u < team.size(); ++u)
     if (team_[u].first_bad != SIZE_MAX) return false;
   if (act_) {
-    if (expired || s_.pairs.moved_beyond_skin(worst)) team.once([&] { activity_rebuild(t1); });
+    if (expired || s_.pairs.moved_beyond_skin(worst)) {
+      team.once([&] { activity_rebuild(t1); });
+      if (halo_) mine = awake_slice(team);  // the slots changed: particles came and went
+    }
   } else if (!s_.pairs.tracks(s_.p.size()) || s_.pairs.moved_beyond_skin(worst)) {
     team.once([&] { build_pairs(); });
     if (halo_) mine = own_run(team);  // the slots changed: particles came and went
@@ -346,10 +352,15 @@ void System::run(std::uint64_t n) {
     return;
   }
   for (std::uint64_t k = 0; k < n;) {
-    if (act_ && s_.prepared && act_->active.empty()) {
+    if (act_ && s_.prepared && (halo_ || act_->active.empty())) {
       // Nobody awake: nothing happens until the next wake-up or list
       // expiry, so the clock ticks on alone (exactly as the steps would).
-      const double next = std::min(act_->heap.empty() ? INFINITY : act_->heap.front().time, act_->list_expiry);
+      // Spread over processes, all must be idle and tick to the same time.
+      double next = std::min(act_->heap.empty() ? INFINITY : act_->heap.front().time, act_->list_expiry);
+      if (halo_) {
+        const double v = halo_->max(act_->active.empty() ? -next : INFINITY);
+        next = v == INFINITY ? -INFINITY : -v;
+      }
       const double dt = s_.params.dt;
       std::uint64_t skipped = 0;
       if (s_.time + dt < next) s_.stats = no_contacts();
@@ -382,8 +393,15 @@ void System::activity_step() {
     a.heap.pop_back();
     if (a.awake[w.slot] == Activity::kAsleep && a.epoch[w.slot] == w.epoch) activity_wake(w.slot, t0, Activity::kNobody);
   }
+  // Spread over processes: the ghosts due, as their owners wake them (the
+  // wake-ups live there; each ghost carries its time).
+  for (const std::uint32_t g : a.ghosts)
+    if (a.awake[g] == Activity::kAsleep && a.wake_at[g] <= t1) activity_wake(g, t0, Activity::kNobody);
   activity_merge_woken();
-  a.stats.awake_steps += static_cast<double>(a.active.size());
+  std::size_t awake_here = a.active.size();  // the cost counts this process's particles
+  if (halo_)
+    for (const std::uint32_t i : a.active) awake_here -= s_.ghost[i];
+  a.stats.awake_steps += static_cast<double>(awake_here);
   // Stages 1-5 with a team when enough particles are awake to pay for it
   // (the team shares out the awake particles and their pairs; the results
   // do not depend on it), serially otherwise.
@@ -412,11 +430,14 @@ void System::activity_step() {
   } else {
     executor_.run_serial([&](Team& tm) { stages(tm, t1); });
   }
+  if (halo_) halo_refresh();  // the ghosts as their owners corrected them
   // 6. schedule: checks, wake-ups, sleep
   activity_schedule(t1);
   activity_merge_woken();
   if (eligible) executor_.window_add(1, awake, seconds_now() - start);
   a.stats.awake = a.active.size();
+  if (halo_)
+    for (const std::uint32_t i : a.active) a.stats.awake -= s_.ghost[i];
   s_.stale = a.active.size() < s_.p.size();
 }
 

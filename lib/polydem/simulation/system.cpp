@@ -98,10 +98,13 @@ std::size_t System::add_particle(std::uint32_t shape, const Pose& pose, const Ve
 }
 
 std::size_t System::index_of(std::uint32_t id) const {
-  require(id < s_.slot_of.size(), "System::index_of",
-          "id " + std::to_string(id) + " is not a particle (" + std::to_string(s_.slot_of.size()) + " particles)");
-  require(s_.slot_of[id] != SystemState::kNotHere, "System::index_of",
-          "id " + std::to_string(id) + " is held by another process");
+  // The messages are built only on failure: the halo asks for every ghost
+  // at every step.
+  if (id >= s_.slot_of.size())
+    require(false, "System::index_of",
+            "id " + std::to_string(id) + " is not a particle (" + std::to_string(s_.slot_of.size()) + " particles)");
+  if (s_.slot_of[id] == SystemState::kNotHere)
+    require(false, "System::index_of", "id " + std::to_string(id) + " is held by another process");
   return s_.slot_of[id];
 }
 

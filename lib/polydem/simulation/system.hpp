@@ -152,8 +152,7 @@ class System {
   // polydem::parallel::DomainSystem instead.
 
   /// Attaches the layer that spreads this System over processes (not owned;
-  /// it must outlive the System's steps; nullptr detaches). Brute-force
-  /// stepping only (throws InvalidArgument otherwise).
+  /// it must outlive the System's steps; nullptr detaches).
   void attach_halo(Halo* halo);
   /// The attached halo (nullptr: the whole system is here).
   Halo* halo() const { return halo_; }
@@ -165,12 +164,21 @@ class System {
   void set_ghost(std::size_t i, bool ghost);
   /// The bytes of one slot's record: every value a particle carries from
   /// step to step and from predict to correct (state, key, springs to the
-  /// walls, the integrator's history), the same layout on every process.
-  std::size_t record_bytes();
-  /// Writes slot i's record (record_bytes() bytes) to `out`.
-  void pack_record(std::size_t i, std::byte* out);
+  /// walls, the integrator's history and, with `stepper`, the
+  /// activity-aware stepper's state once it is set), the same layout on
+  /// every process.
+  std::size_t record_bytes(bool stepper = true);
+  /// Writes slot i's record (record_bytes(stepper) bytes) to `out`; without
+  /// `stepper`, a copy for a System that has not stepped (a sleeper where
+  /// it is now).
+  void pack_record(std::size_t i, std::byte* out, bool stepper = true);
   /// Overwrites slot i with a record (a ghost's refresh; the id must match).
   void unpack_record(std::size_t i, const std::byte* in);
+  /// Whether slot i's record may differ from the copies other processes
+  /// hold since the last refresh (always, for brute force; activity-aware,
+  /// the particles stepped, woken or put to sleep since, and every one
+  /// after a list build).
+  bool record_due(std::size_t i) const;
   /// The clocks of `from` (time, steps, dt, the guards' reference, the
   /// next reorder), with these collisions and contact statistics: a copy
   /// of a system spread over processes (DomainSystem::gather()) takes
@@ -196,6 +204,21 @@ class System {
   void redistribute(std::span<const std::uint8_t> keep, std::span<const std::byte> records,
                     std::span<const std::uint8_t> record_ghost, std::span<const SpringRecord> springs,
                     bool keep_list = false);
+  /// The activity-aware stepper's clocks and counts, as a copy of a system
+  /// spread over processes takes them from its parts.
+  struct ActivityClock {
+    double list_expiry = 0.0;   ///< when a sleeper may have moved half the skin since the build [s]
+    double build_expiry = 0.0;  ///< list_expiry as the last build left it [s]
+    ActivityStats stats;        ///< the counts
+  };
+  /// This process's clock and counts (zeros for brute force).
+  ActivityClock activity_clock() const;
+  /// Sets them (nothing for brute force).
+  void set_activity_clock(const ActivityClock& clock);
+  /// Makes the activity-aware stepper's state part of this System's records
+  /// (a System that takes a stepped system's particles with it: a
+  /// checkpoint's copy); nothing for brute force or once it is set.
+  void take_stepper_records();
   /// Appends every listed pair, by the particles' ids, with its history.
   void listed_pairs(std::vector<SpringRecord>& out) const;
   /// Puts a pair list in place without a build: the pairs (by ids; those
@@ -255,7 +278,7 @@ class System {
   std::string agreed(const std::string& mine) const { return halo_ ? halo_->agree(mine) : mine; }
   void local_guards();
   template <class F>
-  void for_each_moving_array(F&& f);
+  void for_each_moving_array(F&& f, bool stepper = true);
   void build_pairs();
   void reset_move_bounds();
   void drop_certificates();
@@ -288,6 +311,10 @@ class System {
   Pose pose_at(std::uint32_t k, double t) const;
   void activity_merge_woken();
   void activity_permute(std::span<const std::uint32_t> order);
+  void activity_ghosts_changed();
+  void activity_reslot();
+  void activity_relist();
+  void halo_refresh();
 
   SystemState s_;      // the particles, shapes, pair list and clocks
   Executor executor_;  // threads: the team, its shares and its choice

@@ -5,7 +5,7 @@
 // by the particles' ids. The layer that spreads a system over processes
 // (lib/polydem/parallel) decides who gets which record; the System packs,
 // unpacks and rebuilds its slots, and knows nothing of the processes.
-#include "polydem/simulation/system.hpp"
+#include "polydem/simulation/activity_state.hpp"
 
 #include "polydem/core/error.hpp"
 #include "polydem/core/permute.hpp"
@@ -16,12 +16,7 @@
 
 namespace polydem {
 
-void System::attach_halo(Halo* halo) {
-  require(!halo || !act_, "System::attach_halo",
-          "a System spread over processes steps by brute force for now (stepping = \"brute_force\"); "
-          "activity-aware stepping runs on one process");
-  halo_ = halo;
-}
+void System::attach_halo(Halo* halo) { halo_ = halo; }
 
 void System::set_ghost(std::size_t i, bool ghost) {
   require(i < s_.p.size(), "System::set_ghost", "particle index out of range");
@@ -32,8 +27,10 @@ void System::set_ghost(std::size_t i, bool ghost) {
 // slots first, so that every process (whatever it has done so far, and
 // with no particles at all) writes the same layout: arrays a scheme fills
 // only once stepping starts (Verlet's half steps) travel as zeros before.
+// With `stepper`, the activity-aware stepper's arrays too, once it has
+// set them (every process prepares at the same step).
 template <class F>
-void System::for_each_moving_array(F&& f) {
+void System::for_each_moving_array(F&& f, bool stepper) {
   const std::size_t n = s_.p.size();
   const bool walls = s_.params.box.kind == BoundaryKind::walls;
   s_.for_each_slot_array([&](auto& v, SystemState::Kept kept) {
@@ -47,28 +44,39 @@ void System::for_each_moving_array(F&& f) {
     v.resize(n);
     f(v);
   });
+  if (stepper && act_ && act_->ready)
+    act_->for_each_slot_array([&](auto& v, SystemState::Kept) {
+      v.resize(n);
+      f(v);
+    });
 }
 
-std::size_t System::record_bytes() {
+std::size_t System::record_bytes(bool stepper) {
   std::size_t bytes = 0;
-  for_each_moving_array([&](auto& v) { bytes += sizeof(v[0]); });
+  for_each_moving_array([&](auto& v) { bytes += sizeof(v[0]); }, stepper);
   return bytes;
 }
 
-void System::pack_record(std::size_t i, std::byte* out) {
-  for_each_moving_array([&](auto& v) {
-    std::memcpy(out, &v[i], sizeof(v[i]));
-    out += sizeof(v[i]);
-  });
+void System::pack_record(std::size_t i, std::byte* out, bool stepper) {
+  if (!stepper && s_.stale) materialize();  // a copy of the particles: the sleepers where they are now
+  for_each_moving_array(
+      [&](auto& v) {
+        std::memcpy(out, &v[i], sizeof(v[i]));
+        out += sizeof(v[i]);
+      },
+      stepper);
 }
 
 void System::unpack_record(std::size_t i, const std::byte* in) {
   const std::uint32_t id = s_.p.id[i];
+  const bool aware = act_ && act_->ready;
+  const std::uint8_t before = aware ? act_->awake[i] : 0;
   for_each_moving_array([&](auto& v) {
     std::memcpy(&v[i], in, sizeof(v[i]));
     in += sizeof(v[i]);
   });
   if (s_.p.id[i] != id) throw SimulationError("System::unpack_record: a record of another particle");
+  if (aware && act_->awake[i] != before) act_->flips.emplace_back(static_cast<std::uint32_t>(i), before);
   integrator_->slots_changed(i);
   s_.xf_stamp[i] = 0;  // its transform is recomputed on first use
 }
@@ -108,6 +116,25 @@ std::vector<CandidatePair> System::pairs_here(std::span<const SpringRecord> reco
   return list;
 }
 
+System::ActivityClock System::activity_clock() const {
+  if (!act_) return {};
+  return {act_->list_expiry, act_->build_expiry, act_->stats};
+}
+
+void System::set_activity_clock(const ActivityClock& clock) {
+  if (!act_) return;
+  act_->list_expiry = clock.list_expiry;
+  act_->build_expiry = clock.build_expiry;
+  act_->stats = clock.stats;
+}
+
+void System::take_stepper_records() {
+  if (!act_ || act_->ready) return;
+  const std::size_t n = s_.p.size();
+  act_->for_each_slot_array([&](auto& v, SystemState::Kept) { v.assign(n, {}); });
+  act_->ready = true;  // the records that follow (redistribute()) set it all
+}
+
 void System::listed_pairs(std::vector<SpringRecord>& out) const {
   for (const CandidatePair& c : s_.pairs.pairs())
     out.push_back({s_.p.id[c.i], s_.p.id[c.j], c.spring, static_cast<std::uint8_t>(c.in_contact)});
@@ -115,8 +142,10 @@ void System::listed_pairs(std::vector<SpringRecord>& out) const {
 
 void System::restore_pair_list(std::span<const SpringRecord> pairs, std::vector<double> x0, std::vector<double> y0,
                                std::uint64_t builds) {
+  if (act_ && s_.pairs.builds() == 0) s_.pairs = PairList(activity_list_skin());  // as prepare() would have made it
   s_.pairs.restore(pairs_here(pairs), std::move(x0), std::move(y0), builds);
   drop_certificates();
+  if (act_ && act_->ready) activity_relist();  // the stepper's view of the list
 }
 
 void System::springs_of(std::span<const std::uint8_t> marked, std::vector<SpringRecord>& out) const {
@@ -171,6 +200,14 @@ void System::redistribute(std::span<const std::uint8_t> keep, std::span<const st
     for (std::size_t k = 0; k < stay.size(); ++k) v[k] = w[stay[k]];
     v.resize(m);
   });
+  const bool aware = act_ && act_->ready;
+  if (aware)
+    act_->for_each_slot_array([&](auto& v, SystemState::Kept) {
+      const auto w = v;
+      v.resize(stay.size());
+      for (std::size_t k = 0; k < stay.size(); ++k) v[k] = w[stay[k]];
+      v.resize(m);
+    });
   for (std::size_t k = 0; k < stay.size(); ++k) s_.ghost[k] = keep[stay[k]] == 2 ? 1 : 0;
   for (std::size_t k = 0; k < arriving; ++k) {
     const std::size_t slot = stay.size() + k;
@@ -187,6 +224,7 @@ void System::redistribute(std::span<const std::uint8_t> keep, std::span<const st
             "a corrupted record");
     derive_from_shape(k);
   }
+  if (aware) activity_reslot();  // the awake list and the wake-ups in the new slots
   // The pair list in the new slots, with no pair yet: the histories are
   // put on it after the sort, for the build that follows to carry over.
   s_.pairs.pairs().clear();
