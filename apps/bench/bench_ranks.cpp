@@ -3,9 +3,12 @@
 // timed steps and what the decomposition sent: bytes and messages per step
 // and rank (counted, not timed), the ghosts' share, the imbalance and the
 // state hash (the same on any number of ranks).
-//   mpirun -np K bench_ranks N STEPS [threads] [gamma_n] [warm-up steps] [stepping]
+//   mpirun -np K bench_ranks N STEPS [threads] [gamma_n] [warm-up steps] [stepping] [state file]
 // (stepping: brute_force, the default, or activity; activity-aware runs
-// also print the share of particle-steps integrated)
+// also print the share of particle-steps integrated). With a state file:
+// when it exists, the gas starts from it (no warm-up: a clustered gas,
+// cooled once); when it does not, the warm-up runs over the ranks and its
+// end is written there.
 // apps/bench/ranks.sh runs it beside the host's ceiling (two one-rank runs
 // side by side) and reports medians.
 #include "paper_gas.hpp"
@@ -17,6 +20,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 
 using namespace polydem;
@@ -29,7 +33,8 @@ int main(int argc, char** argv) {
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   if (argc < 3) {
     if (rank == 0)
-      std::fprintf(stderr, "usage: bench_ranks N STEPS [threads] [gamma_n] [warm-up steps] [brute_force|activity]\n");
+      std::fprintf(stderr,
+                   "usage: bench_ranks N STEPS [threads] [gamma_n] [warm-up steps] [brute_force|activity] [state file]\n");
     MPI_Finalize();
     return 2;
   }
@@ -42,8 +47,22 @@ int main(int argc, char** argv) {
   if (argc > 6) g.stepping = std::string(argv[6]) == "activity" ? Stepping::activity : Stepping::brute_force;
   int code = 0;
   try {
-    parallel::DomainSystem gas(bench::make_paper_gas(g), MPI_COMM_WORLD);
-    gas.run(warm);  // the first split and the first list builds are not timed
+    const std::string state = argc > 7 ? argv[7] : "";
+    System whole = bench::make_paper_gas(g);
+    std::ifstream saved;
+    if (!state.empty()) saved.open(state, std::ios::binary);
+    const bool from_file = saved.is_open();
+    if (from_file) whole.load_state(saved);  // every rank alike
+    parallel::DomainSystem gas(std::move(whole), MPI_COMM_WORLD);
+    if (!from_file) {
+      gas.run(warm);  // the first split and the first list builds are not timed
+      if (!state.empty()) {
+        System view = bench::make_paper_gas(g);
+        std::ofstream out;
+        if (rank == 0) out.open(state, std::ios::binary);
+        gas.save_state(view, out);
+      }
+    }
     const parallel::DomainStats before = gas.stats();
     const double awake_before = gas.activity_stats().awake_steps;
     MPI_Barrier(MPI_COMM_WORLD);

@@ -16,7 +16,10 @@
 // integrator's history dying out after one) checks its gaps to its sleeping
 // neighbours again after that step, and wakes those it may reach within the
 // margin. An awake particle in free flight with no history falls asleep
-// once no contact is possible within min_sleep_steps steps.
+// once no contact is possible within min_sleep_steps steps. These
+// decisions are all taken from the state a step left and applied together
+// (activity_schedule()), so that none depends on the order of the
+// particles, nor, spread over processes, on which process holds them.
 //
 // The neighbours come from a Verlet list with a wide skin (activity_skin),
 // rebuilt when an awake particle has moved skin/2 since the build or a
