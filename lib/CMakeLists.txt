@@ -35,6 +35,7 @@ add_library(polydem
   polydem/simulation/presets.cpp
   polydem/simulation/state_hash.cpp
   polydem/simulation/activity.cpp
+  polydem/simulation/activity_halo.cpp
   polydem/simulation/contact_pass.cpp
   polydem/simulation/guards.cpp
   polydem/simulation/step.cpp

@@ -398,10 +398,7 @@ void System::activity_step() {
   for (const std::uint32_t g : a.ghosts)
     if (a.awake[g] == Activity::kAsleep && a.wake_at[g] <= t1) activity_wake(g, t0, Activity::kNobody);
   activity_merge_woken();
-  std::size_t awake_here = a.active.size();  // the cost counts this process's particles
-  if (halo_)
-    for (const std::uint32_t i : a.active) awake_here -= s_.ghost[i];
-  a.stats.awake_steps += static_cast<double>(awake_here);
+  a.stats.awake_steps += static_cast<double>(owned_awake());  // the cost counts this process's particles
   // Stages 1-5 with a team when enough particles are awake to pay for it
   // (the team shares out the awake particles and their pairs; the results
   // do not depend on it), serially otherwise.
@@ -435,9 +432,7 @@ void System::activity_step() {
   activity_schedule(t1);
   activity_merge_woken();
   if (eligible) executor_.window_add(1, awake, seconds_now() - start);
-  a.stats.awake = a.active.size();
-  if (halo_)
-    for (const std::uint32_t i : a.active) a.stats.awake -= s_.ghost[i];
+  a.stats.awake = owned_awake();
   s_.stale = a.active.size() < s_.p.size();
 }
 

@@ -314,6 +314,7 @@ class System {
   void activity_ghosts_changed();
   void activity_reslot();
   void activity_relist();
+  std::size_t owned_awake() const;
   void halo_refresh();
 
   SystemState s_;      // the particles, shapes, pair list and clocks
