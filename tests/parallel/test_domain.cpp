@@ -80,6 +80,11 @@ System make_case(const Case& c, int threads) {
   return make(c.scene, c.integrator, c.stepping, threads, c.stepping == kAware ? 0.2 : 0.0);
 }
 
+// "scene / integrator / stepping", the start of a case's label.
+std::string case_name(const Case& c) {
+  return std::string(name(c.scene)) + " / " + to_string(c.integrator) + " / " + to_string(c.stepping);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -115,9 +120,8 @@ int main(int argc, char** argv) {
     (all ? passed : failed) += 1;
   };
   for (const Case& c : kCases) {
-    const std::string label = std::string(name(c.scene)) + " / " + to_string(c.integrator) + " / " +
-                              to_string(c.stepping) + " / " + std::to_string(ranks) + " ranks x " +
-                              std::to_string(threads) + " threads";
+    const std::string label =
+        case_name(c) + " / " + std::to_string(ranks) + " ranks x " + std::to_string(threads) + " threads";
     bool ok = true;
     std::string why;
     try {
@@ -170,10 +174,8 @@ int main(int argc, char** argv) {
   // process; both must end in the uninterrupted run's state.
   for (const Case& c : kCases) {
     if (c.integrator == IntegratorKind::semi_implicit_euler) continue;
-    const std::string label = std::string(name(c.scene)) + " / " + to_string(c.integrator) + " / " +
-                              to_string(c.stepping) + ": checkpoint on " +
-                              std::to_string(ranks) + " ranks, resumed on " + std::to_string(std::min(ranks, 2)) +
-                              " and on 1";
+    const std::string label = case_name(c) + ": checkpoint on " + std::to_string(ranks) + " ranks, resumed on " +
+                              std::to_string(std::min(ranks, 2)) + " and on 1";
     bool ok = true;
     std::string why;
     try {
