@@ -186,28 +186,18 @@ void System::redistribute(std::span<const std::uint8_t> keep, std::span<const st
     if (keep[i]) stay.push_back(static_cast<std::uint32_t>(i));
   const std::size_t m = stay.size() + arriving;
   for (std::uint32_t& s : s_.slot_of) s = SystemState::kNotHere;
-  const bool walls = s_.params.box.kind == BoundaryKind::walls;
-  s_.for_each_slot_array([&](auto& v, SystemState::Kept kept) {
-    if (kept == SystemState::Kept::saved_or_empty && !walls) return;  // not in use: the walls' springs
-    auto w = v;
-    v.resize(stay.size());
-    for (std::size_t k = 0; k < stay.size(); ++k) v[k] = w[stay[k]];
-    v.resize(m);
-  });
-  integrator_->for_each_slot_array([&](std::vector<double>& v) {
+  const bool walls = s_.params.box.kind == BoundaryKind::walls, aware = act_ && act_->ready;
+  auto compact = [&](auto& v) {  // the kept slots first, room for the records after
     const auto w = v;
     v.resize(stay.size());
     for (std::size_t k = 0; k < stay.size(); ++k) v[k] = w[stay[k]];
     v.resize(m);
+  };
+  s_.for_each_slot_array([&](auto& v, SystemState::Kept kept) {
+    if (kept != SystemState::Kept::saved_or_empty || walls) compact(v);  // else not in use: the walls' springs
   });
-  const bool aware = act_ && act_->ready;
-  if (aware)
-    act_->for_each_slot_array([&](auto& v, SystemState::Kept) {
-      const auto w = v;
-      v.resize(stay.size());
-      for (std::size_t k = 0; k < stay.size(); ++k) v[k] = w[stay[k]];
-      v.resize(m);
-    });
+  integrator_->for_each_slot_array([&](std::vector<double>& v) { compact(v); });
+  if (aware) act_->for_each_slot_array([&](auto& v, SystemState::Kept) { compact(v); });
   for (std::size_t k = 0; k < stay.size(); ++k) s_.ghost[k] = keep[stay[k]] == 2 ? 1 : 0;
   for (std::size_t k = 0; k < arriving; ++k) {
     const std::size_t slot = stay.size() + k;
