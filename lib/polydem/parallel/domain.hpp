@@ -114,6 +114,7 @@ class DomainSystem {
  private:
   std::vector<std::byte> owned_records(bool with_build, bool stepper);
   System::ActivityClock activity_clock();
+  bool stepper_set();
   std::vector<std::byte> gather_bytes(const std::vector<std::byte>& mine);
   ContactStats stats_over_ranks();
   std::unique_ptr<detail::Domain> domain_;  // declared first: the System's halo outlives it

@@ -117,6 +117,10 @@ System::ActivityClock DomainSystem::activity_clock() {
 
 ActivityStats DomainSystem::activity_stats() { return activity_clock().stats; }
 
+// Whether the activity-aware stepper's state is part of the records (it is
+// set at the first step; the same on every rank).
+bool DomainSystem::stepper_set() { return system_.record_bytes(true) != system_.record_bytes(false); }
+
 // This rank's owned particles' records (with the stepper's state: `stepper`),
 // each followed (with_build) by its position at the list's build and its id.
 std::vector<std::byte> DomainSystem::owned_records(bool with_build, bool stepper) {
@@ -138,7 +142,7 @@ std::vector<std::byte> DomainSystem::owned_records(bool with_build, bool stepper
 void DomainSystem::gather(System& view) {
   // With the stepper's state once it is set (as save_state(), so that one
   // view serves both).
-  const bool stepper = system_.record_bytes(true) != system_.record_bytes(false);
+  const bool stepper = stepper_set();
   const std::size_t width = system_.record_bytes(stepper);
   const std::vector<std::byte> all = gather_bytes(owned_records(false, stepper));
   const ContactStats st = stats_over_ranks();
@@ -161,7 +165,7 @@ void DomainSystem::save_state(System& view, std::ostream& out) {
   // Activity-aware: with each particle's stepper state (once it is set,
   // at the first step), the view taking it too.
   const Particles& p = system_.particles();
-  const bool stepper = system_.record_bytes(true) != system_.record_bytes(false);
+  const bool stepper = stepper_set();
   const std::size_t width = system_.record_bytes(stepper);
   const std::vector<std::byte> mine = owned_records(true, stepper);
   std::vector<std::byte> pairs;
