@@ -7,7 +7,10 @@ include(CMakePackageConfigHelpers)
 add_library(polydem
   polydem/contact/contact_model.cpp
   polydem/contact/law_parameter.cpp
+  polydem/core/build_info.cpp
   polydem/core/error.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/build_commit.cpp
+  polydem/core/exact_sum.cpp
   polydem/core/text.cpp
   polydem/exec/executor.cpp
   polydem/exec/team_share.cpp
@@ -46,6 +49,21 @@ add_library(polydem
   polydem/state/particles.cpp
 )
 add_library(polydem::polydem ALIAS polydem)
+# The commit this build comes from, looked up at every build (the file is
+# rewritten only when it changes): polydem::build_info().
+add_custom_target(polydem_build_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/build_commit.cpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/build_commit.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/build_commit.cpp
+  COMMENT "polydem: the source tree's commit"
+  VERBATIM)
+add_dependencies(polydem polydem_build_commit)
+set(polydem_build_type "${CMAKE_BUILD_TYPE}")
+if(polydem_build_type STREQUAL "")
+  set(polydem_build_type "no build type")
+endif()
+set_source_files_properties(polydem/core/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
+  "POLYDEM_VERSION=\"${PROJECT_VERSION}\";POLYDEM_BUILD_TYPE=\"${polydem_build_type}\";POLYDEM_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"")
 set_target_properties(polydem PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME polydem)
 target_compile_features(polydem PUBLIC cxx_std_20)
 target_include_directories(polydem PUBLIC

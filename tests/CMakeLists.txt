@@ -19,6 +19,7 @@ function(polydem_unit_test folder name)
 endfunction()
 
 polydem_unit_test(core error)
+polydem_unit_test(core exact_sum)
 polydem_unit_test(exec team_share)
 polydem_unit_test(exec team_barrier)
 polydem_unit_test(exec team_choice)

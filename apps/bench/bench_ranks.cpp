@@ -1,18 +1,27 @@
-// bench_ranks: the paper's gas spread over the ranks of mpirun
-// (polydem::parallel), brute force or activity-aware. Prints, from rank 0, the speed of the
+// bench_ranks: one gas spread over the ranks of mpirun (polydem::parallel),
+// brute force or activity-aware. Prints, from rank 0, the speed of the
 // timed steps and what the decomposition sent: bytes and messages per step
 // and rank (counted, not timed), the ghosts' share, the imbalance and the
 // state hash (the same on any number of ranks).
-//   mpirun -np K bench_ranks N STEPS [threads] [gamma_n] [warm-up steps] [stepping] [state file]
+//   mpirun -np K bench_ranks N STEPS [threads] [gamma_n] [warm-up steps] [stepping] [state file] [settle] [balancer]
+//     the paper's dilute gas (bench::make_paper_gas) of N particles;
+//   mpirun -np K bench_ranks SCENE.toml STEPS [threads] [-] [warm-up steps] [-] [state file] [settle] [balancer]
+//     a scene file's gas (its stepping and laws; the fourth and sixth
+//     arguments are not used).
 // (stepping: brute_force, the default, or activity; activity-aware runs
-// also print the share of particle-steps integrated). With a state file:
+// also print the share of particle-steps integrated). With a state file
+// ("-": none):
 // when it exists, the gas starts from it (no warm-up: a clustered gas,
 // cooled once); when it does not, the warm-up runs over the ranks and its
-// end is written there.
+// end is written there. Settle: steps run untimed before the timed ones
+// (after the state file's load too), so that the balancer has measured
+// the work and cut by it. Balancer: on (the default, DomainParams{}) or
+// off (the first split by count is kept to the end).
 // apps/bench/ranks.sh runs it beside the host's ceiling (two one-rank runs
 // side by side) and reports medians.
 #include "paper_gas.hpp"
 #include "polydem/parallel/domain.hpp"
+#include "polydem/scene/scene_file.hpp"
 
 #include <mpi.h>
 
@@ -34,35 +43,54 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     if (rank == 0)
       std::fprintf(stderr,
-                   "usage: bench_ranks N STEPS [threads] [gamma_n] [warm-up steps] [brute_force|activity] [state file]\n");
+                   "usage: bench_ranks N|SCENE.toml STEPS [threads] [gamma_n] [warm-up steps] [brute_force|activity] "
+                   "[state file] [settle steps] [on|off]\n");
     MPI_Finalize();
     return 2;
   }
+  const std::string what = argv[1];
+  const bool from_scene = what.size() > 5 && what.substr(what.size() - 5) == ".toml";
   bench::PaperGas g;
-  g.n = std::atoi(argv[1]);
+  g.n = from_scene ? 0 : std::atoi(argv[1]);
   const std::uint64_t steps = std::strtoull(argv[2], nullptr, 10);
   g.threads = argc > 3 ? std::atoi(argv[3]) : 1;
-  g.gamma_n = argc > 4 ? std::atof(argv[4]) : 1.0;
+  g.gamma_n = argc > 4 && !from_scene ? std::atof(argv[4]) : 1.0;
   const std::uint64_t warm = argc > 5 ? std::strtoull(argv[5], nullptr, 10) : 100;
   if (argc > 6) g.stepping = std::string(argv[6]) == "activity" ? Stepping::activity : Stepping::brute_force;
+  const std::uint64_t settle = argc > 8 ? std::strtoull(argv[8], nullptr, 10) : 0;
+  parallel::DomainParams balance;
+  if (argc > 9 && std::string(argv[9]) == "off") {
+    balance.rebalance_every = 0;
+    balance.imbalance_limit = 0.0;
+    balance.work_imbalance_limit = 0.0;
+  }
   int code = 0;
   try {
-    const std::string state = argc > 7 ? argv[7] : "";
-    System whole = bench::make_paper_gas(g);
+    const std::string state = argc > 7 && std::string(argv[7]) != "-" ? argv[7] : "";
+    auto make = [&] {
+      if (!from_scene) return bench::make_paper_gas(g);
+      Scene scene = load_scene(what);
+      scene.threads = g.threads;
+      return build_system(scene);
+    };
+    System whole = make();
+    g.n = static_cast<int>(whole.particles().size());
+    g.stepping = whole.params().stepping;
     std::ifstream saved;
     if (!state.empty()) saved.open(state, std::ios::binary);
     const bool from_file = saved.is_open();
     if (from_file) whole.load_state(saved);  // every rank alike
-    parallel::DomainSystem gas(std::move(whole), MPI_COMM_WORLD);
+    parallel::DomainSystem gas(std::move(whole), MPI_COMM_WORLD, balance);
     if (!from_file) {
       gas.run(warm);  // the first split and the first list builds are not timed
       if (!state.empty()) {
-        System view = bench::make_paper_gas(g);
+        System view = make();
         std::ofstream out;
         if (rank == 0) out.open(state, std::ios::binary);
         gas.save_state(view, out);
       }
     }
+    gas.run(settle);
     const parallel::DomainStats before = gas.stats();
     const double awake_before = gas.activity_stats().awake_steps;
     MPI_Barrier(MPI_COMM_WORLD);

@@ -18,6 +18,7 @@
 // Numbers are printed to 10 decimals and written to CSV and Markdown with 17
 // significant digits (every bit). Exit codes: 0 done, 1 a file could not be
 // written, 2 bad input, 3 the table was written but the --curve plot not.
+#include "polydem/core/build_info.hpp"
 #include "polydem/core/error.hpp"
 #include "polydem/core/text.hpp"
 #include "polydem/geometry/shapes.hpp"
@@ -84,11 +85,19 @@ Shape parse_shape(const std::string& option, const std::string& text) {
   throw InvalidArgument(option + ": shape '" + printable(text) + "' is not one of " + forms);
 }
 
-// A collision the guards stopped: a refused dt is the user's input, anything
-// else is reported beside the row.
+// One collision; a dt the library refuses as unstable is the user's --dt.
+ImpactResult impact(const ImpactSetup& s) {
+  try {
+    return simulate_impact(s);
+  } catch (const InvalidArgument& e) {
+    if (std::string(e.what()).find("stability limit") != std::string::npos) throw InvalidArgument(std::string("--dt: ") + e.what());
+    throw;
+  }
+}
+
+// A collision the guards stopped: reported beside the row.
 void check_stopped(const ImpactResult& r, const std::string& what) {
   if (r.outcome != ImpactOutcome::stopped) return;
-  if (r.diagnostic.find("stability limit") != std::string::npos) throw InvalidArgument("--dt: " + r.diagnostic);
   std::fprintf(stderr, "polydem-restitution: %s stopped: %s\n", what.c_str(), r.diagnostic.c_str());
 }
 
@@ -175,6 +184,7 @@ std::string decimals(double v) {
 
 int main(int argc, char** argv) {
   CLI::App app{"polydem-restitution: restitution tables for two-body collisions (SI units)"};
+  app.set_version_flag("--version", polydem::build_line());
   std::string shape_a = "rect:5", shape_b = "rect:5", integrator = "gear", csv, md, curve;
   std::vector<double> gammas{1, 10, 100, 1000}, speeds{1.0};
   std::vector<std::string> configs{"face-long", "face-short", "vertex-face", "vertex-vertex"};
@@ -266,7 +276,7 @@ int main(int argc, char** argv) {
       for (double v : speeds)
         for (const std::string& cname : configs) {
           if (cname != "random") {
-            const ImpactResult r = simulate_impact(make_setup(a, b, density, model, integ, dt, v, named(cname)));
+            const ImpactResult r = impact(make_setup(a, b, density, model, integ, dt, v, named(cname)));
             check_stopped(r, cname);
             rows.push_back({g, v, cname, to_string(r.outcome), r.e_n, r.e_t, r.energy_ratio, r.duration,
                             static_cast<double>(r.steps_in_contact), r.max_depth / size});
@@ -280,7 +290,7 @@ int main(int argc, char** argv) {
           for (int k = 0; k < samples; ++k) {
             const double ra = a.bounding_radius(), rb = b.bounding_radius();
             Config c{"random", 2 * M_PI * u(), 2 * M_PI * u(), (2 * u() - 1) * 0.9 * (ra + rb)};
-            const ImpactResult r = simulate_impact(make_setup(a, b, density, model, integ, dt, v, c));
+            const ImpactResult r = impact(make_setup(a, b, density, model, integ, dt, v, c));
             check_stopped(r, "random sample " + std::to_string(k));
             stopped += r.outcome == ImpactOutcome::stopped;  // a guard's stop says nothing of restitution
             if (r.outcome == ImpactOutcome::missed || r.outcome == ImpactOutcome::stopped) continue;
@@ -362,7 +372,7 @@ int main(int argc, char** argv) {
         model.cundall_strack()->k_t = kt_ratio * k_n * 1.0;
         model.cundall_strack()->gamma_t = g / gamma_ratio;
         model.cundall_strack()->mu = mu;
-        const ImpactResult r = simulate_impact(make_setup(a, b, density, model, integ, dt, v, named(cname)));
+        const ImpactResult r = impact(make_setup(a, b, density, model, integ, dt, v, named(cname)));
         check_stopped(r, cname + " threshold search");
         return r.outcome == ImpactOutcome::captured;
       };
@@ -405,7 +415,7 @@ int main(int argc, char** argv) {
         std::get<AreaLaw::Params>(model.normal).k_n = k_n;
         ImpactSetup s = make_setup(a, b, density, model, integ, dt, speeds.front(), named("face-long"));
         s.record_energy = true;
-        const ImpactResult r = simulate_impact(s);
+        const ImpactResult r = impact(s);
         for (std::size_t k = 0; k < r.trace_time.size(); ++k) c << g << ',' << r.trace_time[k] << ',' << r.trace_energy[k] << '\n';
         c << "\n\n";  // gnuplot data blocks
       }

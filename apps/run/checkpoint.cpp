@@ -223,6 +223,7 @@ CoolingRun CoolingRun::resume(files::OutputFolder folder, int threads, const Gas
   if (!r.folder_.read_only()) {
     r.folder_.set_identity(file->scene_hash);
     if (!fs::exists(toml_path) || threads > 0) r.folder_.write("scene.toml", scene_file_text(r.scene_));
+    r.record_provenance("resumed");
   }
   return r;
 }

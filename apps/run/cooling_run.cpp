@@ -3,10 +3,16 @@
 #include "cooling_run.hpp"
 #include "run_detail.hpp"
 
+#include "polydem/core/build_info.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <fstream>
 #include <limits>
+#include <sstream>
+#include <thread>
 
 namespace polydem::run {
 
@@ -36,6 +42,30 @@ CoolingRun::CoolingRun(const Scene& scene, files::OutputFolder folder, std::uniq
   }
   folder_.set_identity(scene_identity(scene_));
   folder_.write("scene.toml", scene_file_text(scene_));
+  record_provenance("started");
+}
+
+void CoolingRun::record_provenance(const std::string& event) {
+  std::string text;
+  if (event != "started") {
+    std::ifstream in(folder_.path() / kProvenanceFile, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    text = s.str();
+  }
+  char when[32];
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  const std::string by = build_line();
+  // A resume by another build than the last one that wrote here: said so.
+  const std::size_t last = text.rfind(" by polydem ");
+  const std::string before = last == std::string::npos ? "" : text.substr(last + 4, text.find(';', last) - last - 4);
+  text += event + " " + when + " by " + by + "; " + std::to_string(std::thread::hardware_concurrency()) + " cores, " +
+          std::to_string(scene_.threads) + " thread(s) x " + std::to_string(gas_->ranks()) + " rank(s), " +
+          to_string(scene_.stepping) + (!before.empty() && before != by ? "; another build than the last (" + before + ")" : "") + "\n";
+  folder_.write(kProvenanceFile, text);
 }
 
 double CoolingRun::sample_time(int k) const {
@@ -66,7 +96,7 @@ void CoolingRun::run(const std::function<void(const std::string&)>& progress) {
       const double wall = std::chrono::duration<double>(now - start_).count();
       const double rate = static_cast<double>(gas_->last().particles().size()) * static_cast<double>(gas_->steps() - steps_at_start) / wall;
       const double frac = warmed_ ? time() / scene_.end_time : 0.0;
-      const double e = e0_ > 0 ? gas_->whole().translational_energy() / e0_ : 1.0;
+      const double e = e0_ > 0 ? gas_->totals().translational / e0_ : 1.0;
       char line[256];
       std::snprintf(line, sizeof line, "%s t = %9.3f s (%5.1f%%)  %.3g particle-steps/s  ETA %7.0f s  E/E0 = %.3e",
                     warmed_ ? "" : "[warm-up]", time(), 100.0 * frac, rate,

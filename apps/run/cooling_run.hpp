@@ -33,6 +33,9 @@ std::uint64_t scene_identity(const Scene& scene);
 std::string scene_file_text(const Scene& scene);
 /// The name of a run's copy of its start file in its folder.
 inline constexpr const char* kStartFile = "start_state.csv";
+/// The file that says which polydem started and resumed the run (one line
+/// each: the date, the build, cores, threads, ranks and stepping).
+inline constexpr const char* kProvenanceFile = "provenance.txt";
 
 class CoolingRun {
  public:
@@ -90,6 +93,9 @@ class CoolingRun {
   void write_checkpoint();
   void finish();
   double sample_time(int k) const;
+  // Appends the line of this start or resume to provenance.txt: when, by
+  // which build (build_line()), on how many cores, threads and ranks.
+  void record_provenance(const std::string& event);
 
   Scene scene_;
   files::OutputFolder folder_;

@@ -35,7 +35,7 @@ int serve_resumed() { return 1; }
 namespace {
 
 // What rank 0 asks of the others.
-enum Order : int { kRun = 1, kGather = 2, kEnd = 3, kCheckpoint = 4 };
+enum Order : int { kRun = 1, kGather = 2, kEnd = 3, kCheckpoint = 4, kTotals = 5 };
 struct Command {
   int order = kEnd;
   int code = 0;                // kEnd: the exit code
@@ -52,8 +52,15 @@ parallel::DomainParams domain_params(const Scene&) { return {}; }
 
 // One step of the protocol on every rank: the order's collective part.
 void obey(const Command& c, parallel::DomainSystem& d, System& view, std::uint64_t& collisions,
-          std::ostream* out = nullptr) {
-  if (c.order == kRun) {
+          std::ostream* out = nullptr, Gas::Totals* totals = nullptr) {
+  if (c.order == kTotals) {
+    Gas::Totals t;
+    if (d.local().steps() == 0) d.prepare_forces();  // the start's contacts, before a step
+    t.translational = d.local().translational_energy();
+    t.rotational = d.local().rotational_energy();
+    t.contacts = d.contact_stats().contacts;
+    if (totals) *totals = t;
+  } else if (c.order == kRun) {
     d.run(c.steps);
     collisions = d.collisions();
   } else if (c.order == kGather) {
@@ -69,6 +76,7 @@ class SpreadGas final : public Gas {
   SpreadGas(const Scene& scene, System system, System view)
       : Gas(std::move(view)), domain_(std::move(system), MPI_COMM_WORLD, domain_params(scene)) {
     MPI_Comm_size(MPI_COMM_WORLD, &ranks_);
+    collisions_ = domain_.collisions();  // a resumed run's (serve() asks alike)
   }
   ~SpreadGas() override {
     Command c;
@@ -89,6 +97,14 @@ class SpreadGas final : public Gas {
     broadcast(c);
     obey(c, domain_, view_, collisions_);
     return view_;
+  }
+  Totals totals() override {
+    Command c;
+    c.order = kTotals;
+    broadcast(c);
+    Totals t;
+    obey(c, domain_, view_, collisions_, nullptr, &t);
+    return t;
   }
   double time() const override { return domain_.local().time(); }
   std::uint64_t steps() const override { return domain_.local().steps(); }
@@ -127,7 +143,7 @@ std::unique_ptr<Gas> spread_gas(const Scene& scene, System system) {
 int serve(const Scene& scene, System system) {
   parallel::DomainSystem domain(std::move(system), MPI_COMM_WORLD, domain_params(scene));
   System& unused = domain.local();  // gather() reads no view but rank 0's
-  std::uint64_t collisions = 0;
+  std::uint64_t collisions = domain.collisions();
   while (true) {
     Command c;
     broadcast(c);

@@ -4,6 +4,7 @@
 // in serve(), what to do: step together, or send their particles to rank 0,
 // where whole() assembles a copy of the whole system, slot for slot the
 // System one process would hold, for the samples, snapshots and summary.
+// What sums over the particles (totals()) needs no gather.
 #pragma once
 
 #include "polydem/scene/scene.hpp"
@@ -26,6 +27,17 @@ class Gas {
 
   /// Steps (over ranks: all of them, together).
   virtual void run(std::uint64_t steps) { view_.run(steps); }
+  /// The whole system's kinetic energies [J] and touching pairs now.
+  struct Totals {
+    double translational = 0.0, rotational = 0.0;
+    std::uint64_t contacts = 0;
+  };
+  /// Them now (over ranks: by reductions, no particle moves; the same bits
+  /// as one process's, ExactSum).
+  virtual Totals totals() {
+    if (view_.steps() == 0) view_.prepare_forces();  // the start's contacts, before a step
+    return {view_.translational_energy(), view_.rotational_energy(), view_.contact_stats().contacts};
+  }
   /// The whole system now (over ranks: gathered on rank 0 first).
   virtual const System& whole() { return view_; }
   /// The whole system as of the last whole() (one process: now): its

@@ -15,6 +15,7 @@
 // alone touches the output folder and prints; brute-force stepping only,
 // and no checkpoints yet.
 #include "cooling_run.hpp"
+#include "polydem/core/build_info.hpp"
 #include "polydem/core/error.hpp"
 #include "polydem/scene/scene_file.hpp"
 #include "polydem/scene/state_file.hpp"
@@ -75,6 +76,7 @@ namespace {
 
 int run_main(int argc, char** argv, int rank, int ranks) {
   CLI::App app{"polydem-run: free cooling of a granular gas of polygons (paper section 3); SI units"};
+  app.set_version_flag("--version", polydem::build_line());
   std::string scene_path, out = "results";
   bool force = false, resume = false, quiet = false, print_scene = false, status = false;
   int threads = 0;

@@ -17,16 +17,18 @@ namespace polydem::run {
 using namespace detail;
 
 void CoolingRun::sample() {
-  const System& whole = gas_->whole();
   const double t = time();
-  const double n = static_cast<double>(whole.particles().size());
-  const double e = whole.translational_energy(), r = whole.rotational_energy();
+  // Log-spaced times closer than a step fall on one step: one row for it.
+  if (!energy_.rows.empty() && energy_.rows.back()[0] == t) return;
+  const Gas::Totals totals = gas_->totals();
+  const double n = static_cast<double>(gas_->last().particles().size());
+  const double e = totals.translational, r = totals.rotational;
   if (next_sample_ == 0) {
     e0_ = e;
     r0_ = r;
   }
   energy_.rows.push_back({t, e0_ > 0 ? e / e0_ : 0.0, r0_ > 0 ? r / r0_ : 0.0, e / n, r / n, e > 0 ? r / e : 0.0,
-                          static_cast<double>(whole.contact_stats().contacts), 2.0 * static_cast<double>(whole.collisions()) / n});
+                          static_cast<double>(totals.contacts), 2.0 * static_cast<double>(gas_->collisions()) / n});
   for (double below = std::pow(10.0, -static_cast<double>(decade_t_.size() + 1));
        decade_t_.size() < 3 && e0_ > 0 && e / e0_ <= below; below /= 10.0) {
     decade_t_.push_back(t);
@@ -34,6 +36,7 @@ void CoolingRun::sample() {
   }
   const bool want_clusters = scene_.observes(Observable::clusters), want_s = scene_.observes(Observable::nematic);
   if (want_clusters || want_s) {
+    const System& whole = gas_->whole();
     const auto contacts = find_contacts(whole);
     if (want_clusters) {
       const Clusters c = find_clusters(whole.particles().size(), contacts);

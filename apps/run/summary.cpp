@@ -6,6 +6,7 @@
 #include <gsl/gsl_fit.h>
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -66,6 +67,11 @@ std::string CoolingRun::summary() const {
     << scene_.threads << " thread(s)"
     << (gas_->ranks() > 1 ? " on each of " + std::to_string(gas_->ranks()) + " MPI ranks" : std::string())
     << (resumed_ ? ", resumed " + std::to_string(resumed_) + " time(s)" : "") << ")\n";
+  {
+    // Which polydem started and resumed it (provenance.txt).
+    std::ifstream in(folder_.path() / kProvenanceFile);
+    for (std::string line; std::getline(in, line);) o << "  " << line << "\n";
+  }
   if (scene_.stepping == Stepping::activity) {
     const ActivityStats& a = whole.activity_stats();
     o << "  activity-aware: " << fmt(100.0 * a.awake_steps / std::max(1.0, p.size() * static_cast<double>(gas_->steps())), 3)

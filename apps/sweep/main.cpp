@@ -16,6 +16,7 @@
 #include "../run/cooling_run.hpp"
 #include "claims.hpp"
 #include "ensemble.hpp"
+#include "polydem/core/build_info.hpp"
 #include "polydem/core/error.hpp"
 #include "polydem/scene/scene_file.hpp"
 
@@ -263,6 +264,7 @@ int main(int argc, char** argv) {
     return code;
   };
   CLI::App app{"polydem-sweep: an ensemble of free-cooling runs (scenes x seeds), averaged; SI units"};
+  app.set_version_flag("--version", polydem::build_line());
   std::string sweep_path, out = "sweep";
   bool quiet = false;
   int threads = 1;
@@ -280,6 +282,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return finish(code == 0 ? 0 : 2);
   }
+  bool inputs_checked = false;  // every rank has read the same inputs and found them good
   int failed = 0;           // members that stopped or failed
   bool incomplete = false;  // figures that could not be drawn
   // An error ends the whole job at once: under mpirun the other ranks may be
@@ -311,6 +314,24 @@ int main(int argc, char** argv) {
         check_run(sweep_member(w, k, seed));
         members.push_back({k, seed, fs::path(out) / fs::path(w.scenes[k]).stem() / ("seed_" + std::to_string(seed))});
       }
+    // A member folder run from another scene than its entry gives now (the
+    // scene file edited since) would be averaged with the new members:
+    // refused before any member runs.
+    for (const Member& m : members) {
+      std::optional<files::Manifest> ran;
+      try {
+        ran = files::Manifest::read(m.dir);
+      } catch (const InvalidArgument&) {
+        continue;  // not a folder of ours: claiming it will say so
+      }
+      if (ran && ran->scene_hash != 0 && ran->scene_hash != scene_identity(sweep_member(w, m.scene, m.seed)))
+        throw InvalidArgument("--out '" + out + "': its member " + (fs::path(w.scenes[m.scene]).stem() / ("seed_" + std::to_string(m.seed))).string() +
+                              " was run from another scene than scenes[" + std::to_string(m.scene) + "] = '" +
+                              files::printable(w.scenes[m.scene]) +
+                              "' gives now (the scene file or the sweep's settings changed since); its results would be "
+                              "averaged with the new members': use another --out, or move that member's folder away");
+    }
+    inputs_checked = true;
     const fs::path dir(out);
     // Rank 0 owns the sweep's folder (its lock is held to the end); each
     // member's folder is claimed by the rank that runs it.
@@ -369,7 +390,9 @@ int main(int argc, char** argv) {
       std::map<std::string, std::size_t> common;  // ensemble file -> scenes that have it
       std::vector<sweep::SceneResult> results;    // for the paper's claims
       summary << "polydem-sweep: " << files::printable(w.name) << ", " << w.scenes.size() << " scenes x " << w.seeds.size()
-              << " seeds, " << ranks << " rank(s), built " << (kWithMpi ? "with" : "without") << " MPI\n";
+              << " seeds, " << ranks << " rank(s), built " << (kWithMpi ? "with" : "without") << " MPI\n"
+              << "  made by " << polydem::build_line() << " on " << std::thread::hardware_concurrency()
+              << " cores (each member's provenance.txt: which build ran it, when, threads)\n";
       for (std::size_t s = 0; s < w.scenes.size(); ++s) {
         const std::string stem = fs::path(w.scenes[s]).stem().string();
         std::vector<Table> series;
@@ -518,6 +541,9 @@ int main(int argc, char** argv) {
       std::fputs(summary.str().c_str(), stdout);
     }
   } catch (const InvalidArgument& e) {
+    // Bad inputs (the sweep file, its scenes, the members' folders) are
+    // read alike by every rank: rank 0 says so, once, and ends the job.
+    if (!inputs_checked && rank != 0) return finish(2);
     return fatal(2, e.what());
   } catch (const std::exception& e) {
     return fatal(1, e.what());

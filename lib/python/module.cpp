@@ -7,6 +7,7 @@
 // chunks of steps to look for Ctrl-C (a KeyboardInterrupt stops the run
 // between two steps; the System stays valid and can go on).
 #include "polydem/analysis/decay_fit.hpp"
+#include "polydem/core/build_info.hpp"
 #include "polydem/core/error.hpp"
 #include "polydem/geometry/shapes.hpp"
 #include "polydem/geometry/voronoi.hpp"
@@ -27,7 +28,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <chrono>
+#include "running.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -38,6 +41,7 @@
 
 namespace py = pybind11;
 using namespace polydem;
+using namespace polydem::python;
 
 namespace {
 
@@ -81,25 +85,11 @@ std::vector<Vec2> to_points(const py::array_t<double, py::array::c_style | py::a
 
 Pose to_pose(const py::sequence& s) {
   if (py::len(s) != 3) throw InvalidArgument("pose: expected (x [m], y [m], angle [rad])");
-  return Pose(s[0].cast<double>(), s[1].cast<double>(), s[2].cast<double>());
-}
-
-// Runs `steps` steps without the GIL, in chunks of about 50 ms, checking for
-// Ctrl-C between them. Chunking changes no result (System::run).
-void run_steps(System& system, std::uint64_t steps) {
-  std::uint64_t chunk = 64;
-  while (steps > 0) {
-    const std::uint64_t n = std::min(chunk, steps);
-    const auto t0 = std::chrono::steady_clock::now();
-    {
-      py::gil_scoped_release release;
-      system.run(n);
-    }
-    steps -= n;
-    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (s < 0.05) chunk = std::min<std::uint64_t>(chunk * 2, std::uint64_t{1} << 30);
-  }
+  const double x = s[0].cast<double>(), y = s[1].cast<double>(), a = s[2].cast<double>();
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(a))
+    throw InvalidArgument("pose: (" + format_number(x) + ", " + format_number(y) + ", " + format_number(a) +
+                          ") is not finite; expected finite (x [m], y [m], angle [rad])");
+  return Pose(x, y, a);
 }
 
 // A series for the fits, its two arrays checked to be of one length.
@@ -127,6 +117,7 @@ py::dict geometry_dict(const ContactGeometry& g) {
 // The particles as arrays: in id order (a gather through the slots), or in
 // slot order (one contiguous copy of each array, with the ids).
 py::dict particle_state(const System& s, const std::string& order) {
+  not_running(s);
   if (order != "id" && order != "slot")
     throw InvalidArgument("state: order '" + order + "' is not one of id, slot");
   const Particles& p = s.particles();
@@ -301,6 +292,7 @@ PYBIND11_MODULE(_polydem, m) {
              const py::array_t<double, py::array::forcecast>& y, const py::array_t<double, py::array::forcecast>& angle,
              const py::array_t<double, py::array::forcecast>& vx, const py::array_t<double, py::array::forcecast>& vy,
              const py::array_t<double, py::array::forcecast>& omega) {
+            not_running(s);
             const py::ssize_t n = x.size();
             for (const auto* a : {&x, &y, &angle, &vx, &vy, &omega})
               if (a->ndim() != 1 || a->size() != n)
@@ -310,37 +302,39 @@ PYBIND11_MODULE(_polydem, m) {
           },
           py::arg("shape"), py::arg("x"), py::arg("y"), py::arg("angle"), py::arg("vx"), py::arg("vy"), py::arg("omega"),
           "Adds particles of one shape from arrays [m, rad, m/s, rad/s]; their ids follow in order.")
-      .def("add_shape", &System::add_shape, py::arg("shape"), py::arg("areal_density"),
+      .def("add_shape", checked(&System::add_shape), py::arg("shape"), py::arg("areal_density"),
            "Registers a shape with its areal density [kg/m^2]; returns its index.")
       .def(
           "add_particle",
           [](System& s, std::uint32_t shape, double x, double y, double angle, double vx, double vy, double omega) {
+            not_running(s);
             return s.add_particle(shape, Pose(x, y, angle), Vec2(vx, vy), omega);
           },
           py::arg("shape"), py::arg("x"), py::arg("y"), py::arg("angle") = 0.0, py::arg("vx") = 0.0,
           py::arg("vy") = 0.0, py::arg("omega") = 0.0,
           "Adds a particle [m, rad, m/s, rad/s]; returns its id.")
-      .def("step", &System::step, "One step.")
+      .def("step", checked(&System::step), "One step.")
       .def("run", &run_steps, py::arg("steps"),
            "Runs `steps` steps with the GIL released; Ctrl-C stops it between two steps (KeyboardInterrupt).")
       .def(
           "run_to",
           [](System& s, double t) {
+            not_running(s);
             const double left = (t - s.time()) / s.params().dt;
             if (!std::isfinite(left) || left > 1e12)
               throw InvalidArgument("run_to: t = " + format_number(t) + " s is not a time this run can reach");
             if (left > 0) run_steps(s, static_cast<std::uint64_t>(std::ceil(left - 1e-9)));
           },
           py::arg("t"), "Runs until time() >= t [s] (whole steps).")
-      .def_property_readonly("time", &System::time, "[s]")
-      .def_property_readonly("steps", &System::steps)
-      .def_property_readonly("dt", [](const System& s) { return s.params().dt; }, "[s]")
-      .def_property_readonly("collisions", &System::collisions, "pairs that began touching since the start")
-      .def_property_readonly("size", [](const System& s) { return s.particles().size(); }, "particles")
-      .def_property_readonly("box", [](const System& s) { return vec2(s.params().box.size); }, "box sides [m]")
-      .def("translational_energy", &System::translational_energy, "[J]")
-      .def("rotational_energy", &System::rotational_energy, "[J]")
-      .def("momentum", [](const System& s) { return vec2(s.momentum()); }, "[kg m/s]")
+      .def_property_readonly("time", checked(&System::time), "[s]")
+      .def_property_readonly("steps", checked(&System::steps))
+      .def_property_readonly("dt", [](const System& s) { not_running(s); return s.params().dt; }, "[s]")
+      .def_property_readonly("collisions", checked(&System::collisions), "pairs that began touching since the start")
+      .def_property_readonly("size", [](const System& s) { not_running(s); return s.particles().size(); }, "particles")
+      .def_property_readonly("box", [](const System& s) { not_running(s); return vec2(s.params().box.size); }, "box sides [m]")
+      .def("translational_energy", checked(&System::translational_energy), "[J]")
+      .def("rotational_energy", checked(&System::rotational_energy), "[J]")
+      .def("momentum", [](const System& s) { not_running(s); return vec2(s.momentum()); }, "[kg m/s]")
       .def("state", &particle_state, py::arg("order") = "id",
            "The particles: a dict of float64 arrays of shape (N,) x, y [m], angle [rad], vx, vy [m/s], omega "
            "[rad/s], mass [kg], inertia [kg m^2], and uint32 shape (the shape's index). Always copies (the "
@@ -351,6 +345,7 @@ PYBIND11_MODULE(_polydem, m) {
           "set_velocities",
           [](System& s, const py::array_t<double, py::array::forcecast>& vx,
              const py::array_t<double, py::array::forcecast>& vy, const py::array_t<double, py::array::forcecast>& w) {
+            not_running(s);
             const std::size_t n = s.particles().size();
             if (vx.ndim() != 1 || vy.ndim() != 1 || w.ndim() != 1 || static_cast<std::size_t>(vx.size()) != n ||
                 static_cast<std::size_t>(vy.size()) != n || static_cast<std::size_t>(w.size()) != n)
@@ -366,6 +361,7 @@ PYBIND11_MODULE(_polydem, m) {
           "set_poses",
           [](System& s, const py::array_t<double, py::array::forcecast>& x, const py::array_t<double, py::array::forcecast>& y,
              const py::array_t<double, py::array::forcecast>& angle) {
+            not_running(s);
             const std::size_t n = s.particles().size();
             if (x.ndim() != 1 || y.ndim() != 1 || angle.ndim() != 1 || static_cast<std::size_t>(x.size()) != n ||
                 static_cast<std::size_t>(y.size()) != n || static_cast<std::size_t>(angle.size()) != n)
@@ -375,10 +371,11 @@ PYBIND11_MODULE(_polydem, m) {
           py::arg("x"), py::arg("y"), py::arg("angle"),
           "Moves every particle [m, rad], in id order (periodic boxes wrap the positions; walls refuse one "
           "outside). Integrator history is forgotten; the next step rebuilds the neighbours as needed.")
-      .def("state_hash", [](const System& s) { return state_hash(s); }, "A hash of the whole state (for bit-identity).")
+      .def("state_hash", [](const System& s) { not_running(s); return state_hash(s); }, "A hash of the whole state (for bit-identity).")
       .def(
           "save",
           [](const System& s, const std::string& path) {
+            not_running(s);
             std::ofstream out(path, std::ios::binary);
             if (!out) throw InvalidArgument("save: cannot write '" + path + "'");
             s.save_state(out);
@@ -388,6 +385,7 @@ PYBIND11_MODULE(_polydem, m) {
       .def(
           "load",
           [](System& s, const std::string& path) {
+            not_running(s);
             std::ifstream in(path, std::ios::binary);
             if (!in) throw InvalidArgument("load: cannot read '" + path + "'");
             s.load_state(in);
@@ -398,6 +396,7 @@ PYBIND11_MODULE(_polydem, m) {
   m.def(
       "write_state_file",
       [](const System& s, const Scene& scene, const std::string& path) {
+        not_running(s);
         std::ofstream out(path, std::ios::binary);
         if (!out) throw InvalidArgument("write_state_file: cannot write '" + path + "'");
         out << state_csv(gas_state(s, scene));
@@ -410,6 +409,7 @@ PYBIND11_MODULE(_polydem, m) {
   m.def(
       "observe",
       [](const System& s, py::object r_max, int r_bins) {
+        not_running(s);
         py::dict d;
         const auto contacts = find_contacts(s);
         const Clusters c = find_clusters(s.particles().size(), contacts);
@@ -445,6 +445,7 @@ PYBIND11_MODULE(_polydem, m) {
   m.def(
       "coarse_grain",
       [](const System& s, int nx, int ny) {
+        not_running(s);
         const CoarseField f = coarse_grain(s, nx, ny);
         py::dict d;
         const auto n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
@@ -512,7 +513,14 @@ PYBIND11_MODULE(_polydem, m) {
   m.def(
       "fit_decay",
       [](const std::vector<double>& t, const std::vector<double>& y, double tau_guess, double beta_guess, double t_from) {
-        const DecayFit f = fit_decay(series(t, y, "fit_decay"), tau_guess, beta_guess, t_from);
+        const Series data = series(t, y, "fit_decay");
+        std::size_t usable = 0;
+        for (std::size_t k = 0; k < t.size(); ++k) usable += t[k] >= t_from && y[k] > 0.0;
+        if (usable < 6 && std::all_of(t.begin(), t.end(), [](double v) { return std::isfinite(v); }) &&
+            std::all_of(y.begin(), y.end(), [](double v) { return std::isfinite(v); }))
+          throw InvalidArgument("fit_decay: " + std::to_string(usable) + " of the " + std::to_string(t.size()) +
+                                " points have t >= t_from and y > 0; the fit needs at least 6");
+        const DecayFit f = fit_decay(data, tau_guess, beta_guess, t_from);
         py::dict d;
         d["e0"] = f.e0;
         d["tau"] = f.tau;
@@ -523,15 +531,36 @@ PYBIND11_MODULE(_polydem, m) {
         return d;
       },
       py::arg("t"), py::arg("y"), py::arg("tau_guess") = 1.0, py::arg("beta_guess") = 2.0, py::arg("t_from") = 0.0,
-      "Fits E0 / (1 + t / tau)^beta (GSL, nonlinear least squares on log E): e0, tau [s], beta, their errors, ok.");
+      "Fits E0 / (1 + t / tau)^beta (GSL, nonlinear least squares on log E): e0, tau [s], beta, their errors, ok "
+      "(False: the search did not converge; the errors are then NaN). ValueError for data that is not finite, "
+      "t and y of different lengths, or fewer than 6 points with t >= t_from and y > 0.");
   m.def(
       "fit_power_law",
       [](const std::vector<double>& t, const std::vector<double>& y, double t_from, double t_to) {
         const PowerLaw p = fit_power_law(series(t, y, "fit_power_law"), t_from, t_to);
+        if (p.points < 3)
+          throw InvalidArgument("fit_power_law: " + std::to_string(p.points) + " of the " + std::to_string(t.size()) +
+                                " points have t in [t_from, t_to], t > 0 and y > 0; the fit needs at least 3");
         return py::make_tuple(p.exponent, p.error, p.points);
       },
       py::arg("t"), py::arg("y"), py::arg("t_from"), py::arg("t_to"),
-      "The slope of log y on log t over [t_from, t_to]: (exponent, standard error, points).");
+      "The slope of log y on log t over [t_from, t_to]: (exponent, standard error, points). ValueError for data "
+      "that is not finite or fewer than 3 points with t in [t_from, t_to], t > 0 and y > 0.");
 
   m.attr("paper_areal_density") = paper::areal_density();
+  m.attr("__version__") = build_info().version;
+  m.def(
+      "build_info",
+      [] {
+        const BuildInfo& b = build_info();
+        py::dict d;
+        d["version"] = b.version;
+        d["commit"] = b.commit;
+        d["build_type"] = b.build_type;
+        d["compiler"] = b.compiler;
+        d["line"] = build_line();
+        return d;
+      },
+      "Which polydem this is: version, commit (git describe at build time), build_type, compiler, and all of it "
+      "as one line (what the programs print for --version).");
 }

@@ -5,7 +5,7 @@
 # (start_state.csv) and its scene.toml names it; it starts with the kinetic
 # energy the first run had when it wrote the file (to 1e-12); its own
 # scene.toml runs again from its folder to the same results (bit-identical
-# energy.csv); and --force over a run whose own state file is the start
+# energy.csv); its first row counts the start's touching pairs; and --force over a run whose own state file is the start
 # works (the file is read before the old results are moved aside).
 # usage: chained_run.sh POLYDEM_RUN QUICK_SCENE WORK_DIR
 set -euo pipefail
@@ -44,6 +44,14 @@ e_a=$(awk -F, 'NR > 1 { e = $4 } END { printf "%.17g", e }' "$work/a/energy.csv"
 e_b=$(awk -F, 'NR == 2 { printf "%.17g", $4 }' "$work/b/energy.csv")
 awk -v a="$e_a" -v b="$e_b" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-12 * a) }' ||
   fail "b starts with E = $e_b J per particle, a ended with $e_a"
+# The touching pairs at b's start are counted in its first row (t = 0),
+# as a's last row counted them (its last step's forces, at the predicted
+# positions: within a few pairs).
+c_a=$(awk -F, 'NR > 1 { c = $7 } END { print c }' "$work/a/energy.csv")
+c_b=$(awk -F, 'NR == 2 { print $7 }' "$work/b/energy.csv")
+[ "$c_a" -gt 0 ] || fail "a ended with no touching pairs: the check below tests nothing"
+awk -v a="$c_a" -v b="$c_b" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b > 0 && d <= 0.1 * a + 2) }' ||
+  fail "b's first row counts $c_b touching pairs at t = 0; a's last row $c_a"
 # b's scene.toml runs again, from b's folder, to the same results.
 "$run" "$work/b/scene.toml" --out "$work/b2" --quiet > /dev/null
 cmp -s "$work/b/energy.csv" "$work/b2/energy.csv" || fail "b's scene.toml does not rerun b"

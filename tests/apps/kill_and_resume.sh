@@ -69,6 +69,9 @@ start
 wait "$pid" || { echo "FAIL: the last resume failed; stderr:"; cat "$work/stderr.txt"; exit 1; }
 [ -f "$out/summary.txt" ] || { echo "FAIL: no summary.txt at the end"; exit 1; }
 [ ! -f "$out/checkpoint.bin" ] || { echo "FAIL: checkpoint.bin left after the end"; exit 1; }
+# Each resume is recorded with the build that did it (the same one here).
+[ "$(grep -c '^resumed .* by polydem ' "$out/provenance.txt")" -ge 1 ] && ! grep -q "another build" "$out/provenance.txt" ||
+  { echo "FAIL: provenance.txt does not record the resumes: $(cat "$out/provenance.txt")"; exit 1; }
 n=0
 for f in "$work/reference"/*.csv; do
   cmp -s "$f" "$out/$(basename "$f")" || { echo "FAIL: $(basename "$f") differs from the uninterrupted run"; exit 1; }

@@ -22,6 +22,15 @@ for f in summary.txt scene.toml energy.csv clusters.csv nematic.csv energy.png s
   [ -s "$out/$f" ] || fail "$f missing or empty"
 done
 ls "$out" | grep -q '\.partial$' && fail "a .partial file was left"
+# Which polydem made it: --version, and the folder's provenance.txt (in the
+# summary too) naming the same build.
+version=$("$run" --version) || fail "--version exited $?"
+[[ "$version" =~ ^polydem\ [0-9]+\.[0-9]+\.[0-9]+\ \(commit\ .+,\ .+,\ .+\)$ ]] || fail "--version printed '$version'"
+grep -q '^started [0-9-]*T[0-9:]*Z by polydem ' "$out/provenance.txt" &&
+  grep -qF " by $version; $(getconf _NPROCESSORS_ONLN) cores, " "$out/provenance.txt" && grep -qF " x 1 rank(s), activity" "$out/provenance.txt" ||
+  fail "provenance.txt does not name this build: $(cat "$out/provenance.txt")"
+grep -qF "by $version" "$out/summary.txt" || fail "summary.txt does not name the build"
+grep -q "^file = provenance.txt$" "$out/polydem-manifest.txt" || fail "the manifest does not list provenance.txt"
 # R/E at the start: 1/2 within three standard deviations of a sample of
 # N = 200 Gaussian spins (relative spread sqrt(2/N) = 0.1).
 awk -F, 'NR == 2 && ($2 != 1 || $6 < 0.35 || $6 > 0.65) { print "start: E/E0 " $2 ", R/E " $6; bad = 1 }

@@ -2,8 +2,8 @@
 # polydem-run over MPI ranks (label mpi): data/scenes/quick.toml on one
 # process, then under mpirun on 2 and 3 ranks, must give the
 # same files byte for byte (every series, state file, P(c), G/Q, field and
-# VTK file; the summary differs only in its wall-time line and the ranks'
-# note), by brute force and by activity-aware stepping. Then the doors: a
+# VTK file; the summary differs only in its wall-time line, the ranks'
+# note and its provenance line, which names the ranks), by brute force and by activity-aware stepping. Then the doors: a
 # bad scene and a --resume with nothing to resume are refused under mpirun
 # with a non-zero exit, the message once and nothing written.
 # (A guard that stops one rank stops all: tests/parallel/test_domain.cpp.)
@@ -32,8 +32,9 @@ for stepping in brute_force activity; do
     done
     [ "$n" -ge 10 ] || fail "only $n files compared"
     grep -q "on each of $k MPI ranks" "$d/summary.txt" || fail "the summary does not name the $k ranks"
-    diff <(grep -v "wall time\|no checkpoints" "$work/one_$stepping/summary.txt") \
-         <(grep -v "wall time\|no checkpoints" "$d/summary.txt") || fail "the summaries differ on $k ranks ($stepping)"
+    grep -q "^started .* x $k rank(s), $stepping$" "$d/provenance.txt" || fail "provenance.txt does not name the $k ranks: $(cat "$d/provenance.txt")"
+    diff <(grep -v "wall time\|no checkpoints\|^  started .* by polydem " "$work/one_$stepping/summary.txt") \
+         <(grep -v "wall time\|no checkpoints\|^  started .* by polydem " "$d/summary.txt") || fail "the summaries differ on $k ranks ($stepping)"
     echo "$k ranks, $stepping: $n files identical to one process's"
   done
 done

@@ -70,6 +70,14 @@ if grep -q "built with MPI" "$work/a/summary.txt" && command -v mpirun > /dev/nu
       runs=$(grep -E '^polydem-sweep \[[01]/2\]: tiny_[ab] seed [345]: ' "$work/m.stdout" | sed -E 's/^[^]]*\]: ([^:]*):.*/\1/' | sort)
       [ "$(printf '%s\n' "$runs" | wc -l)" -eq 6 ] && [ -z "$(printf '%s\n' "$runs" | uniq -d)" ] ||
         fail "2 MPI ranks: each of the 6 members should run once, ran: $(printf '%s\n' "$runs" | paste -sd, -)"
+      # A bad sweep file under mpirun: refused with the message once, exit 2.
+      printf 'scenes = ["%s/tiny_a.toml"]\nseeds = [1]\n[override]\nthreads = 2\n' "$src" > "$work/mbad.toml"
+      set +e
+      mpirun --allow-run-as-root --oversubscribe -np 2 "$sweep" "$work/mbad.toml" --out "$work/mbad" --quiet > "$work/mbad.out" 2>&1
+      code=$?
+      set -e
+      [ $code -eq 2 ] && [ "$(grep -c 'override.threads: unknown key' "$work/mbad.out")" -eq 1 ] ||
+        fail "a bad sweep on 2 ranks: exit $code, the message $(grep -c 'override.threads: unknown key' "$work/mbad.out") times (once expected)"
     fi
   else
     fail "mpirun -np 2 failed: $(tail -3 "$work/m.stdout")"
@@ -135,6 +143,22 @@ printf 'scenes = ["%s.toml"]\nseeds = [3]\n[override]\nend_time = 0.3\ntimes = [
   fail "the hostile sweep failed: $(tail -3 "$work/hostile.out")"
 [ -z "$(find "$work" -name 'PWNED*')" ] || fail "a hostile scene file name ran a command"
 [ -s "$work/hostile/fig5_energy.png" ] && [ -s "$work/hostile/$hostile/ensemble_energy.csv" ] || fail "the hostile sweep lacks its figures"
+# A member's scene file edited after its members ran (aspect 3 -> 5): the
+# rerun is refused before any member runs, naming the member, and the
+# members already there are left as they were.
+mkdir -p "$work/edit_src"
+cp "$src/tiny_a.toml" "$work/edit_src/"
+printf 'name = "edited"\nscenes = ["tiny_a.toml"]\nseeds = [3]\n' > "$work/edit_src/sweep.toml"
+"$sweep" "$work/edit_src/sweep.toml" --out "$work/edit" --quiet > /dev/null || fail "the sweep to edit exited $?"
+before=$(cat "$work/edit/tiny_a/seed_3/energy.csv")
+sed -i 's/^aspect = 3.0/aspect = 5.0/' "$work/edit_src/tiny_a.toml"
+set +e
+"$sweep" "$work/edit_src/sweep.toml" --out "$work/edit" --quiet > "$work/edit.out" 2>&1
+code=$?
+set -e
+[ $code -eq 2 ] && grep -q "its member tiny_a/seed_3 was run from another scene" "$work/edit.out" ||
+  fail "a rerun after a member's scene file was edited: exit $code: $(tail -2 "$work/edit.out")"
+[ "$(cat "$work/edit/tiny_a/seed_3/energy.csv")" = "$before" ] || fail "the refused rerun touched a member"
 # A sweep into a run's folder, and a run into a sweep's, are refused.
 set +e
 "$sweep" "$src/tiny.toml" --out "$work/a/tiny_a/seed_3" --quiet > "$work/into_run.out" 2>&1
@@ -168,4 +192,4 @@ if [ "$mpi" = yes ]; then
   [ ! -f "$work/mlast/summary.txt" ] || fail "a failure in the last phase left a summary"
   mpi_faults=yes
 fi
-echo "sweep: 6 members averaged correctly; nothing rerun; killed and resumed identical; MPI 2 ranks identical: $mpi; 8 bad inputs refused; a member that cannot run reported (1 rank; 2 ranks, with a refused folder and a failure in the last phase: $mpi_faults)"
+echo "sweep: 6 members averaged correctly; nothing rerun; killed and resumed identical; MPI 2 ranks identical: $mpi; 8 bad inputs refused; an edited member scene refused; a member that cannot run reported (1 rank; 2 ranks, with a refused folder and a failure in the last phase: $mpi_faults)"

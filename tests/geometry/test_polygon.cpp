@@ -109,6 +109,13 @@ BOOST_AUTO_TEST_CASE(bad_input_is_rejected_with_a_reason) {
   BOOST_TEST(contains(error_of({{0, 0}, {1, nan}, {0, 1}}), "NaN or infinite"));
   BOOST_TEST(contains(error_of({{0, 0}, {inf, 0}, {0, 1}}), "NaN or infinite"));
   BOOST_TEST(contains(error_of({{1, 1}, {1, 1}, {1, 1}}), "coincide"));
+  // A huge triangle is refused for its size, not as coinciding vertices
+  // (its lengths' squares overflowed to inf and made every edge "short").
+  const std::string huge = error_of({{0, 0}, {1e200, 0}, {0, 1e200}});
+  BOOST_TEST(contains(huge, "too far out"));
+  BOOST_TEST(!contains(huge, "coincide"));
+  BOOST_CHECK_NO_THROW(ConvexPolygon(std::vector<Vec2>{{0, 0}, {1e50, 0}, {0, 1e50}}).moment_of_inertia(1.0));
+  BOOST_TEST(std::isfinite(ConvexPolygon(std::vector<Vec2>{{0, 0}, {1e50, 0}, {0, 1e50}}).moment_of_inertia(1.0)));
   // A pentagram's vertex order turns left at every corner but winds twice.
   std::vector<Vec2> star;
   for (int k = 0; k < 5; ++k) star.emplace_back(std::cos(4 * M_PI * k / 5), std::sin(4 * M_PI * k / 5));

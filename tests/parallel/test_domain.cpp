@@ -11,6 +11,7 @@
 // gather), that the collisions counted over the ranks equal one process's
 // and that the particles did change hands.
 //   mpirun -np 3 build/tests/test_parallel_domain [--threads T] [--steps N]
+#include "polydem/core/error.hpp"
 #include "polydem/parallel/domain.hpp"
 #include "polydem/simulation/state_hash.hpp"
 #include "support/determinism_scenes.hpp"
@@ -140,6 +141,12 @@ int main(int argc, char** argv) {
       unsigned long long counts[2] = {spread.local().activity_stats().sleeps, spread.local().activity_stats().wakes},
                          all_counts[2] = {0, 0};
       MPI_Allreduce(counts, all_counts, 2, MPI_UNSIGNED_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+      // The conserved quantities by reduction (ExactSum): one process's bits.
+      const double sums[5] = {spread.local().translational_energy(), spread.local().rotational_energy(),
+                              spread.local().momentum().x(), spread.local().momentum().y(),
+                              spread.local().angular_momentum()};
+      const double sums_one[5] = {one.translational_energy(), one.rotational_energy(), one.momentum().x(),
+                                  one.momentum().y(), one.angular_momentum()};
       if (got != want) {
         ok = false;
         char m[160];
@@ -150,6 +157,10 @@ int main(int argc, char** argv) {
         ok = false;
         why = "collisions " + std::to_string(collisions) + " over the ranks, " + std::to_string(one.collisions()) +
               " on one process";
+      } else if (std::memcmp(sums, sums_one, sizeof sums) != 0) {
+        ok = false;
+        why = "energies or momenta over the ranks differ from one process's in the last bits (translational " +
+              format_number(sums[0]) + " against " + format_number(sums_one[0]) + ")";
       } else if (one.collisions() == 0) {
         ok = false;
         why = "the scene did not collide";

@@ -303,3 +303,131 @@ def test_set_poses_moves_the_particles_and_the_next_steps_see_them():
         bad = x.copy()
         bad[0] = float("inf")
         system.set_poses(bad, y, angle)
+
+
+# --- doors that answered silently (issue: every door as strict as the front door)
+
+
+def _small_gas():
+    """A quick System: 40 discs in a periodic box, about 10 ms per 2000 steps."""
+    s = polydem.System.empty(20.0, 20.0, dt=2e-5)
+    shape = s.add_shape(polydem.Disc(0.5), polydem.paper_areal_density)
+    rng = np.random.default_rng(3)
+    k = np.arange(40)
+    s.add_particles(shape, 1.0 + 2.5 * (k % 8), 1.0 + 2.5 * (k // 8), np.zeros(40), rng.normal(0, 1, 40),
+                    rng.normal(0, 1, 40), np.zeros(40))
+    return s
+
+
+def _reference_hash(steps):
+    s = _small_gas()
+    s.run(steps)
+    return s.state_hash()
+
+
+BUSY = "another thread is running this System"
+
+
+def test_a_system_two_threads_run_refuses_and_is_never_corrupted():
+    # Two threads run the same System while this one reads it and runs it
+    # too: each call either answers (no run going on) or raises RuntimeError
+    # before touching the state; the System ends where its accepted runs,
+    # in any order and chunking, take it.
+    steps = 3000
+    refused = 0
+    for _ in range(50):
+        s = _small_gas()
+        errors = []
+
+        def worker():
+            try:
+                s.run(steps)
+            except RuntimeError as e:
+                errors.append(str(e))
+
+        threads = [threading.Thread(target=worker) for _ in range(2)]
+        for t in threads:
+            t.start()
+        while any(t.is_alive() for t in threads):
+            for call in (s.state, lambda: s.steps, s.translational_energy, s.momentum, s.state_hash,
+                         lambda: polydem.observe(s), lambda: s.run(10)):
+                try:
+                    call()
+                except RuntimeError as e:
+                    assert BUSY in str(e)
+                    refused += 1
+        for t in threads:
+            t.join()
+        assert all(BUSY in e for e in errors)
+        ran = 2 - len(errors)
+        extra = s.steps - ran * steps
+        assert extra >= 0 and extra % 10 == 0
+        assert s.state_hash() == _reference_hash(s.steps)
+    assert refused > 0, "no call met a running System: the test exercised nothing"
+
+
+def test_a_running_system_refuses_writes_from_another_thread():
+    s = _small_gas()
+    t = threading.Thread(target=lambda: s.run(200000))  # about a second
+    t.start()
+    while True:  # until the run has begun
+        try:
+            s.steps
+        except RuntimeError:
+            break
+    for write in (lambda: s.set_velocities(np.zeros(40), np.zeros(40), np.zeros(40)),
+                  lambda: s.set_poses(np.zeros(40), np.zeros(40), np.zeros(40)), s.step,
+                  lambda: s.add_particle(0, 5.0, 5.0)):
+        with pytest.raises(RuntimeError, match=BUSY):
+            write()
+    t.join()
+    assert s.steps == 200000 and s.state_hash() == _reference_hash(200000)
+
+
+def test_calls_that_answered_silently_now_raise():
+    disc = polydem.Disc(0.5)
+    rect = polydem.paper_rectangle(3.0)
+    with pytest.raises(ValueError, match="pose.*not finite"):
+        polydem.collide(disc, (0.0, float("nan"), 0.0), disc, (0.5, 0.0, 0.0))
+    with pytest.raises(ValueError, match="gamma_n"):
+        polydem.restitution_table(rect, rect, (0.0, 1.01, 0.0), gammas=[-1.0])
+    with pytest.raises(ValueError, match="dt"):
+        polydem.simulate_impact(rect, rect, (0.0, 1.01, 0.0), dt=0.0)
+    with pytest.raises(ValueError, match="stability limit"):
+        polydem.simulate_impact(rect, rect, (0.0, 1.01, 0.0), dt=1e-2)
+    with pytest.raises(ValueError, match="pose"):
+        polydem.simulate_impact(rect, rect, (0.0, float("inf"), 0.0))
+    t = np.linspace(0.0, 10.0, 30)
+    y = 1.0 / (1.0 + t) ** 2
+    bad = y.copy()
+    bad[4] = float("nan")
+    with pytest.raises(ValueError, match="point 4 .*not finite"):
+        polydem.fit_decay(t, bad)
+    with pytest.raises(ValueError, match="0 of the 0 points"):
+        polydem.fit_decay([], [])
+    with pytest.raises(ValueError, match="differ in length"):
+        polydem.fit_decay(t, y[:-1])
+    with pytest.raises(ValueError, match="the fit needs at least 3"):
+        polydem.fit_power_law(t, -y, 1.0, 10.0)
+    with pytest.raises(ValueError, match="not finite"):
+        polydem.fit_power_law(t, bad, 1.0, 10.0)
+    # A good fit still fits, and one that cannot converge says so without
+    # error bars that could pass for an exact fit.
+    f = polydem.fit_decay(t, y * (1.0 + 0.01 * np.sin(7.0 * t)))
+    assert f["ok"] and abs(f["beta"] - 2.0) < 3.0 * f["beta_err"] and 0.0 < f["beta_err"] < 0.02
+    # Exact data from its own answer: GSL's search reports no progress;
+    # the errors are NaN, not the 1e-16 of a perfect fit.
+    exact = polydem.fit_decay(t, y, tau_guess=1.0, beta_guess=2.0)
+    if exact["ok"]:
+        assert math.isfinite(exact["beta_err"]) and abs(exact["beta"] - 2.0) < 1e-9
+    else:
+        assert math.isnan(exact["tau_err"]) and math.isnan(exact["beta_err"])
+
+
+def test_the_module_says_which_polydem_it_is():
+    info = polydem.build_info()
+    assert polydem.__version__ == info["version"]
+    assert all(part.isdigit() for part in polydem.__version__.split(".")) and len(polydem.__version__.split(".")) == 3
+    assert info["commit"] and info["build_type"] and info["compiler"]
+    assert info["line"] == (f"polydem {info['version']} (commit {info['commit']}, {info['build_type']}, "
+                            f"{info['compiler']})")

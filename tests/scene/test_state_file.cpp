@@ -206,6 +206,23 @@ BOOST_AUTO_TEST_CASE(malformed_state_files_and_mismatched_scenes_are_refused_wit
   BOOST_CHECK_EXCEPTION(build_system(s), InvalidArgument, [](const InvalidArgument& e) {
     return std::string(e.what()).find("scene: gas.start: ") == 0 && std::string(e.what()).find("no such file") != std::string::npos;
   });
+  // Particles placed on one point (a hand-made start): refused before a
+  // step, naming the pair and their lines (a blank line between the rows
+  // moves the second), and how many more pairs.
+  s.start = folder.write("stacked.csv", head + "0,0,0,5,5,0,0.1,0,0\n\n1,0,0,5,5,0,-0.1,0,0\n2,0,0,5,5.2,0,0,0.1,0\n");
+  BOOST_CHECK_EXCEPTION(build_system(s), InvalidArgument, [](const InvalidArgument& e) {
+    const std::string m = e.what();
+    BOOST_TEST_MESSAGE("got: " << m);
+    return m.find("particles 0 (line 6) and 1 (line 8) overlap by 100% of the smaller one's area") != std::string::npos &&
+           m.find("(and 2 more pairs)") != std::string::npos && m.find("allowed: overlaps of at most 20%") != std::string::npos;
+  });
+  // Touching lightly is a start like any other.
+  s.start = folder.write("touching.csv", head + "0,0,0,5,5,0,0.1,0,0\n1,0,0,5,5.99,0,-0.1,0,0\n");
+  try {
+    build_system(s);
+  } catch (const InvalidArgument& e) {
+    BOOST_FAIL("a start touching lightly was refused: " << e.what());
+  }
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -111,5 +111,23 @@ BOOST_AUTO_TEST_CASE(step_loops_run_and_checkpoints_agree_on_the_hash) {
     c.load_state(saved);
     c.run(kSteps - kSteps / 2);
     BOOST_TEST_CONTEXT(to_string(stepping)) { BOOST_TEST(state_hash(a) == state_hash(c)); }
+    // The start's forces computed before the first step (what polydem-run
+    // does for its first sample's contact count): the same run.
+    System d = make(Scene::mixed_periodic, IntegratorKind::gear_pc5, stepping, 2);
+    d.prepare_forces();
+    d.run(kSteps);
+    BOOST_TEST_CONTEXT(to_string(stepping)) { BOOST_TEST(state_hash(a) == state_hash(d)); }
   }
+  // Two discs that touch at the start: counted before a step.
+  SystemParams p;
+  p.box = Box::periodic(20.0, 20.0);
+  p.dt = 1e-5;
+  System two(p);
+  const auto disc = two.add_shape(Disc(0.5), 1.0);
+  two.add_particle(disc, Pose(5.0, 5.0, 0.0), Vec2::Zero(), 0.0);
+  two.add_particle(disc, Pose(5.9, 5.0, 0.0), Vec2::Zero(), 0.0);
+  BOOST_TEST(two.contact_stats().contacts == 0u);
+  two.prepare_forces();
+  BOOST_TEST(two.contact_stats().contacts == 1u);
+  BOOST_TEST(two.steps() == 0u);
 }

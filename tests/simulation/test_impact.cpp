@@ -1,11 +1,14 @@
 // The two-body impact driver: its energy ratios in the lab and centre-of-mass
 // frames against momentum conservation, which fixes what a pair that sticks
 // must keep, and against each other where the frames coincide.
+#include "polydem/core/error.hpp"
 #include "polydem/simulation/impact.hpp"
+#include "polydem/simulation/presets.hpp"
 
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 using namespace polydem;
@@ -66,6 +69,40 @@ BOOST_AUTO_TEST_CASE(an_elastic_pair_keeps_its_energy_in_both_frames) {
   BOOST_TEST(std::string(to_string(r.outcome)) == "rebound");
   BOOST_TEST(std::abs(r.energy_ratio - 1.0) < 1e-4);
   BOOST_TEST(std::abs(r.energy_ratio_cm - 1.0) < 1e-4);
+}
+
+// A setup's faults are refused before a step (InvalidArgument), never
+// returned as the outcome 'stopped' that a loop could store as data.
+BOOST_AUTO_TEST_CASE(bad_setups_are_refused_not_stopped) {
+  auto refused = [](ImpactSetup s, const char* fragment) {
+    try {
+      (void)simulate_impact(s);
+    } catch (const InvalidArgument& e) {
+      const bool found = std::string(e.what()).find(fragment) != std::string::npos;
+      if (!found) BOOST_TEST_MESSAGE("got: " << e.what());
+      return found;
+    }
+    return false;
+  };
+  const ImpactSetup good = discs(0.5, 0.5, Vec2(0, 0.5), Vec2(0, -0.5), 5.0);
+  BOOST_TEST(to_string(simulate_impact(good).outcome) == std::string("rebound"));
+  ImpactSetup s = good;
+  s.params.dt = 0.0;
+  BOOST_TEST(refused(s, "dt"));
+  s = good;
+  s.params.dt = 1.0;
+  BOOST_TEST(refused(s, "exceeds the stability limit"));
+  s.params.allow_unstable_dt = true;  // asked for: runs, and the guards may stop it
+  BOOST_CHECK_NO_THROW((void)simulate_impact(s));
+  s = good;
+  s.pose_b.position.y() = std::numeric_limits<double>::quiet_NaN();
+  BOOST_TEST(refused(s, "must be finite"));
+  s = good;
+  s.velocity_b.x() = std::numeric_limits<double>::infinity();
+  BOOST_TEST(refused(s, "velocities"));
+  s = good;
+  s.params.contact = paper::contact_model(-1.0);
+  BOOST_TEST(refused(s, "gamma_n"));
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -20,6 +20,7 @@
 // the same case rerun at dt/10 must give the same ratio within 0.2%.
 //
 // Usage: validate_restitution_extreme [markdown-file]
+#include "polydem/core/error.hpp"
 #include "polydem/geometry/shapes.hpp"
 #include "polydem/simulation/impact.hpp"
 #include "polydem/simulation/presets.hpp"
@@ -43,7 +44,7 @@ struct Case {
   double dt_scale = 1.0;  // times the advised dt (< 0: times the limit)
   bool allow_unstable = false;
   bool central = true;
-  std::string expect = "rebound";  // rebound, captured, stopped, any
+  std::string expect = "rebound";  // rebound, captured, stopped (by a guard), refused (the setup), any
 };
 
 ImpactResult run(const Case& c, StepAdvice& advice) {
@@ -146,7 +147,7 @@ int main(int argc, char** argv) {
     Case beyond;
     beyond.name = "dt = 2 x the limit (refused)";
     beyond.dt_scale = -2.0;
-    beyond.expect = "stopped";
+    beyond.expect = "refused";
     cases.push_back(beyond);
     Case forced;
     forced.name = "dt = 10 x the limit, forced";
@@ -160,10 +161,17 @@ int main(int argc, char** argv) {
              {"case", "dt [s]", "outcome", "E_T/E_T0", "max depth / size", "e_n", "diagnostic"});
   for (const Case& c : cases) {
     StepAdvice adv;
-    const ImpactResult r = run(c, adv);
+    ImpactResult r;
+    bool refused = false;  // the setup refused before a step (InvalidArgument)
+    try {
+      r = run(c, adv);
+    } catch (const InvalidArgument& e) {
+      refused = true;
+      r.diagnostic = e.what();
+    }
     std::string r_note;
     const double dt = c.dt_scale > 0 ? c.dt_scale * adv.recommended_dt : -c.dt_scale * adv.limit_dt;
-    const std::string outcome = to_string(r.outcome);
+    const std::string outcome = refused ? "refused" : to_string(r.outcome);
     const bool finite = std::isfinite(r.energy_ratio) && std::isfinite(r.e_n);
     const double energy_cap = c.central ? 1.0 + 1e-9 : 1.02;
     bool ok = finite;

@@ -1,14 +1,28 @@
 #include "polydem/analysis/decay_fit.hpp"
 
+#include "polydem/core/error.hpp"
+
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_multifit_nlinear.h>
 #include <gsl/gsl_vector.h>
 
 #include <algorithm>
+#include <string>
 
 namespace polydem {
 
 namespace {
+// Data a fit cannot use is the caller's fault: refused, never fitted.
+void check_series(const Series& s, const char* where) {
+  if (s.t.size() != s.y.size())
+    throw InvalidArgument(std::string(where) + ": t has " + std::to_string(s.t.size()) + " values and y " +
+                          std::to_string(s.y.size()) + "; they must pair up");
+  for (std::size_t k = 0; k < s.t.size(); ++k)
+    if (!std::isfinite(s.t[k]) || !std::isfinite(s.y[k]))
+      throw InvalidArgument(std::string(where) + ": point " + std::to_string(k) + " (t = " + format_number(s.t[k]) +
+                            " s, y = " + format_number(s.y[k]) + ") is not finite; allowed: finite t and y");
+}
+
 struct FitData {
   const Series* s;
   double t_from;
@@ -24,6 +38,10 @@ int decay_residual(const gsl_vector* x, void* p, gsl_vector* f) {
 }  // namespace
 
 DecayFit fit_decay(const Series& s, double tau_guess, double beta_guess, double t_from) {
+  check_series(s, "fit_decay");
+  require(std::isfinite(tau_guess) && tau_guess > 0.0, "fit_decay", "tau_guess = " + format_number(tau_guess) + " s must be finite and > 0");
+  require(std::isfinite(beta_guess), "fit_decay", "beta_guess = " + format_number(beta_guess) + " must be finite");
+  require(!std::isnan(t_from), "fit_decay", "t_from must be a number [s]");
   FitData data{&s, t_from};
   std::size_t n = 0;
   double y0 = 0.0;
@@ -63,12 +81,15 @@ DecayFit fit_decay(const Series& s, double tau_guess, double beta_guess, double 
   r.tau_err = r.tau * std::sqrt(s2 * gsl_matrix_get(cov, 1, 1));
   r.beta_err = std::sqrt(s2 * gsl_matrix_get(cov, 2, 2));
   r.ok = status == GSL_SUCCESS && std::isfinite(r.beta) && std::isfinite(r.beta_err);
+  if (!r.ok) r.tau_err = r.beta_err = NAN;  // no error bars that could pass for an exact fit
   gsl_matrix_free(cov);
   gsl_multifit_nlinear_free(w);
   return r;
 }
 
 PowerLaw fit_power_law(const Series& s, double t_from, double t_to) {
+  check_series(s, "fit_power_law");
+  require(!std::isnan(t_from) && !std::isnan(t_to), "fit_power_law", "t_from and t_to must be numbers [s]");
   double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
   std::size_t n = 0;
   for (std::size_t k = 0; k < s.t.size(); ++k)

@@ -29,8 +29,10 @@ struct DecayFit {
 };
 
 /// Fits E0 / (1 + t/tau)^beta to the points with t >= t_from (needs at least
-/// 6 points; ok is false otherwise). tau_guess [s] and beta_guess start the
-/// search; points with y <= 0 are left out.
+/// 6 points; ok is false otherwise, and when the search does not converge,
+/// with NaN errors). tau_guess [s] and beta_guess start the search; points
+/// with y <= 0 are left out. Throws InvalidArgument for data that is not
+/// finite, t and y of different lengths, or guesses out of range.
 DecayFit fit_decay(const Series& s, double tau_guess, double beta_guess, double t_from = 0.0);
 
 /// A local power law y ~ t^exponent (fit_power_law).
@@ -41,7 +43,8 @@ struct PowerLaw {
 };
 /// Least-squares slope of log y against log t over t in [t_from, t_to]
 /// (t > 0, y > 0), and its standard error: the local power law. NaN with
-/// fewer than 3 points.
+/// fewer than 3 points. Throws InvalidArgument for data that is not finite
+/// or t and y of different lengths.
 PowerLaw fit_power_law(const Series& s, double t_from, double t_to);
 
 }  // namespace polydem

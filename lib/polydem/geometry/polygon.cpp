@@ -33,6 +33,13 @@ ConvexPolygon::ConvexPolygon(std::span<const Vec2> in) {
   for (std::size_t k = 0; k < n; ++k)
     require(std::isfinite(in[k].x()) && std::isfinite(in[k].y()), kWhere,
             vertex_name(k) + " has a coordinate that is NaN or infinite; all must be finite");
+  // The inertia multiplies four lengths: beyond 1e50 m it could overflow.
+  constexpr double kLargest = 1e50;
+  for (std::size_t k = 0; k < n; ++k)
+    require(std::abs(in[k].x()) <= kLargest && std::abs(in[k].y()) <= kLargest, kWhere,
+            vertex_name(k) + " (" + format_number(in[k].x()) + ", " + format_number(in[k].y()) +
+                ") m is too far out; coordinates must be within 1e50 m (the moment of inertia, a fourth "
+                "power of the lengths, would overflow)");
 
   // Size of the input, for relative tests.
   double size = 0.0;

@@ -76,6 +76,8 @@ class DomainSystem {
   /// Steps, as System::run (a guard that stops one rank stops all with the
   /// same SimulationError).
   void run(std::uint64_t steps);
+  /// System::prepare_forces() over the ranks (collective).
+  void prepare_forces() { system_.prepare_forces(); }
   /// This rank's part: its owned particles and its ghosts
   /// (System::is_ghost()). Its sums (energies, momentum) are collective
   /// and cover the whole system.
@@ -99,6 +101,9 @@ class DomainSystem {
   void save_state(System& view, std::ostream& out);
   /// Pair collisions since the start, over all ranks.
   std::uint64_t collisions();
+  /// The contact counts over all ranks (a pair two ranks hold counted
+  /// once; the deepest pair's indices are not kept).
+  ContactStats contact_stats();
   /// What activity-aware stepping did so far, over all ranks (zeros for
   /// brute force).
   ActivityStats activity_stats();
@@ -116,7 +121,6 @@ class DomainSystem {
   System::ActivityClock activity_clock();
   bool stepper_set();
   std::vector<std::byte> gather_bytes(const std::vector<std::byte>& mine);
-  ContactStats stats_over_ranks();
   std::unique_ptr<detail::Domain> domain_;  // declared first: the System's halo outlives it
   System system_;
 };

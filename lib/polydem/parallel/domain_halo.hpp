@@ -86,6 +86,13 @@ class Domain final : public Halo {
     MPI_Allreduce(&in, &all, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm_);
     return all;
   }
+  ExactSum sum(const ExactSum& mine) override {
+    Scope busy(*this);
+    const auto in = mine.words();
+    std::array<std::int64_t, ExactSum::kDigits + 3> all{};
+    MPI_Allreduce(in.data(), all.data(), static_cast<int>(in.size()), MPI_INT64_T, MPI_SUM, comm_);
+    return ExactSum::from_words(all);
+  }
   std::string agree(const std::string& mine) override {
     Scope busy(*this);
     int first = mine.empty() ? INT_MAX : rank_, lowest = INT_MAX;

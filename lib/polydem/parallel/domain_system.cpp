@@ -85,7 +85,7 @@ std::vector<std::byte> DomainSystem::gather_bytes(const std::vector<std::byte>& 
   return all;
 }
 
-ContactStats DomainSystem::stats_over_ranks() {
+ContactStats DomainSystem::contact_stats() {
   const ContactStats& local = system_.contact_stats();
   ContactStats st = local;
   st.candidates = domain_->sum(std::uint64_t{local.candidates});
@@ -145,7 +145,7 @@ void DomainSystem::gather(System& view) {
   const bool stepper = stepper_set();
   const std::size_t width = system_.record_bytes(stepper);
   const std::vector<std::byte> all = gather_bytes(owned_records(false, stepper));
-  const ContactStats st = stats_over_ranks();
+  const ContactStats st = contact_stats();
   const std::uint64_t collisions = this->collisions();
   const System::ActivityClock clock = activity_clock();
   if (domain_->rank() != 0) return;
@@ -178,7 +178,7 @@ void DomainSystem::save_state(System& view, std::ostream& out) {
   }
   const std::vector<std::byte> all = gather_bytes(mine);
   const std::vector<std::byte> all_pairs = gather_bytes(pairs);
-  const ContactStats st = stats_over_ranks();
+  const ContactStats st = contact_stats();
   const std::uint64_t collisions = this->collisions();
   const System::ActivityClock clock = activity_clock();
   if (domain_->rank() != 0) return;

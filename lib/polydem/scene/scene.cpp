@@ -4,6 +4,7 @@
 #include "polydem/core/text.hpp"
 #include "polydem/geometry/shapes.hpp"
 #include "polydem/geometry/voronoi.hpp"
+#include "polydem/observe/contacts.hpp"
 #include "polydem/scene/state_file.hpp"
 #include "polydem/simulation/initial_state.hpp"
 #include "polydem/simulation/presets.hpp"
@@ -185,6 +186,16 @@ void validate(const Scene& s) {
   }
   check(std::isfinite(s.r_max) && s.r_max > 0.0 && s.r_max <= 1e6, "observe.r_max", "> 0 and <= 1e6 m", s.r_max);
   check(s.r_bins >= 1 && s.r_bins <= 100000, "observe.r_bins", "1 to 1e5", s.r_bins);
+  if (s.snapshot_times.empty()) {
+    const std::pair<Observable, const char*> at_snapshots[] = {
+        {Observable::speeds, "speeds"}, {Observable::structure, "structure"}, {Observable::fields, "fields"},
+        {Observable::snapshots, "snapshots"}};
+    for (const auto& [o, name] : at_snapshots)
+      if (s.observes(o))
+        throw InvalidArgument(std::string("scene: observe.quantities has \"") + name +
+                              "\", written at the snapshot times, but observe.times is empty; give the times [s] "
+                              "(for example [0.0, 5.0]) or leave \"" + name + "\" out");
+  }
   for (std::size_t k = 0; k < s.snapshot_times.size(); ++k) {
     const double t = s.snapshot_times[k];
     check(std::isfinite(t) && t >= 0.0 && t <= s.end_time, "observe.times[" + std::to_string(k) + "]",
@@ -381,14 +392,27 @@ System empty_system(const Scene& s, const Plan& p) {
                           approx(a.recommended_dt) + " s, or \"auto\")");
   }
   if (!s.dt) {
-    const double advised = system.step_advice().recommended_dt;
-    if (!(advised > 1e-15) || !std::isfinite(advised))
+    const StepAdvice a = system.step_advice();
+    const double advised = a.recommended_dt;
+    if (!(advised > 1e-15) || !std::isfinite(advised)) {
+      // Name the keys of the law that sets the step.
+      const bool tangential = a.stiffest.find("tangential") != std::string::npos;
       throw InvalidArgument("scene: integration.dt = \"auto\" gives dt = " + approx(advised) +
-                            " s from the stiffest contact (" + system.step_advice().stiffest +
-                            "); allowed: dt >= 1e-15 s: the contact parameters (contact.k_n, k_t, rho, gamma_n) are "
-                            "beyond what an explicit step can integrate");
+                            " s from the stiffest contact (" + a.stiffest + ": stiffness " + approx(a.stiffness) +
+                            " N/m, damping rate " + approx(a.damping) + " 1/s); allowed: dt >= 1e-15 s: " +
+                            (tangential ? "contact.k_t or contact.gamma_t" : "contact.k_n, contact.rho or contact.gamma_n") +
+                            " is beyond what an explicit step can integrate");
+    }
     system.set_dt(advised);
   }
+  // At most one sample per step: more would repeat times (and weigh them
+  // in the fits).
+  const double steps = std::floor(s.end_time / system.params().dt);
+  if (static_cast<double>(s.samples) > steps)
+    throw InvalidArgument("scene: run.samples = " + std::to_string(s.samples) + " exceeds the run's " + format_number(steps) +
+                          " steps (run.end_time / dt = " + format_number(s.end_time) + " s / " +
+                          format_number(system.params().dt) + " s); allowed: at most one sample per step, " +
+                          format_number(steps) + " here");
   return system;
 }
 
@@ -493,6 +517,33 @@ void place_random_gas(const Scene& s, const Plan& p, System& system) {
 
 }  // namespace
 
+namespace {
+// A start whose particles overlap deeper than a run may (the overlap
+// guard's limit, as a share of the smaller particle's area) is refused
+// before a step, naming the pairs and their lines in the file.
+void check_start_overlaps(const Scene& s, const GasState& g, const System& system) {
+  const double limit = system.params().guards.max_overlap_fraction;
+  if (!(limit > 0.0)) return;
+  const Particles& q = system.particles();
+  std::size_t deep = 0;
+  std::string first;
+  for (const Contact& c : find_contacts(system, 1e-300)) {
+    const double smaller = std::min(system.shape(q.shape[c.i]).area(), system.shape(q.shape[c.j]).area());
+    const double share = c.area / smaller;
+    if (!(share > limit)) continue;
+    if (deep++ > 0) continue;
+    const std::uint32_t a = std::min(q.id[c.i], q.id[c.j]), b = std::max(q.id[c.i], q.id[c.j]);
+    auto line = [&](std::uint32_t id) { return id < g.lines.size() ? " (line " + std::to_string(g.lines[id]) + ")" : std::string(); };
+    first = "particles " + std::to_string(a) + line(a) + " and " + std::to_string(b) + line(b) + " overlap by " +
+            approx(100.0 * share) + "% of the smaller one's area";
+  }
+  if (deep > 0)
+    throw InvalidArgument("scene: gas.start: " + s.start + ": " + first + (deep > 1 ? " (and " + std::to_string(deep - 1) + " more pairs)" : "") +
+                          "; allowed: overlaps of at most " + approx(100.0 * limit) +
+                          "% (the overlap guard's limit): the start must place the particles apart");
+}
+}  // namespace
+
 System build_system(const Scene& s) {
   validate(s);
   const Plan p = plan(s);
@@ -502,6 +553,7 @@ System build_system(const Scene& s) {
     // The start file's particles, in id order.
     for (const ParticleState& q : p.start->particles)
       system.add_particle(p.of_species[q.species][q.variant], Pose(q.x, q.y, q.angle), Vec2(q.vx, q.vy), q.spin);
+    check_start_overlaps(s, *p.start, system);
   } else {
     place_random_gas(s, p, system);
   }

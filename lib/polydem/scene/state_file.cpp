@@ -168,6 +168,7 @@ GasState parse_state_csv(const std::string& text, const std::string& origin) {
       L.fail(line, "speed " + format_number(std::hypot(p.vx, p.vy)) + " m/s; allowed: at most 1e4 m/s");
     if (std::abs(p.spin) > 1e6) L.fail(line, "spin_rad_per_s = " + format_number(p.spin) + "; allowed: within 1e6 rad/s of 0");
     g.particles.push_back(p);
+    g.lines.push_back(line);
   }
   if (!have_columns) L.fail(line, "no column names and no particles");
   if (g.particles.size() < 2) L.fail(line, "fewer than 2 particles; allowed: 2 to 1e8 (gas.n's range)");

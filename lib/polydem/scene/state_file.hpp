@@ -45,6 +45,9 @@ struct GasState {
   double time = 0.0;  ///< the time of the run that wrote it [s] (a record; a run started from it starts at 0)
   Box box;            ///< periodic or walls
   std::vector<ParticleState> particles;  ///< in id order
+  /// Each particle's line in the text it was parsed from (1-based; empty
+  /// for a state made in memory), for messages.
+  std::vector<std::size_t> lines;
 };
 
 /// The state file's text: a commented header and one CSV row per particle.

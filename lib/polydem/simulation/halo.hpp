@@ -15,6 +15,8 @@
 // it.
 #pragma once
 
+#include "polydem/core/exact_sum.hpp"
+
 #include <cstdint>
 #include <string>
 
@@ -32,6 +34,9 @@ class Halo {
   virtual double sum(double mine) = 0;
   /// The sum of every process's `mine` (exact).
   virtual std::uint64_t sum(std::uint64_t mine) = 0;
+  /// The sum of every process's `mine` (exact: the same bits whatever the
+  /// processes and their particles' order).
+  virtual ExactSum sum(const ExactSum& mine) = 0;
   /// The first non-empty message in process order (empty if none): a guard
   /// that stops one process stops all with its message.
   virtual std::string agree(const std::string& mine) = 0;

@@ -115,20 +115,43 @@ const char* to_string(ImpactOutcome o) {
 }
 
 namespace {
-ImpactResult run_impact(const ImpactSetup& s);
+ImpactResult run_impact(const ImpactSetup& s, System& sys);
 }  // namespace
 
 ImpactResult simulate_impact(const ImpactSetup& s) {
+  // The setup's faults are the caller's: refused here (InvalidArgument),
+  // before a step. Only a guard that stops a valid run gives 'stopped'.
+  require(std::isfinite(s.time_limit) && s.time_limit > 0.0, "simulate_impact", "time_limit must be finite and > 0 s");
+  for (const Pose& pose : {s.pose_a, s.pose_b})
+    require(std::isfinite(pose.position.x()) && std::isfinite(pose.position.y()) && std::isfinite(pose.angle),
+            "simulate_impact", "pose_a and pose_b must be finite (x [m], y [m], angle [rad])");
+  require(s.velocity_a.allFinite() && s.velocity_b.allFinite() && std::isfinite(s.omega_a) && std::isfinite(s.omega_b),
+          "simulate_impact", "the velocities [m/s] and angular velocities [rad/s] must be finite");
+  SystemParams sp = s.params;
+  sp.box = Box::open();
+  sp.contact.validate("simulate_impact: contact: ");
+  System sys(sp);
+  const auto a = sys.add_shape(s.shape_a, s.density);
+  const auto b = sys.add_shape(s.shape_b, s.density);
+  sys.add_particle(a, s.pose_a, s.velocity_a, s.omega_a);
+  sys.add_particle(b, s.pose_b, s.velocity_b, s.omega_b);
+  if (collide(s.shape_a, s.pose_a, s.shape_b, s.pose_b).touching)
+    throw InvalidArgument("simulate_impact: the bodies overlap at the start; start them apart");
+  if (!sp.allow_unstable_dt && sp.dt > sys.step_advice().limit_dt)
+    throw InvalidArgument("simulate_impact: dt = " + format_number(sp.dt) + " s exceeds the stability limit " +
+                          format_number(sys.step_advice().limit_dt) +
+                          " s of these bodies and laws; allowed: 0 < dt <= that (or params.allow_unstable_dt)");
   try {
-    return run_impact(s);
+    return run_impact(s, sys);
   } catch (const SimulationError& e) {
     ImpactResult r;
     r.outcome = ImpactOutcome::stopped;
     r.diagnostic = e.what();
     return r;
   } catch (const InvalidArgument& e) {
+    // Mid-run: a step the contact-end planner chose (up to 2 dt) that the
+    // System refused as unstable; the run stops there.
     const std::string what = e.what();
-    if (what.find("overlap at the start") != std::string::npos) throw;  // a setup error, not an outcome
     ImpactResult r;
     r.outcome = ImpactOutcome::stopped;
     r.diagnostic = what;
@@ -137,17 +160,8 @@ ImpactResult simulate_impact(const ImpactSetup& s) {
 }
 
 namespace {
-ImpactResult run_impact(const ImpactSetup& s) {
-  require(std::isfinite(s.time_limit) && s.time_limit > 0.0, "simulate_impact", "time_limit must be finite and > 0 s");
-  SystemParams sp = s.params;
-  sp.box = Box::open();
-  System sys(sp);
-  const auto a = sys.add_shape(s.shape_a, s.density);
-  const auto b = sys.add_shape(s.shape_b, s.density);
-  sys.add_particle(a, s.pose_a, s.velocity_a, s.omega_a);
-  sys.add_particle(b, s.pose_b, s.velocity_b, s.omega_b);
-  if (collide(s.shape_a, s.pose_a, s.shape_b, s.pose_b).touching)
-    throw InvalidArgument("simulate_impact: the bodies overlap at the start; start them apart");
+ImpactResult run_impact(const ImpactSetup& s, System& sys) {
+  const SystemParams sp = sys.params();  // a copy: the landing steps change the dt
 
   ImpactResult r;
   const Particles& p = sys.particles();

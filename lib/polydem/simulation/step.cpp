@@ -73,6 +73,10 @@ void System::prepare() {
   s_.prepared = true;
 }
 
+void System::prepare_forces() {
+  if (!s_.prepared) prepare();
+}
+
 void System::step() {
   if (!s_.prepared) prepare();
   else if (reorder_due()) reorder();

@@ -200,35 +200,43 @@ void System::set_dt(double dt) {
 }
 
 // The conserved quantities sum the particles this process owns (a ghost is
-// another's) and, spread over processes, add up the processes' sums.
+// another's) and, spread over processes, add up the processes' sums. The
+// sums are exact (ExactSum) and rounded once, so that they do not depend on
+// the particles' order or on the processes: one process and any number give
+// the same bits.
 double System::owned_sum(double local) const { return halo_ ? halo_->sum(local) : local; }
 
+double System::owned_sum(const ExactSum& local) const { return (halo_ ? halo_->sum(local) : local).value(); }
+
 double System::translational_energy() const {
-  double e = 0.0;
+  ExactSum e;
   for (std::size_t i = 0; i < s_.p.size(); ++i)
-    if (!s_.ghost[i]) e += 0.5 * s_.p.mass[i] * (s_.p.vx[i] * s_.p.vx[i] + s_.p.vy[i] * s_.p.vy[i]);
+    if (!s_.ghost[i]) e.add(0.5 * s_.p.mass[i] * (s_.p.vx[i] * s_.p.vx[i] + s_.p.vy[i] * s_.p.vy[i]));
   return owned_sum(e);
 }
 
 double System::rotational_energy() const {
-  double e = 0.0;
+  ExactSum e;
   for (std::size_t i = 0; i < s_.p.size(); ++i)
-    if (!s_.ghost[i]) e += 0.5 * s_.p.inertia[i] * s_.p.omega[i] * s_.p.omega[i];
+    if (!s_.ghost[i]) e.add(0.5 * s_.p.inertia[i] * s_.p.omega[i] * s_.p.omega[i]);
   return owned_sum(e);
 }
 
 Vec2 System::momentum() const {
-  Vec2 m = Vec2::Zero();
+  ExactSum mx, my;
   for (std::size_t i = 0; i < s_.p.size(); ++i)
-    if (!s_.ghost[i]) m += s_.p.mass[i] * Vec2(s_.p.vx[i], s_.p.vy[i]);
-  return Vec2(owned_sum(m.x()), owned_sum(m.y()));
+    if (!s_.ghost[i]) {
+      mx.add(s_.p.mass[i] * s_.p.vx[i]);
+      my.add(s_.p.mass[i] * s_.p.vy[i]);
+    }
+  return Vec2(owned_sum(mx), owned_sum(my));
 }
 
 double System::angular_momentum() const {
   if (s_.stale) materialize();
-  double l = 0.0;
+  ExactSum l;
   for (std::size_t i = 0; i < s_.p.size(); ++i)
-    if (!s_.ghost[i]) l += s_.p.mass[i] * (s_.p.x[i] * s_.p.vy[i] - s_.p.y[i] * s_.p.vx[i]) + s_.p.inertia[i] * s_.p.omega[i];
+    if (!s_.ghost[i]) l.add(s_.p.mass[i] * (s_.p.x[i] * s_.p.vy[i] - s_.p.y[i] * s_.p.vx[i]) + s_.p.inertia[i] * s_.p.omega[i]);
   return owned_sum(l);
 }
 

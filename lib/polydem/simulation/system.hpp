@@ -81,6 +81,11 @@ class System {
   /// guard, the energy check or a reorder needs the serial code), so prefer
   /// run(n) to a loop of step() there. Results are the same either way.
   void run(std::uint64_t steps);
+  /// The forces and contact tallies of the current state without a step
+  /// (the first step computes them anyway, and calling this first changes
+  /// no result): contact_stats() then counts the start's touching pairs.
+  /// Spread over processes, every process calls it (collective).
+  void prepare_forces();
   /// Changes the time step from the next step on [s] (the integrators carry
   /// their history over; the stability limit is checked as at the start).
   void set_dt(double dt);
@@ -274,6 +279,7 @@ class System {
   void derive_from_shape(std::size_t k);
   std::vector<CandidatePair> pairs_here(std::span<const SpringRecord> records) const;
   double owned_sum(double local) const;
+  double owned_sum(const ExactSum& local) const;
   double owned_max(double local) const;
   std::string agreed(const std::string& mine) const { return halo_ ? halo_->agree(mine) : mine; }
   void local_guards();

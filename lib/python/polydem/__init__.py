@@ -20,6 +20,8 @@ from ._polydem import (  # noqa: F401  (the public API)
     Shape,
     SimulationError,
     System,
+    __version__,
+    build_info,
     build_system,
     coarse_grain,
     collide,
@@ -39,7 +41,8 @@ from ._polydem import (  # noqa: F401  (the public API)
 )
 
 __all__ = [
-    "ConvexPolygon", "Disc", "Scene", "Shape", "SimulationError", "System", "build_system", "coarse_grain",
+    "ConvexPolygon", "Disc", "Scene", "Shape", "SimulationError", "System", "__version__", "build_info", "build_system",
+    "coarse_grain",
     "collide", "default_scene", "fit_decay", "fit_power_law", "load_scene", "observe", "paper_areal_density",
     "paper_rectangle", "parse_scene", "rectangle", "regular_polygon", "restitution_table", "scene_from_dict",
     "simulate_impact", "voronoi_polygons", "write_state_file",
