@@ -350,11 +350,11 @@ PYBIND11_MODULE(_polydem, m) {
             if (vx.ndim() != 1 || vy.ndim() != 1 || w.ndim() != 1 || static_cast<std::size_t>(vx.size()) != n ||
                 static_cast<std::size_t>(vy.size()) != n || static_cast<std::size_t>(w.size()) != n)
               throw InvalidArgument("set_velocities: vx, vy and omega must be arrays of shape (" + std::to_string(n) + ",)");
-            for (std::uint32_t id = 0; id < n; ++id) {
+            // All checked before any is set: a refused call changes nothing.
+            for (std::uint32_t id = 0; id < n; ++id)
               if (!std::isfinite(vx.at(id)) || !std::isfinite(vy.at(id)) || !std::isfinite(w.at(id)))
                 throw InvalidArgument("set_velocities: particle " + std::to_string(id) + " has a non-finite velocity");
-              s.set_velocity(s.index_of(id), Vec2(vx.at(id), vy.at(id)), w.at(id));
-            }
+            for (std::uint32_t id = 0; id < n; ++id) s.set_velocity(s.index_of(id), Vec2(vx.at(id), vy.at(id)), w.at(id));
           },
           py::arg("vx"), py::arg("vy"), py::arg("omega"), "Sets every particle's velocity [m/s, rad/s], in id order.")
       .def(
@@ -366,6 +366,8 @@ PYBIND11_MODULE(_polydem, m) {
             if (x.ndim() != 1 || y.ndim() != 1 || angle.ndim() != 1 || static_cast<std::size_t>(x.size()) != n ||
                 static_cast<std::size_t>(y.size()) != n || static_cast<std::size_t>(angle.size()) != n)
               throw InvalidArgument("set_poses: x, y and angle must be arrays of shape (" + std::to_string(n) + ",)");
+            // All checked before any moves: a refused call changes nothing.
+            for (std::uint32_t id = 0; id < n; ++id) s.check_pose(Pose(x.at(id), y.at(id), angle.at(id)));
             for (std::uint32_t id = 0; id < n; ++id) s.set_pose(s.index_of(id), Pose(x.at(id), y.at(id), angle.at(id)));
           },
           py::arg("x"), py::arg("y"), py::arg("angle"),

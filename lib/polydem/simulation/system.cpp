@@ -118,22 +118,28 @@ void System::set_velocity(std::size_t i, const Vec2& v, double omega) {
   s_.prepared = false;  // the next step restarts the integrator's history
 }
 
-void System::set_pose(std::size_t i, const Pose& pose) {
+void System::check_pose(const Pose& pose) const {
   const char* where = "System::set_pose";
-  require(i < s_.p.size(), where, "particle index out of range");
   require(pose.position.allFinite() && std::isfinite(pose.angle), where, "the pose must be finite");
   const Box& box = s_.params.box;
-  double x = pose.position.x(), y = pose.position.y();
-  std::int32_t ix = 0, iy = 0;
+  const double x = pose.position.x(), y = pose.position.y();
   if (box.is_periodic()) {
     require(std::abs(x - box.lower.x()) < 1e6 * box.size.x() && std::abs(y - box.lower.y()) < 1e6 * box.size.y(), where,
             "the position is more than 1e6 box lengths from the box");
-    box.wrap(x, y, ix, iy);
   } else if (box.kind == BoundaryKind::walls) {
     require(x >= box.lower.x() && x <= box.lower.x() + box.size.x() && y >= box.lower.y() &&
                 y <= box.lower.y() + box.size.y(),
             where, "position (" + format_number(x) + ", " + format_number(y) + ") m is outside the walls");
   }
+}
+
+void System::set_pose(std::size_t i, const Pose& pose) {
+  require(i < s_.p.size(), "System::set_pose", "particle index out of range");
+  check_pose(pose);
+  const Box& box = s_.params.box;
+  double x = pose.position.x(), y = pose.position.y();
+  std::int32_t ix = 0, iy = 0;
+  if (box.is_periodic()) box.wrap(x, y, ix, iy);
   if (s_.stale) materialize();  // sleepers' free flight up to now
   s_.p.x[i] = x;
   s_.p.y[i] = y;

@@ -111,6 +111,9 @@ class System {
   /// restart from that wrap; in a walled box it must lie inside. Throws
   /// InvalidArgument otherwise.
   void set_pose(std::size_t i, const Pose& pose);
+  /// Throws what set_pose() would throw for `pose` (InvalidArgument), and
+  /// changes nothing: a caller moving many particles checks them all first.
+  void check_pose(const Pose& pose) const;
   /// Registered shape k.
   const Shape& shape(std::uint32_t k) const { return s_.shapes[k]; }
   /// The number of registered shapes.
