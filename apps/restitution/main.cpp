@@ -215,7 +215,11 @@ int main(int argc, char** argv) {
                  "find, per speed and named configuration, the damping gamma_N above which the pair is captured (no "
                  "rebound) by bisection, and write that table to FILE.csv (also printed)");
   app.add_option("--curve", curve, "write E_T(t)/E_T0 through a face-on collision per gamma to FILE.csv (+ FILE.png)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help and --version: 0; a bad command line is bad input: 2
+  }
 
   try {
     // Ranges with physical sense (the scene file's, where it has them).

@@ -100,8 +100,9 @@ int run_main(int argc, char** argv, int rank, int ranks) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (rank != 0) return e.get_exit_code();
-    return app.exit(e);
+    // --help and --version exit 0; a bad command line is bad input: 2.
+    if (rank != 0) return e.get_exit_code() == 0 ? 0 : 2;
+    return app.exit(e) == 0 ? 0 : 2;
   }
   // Under mpirun only rank 0 speaks; the others stop with the same code.
   FILE* err = rank == 0 ? stderr : nullptr;

@@ -121,15 +121,10 @@ ImpactResult run_impact(const ImpactSetup& s, System& sys);
 ImpactResult simulate_impact(const ImpactSetup& s) {
   // The setup's faults are the caller's: refused here (InvalidArgument),
   // before a step. Only a guard that stops a valid run gives 'stopped'.
+  // (System and add_particle() refuse a bad dt, law, pose or velocity.)
   require(std::isfinite(s.time_limit) && s.time_limit > 0.0, "simulate_impact", "time_limit must be finite and > 0 s");
-  for (const Pose& pose : {s.pose_a, s.pose_b})
-    require(std::isfinite(pose.position.x()) && std::isfinite(pose.position.y()) && std::isfinite(pose.angle),
-            "simulate_impact", "pose_a and pose_b must be finite (x [m], y [m], angle [rad])");
-  require(s.velocity_a.allFinite() && s.velocity_b.allFinite() && std::isfinite(s.omega_a) && std::isfinite(s.omega_b),
-          "simulate_impact", "the velocities [m/s] and angular velocities [rad/s] must be finite");
   SystemParams sp = s.params;
   sp.box = Box::open();
-  sp.contact.validate("simulate_impact: contact: ");
   System sys(sp);
   const auto a = sys.add_shape(s.shape_a, s.density);
   const auto b = sys.add_shape(s.shape_b, s.density);
