@@ -21,11 +21,13 @@
 
 namespace polydem {
 
+/// A sum of doubles kept exactly and rounded once (above).
 class ExactSum {
  public:
   /// 32-bit digits from 2^-1074 (the smallest subnormal) to 2^1102: the
   /// largest double's top bit 2^1023, carries of 2^30 terms and a sign.
   static constexpr int kDigits = 68;
+  /// The weight of the lowest digit's lowest bit: 2^kLowestExponent.
   static constexpr int kLowestExponent = -1074;
 
   /// Adds x exactly.
