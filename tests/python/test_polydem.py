@@ -370,11 +370,12 @@ def test_a_running_system_refuses_writes_from_another_thread():
     s = _small_gas()
     t = threading.Thread(target=lambda: s.run(200000))  # about a second
     t.start()
-    while True:  # until the run has begun
+    while True:  # until the run has begun (it holds the System for about a second)
         try:
             s.steps
         except RuntimeError:
             break
+        assert t.is_alive() or s.steps == 0, "the run ended before this thread saw it running"
     for write in (lambda: s.set_velocities(np.zeros(40), np.zeros(40), np.zeros(40)),
                   lambda: s.set_poses(np.zeros(40), np.zeros(40), np.zeros(40)), s.step,
                   lambda: s.add_particle(0, 5.0, 5.0)):
