@@ -30,7 +30,6 @@
 
 #include "running.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -515,14 +514,14 @@ PYBIND11_MODULE(_polydem, m) {
   m.def(
       "fit_decay",
       [](const std::vector<double>& t, const std::vector<double>& y, double tau_guess, double beta_guess, double t_from) {
-        const Series data = series(t, y, "fit_decay");
+        // The library refuses data that is not finite; too few usable points
+        // it reports as ok = False, which Python raises.
+        const DecayFit f = fit_decay(series(t, y, "fit_decay"), tau_guess, beta_guess, t_from);
         std::size_t usable = 0;
         for (std::size_t k = 0; k < t.size(); ++k) usable += t[k] >= t_from && y[k] > 0.0;
-        if (usable < 6 && std::all_of(t.begin(), t.end(), [](double v) { return std::isfinite(v); }) &&
-            std::all_of(y.begin(), y.end(), [](double v) { return std::isfinite(v); }))
+        if (usable < 6)
           throw InvalidArgument("fit_decay: " + std::to_string(usable) + " of the " + std::to_string(t.size()) +
                                 " points have t >= t_from and y > 0; the fit needs at least 6");
-        const DecayFit f = fit_decay(data, tau_guess, beta_guess, t_from);
         py::dict d;
         d["e0"] = f.e0;
         d["tau"] = f.tau;

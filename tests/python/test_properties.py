@@ -44,10 +44,6 @@ def convex_polygons(draw):
 shapes = st.one_of(convex_polygons(), st.floats(min_value=0.1, max_value=3.0).map(polydem.Disc))
 
 
-def area_of(shape):
-    return shape.area
-
-
 @SETTINGS
 @given(shapes, pose, shapes, pose)
 def test_the_overlap_is_symmetric_and_never_larger_than_the_smaller_body(a, pa, b, pb):
@@ -56,7 +52,7 @@ def test_the_overlap_is_symmetric_and_never_larger_than_the_smaller_body(a, pa, 
     assert ab["touching"] == ba["touching"]
     assert math.isfinite(ab["area"]) and ab["area"] >= 0.0
     assert abs(ab["area"] - ba["area"]) <= 1e-9 * max(1.0, ab["area"])
-    assert ab["area"] <= min(area_of(a), area_of(b)) * (1.0 + 1e-9)
+    assert ab["area"] <= min(a.area, b.area) * (1.0 + 1e-9)
 
 
 @SETTINGS
@@ -68,7 +64,7 @@ def test_the_overlap_does_not_change_under_a_rigid_motion_of_both(a, pa, b, pb, 
 
     before = polydem.collide(a, pa, b, pb)["area"]
     after = polydem.collide(a, moved(pa), b, moved(pb))["area"]
-    assert abs(before - after) <= 1e-7 * max(1.0, min(area_of(a), area_of(b)))
+    assert abs(before - after) <= 1e-7 * max(1.0, min(a.area, b.area))
 
 
 @SETTINGS

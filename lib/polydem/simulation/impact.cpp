@@ -132,9 +132,9 @@ ImpactResult simulate_impact(const ImpactSetup& s) {
   sys.add_particle(b, s.pose_b, s.velocity_b, s.omega_b);
   if (collide(s.shape_a, s.pose_a, s.shape_b, s.pose_b).touching)
     throw InvalidArgument("simulate_impact: the bodies overlap at the start; start them apart");
-  if (!sp.allow_unstable_dt && sp.dt > sys.step_advice().limit_dt)
+  if (const double limit = sys.step_advice().limit_dt; !sp.allow_unstable_dt && sp.dt > limit)
     throw InvalidArgument("simulate_impact: dt = " + format_number(sp.dt) + " s exceeds the stability limit " +
-                          format_number(sys.step_advice().limit_dt) +
+                          format_number(limit) +
                           " s of these bodies and laws; allowed: 0 < dt <= that (or params.allow_unstable_dt)");
   try {
     return run_impact(s, sys);
