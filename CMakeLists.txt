@@ -7,7 +7,6 @@ option(POLYDEM_BUILD_VALIDATION  "Build the validation cases (Box2D, Boost.Geome
 option(POLYDEM_BUILD_APPS        "Build the command-line programs"                 ON)
 option(POLYDEM_BUILD_BENCHMARKS  "Build the Google Benchmark programs"             ON)
 option(POLYDEM_WERROR            "Treat compiler warnings as errors"               ON)
-option(POLYDEM_OPENMP            "Threads through OpenMP (off: serial)"            ON)
 option(POLYDEM_MPI               "polydem-sweep runs members on MPI ranks (Open MPI, when found)" ON)
 option(POLYDEM_SANITIZE          "AddressSanitizer + UndefinedBehaviorSanitizer on every target" OFF)
 option(POLYDEM_FUZZ              "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)

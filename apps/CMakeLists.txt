@@ -97,7 +97,7 @@ if(POLYDEM_BUILD_APPS)
                COMMAND bash ${app_tests}/ranks_run.sh $<TARGET_FILE:polydem-run> ${MPIEXEC_EXECUTABLE}
                        ${PROJECT_SOURCE_DIR}/data/scenes/quick.toml ${CMAKE_CURRENT_BINARY_DIR}/test-ranks)
       set_tests_properties(mpi.run.ranks PROPERTIES LABELS mpi TIMEOUT ${polydem_app_timeout}
-        ENVIRONMENT "OMP_WAIT_POLICY=passive;OMPI_MCA_mpi_yield_when_idle=1")
+        ENVIRONMENT "OMPI_MCA_mpi_yield_when_idle=1")
     endif()
     set_tests_properties(app.example app.readme_example app.run.chained app.restitution.tables app.sweep app.run.quick app.run.disk_faults app.run.faults app.bad_command_lines app.run.kill_and_resume PROPERTIES LABELS app TIMEOUT ${polydem_app_timeout})
   endif()

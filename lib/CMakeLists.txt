@@ -14,6 +14,7 @@ add_library(polydem
   polydem/core/text.cpp
   polydem/exec/executor.cpp
   polydem/exec/team_share.cpp
+  polydem/exec/thread_pool.cpp
   polydem/geometry/clip.cpp
   polydem/geometry/overlap_disc.cpp
   polydem/geometry/overlap_polygon_polygon.cpp
@@ -70,14 +71,9 @@ target_include_directories(polydem PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(polydem PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:polydem_warnings>)
-# OpenMP (threads) unless POLYDEM_OPENMP=OFF: without it the pragmas are
-# ignored and every run is serial (the fuzzing build uses that).
-if(POLYDEM_OPENMP)
-  find_package(OpenMP REQUIRED COMPONENTS CXX)
-  target_link_libraries(polydem PUBLIC OpenMP::OpenMP_CXX)
-else()
-  target_compile_options(polydem PRIVATE -Wno-unknown-pragmas)
-endif()
+# The team's threads are the library's own (std::thread, exec/thread_pool).
+find_package(Threads REQUIRED)
+target_link_libraries(polydem PUBLIC Threads::Threads)
 
 # polydem::scene: scene files (TOML through toml11, header-only, used in the
 # .cpp only, so consumers of the installed library need no toml11).

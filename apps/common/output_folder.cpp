@@ -1,7 +1,9 @@
 #include "output_folder.hpp"
 
 #include "files.hpp"
+#include "polydem/core/build_info.hpp"
 #include "polydem/core/error.hpp"
+#include "polydem/exec/thread_pool.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -10,6 +12,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <ctime>
 #include <cstdlib>
 #include <fstream>
 #include <random>
@@ -101,9 +104,10 @@ std::string Manifest::text() const {
   std::ostringstream o;
   o << "# Written by polydem: the files polydem wrote into this folder. polydem-run --force replaces\n"
        "# only these; files not named here are never touched. Do not edit.\n"
-    << "format = 1\nkind = " << kind_name(kind) << "\nsweep_member = " << (sweep_member ? "yes" : "no")
+    << "format = 2\nkind = " << kind_name(kind) << "\nsweep_member = " << (sweep_member ? "yes" : "no")
     << "\nrun_id = " << hex(run_id) << "\nscene_hash = " << hex(scene_hash) << "\nstate = " << state << "\n";
   for (const std::string& f : files) o << "file = " << f << "\n";
+  for (const std::string& p : provenance) o << "provenance = " << p << "\n";
   return o.str();
 }
 
@@ -134,7 +138,7 @@ std::optional<Manifest> Manifest::read(const fs::path& dir) {
     if (eq == std::string::npos) damaged("expected 'key = value'");
     const std::string key = line.substr(0, eq), value = line.substr(eq + 3);
     if (key == "format") {
-      if (value != "1") damaged("format " + value + " is not known to this polydem");
+      if (value != "1" && value != "2") damaged("format " + value + " is not known to this polydem");
       format = true;
     } else if (key == "kind") {
       if (value != "run" && value != "sweep") damaged("kind must be run or sweep");
@@ -154,6 +158,8 @@ std::optional<Manifest> Manifest::read(const fs::path& dir) {
     } else if (key == "file") {
       if (!safe_name(value)) damaged("file name '" + printable(value) + "' points outside the folder");
       m.files.insert(value);
+    } else if (key == "provenance") {
+      m.provenance.push_back(printable(value));
     } else {
       damaged("unknown key '" + printable(key) + "'");
     }
@@ -392,6 +398,20 @@ void OutputFolder::set_identity(std::uint64_t scene_hash) {
   save();
 }
 
+void OutputFolder::add_provenance(const std::string& line) {
+  manifest_.provenance.push_back(printable(line));
+  save();
+}
+
+std::string provenance_line(const std::string& event, const std::string& details) {
+  char when[32];
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return event + " " + when + " by " + build_line() + "; " + std::to_string(usable_cores()) + " cores, " + details;
+}
+
 void OutputFolder::remove(const std::string& name) {
   std::error_code ec;
   fs::remove(dir_ / name, ec);
@@ -410,6 +430,7 @@ void OutputFolder::clear_results() {
   for (const std::string& name : manifest_.files)
     if (name == kAsideName) keep.insert(name);
   manifest_.files = keep;
+  manifest_.provenance.clear();  // it spoke of the results just deleted
   save();
 }
 

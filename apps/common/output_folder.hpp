@@ -14,6 +14,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace polydem::files {
 
@@ -29,6 +30,9 @@ struct Manifest {
   std::uint64_t scene_hash = 0;  ///< identity of what it runs (0: not yet known)
   std::string state = "running";  ///< running, stopped, finished, incomplete
   std::set<std::string> files;
+  /// Which polydem wrote the folder: one line per start and resume
+  /// (provenance_line()), oldest first.
+  std::vector<std::string> provenance;
 
   std::string text() const;
   /// Reads DIR/polydem-manifest.txt; nullopt when absent; throws
@@ -81,6 +85,8 @@ class OutputFolder {
   std::string plot(const std::string& name, const std::string& script);
   void set_state(const std::string& state);
   void set_identity(std::uint64_t scene_hash);
+  /// Appends a line to the manifest's provenance (provenance_line()).
+  void add_provenance(const std::string& line);
   /// Removes `name` (when listed) from the folder and the manifest.
   void remove(const std::string& name);
   /// Deletes every listed file but the manifest and the lock (a member that
@@ -104,5 +110,9 @@ std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t h = 0xcbf2
 inline std::uint64_t fnv1a(const std::string& s) { return fnv1a(s.data(), s.size()); }
 
 std::string hex(std::uint64_t v);
+
+/// "<event> <UTC date> by <build_line()>; <usable cores> cores, <details>":
+/// a line of a folder's provenance (which polydem did what, when, where).
+std::string provenance_line(const std::string& event, const std::string& details);
 
 }  // namespace polydem::files

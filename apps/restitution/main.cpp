@@ -215,6 +215,10 @@ int main(int argc, char** argv) {
                  "find, per speed and named configuration, the damping gamma_N above which the pair is captured (no "
                  "rebound) by bisection, and write that table to FILE.csv (also printed)");
   app.add_option("--curve", curve, "write E_T(t)/E_T0 through a face-on collision per gamma to FILE.csv (+ FILE.png)");
+  if (const std::string bad = cli::empty_list_item(argc, argv, {"--gamma", "--speed", "--config"}); !bad.empty()) {
+    std::fprintf(stderr, "polydem-restitution: %s\n", bad.c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,11 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <thread>
 
 namespace polydem::run {
 
@@ -53,18 +51,16 @@ void CoolingRun::record_provenance(const std::string& event) {
     s << in.rdbuf();
     text = s.str();
   }
-  char when[32];
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
   const std::string by = build_line();
   // A resume by another build than the last one that wrote here: said so.
   const std::size_t last = text.rfind(" by polydem ");
   const std::string before = last == std::string::npos ? "" : text.substr(last + 4, text.find(';', last) - last - 4);
-  text += event + " " + when + " by " + by + "; " + std::to_string(std::thread::hardware_concurrency()) + " cores, " +
-          std::to_string(scene_.threads) + " thread(s) x " + std::to_string(gas_->ranks()) + " rank(s), " +
-          to_string(scene_.stepping) + (!before.empty() && before != by ? "; another build than the last (" + before + ")" : "") + "\n";
+  const std::string line =
+      files::provenance_line(event, std::to_string(scene_.threads) + " thread(s) x " + std::to_string(gas_->ranks()) +
+                                        " rank(s), " + to_string(scene_.stepping) +
+                                        (!before.empty() && before != by ? "; another build than the last (" + before + ")" : ""));
+  text += line + "\n";
+  folder_.add_provenance(line);
   folder_.write(kProvenanceFile, text);
 }
 

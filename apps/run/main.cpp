@@ -88,7 +88,7 @@ int run_main(int argc, char** argv, int rank, int ranks) {
                "replace the results of an earlier run in the output folder (only the files its manifest names; they are "
                "moved aside until the new run has finished)");
   app.add_flag("--resume", resume, "continue the stopped run whose checkpoint is in the output folder");
-  app.add_option("--threads", threads, "OpenMP threads (brute force, and activity-aware steps with many particles awake; overrides the scene; results do not depend on it)")
+  app.add_option("--threads", threads, "threads (brute force, and activity-aware steps with many particles awake; overrides the scene; results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   app.add_option("--stepping", stepping, "activity or brute_force (overrides the scene)")
       ->check(CLI::IsMember({"activity", "brute_force"}));

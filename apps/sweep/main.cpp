@@ -18,6 +18,7 @@
 #include "ensemble.hpp"
 #include "polydem/core/build_info.hpp"
 #include "polydem/core/error.hpp"
+#include "polydem/exec/thread_pool.hpp"
 #include "polydem/scene/scene_file.hpp"
 
 #include <CLI/CLI.hpp>
@@ -272,7 +273,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "output folder")->capture_default_str();
   app.add_flag("--quiet", quiet, "no per-member summaries");
   app.add_option("--threads", threads,
-                 "OpenMP threads of each member, replacing its scene's (the MPI ranks already run members side by side; "
+                 "threads of each member, replacing its scene's (the MPI ranks already run members side by side; "
                  "no result depends on it)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
@@ -343,8 +344,12 @@ int main(int argc, char** argv) {
       const std::uint64_t id = files::fnv1a(text);
       if (folder->manifest().scene_hash != 0 && folder->manifest().scene_hash != id)
         throw InvalidArgument("--out '" + dir.string() + "' holds another sweep (its sweep.toml differs); use another --out");
+      const bool again = folder->manifest().files.count("sweep.toml") > 0;
       folder->set_identity(id);
       folder->write("sweep.toml", text);
+      folder->add_provenance(files::provenance_line(again ? "continued" : "started",
+                                                    std::to_string(threads) + " thread(s) per member, " +
+                                                        std::to_string(ranks) + " rank(s)"));
     }
 #ifdef POLYDEM_HAVE_MPI
     MemberQueue queue(rank);  // collective; its barrier also waits for rank 0's folder
@@ -391,8 +396,9 @@ int main(int argc, char** argv) {
       std::vector<sweep::SceneResult> results;    // for the paper's claims
       summary << "polydem-sweep: " << files::printable(w.name) << ", " << w.scenes.size() << " scenes x " << w.seeds.size()
               << " seeds, " << ranks << " rank(s), built " << (kWithMpi ? "with" : "without") << " MPI\n"
-              << "  made by " << polydem::build_line() << " on " << std::thread::hardware_concurrency()
-              << " cores (each member's provenance.txt: which build ran it, when, threads)\n";
+              << "  made by " << polydem::build_line() << " on " << polydem::usable_cores()
+              << " cores (each member's provenance.txt: which build ran it, when, threads; the sweep's in "
+              << files::kManifestName << ")\n";
       for (std::size_t s = 0; s < w.scenes.size(); ++s) {
         const std::string stem = fs::path(w.scenes[s]).stem().string();
         std::vector<Table> series;

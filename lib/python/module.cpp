@@ -28,6 +28,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "reals.hpp"
 #include "running.hpp"
 
 #include <cmath>
@@ -279,18 +280,19 @@ PYBIND11_MODULE(_polydem, m) {
             p.threads.count = threads;
             return System(p);
           },
-          py::arg("lx"), py::arg("ly"), py::arg("periodic") = true, py::arg("gamma_n") = 1e3, py::arg("friction") = true,
-          py::arg("dt") = 2e-5, py::arg("integrator") = "gear", py::arg("rotation") = true,
+          py::arg("lx"), py::arg("ly"), py::arg("periodic").noconvert() = true, py::arg("gamma_n") = 1e3,
+          py::arg("friction").noconvert() = true, py::arg("dt") = 2e-5, py::arg("integrator") = "gear",
+          py::arg("rotation").noconvert() = true,
           py::arg("stepping") = "brute_force", py::arg("threads") = 1,
           "An empty lx x ly box [m], periodic or walled, with the paper's laws at gamma_n [1/s] (friction: the "
           "Cundall-Strack spring), step dt [s], integrator gear, verlet or euler, stepping brute_force or "
           "activity. Other laws: a scene (preset = \"none\").")
       .def(
           "add_particles",
-          [](System& s, std::uint32_t shape, const py::array_t<double, py::array::forcecast>& x,
-             const py::array_t<double, py::array::forcecast>& y, const py::array_t<double, py::array::forcecast>& angle,
-             const py::array_t<double, py::array::forcecast>& vx, const py::array_t<double, py::array::forcecast>& vy,
-             const py::array_t<double, py::array::forcecast>& omega) {
+          [](System& s, std::uint32_t shape, const Reals& x,
+             const Reals& y, const Reals& angle,
+             const Reals& vx, const Reals& vy,
+             const Reals& omega) {
             not_running(s);
             const py::ssize_t n = x.size();
             for (const auto* a : {&x, &y, &angle, &vx, &vy, &omega})
@@ -322,6 +324,10 @@ PYBIND11_MODULE(_polydem, m) {
             const double left = (t - s.time()) / s.params().dt;
             if (!std::isfinite(left) || left > 1e12)
               throw InvalidArgument("run_to: t = " + format_number(t) + " s is not a time this run can reach");
+            // Within a step behind: nothing to do (times computed with round-off).
+            if (left < -1.0)
+              throw InvalidArgument("run_to: t = " + format_number(t) + " s is before the System's time " +
+                                    format_number(s.time()) + " s; a System only runs forward");
             if (left > 0) run_steps(s, static_cast<std::uint64_t>(std::ceil(left - 1e-9)));
           },
           py::arg("t"), "Runs until time() >= t [s] (whole steps).")
@@ -342,8 +348,8 @@ PYBIND11_MODULE(_polydem, m) {
            "contiguous copy of each array, plus uint32 id (the order changes when the System reorders itself).")
       .def(
           "set_velocities",
-          [](System& s, const py::array_t<double, py::array::forcecast>& vx,
-             const py::array_t<double, py::array::forcecast>& vy, const py::array_t<double, py::array::forcecast>& w) {
+          [](System& s, const Reals& vx,
+             const Reals& vy, const Reals& w) {
             not_running(s);
             const std::size_t n = s.particles().size();
             if (vx.ndim() != 1 || vy.ndim() != 1 || w.ndim() != 1 || static_cast<std::size_t>(vx.size()) != n ||
@@ -358,8 +364,8 @@ PYBIND11_MODULE(_polydem, m) {
           py::arg("vx"), py::arg("vy"), py::arg("omega"), "Sets every particle's velocity [m/s, rad/s], in id order.")
       .def(
           "set_poses",
-          [](System& s, const py::array_t<double, py::array::forcecast>& x, const py::array_t<double, py::array::forcecast>& y,
-             const py::array_t<double, py::array::forcecast>& angle) {
+          [](System& s, const Reals& x, const Reals& y,
+             const Reals& angle) {
             not_running(s);
             const std::size_t n = s.particles().size();
             if (x.ndim() != 1 || y.ndim() != 1 || angle.ndim() != 1 || static_cast<std::size_t>(x.size()) != n ||
@@ -502,7 +508,7 @@ PYBIND11_MODULE(_polydem, m) {
         return d;
       },
       py::arg("a"), py::arg("b"), py::arg("pose_b"), py::arg("vx") = 0.0, py::arg("vy") = -1.0,
-      py::arg("gamma_n") = 1e3, py::arg("dt") = 1e-6, py::arg("time_limit") = 0.5, py::arg("record") = false,
+      py::arg("gamma_n") = 1e3, py::arg("dt") = 1e-6, py::arg("time_limit") = 0.5, py::arg("record").noconvert() = false,
       py::arg("velocity_a") = py::make_tuple(0.0, 0.0),
       "One collision with the paper's laws: a at the origin moving at velocity_a (default at rest), b at pose_b "
       "moving at (vx, vy) [m/s]. "

@@ -72,6 +72,8 @@ wait "$pid" || { echo "FAIL: the last resume failed; stderr:"; cat "$work/stderr
 # Each resume is recorded with the build that did it (the same one here).
 [ "$(grep -c '^resumed .* by polydem ' "$out/provenance.txt")" -ge 1 ] && ! grep -q "another build" "$out/provenance.txt" ||
   { echo "FAIL: provenance.txt does not record the resumes: $(cat "$out/provenance.txt")"; exit 1; }
+[ "$(sed -n 's/^provenance = //p' "$out/polydem-manifest.txt")" = "$(cat "$out/provenance.txt")" ] ||
+  { echo "FAIL: the manifest's provenance differs from provenance.txt"; exit 1; }
 n=0
 for f in "$work/reference"/*.csv; do
   cmp -s "$f" "$out/$(basename "$f")" || { echo "FAIL: $(basename "$f") differs from the uninterrupted run"; exit 1; }

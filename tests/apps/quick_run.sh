@@ -27,10 +27,13 @@ ls "$out" | grep -q '\.partial$' && fail "a .partial file was left"
 version=$("$run" --version) || fail "--version exited $?"
 [[ "$version" =~ ^polydem\ [0-9]+\.[0-9]+\.[0-9]+\ \(commit\ .+,\ .+,\ .+\)$ ]] || fail "--version printed '$version'"
 grep -q '^started [0-9-]*T[0-9:]*Z by polydem ' "$out/provenance.txt" &&
-  grep -qF " by $version; $(getconf _NPROCESSORS_ONLN) cores, " "$out/provenance.txt" && grep -qF " x 1 rank(s), activity" "$out/provenance.txt" ||
+  grep -qF " by $version; $(nproc) cores, " "$out/provenance.txt" && grep -qF " x 1 rank(s), activity" "$out/provenance.txt" ||
   fail "provenance.txt does not name this build: $(cat "$out/provenance.txt")"
 grep -qF "by $version" "$out/summary.txt" || fail "summary.txt does not name the build"
 grep -q "^file = provenance.txt$" "$out/polydem-manifest.txt" || fail "the manifest does not list provenance.txt"
+# The manifest carries the same lines (its provenance block).
+[ "$(sed -n 's/^provenance = //p' "$out/polydem-manifest.txt")" = "$(cat "$out/provenance.txt")" ] ||
+  fail "the manifest's provenance differs from provenance.txt: $(grep '^provenance' "$out/polydem-manifest.txt")"
 # R/E at the start: 1/2 within three standard deviations of a sample of
 # N = 200 Gaussian spins (relative spread sqrt(2/N) = 0.1).
 awk -F, 'NR == 2 && ($2 != 1 || $6 < 0.35 || $6 > 0.65) { print "start: E/E0 " $2 ", R/E " $6; bad = 1 }

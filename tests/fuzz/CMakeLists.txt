@@ -1,5 +1,5 @@
 # libFuzzer targets (clang; configure with -DPOLYDEM_FUZZ=ON
-# -DCMAKE_CXX_COMPILER=clang++ -DPOLYDEM_OPENMP=OFF). Each runs from its
+# -DCMAKE_CXX_COMPILER=clang++). Each runs from its
 # corpus in corpus/<name>/ for a bounded time:
 #   build-fuzz/tests/fuzz/fuzz_overlap -max_total_time=60 tests/fuzz/corpus/overlap
 foreach(name overlap scene)

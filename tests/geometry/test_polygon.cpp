@@ -114,6 +114,17 @@ BOOST_AUTO_TEST_CASE(bad_input_is_rejected_with_a_reason) {
   const std::string huge = error_of({{0, 0}, {1e200, 0}, {0, 1e200}});
   BOOST_TEST(contains(huge, "too far out"));
   BOOST_TEST(!contains(huge, "coincide"));
+  // All on one line: no area (it was called "clockwise"); a tiny polygon
+  // whose area would underflow; an edge too short to resolve (it was
+  // "coincide", though the vertices differ).
+  const std::string line = error_of({{0, 0}, {1, 0}, {2, 0}});
+  BOOST_TEST(contains(line, "lie on one line"));
+  BOOST_TEST(!contains(line, "clockwise"));
+  BOOST_TEST(contains(error_of({{0, 0}, {1e-300, 0}, {0, 1e-300}}), "it must be at least 1e-50 m"));
+  const std::string thin = error_of({{0, 0}, {1e-300, 0}, {1e-300, 1}, {0, 1}});
+  BOOST_TEST(contains(thin, "are 1e-300 m apart, less than 1e-12 of the polygon's size"));
+  BOOST_TEST(!contains(thin, "coincide"));
+  BOOST_CHECK_NO_THROW(ConvexPolygon(std::vector<Vec2>{{0, 0}, {1e-50, 0}, {0, 1e-50}}));
   BOOST_CHECK_NO_THROW(ConvexPolygon(std::vector<Vec2>{{0, 0}, {1e50, 0}, {0, 1e50}}).moment_of_inertia(1.0));
   BOOST_TEST(std::isfinite(ConvexPolygon(std::vector<Vec2>{{0, 0}, {1e50, 0}, {0, 1e50}}).moment_of_inertia(1.0)));
   // A pentagram's vertex order turns left at every corner but winds twice.

@@ -39,6 +39,11 @@ BOOST_AUTO_TEST_CASE(factories_reject_bad_parameters) {
   BOOST_CHECK_THROW(Disc{0.0}, InvalidArgument);
   BOOST_CHECK_THROW(Disc{nan}, InvalidArgument);
   BOOST_CHECK_THROW(Disc(std::numeric_limits<double>::infinity()), InvalidArgument);
+  // Its inertia, r^4, would overflow or round to zero.
+  BOOST_CHECK_THROW(Disc{1e300}, InvalidArgument);
+  BOOST_CHECK_THROW(Disc{1e-300}, InvalidArgument);
+  BOOST_TEST(std::isfinite(Disc{1e50}.moment_of_inertia(1.0)));
+  BOOST_TEST(Disc{1e-50}.moment_of_inertia(1.0) > 0.0);
   try {
     paper_rectangle(0.5);
   } catch (const InvalidArgument& e) {

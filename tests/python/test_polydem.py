@@ -425,6 +425,45 @@ def test_calls_that_answered_silently_now_raise():
         assert math.isnan(exact["tau_err"]) and math.isnan(exact["beta_err"])
 
 
+def test_the_second_hostile_rounds_silent_answers_now_raise():
+    # Complex, boolean, text and object arrays: NumPy's cast had kept the
+    # real part of 1+2j with only a warning and added the particle.
+    s = polydem.System.empty(20.0, 20.0, gamma_n=0.0, friction=False, dt=1e-4)
+    k = s.add_shape(polydem.Disc(0.5), 1.0)
+    z = np.zeros(1)
+    for bad in (np.array([1.0 + 2.0j]), np.array([True]), np.array(["1.0"]), np.array([None])):
+        with pytest.raises(TypeError, match="add_particles"):
+            s.add_particles(k, bad, z, z, z, z, z)
+    assert s.size == 0
+    s.add_particles(k, [1.0], np.array([1], dtype=np.int32), z.astype(np.float32), z, z, z)
+    assert s.size == 1
+    with pytest.raises(TypeError, match="set_velocities"):
+        s.set_velocities(np.array([1j]), z, z)
+    # A number where a switch is wanted: friction=0.25 (a friction
+    # coefficient, as meant?) had switched friction on.
+    for key, value in (("friction", 0.25), ("periodic", "no"), ("rotation", 0)):
+        with pytest.raises(TypeError, match="empty"):
+            polydem.System.empty(20.0, 20.0, **{key: value})
+    with pytest.raises(TypeError, match="simulate_impact"):
+        polydem.simulate_impact(polydem.Disc(0.5), polydem.Disc(0.5), (1.5, 0.0, 0.0), record=1)
+    # run_to a time already past had returned at once.
+    s.run(10)
+    with pytest.raises(ValueError, match="before the System's time"):
+        s.run_to(-1.0)
+    s.run_to(s.time - 0.5 * s.dt)  # within a step: nothing to do, no error
+    assert s.steps == 10
+    # Sizes whose area or inertia would overflow or round to zero.
+    for r in (1e300, 1e-300):
+        with pytest.raises(ValueError, match="1e-50 to 1e50 m"):
+            polydem.Disc(r)
+    with pytest.raises(ValueError, match="at least 1e-50 m"):
+        polydem.ConvexPolygon([(0.0, 0.0), (1e-300, 0.0), (0.0, 1e-300)])
+    with pytest.raises(ValueError, match="apart, less than 1e-12"):
+        polydem.rectangle(1e-300, 1.0)
+    with pytest.raises(ValueError, match="lie on one line"):
+        polydem.ConvexPolygon([(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)])
+
+
 def test_the_module_says_which_polydem_it_is():
     info = polydem.build_info()
     assert polydem.__version__ == info["version"]

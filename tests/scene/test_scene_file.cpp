@@ -253,6 +253,49 @@ BOOST_AUTO_TEST_CASE(round_trip_through_toml) {
   BOOST_TEST(to_toml(parse_scene(to_toml(default_scene()), "default")) == to_toml(default_scene()));
 }
 
+// Windows line ends (CRLF) read as the same scene; errors keep their line
+// numbers. toml11 3.7.1 had refused "[gas]\r\n" as "invalid line format".
+BOOST_AUTO_TEST_CASE(crlf_line_ends_read_as_the_same_scene) {
+  Scene s = default_scene();
+  s.species.resize(2);
+  s.species[1].shape = SpeciesShape::polygon;
+  s.species[1].vertices = {Vec2(0, 0), Vec2(1.5, 0), Vec2(0.3, 1.1)};
+  s.name = "crlf";
+  const std::string lf = to_toml(s);
+  std::string crlf;
+  for (const char c : lf) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  BOOST_TEST(to_toml(parse_scene(crlf, "crlf.toml")) == lf);
+  BOOST_TEST(to_toml(parse_scene(crlf.substr(0, crlf.size() - 1), "crlf.toml")) == lf);  // a last CR without its LF
+  try {
+    parse_scene("# one\r\n[gas]\r\nn = 1\r\n", "crlf.toml");
+    BOOST_ERROR("n = 1 accepted");
+  } catch (const InvalidArgument& e) {
+    BOOST_TEST(std::string(e.what()).find("crlf.toml:3: gas.n") != std::string::npos, e.what());
+  }
+}
+
+// toml11 scans a value's line once per value: a line of 2e5 values took
+// minutes. Lines above 16384 bytes are refused with their number; the same
+// values broken over lines are read.
+BOOST_AUTO_TEST_CASE(overlong_lines_are_refused_and_broken_ones_read) {
+  std::string one = "[observe]\ntimes = [", broken = "[observe]\ntimes = [\n";
+  for (int k = 1; k <= 4000; ++k) {
+    const std::string v = std::to_string(k * 1e-3) + ", ";
+    one += v;
+    broken += v + (k % 100 == 0 ? "\n" : "");
+  }
+  one += "]\n[run]\nend_time = 5.0\n";
+  broken += "]\n[run]\nend_time = 5.0\n";
+  try {
+    parse_scene(one, "long.toml");
+    BOOST_ERROR("a line of " << one.size() << " bytes accepted");
+  } catch (const InvalidArgument& e) {
+    BOOST_TEST(std::string(e.what()).find("long.toml:2: the line is ") != std::string::npos, e.what());
+    BOOST_TEST(std::string(e.what()).find("lines are at most 16384 bytes") != std::string::npos, e.what());
+  }
+  BOOST_TEST(parse_scene(broken, "broken.toml").snapshot_times.size() == 4000u);
+}
+
 BOOST_AUTO_TEST_CASE(text_that_is_not_utf8_is_refused) {
   // Found by the scene fuzzer: invalid UTF-8 in a literal string made
   // toml11 3.7.1 read out of bounds (tests/fuzz/corpus/scene/regression-*).

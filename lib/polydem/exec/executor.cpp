@@ -1,42 +1,37 @@
 #include "polydem/exec/executor.hpp"
 
 #include "polydem/core/clock.hpp"
-#include "polydem/exec/openmp.hpp"
 
 #include <algorithm>
 
 namespace polydem {
 
+namespace {
+// A waiter's polls before it sleeps: while the team has a core per
+// thread, TeamBarrier's (about a step's serial part); a handful when it
+// outnumbers the cores (a polling waiter would keep a descheduled thread
+// of its own team off the core).
+unsigned polls_for(int threads) {
+  return static_cast<unsigned>(threads) <= usable_cores() ? TeamBarrier::kPolls : 16u;
+}
+}  // namespace
+
 Executor::Executor(int threads, int probe_every)
     : threads_(threads),
       slots_(static_cast<std::size_t>(threads)),
       shares_(std::make_unique<Shares>()),
-      barrier_(std::make_unique<TeamBarrier>()),
+      barrier_(std::make_unique<TeamBarrier>(polls_for(threads))),
+      pool_(std::make_unique<ThreadPool>(static_cast<unsigned>(threads), polls_for(threads))),
       choice_(probe_every) {
   shares_->particles.reset(slots_.size());
   shares_->pairs.reset(slots_.size());
   shares_->awake.reset(slots_.size());
 }
 
-void Executor::warm_up() {
-  if (threads_ > 1) {
-#pragma omp parallel num_threads(threads_)
-    {
-    }
-  }
-}
+void Executor::warm_up() { pool_->start(); }
 
-// TeamBarrier's spinning wait while the team has a core per thread (20%
-// more steps per second than libgomp's barrier for 2 threads at N = 3000),
-// OpenMP's otherwise (a spinning waiter would keep a descheduled thread of
-// its own team off the core).
 void Executor::barrier(std::size_t team) {
-  if (team <= 1) return;
-  if (team <= static_cast<std::size_t>(omp_get_num_procs())) {
-    barrier_->wait(static_cast<unsigned>(team));
-  } else {
-#pragma omp barrier
-  }
+  if (team > 1) barrier_->wait(static_cast<unsigned>(team));
 }
 
 void Executor::set_timing(bool on) {
@@ -66,20 +61,39 @@ std::vector<double> Executor::take_busy(bool particles, bool pairs) {
 }
 
 bool Executor::window_team(std::uint64_t length) {
-  if (!window_.open) window_ = Window{true, choice_.team(), length, 0.0, 0.0};
+  if (!window_.open) {
+    const bool team = choice_.team();
+    const bool trial = choice_.trial();
+    const std::uint64_t steps = trial ? std::max<std::uint64_t>(length / 4, kTrialChunk) : std::max<std::uint64_t>(length, 1);
+    window_ = Window{true, team, trial, steps, 0, steps, 0.0, 0.0};
+  }
   return window_.team;
+}
+
+std::uint64_t Executor::window_chunk() const {
+  if (!window_.open) return 1;
+  return window_.trial ? std::min(window_.left, kTrialChunk) : window_.left;
 }
 
 void Executor::window_add(std::uint64_t steps, double work, double seconds) {
   (window_.team ? use_.team : use_.one_thread) += steps;
   window_.work += work;
   window_.seconds += seconds;
+  window_.steps += steps;
   window_.left -= std::min(window_.left, steps);
-  if (window_.left == 0) window_close(true);
+  // A trial behind by half after its first chunk, or by a tenth after a
+  // quarter of its steps, has seen enough.
+  const double margin = 4 * window_.steps >= window_.length ? 0.9 : 0.5;
+  if (window_.left == 0 || (window_.trial && window_.steps >= kTrialChunk &&
+                            choice_.losing(window_.team, window_.work, window_.seconds, margin))) {
+    choice_.record(window_.team, window_.work, window_.seconds);
+    window_.open = false;
+  }
 }
 
-void Executor::window_close(bool timed) {
-  if (window_.open && timed) choice_.record(window_.team, window_.work, window_.seconds);
+void Executor::window_close() {
+  if (window_.open && 2 * window_.steps >= std::min<std::uint64_t>(window_.length, 64))
+    choice_.record(window_.team, window_.work, window_.seconds);
   window_.open = false;
 }
 

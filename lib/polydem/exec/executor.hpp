@@ -1,6 +1,6 @@
 // Executor: who runs the stages of a step. Serial, or a team of threads that
 // each take a contiguous slice of every loop; the executor alone knows about
-// OpenMP, barriers, the threads' shares, the choice between the team and one
+// threads (its own ThreadPool), barriers, the threads' shares, the choice between the team and one
 // thread, and the clocks behind both. The physics (lib/polydem/simulation,
 // integrate, contact) sees a Team: its rank, its slices, and the points where
 // the team must wait for each other.
@@ -9,10 +9,10 @@
 // pair on its own, and every sum runs in a fixed order (see System).
 #pragma once
 
-#include "polydem/exec/openmp.hpp"
 #include "polydem/exec/team_barrier.hpp"
 #include "polydem/exec/team_choice.hpp"
 #include "polydem/exec/team_share.hpp"
+#include "polydem/exec/thread_pool.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -84,10 +84,11 @@ class Executor {
 
   /// The team's size.
   int threads() const { return threads_; }
-  /// Starts the OpenMP threads (the first region takes milliseconds), so
-  /// that the first window the choice times is not charged with it.
+  /// Starts the team's threads (that takes milliseconds), so that the
+  /// first window the choice times is not charged with it.
   void warm_up();
-  /// body(Team&) on a team of threads() threads, one OpenMP parallel region.
+  /// body(Team&) on a team of threads() threads (the calling thread is
+  /// rank 0); returns when every thread is done. body must not throw.
   template <class F>
   void run_team(F&& body);
   /// body(Team&) on the calling thread, as a team of one.
@@ -120,16 +121,26 @@ class Executor {
 
   /// Windows of steps that a team could take, each to the team or to one
   /// thread (TeamChoice: whichever did more work per second lately).
-  /// window_team() opens a window of `length` steps when none is open and
-  /// says whose it is; window_add() counts steps, work and seconds into it
-  /// (and into use()); window_close() ends it early, recording it only when
-  /// `timed` (a window cut short times mostly what every window pays
-  /// once). A window that reaches its length is recorded and closed.
+  /// window_team() opens a window of `length` steps when none is open (a
+  /// trial's: a quarter of it) and says whose it is; window_chunk() is how
+  /// many of its steps to take before the next window_add() (a trial's
+  /// are timed every kTrialChunk steps); window_add() counts steps, work
+  /// and seconds into it (and into use()). A window that reaches its
+  /// length is recorded and closed, and so is a trial that runs at less
+  /// than half the other mode's rate once it has taken kTrialChunk steps,
+  /// or at less than 0.9 of it after a quarter of its length.
+  /// window_close() ends a window early (a run's end, a guard, a reorder),
+  /// recording it only if it took at least half of its length or 32 steps
+  /// (a shorter one times mostly what every window pays once).
   bool window_team(std::uint64_t length);
+  /// Steps to take in the open window before the next window_add() (above).
+  std::uint64_t window_chunk() const;
   /// Counts steps, work and seconds into the open window (see above).
   void window_add(std::uint64_t steps, double work, double seconds);
   /// Ends the open window early (see above).
-  void window_close(bool timed);
+  void window_close();
+  /// A trial window's steps between two looks at its clock.
+  static constexpr std::uint64_t kTrialChunk = 4;
   /// How the windows' steps went so far.
   TeamUse& use() { return use_; }
   /// How the windows' steps went so far.
@@ -152,12 +163,13 @@ class Executor {
   };
   std::unique_ptr<Shares> shares_;          // on the heap: a movable Executor keeps its address
   std::unique_ptr<TeamBarrier> barrier_;    // likewise
+  std::unique_ptr<ThreadPool> pool_;        // likewise
   bool timing_ = false;
   TeamChoice choice_;
   TeamUse use_;
   struct Window {
-    bool open = false, team = true;
-    std::uint64_t left = 0;
+    bool open = false, team = true, trial = false;
+    std::uint64_t length = 0, steps = 0, left = 0;
     double work = 0.0, seconds = 0.0;
   };
   Window window_;
@@ -165,11 +177,8 @@ class Executor {
 
 template <class F>
 void Executor::run_team(F&& body) {
-#pragma omp parallel num_threads(threads_)
-  {
-    Team t(*this, static_cast<std::size_t>(omp_get_thread_num()), static_cast<std::size_t>(omp_get_num_threads()));
-    body(t);
-  }
+  auto job = [&](unsigned rank) { Team t(*this, rank, slots_.size()); body(t); };
+  pool_->run(job);
 }
 
 }  // namespace polydem

@@ -1,16 +1,19 @@
 // TeamBarrier: a barrier for the threads of one parallel region that waits
 // by spinning on one cache line, for the brute-force team's steps of a few
 // tens of microseconds, where a cache line's round trip costs less than
-// OpenMP's barrier (docs/PERFORMANCE.md has the measurements).
+// a futex-based barrier (docs/PERFORMANCE.md has the measurements).
 //
 // A generation counter: each thread notes the generation, counts itself in,
 // and the last to arrive resets the count and opens the next generation;
 // the others wait until it changes. The count's read-modify-writes
 // (acquire-release) and the generation's release store and acquire loads
 // order every thread's writes before the barrier ahead of every thread's
-// reads after it. After a few thousand polls a waiter sleeps until woken
-// (more threads than cores, or a thread descheduled by the host).
+// reads after it. After a number of polls fixed at construction (a few
+// thousand while the team has a core per thread, a handful when it
+// outnumbers the cores) a waiter sleeps until woken.
 #pragma once
+
+#include "polydem/exec/thread_pool.hpp"
 
 #include <atomic>
 
@@ -19,6 +22,8 @@ namespace polydem {
 /// A reusable barrier for a team of threads (above).
 class TeamBarrier {
  public:
+  /// `polls`: a waiter's polls of the line before it sleeps.
+  explicit TeamBarrier(unsigned polls = kPolls) : polls_(polls) {}
   /// Waits until `threads` threads (the same number from each) have called
   /// wait(); returns at once for one thread.
   void wait(unsigned threads) {
@@ -30,9 +35,9 @@ class TeamBarrier {
       if (line_.sleepers.load(std::memory_order_seq_cst) > 0) line_.generation.notify_all();
       return;
     }
-    for (unsigned polls = 0; polls < kPolls; ++polls) {
+    for (unsigned polls = 0; polls < polls_; ++polls) {
       if (line_.generation.load(std::memory_order_acquire) != generation) return;
-      pause();
+      cpu_pause();
     }
     // Long waits sleep (a futex): a waiter announces itself before its
     // last look at the generation, the opener looks for sleepers after
@@ -43,13 +48,11 @@ class TeamBarrier {
     line_.sleepers.fetch_sub(1, std::memory_order_seq_cst);
   }
 
+  /// The polls of a team with a core per thread: about 20-100 us of pause.
+  static constexpr unsigned kPolls = 2000;
+
  private:
-  static constexpr unsigned kPolls = 2000;  // about 20-100 us of pause
-  static void pause() {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#endif
-  }
+  unsigned polls_;
   struct alignas(64) Line {  // both counters on one line: a 2-thread barrier moves it twice
     std::atomic<unsigned> arrived{0};
     std::atomic<unsigned> generation{0};

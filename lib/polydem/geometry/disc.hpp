@@ -8,7 +8,7 @@ namespace polydem {
 /// A disc of given radius, centred on its body's origin.
 class Disc {
  public:
-  /// Throws InvalidArgument unless radius is finite and > 0 [m].
+  /// Throws InvalidArgument unless radius is 1e-50 to 1e50 m.
   explicit Disc(double radius);
 
   /// [m]

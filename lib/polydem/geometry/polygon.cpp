@@ -43,15 +43,22 @@ ConvexPolygon::ConvexPolygon(std::span<const Vec2> in) {
 
   // Size of the input, for relative tests.
   double size = 0.0;
-  for (std::size_t k = 0; k < n; ++k) size = std::max(size, (in[k] - in[0]).norm());
+  auto length = [](const Vec2& d) { return std::hypot(d.x(), d.y()); };  // no underflow of the squares
+  for (std::size_t k = 0; k < n; ++k) size = std::max(size, length(in[k] - in[0]));
   require(size > 0.0, kWhere, "all vertices coincide; a polygon needs a positive area");
+  // Its area and inertia (second and fourth powers) would underflow.
+  require(size >= 1e-50, kWhere,
+          "the polygon is " + format_number(size) + " m across; it must be at least 1e-50 m (its area and moment "
+          "of inertia would round to zero)");
 
   for (std::size_t k = 0; k < n; ++k) {
     const Vec2& a = in[k];
     const Vec2& b = in[(k + 1) % n];
-    require((b - a).norm() > 1e-12 * size, kWhere,
-            vertex_name(k) + " and " + vertex_name((k + 1) % n) +
-                " coincide; vertices must be distinct");
+    require(b != a, kWhere, vertex_name(k) + " and " + vertex_name((k + 1) % n) + " coincide; vertices must be distinct");
+    require(length(b - a) > 1e-12 * size, kWhere,
+            vertex_name(k) + " and " + vertex_name((k + 1) % n) + " are " + format_number(length(b - a)) +
+                " m apart, less than 1e-12 of the polygon's size (" + format_number(size) +
+                " m); an edge must be longer than that");
   }
   // A convex loop turns once: reject star-shaped self-crossing loops (their
   // turning angles sum to a multiple of 2 pi above 2 pi).
@@ -79,6 +86,8 @@ ConvexPolygon::ConvexPolygon(std::span<const Vec2> in) {
                   "(list the vertices in order around it, counter-clockwise)");
     }
   const double area_in = signed_area(in);
+  require(std::abs(area_in) > 1e-12 * size * size, kWhere,
+          "the vertices lie on one line (signed area " + format_number(area_in) + " m^2); a polygon needs a positive area");
   require(area_in > 0.0, kWhere,
           "the vertices run clockwise (signed area " + format_number(area_in) +
               "); they must run counter-clockwise");

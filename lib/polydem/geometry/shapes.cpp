@@ -17,6 +17,10 @@ bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
 Disc::Disc(double radius) : radius_(radius) {
   require(positive_finite(radius), "Disc",
           "radius " + format_number(radius) + " m must be finite and > 0");
+  // The moment of inertia is a fourth power of it.
+  require(radius >= 1e-50 && radius <= 1e50, "Disc",
+          "radius " + format_number(radius) + " m is out of range; allowed: 1e-50 to 1e50 m (the moment of inertia, "
+          "a fourth power of it, would round to zero or overflow)");
 }
 
 double Disc::moment_of_inertia(double areal_density) const {

@@ -17,6 +17,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <unordered_set>
 
 namespace polydem {
 
@@ -436,9 +437,11 @@ Sweep load_sweep(const std::string& path) {
   if (!r.has("seeds")) r.fail_here("seeds: missing; a sweep needs seeds = [1, 2, ...] (each scene runs once per seed)");
   for (const std::int64_t s : r.integers("seeds", 0, std::int64_t{1} << 53)) w.seeds.push_back(static_cast<std::uint64_t>(s));
   if (w.seeds.empty()) r.fail(r.at("seeds"), "seeds", "is empty; give at least one seed");
-  for (std::size_t a = 0; a < w.seeds.size(); ++a)
-    for (std::size_t b = a + 1; b < w.seeds.size(); ++b)
-      if (w.seeds[a] == w.seeds[b]) r.fail(r.at("seeds"), "seeds", "seed " + std::to_string(w.seeds[a]) + " is given twice");
+  {
+    std::unordered_set<std::uint64_t> seen;  // (pairwise, 2e5 seeds took minutes)
+    for (const std::uint64_t seed : w.seeds)
+      if (!seen.insert(seed).second) r.fail(r.at("seeds"), "seeds", "seed " + std::to_string(seed) + " is given twice");
+  }
   for (std::size_t a = 0; a < w.scenes.size(); ++a)
     for (std::size_t b = a + 1; b < w.scenes.size(); ++b)
       if (std::filesystem::path(w.scenes[a]).stem() == std::filesystem::path(w.scenes[b]).stem())

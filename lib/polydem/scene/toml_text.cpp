@@ -75,14 +75,41 @@ void require_shallow(const std::string& text, const std::string& origin) {
   }
 }
 
+// toml11 3.7.1 scans a value's whole line once per value (its comments), so
+// a line of n values costs n times its length: 200000 seeds on one line took
+// two minutes. Long lines are refused; the same values over several lines
+// parse at once.
+constexpr std::size_t kMaxLineBytes = 16384;
+
+void require_short_lines(const std::string& text, const std::string& origin) {
+  std::size_t line = 1, start = 0;
+  for (std::size_t k = 0; k <= text.size(); ++k) {
+    if (k < text.size() && text[k] != '\n') continue;
+    if (k - start > kMaxLineBytes)
+      throw InvalidArgument(origin + ":" + std::to_string(line) + ": the line is " + std::to_string(k - start) +
+                            " bytes long; lines are at most " + std::to_string(kMaxLineBytes) +
+                            " bytes (break a long array over several lines)");
+    ++line;
+    start = k + 1;
+  }
+}
+
 }  // namespace
 
-// Both checks, then toml11.
+// The checks, then toml11.
 toml::value parse_toml(const std::string& text, const std::string& origin) {
   require_clean_utf8(text, origin);
   require_shallow(text, origin);
+  require_short_lines(text, origin);
+  // Windows line ends (TOML allows CRLF; toml11 3.7.1 refuses one after a
+  // table header), and a CR that ends the text: read as LF, which keeps
+  // every line number.
+  std::string lf;
+  lf.reserve(text.size());
+  for (std::size_t k = 0; k < text.size(); ++k)
+    if (!(text[k] == '\r' && (k + 1 == text.size() || text[k + 1] == '\n'))) lf += text[k];
   try {
-    std::istringstream in(text);
+    std::istringstream in(lf);
     return toml::parse(in, origin);
   } catch (const std::exception& e) {
     throw InvalidArgument(origin + ": not valid TOML: " + e.what());

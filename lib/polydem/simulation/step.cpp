@@ -336,22 +336,21 @@ void System::run(std::uint64_t n) {
     for (std::uint64_t k = 0; k < n;) {
       if (!s_.prepared) prepare();
       else if (reorder_due()) reorder();
-      const auto length = static_cast<std::uint64_t>(s_.params.threads.window);
-      const std::uint64_t window = std::min<std::uint64_t>(n - k, length);
-      const bool team = executor_.window_team(length);
+      const bool team = executor_.window_team(static_cast<std::uint64_t>(s_.params.threads.window));
+      const std::uint64_t want = std::min(n - k, executor_.window_chunk());
       const double start = seconds_now();
       std::uint64_t taken = 0;
       if (team) {
-        taken = team_steps(window);
+        taken = team_steps(want);
         after_step();
       } else {
-        taken = one_thread_steps(window);
+        taken = one_thread_steps(want);
       }
       executor_.window_add(taken, static_cast<double>(taken), seconds_now() - start);
-      // A window cut short (run(1), a guard, a reorder) times mostly what
-      // every window pays once: not a measure of either mode.
-      executor_.window_close(2 * taken >= std::min<std::uint64_t>(length, 64));
       k += taken;
+      // A window cut short (the run's end, a guard, a reorder) is recorded
+      // only if it took enough of its steps to measure its mode.
+      if (taken < want || k == n) executor_.window_close();
     }
     return;
   }
@@ -414,8 +413,8 @@ void System::activity_step() {
   for (TeamSlot& t : team_) t.finite = true;  // a thread without a run of the awake list has nothing to report
   const double start = eligible ? seconds_now() : 0.0;
   const double awake = static_cast<double>(a.active.size());
-  // Not `parallel if (team)`: even a team of one costs libgomp a team's
-  // set-up per step (about 9 us here: five times a dilute gas's whole step).
+  // One thread's steps stay off the pool: starting its team costs every
+  // step a hand-over to the workers (a dilute gas's whole step is 2 us).
   integrator_->prepare_step(s_.p, dt, true);
   if (team) {
     // The team's shares of the awake list follow the threads' measured

@@ -1,0 +1,78 @@
+// ThreadPool: the team's threads, owned by one Executor. The caller is
+// rank 0; the pool's workers, started on first use, take ranks 1 to n - 1
+// and wait between jobs, first by polling a cache line (a step's serial
+// part between two team stages is a few microseconds, shorter than a
+// futex's wake-up), then asleep in the kernel after a bounded number of
+// polls, so that a worker never holds a core for long when there is no
+// work: not after the team's last step, not while one thread takes the
+// steps, not when the team outnumbers the cores (then it hardly polls at
+// all) or another program holds one of them.
+//
+// It replaces OpenMP's parallel regions, whose idle threads spin for
+// milliseconds after each one (libgomp's default), which on a host whose
+// other core is busy cost the steps taken by one thread 30% and the team
+// several times its speed (docs/PERFORMANCE.md).
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <thread>
+#include <vector>
+
+namespace polydem {
+
+/// The cores this process may run on (its affinity mask; at least 1).
+unsigned usable_cores();
+
+/// One pause of a polling loop (the CPU's spin-wait hint).
+inline void cpu_pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+/// A fixed team of threads that runs one job at a time (above).
+class ThreadPool {
+ public:
+  /// A pool for teams of `threads` (>= 1; the caller counts as one);
+  /// `polls`: a waiter's polls before it sleeps.
+  ThreadPool(unsigned threads, unsigned polls);
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  /// The team's size.
+  unsigned size() const { return threads_; }
+  /// Starts the workers (run() does it when they are not running yet).
+  void start();
+  /// Calls job(rank) once for every rank, rank 0 on the calling thread,
+  /// and returns when all have returned. A job must not throw (an
+  /// exception ends the program, as from an OpenMP region: the others
+  /// could be waiting for it). One caller at a time.
+  template <class F>
+  void run(F& job) {
+    run_job([](void* c, unsigned r) noexcept { (*static_cast<F*>(c))(r); }, &job);
+  }
+
+ private:
+  using Job = void (*)(void*, unsigned) noexcept;
+  void run_job(Job job, void* context);
+  void work(unsigned rank);
+  unsigned threads_, polls_;
+  Job job_ = nullptr;
+  void* context_ = nullptr;
+  struct alignas(64) Line {
+    std::atomic<unsigned> generation{0};  // a new job per increment
+    std::atomic<unsigned> sleepers{0};    // workers asleep on generation
+    std::atomic<bool> stop{false};
+  };
+  struct alignas(64) Done {
+    std::atomic<unsigned> count{0};       // workers done with the job
+    std::atomic<bool> caller_asleep{false};
+  };
+  Line start_;
+  Done done_;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace polydem

@@ -1,0 +1,68 @@
+// ThreadPool: every rank runs each job exactly once, the caller returns only
+// after all have, writes before a job are seen in it and writes in it after
+// it returns, and workers that went to sleep between jobs wake for the next
+// (also with more threads than cores, and with polls = 0: always asleep).
+#include "polydem/exec/thread_pool.hpp"
+
+#include <boost/test/unit_test.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+using namespace polydem;
+
+BOOST_AUTO_TEST_SUITE(exec_thread_pool)
+
+BOOST_AUTO_TEST_CASE(each_rank_once_per_job_and_writes_are_seen_both_ways) {
+  for (const unsigned threads : {1u, 2u, 3u, 5u}) {
+    for (const unsigned polls : {0u, 16u, 2000u}) {
+      ThreadPool pool(threads, polls);
+      BOOST_TEST(pool.size() == threads);
+      std::vector<long> slot(threads, 0);  // plain memory: the pool orders it
+      long input = 0, wrong = 0;
+      const int jobs = threads > 2 ? 300 : 2000;
+      for (int j = 1; j <= jobs; ++j) {
+        input = j;
+        auto job = [&](unsigned rank) { slot[rank] += input; };
+        pool.run(job);
+        // Every rank added j exactly once: slot = 1 + 2 + ... + j.
+        for (unsigned r = 0; r < threads; ++r) wrong += slot[r] != static_cast<long>(j) * (j + 1) / 2;
+        if (j % 97 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));  // let the workers fall asleep
+      }
+      BOOST_TEST(wrong == 0, "threads " << threads << ", polls " << polls);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_pool_never_used_or_only_started_ends_cleanly) {
+  { ThreadPool unused(4, 2000); }
+  {
+    ThreadPool started(4, 2000);
+    started.start();
+    started.start();  // a second start is nothing
+  }
+  BOOST_TEST(usable_cores() >= 1u);
+}
+
+// Ranks run side by side, not one after another: rank 0 waits (bounded)
+// until every other rank has checked in, which only concurrent ranks can do.
+BOOST_AUTO_TEST_CASE(ranks_run_at_the_same_time) {
+  ThreadPool pool(3, 2000);
+  std::atomic<unsigned> in{0};
+  bool all = false;
+  auto job = [&](unsigned rank) {
+    if (rank != 0) {
+      in.fetch_add(1);
+      return;
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (in.load() < 2 && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+    all = in.load() == 2;
+  };
+  pool.run(job);
+  BOOST_TEST(all);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
