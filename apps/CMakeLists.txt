@@ -13,7 +13,7 @@ if(POLYDEM_BUILD_APPS)
   pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg)
   # The run driver (CoolingRun, output files, pictures, VTK): polydem-run and polydem-sweep.
   add_library(polydem_run_driver STATIC run/cooling_run.cpp run/checkpoint.cpp run/sampling.cpp run/summary.cpp
-              run/gas.cpp run/output_files.cpp run/picture.cpp run/vtk_file.cpp)
+              run/gas.cpp run/output_files.cpp run/picture.cpp run/vtk_file.cpp run/gsd_file.cpp run/trajectory.cpp)
   target_link_libraries(polydem_run_driver PUBLIC polydem::scene polydem_app_files GSL::gsl PkgConfig::CAIRO PRIVATE polydem_warnings)
   # One system over MPI ranks (mpirun -np K polydem-run), with polydem::parallel.
   if(POLYDEM_HAVE_PARALLEL)

@@ -213,6 +213,16 @@ CoolingRun CoolingRun::resume(files::OutputFolder folder, int threads, const Gas
   get_table(in, r.energy_);
   get_table(in, r.clusters_);
   get_table(in, r.nematic_);
+  std::optional<GsdMark> mark;
+  if (r.scene_.trajectory_frames > 0) {
+    GsdMark m;
+    binary::get(in, r.next_frame_);
+    binary::get(in, r.frame_step_);
+    for (std::uint64_t* v : {&m.file_size, &m.frames, &m.entries, &m.index_location, &m.index_capacity}) binary::get(in, *v);
+    if (r.next_frame_ < 0 || r.next_frame_ > r.scene_.trajectory_frames + 1 || m.frames > m.entries)
+      throw InvalidArgument("'" + (dir / kCheckpoint).string() + "' is corrupted (trajectory counters out of range)");
+    mark = m;
+  }
   system.load_state(in);
   std::uint64_t magic = 0;
   binary::get(in, magic);
@@ -221,6 +231,16 @@ CoolingRun CoolingRun::resume(files::OutputFolder folder, int threads, const Gas
     throw InvalidArgument("'" + (dir / kCheckpoint).string() + "' is corrupted (sample counters out of range)");
   r.gas_ = make(r.scene_, std::move(system));
   if (!r.folder_.read_only()) {
+    if (mark) {
+      // trajectory.gsd cut back to where it stood at the checkpoint: the
+      // frames written since are written again, none twice.
+      try {
+        r.trajectory_.emplace(GsdWriter::reopen(dir / kTrajectoryFile, Trajectory::names(r.scene_.trajectory_double), *mark),
+                              r.scene_.trajectory_double);
+      } catch (const std::runtime_error& e) {
+        throw InvalidArgument(std::string(e.what()) + "; the run cannot continue its trajectory: start it again (--force)");
+      }
+    }
     r.folder_.set_identity(file->scene_hash);
     if (!fs::exists(toml_path) || threads > 0) r.folder_.write("scene.toml", scene_file_text(r.scene_));
     r.record_provenance("resumed");
@@ -245,6 +265,12 @@ void CoolingRun::write_checkpoint() {
   put_table(o, energy_);
   put_table(o, clusters_);
   put_table(o, nematic_);
+  if (scene_.trajectory_frames > 0) {  // where trajectory.gsd stood (a scene without one has nothing here)
+    const GsdMark m = trajectory_->mark();
+    binary::put(o, next_frame_);
+    binary::put(o, frame_step_);
+    for (const std::uint64_t v : {m.file_size, m.frames, m.entries, m.index_location, m.index_capacity}) binary::put(o, v);
+  }
   gas_->save_state(o);
   binary::put(o, kRunMagic);
   const std::string payload = o.str();

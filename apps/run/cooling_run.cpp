@@ -41,6 +41,32 @@ CoolingRun::CoolingRun(const Scene& scene, files::OutputFolder folder, std::uniq
   folder_.set_identity(scene_identity(scene_));
   folder_.write("scene.toml", scene_file_text(scene_));
   record_provenance("started");
+  if (scene_.trajectory_frames > 0) start_trajectory();
+}
+
+void check_trajectory_room(const Scene& scene, std::size_t n, const fs::path& out) {
+  if (scene.trajectory_frames <= 0) return;
+  const double bytes = (scene.trajectory_frames + 1.0) * Trajectory::frame_bytes(n, scene.trajectory_double);
+  fs::path at = fs::absolute(out);
+  std::error_code ec;
+  while (!fs::exists(at, ec) && at.has_parent_path() && at != at.parent_path()) at = at.parent_path();
+  const fs::space_info room = fs::space(at, ec);
+  if (ec) return;  // unknown: the writes will say so if it runs out
+  if (bytes > 0.9 * static_cast<double>(room.available))
+    throw InvalidArgument("scene: trajectory.frames = " + std::to_string(scene.trajectory_frames) + " would write about " +
+                          fmt(bytes * 1e-9, 3) + " GB of trajectory.gsd (" + std::to_string(n) + " particles x about " +
+                          (scene.trajectory_double ? "96" : "56") + " bytes x " +
+                          std::to_string(scene.trajectory_frames + 1) + " frames); the disk holding '" + out.string() +
+                          "' has " + fmt(static_cast<double>(room.available) * 1e-9, 3) +
+                          " GB free: lower trajectory.frames (or free room)");
+}
+
+void CoolingRun::start_trajectory() {
+  check_trajectory_room(scene_, gas_->last().particles().size(), folder_.path());
+  folder_.record(kTrajectoryFile);
+  trajectory_.emplace(GsdWriter::create(folder_.path() / kTrajectoryFile, Trajectory::names(scene_.trajectory_double),
+                                        build_line(), "hoomd", 1, 4),
+                      scene_.trajectory_double);
 }
 
 void CoolingRun::record_provenance(const std::string& event) {
@@ -71,6 +97,16 @@ double CoolingRun::sample_time(int k) const {
   const double t_first = std::max(10.0 * dt, scene_.end_time * 1e-3);
   if (t_first >= scene_.end_time) return scene_.end_time * k / scene_.samples;
   return t_first * std::pow(scene_.end_time / t_first, static_cast<double>(k - 1) / (scene_.samples - 1));
+}
+
+double CoolingRun::frame_time(int k) const {
+  if (k == 0) return 0.0;
+  const int f = scene_.trajectory_frames;
+  if (scene_.trajectory_sampling == Sampling::linear) return scene_.end_time * k / f;
+  const double dt = gas_->last().params().dt;
+  const double t_first = std::max(10.0 * dt, scene_.end_time * 1e-3);
+  if (t_first >= scene_.end_time || f == 1) return scene_.end_time * k / f;
+  return t_first * std::pow(scene_.end_time / t_first, static_cast<double>(k - 1) / (f - 1));
 }
 
 void CoolingRun::run(const std::function<void(const std::string&)>& progress) {
@@ -117,7 +153,8 @@ void CoolingRun::run(const std::function<void(const std::string&)>& progress) {
   while (!done_) {
     const double t_sample = next_sample_ <= scene_.samples ? sample_time(next_sample_) : kInf;
     const double t_snap = next_snapshot_ < scene_.snapshot_times.size() ? scene_.snapshot_times[next_snapshot_] : kInf;
-    const double target = std::min(t_sample, t_snap);
+    const double t_frame = trajectory_ && next_frame_ <= scene_.trajectory_frames ? frame_time(next_frame_) : kInf;
+    const double target = std::min({t_sample, t_snap, t_frame});
     if (target == kInf) break;
     while (time() < target - 0.5 * dt) {
       // Steps up to the target in calls of at most 256, the last ones one
@@ -126,6 +163,14 @@ void CoolingRun::run(const std::function<void(const std::string&)>& progress) {
       const std::uint64_t n = left > 1.0 ? static_cast<std::uint64_t>(std::min(left, 256.0)) : 1;
       gas_->run(n);
       tick(n);
+    }
+    if (t_frame == target) {
+      // Log-spaced times closer than a step fall on one step: one frame.
+      if (trajectory_->frames() == 0 || frame_step_ != gas_->steps()) {
+        trajectory_->write(gas_->whole(), time(), gas_->steps());
+        frame_step_ = gas_->steps();
+      }
+      ++next_frame_;
     }
     if (t_snap == target) {
       snapshot(time());

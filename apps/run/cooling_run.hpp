@@ -16,11 +16,13 @@
 #include "../common/output_folder.hpp"
 #include "gas.hpp"
 #include "output_files.hpp"
+#include "trajectory.hpp"
 #include "polydem/scene/scene.hpp"
 
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +35,10 @@ std::uint64_t scene_identity(const Scene& scene);
 std::string scene_file_text(const Scene& scene);
 /// The name of a run's copy of its start file in its folder.
 inline constexpr const char* kStartFile = "start_state.csv";
+/// Throws InvalidArgument when the scene's trajectory would not fit on the
+/// disk that holds `out` (an estimate for n particles), naming the frames,
+/// the estimate and the room there.
+void check_trajectory_room(const Scene& scene, std::size_t n, const fs::path& out);
 /// The file that says which polydem started and resumed the run (one line
 /// each: the date, the build, cores, threads, ranks and stepping).
 inline constexpr const char* kProvenanceFile = "provenance.txt";
@@ -93,6 +99,10 @@ class CoolingRun {
   void write_checkpoint();
   void finish();
   double sample_time(int k) const;
+  // The time of trajectory frame k (0: t = 0), spaced as the samples are.
+  double frame_time(int k) const;
+  // Opens trajectory.gsd for a fresh run (after checking the disk has room).
+  void start_trajectory();
   // Appends the line of this start or resume to provenance.txt: when, by
   // which build (build_line()), on how many cores, threads and ranks.
   void record_provenance(const std::string& event);
@@ -104,6 +114,9 @@ class CoolingRun {
   bool warmed_ = false, done_ = false;
   int next_sample_ = 0;           // 0 is t = 0
   std::size_t next_snapshot_ = 0;
+  int next_frame_ = 0;            // the next trajectory frame time (0 is t = 0)
+  std::uint64_t frame_step_ = 0;  // the step of the last frame written
+  std::optional<Trajectory> trajectory_;
   Table energy_, clusters_, nematic_;
   double wall_before_ = 0.0;      // wall time of earlier sessions (resumed runs)
   std::uint64_t resumed_ = 0;     // times this run was resumed

@@ -148,6 +148,7 @@ int run_main(int argc, char** argv, int rank, int ranks) {
     std::optional<System> system;
     std::string start_text;  // the start file, read before --force may move it aside
     if (!resume) {
+      check_trajectory_room(scene, scene.n, dir);  // before the gas is placed: a refusal takes no time
       system.emplace(build_system(scene));
       if (!scene.start.empty()) start_text = read_state_text(scene.start);
     }

@@ -111,6 +111,10 @@ std::string CoolingRun::summary() const {
       << "% of the particles in clusters\n";
   }
   if (!nematic_.rows.empty()) o << "  S (nematic order at contact) at the end: " << fmt(nematic_.rows.back()[1]) << "\n";
+  if (scene_.trajectory_frames > 0 && trajectory_)
+    o << "  trajectory.gsd: " << trajectory_->frames() << " frame(s) of " << scene_.trajectory_frames + 1
+      << " asked for, " << fmt(static_cast<double>(trajectory_->mark().file_size) * 1e-6, 3)
+      << " MB (HOOMD-blue's GSD: OVITO, gsd.hoomd, freud)\n";
   if (done_ && next_snapshot_ < scene_.snapshot_times.size())
     o << "  stopped at E/E0 < " << scene_.end_energy_ratio << " before " << scene_.snapshot_times.size() - next_snapshot_
       << " snapshot time(s)\n";

@@ -45,6 +45,8 @@ cp -a "$work/results" "$work/evil" && echo "file = ../victim.txt" >> "$work/evil
 echo "not polydem's" > "$work/victim.txt"
 # A scene nested 50000 deep, and a folder another process holds locked.
 { printf 'x = '; head -c 50000 /dev/zero | tr '\0' '['; } > "$work/deep.toml"
+# A trajectory no disk holds: 10^6 particles x 10^5 frames (about 5.6 TB).
+printf '[gas]\nn = 1000000\n[run]\nend_time = 1000.0\n[trajectory]\nframes = 100000\n' > "$work/huge_trajectory.toml"
 cp -a "$work/killed" "$work/locked"
 flock "$work/locked/.polydem.lock" sleep 120 &
 holder=$!
@@ -62,6 +64,7 @@ while IFS= read -r line; do
   cmd=${cmd//\{garbage\}/$work/garbage}; cmd=${cmd//\{v1\}/$work/v1}; cmd=${cmd//\{truncated\}/$work/truncated}; cmd=${cmd//\{file\}/$work/file}
   for f in killed foreign_ckpt edited sweepdir member damaged evil locked; do cmd=${cmd//\{$f\}/$work/$f}; done
   cmd=${cmd//\{deep\}/$work/deep.toml}
+  cmd=${cmd//\{huge_trajectory\}/$work/huge_trajectory.toml}
   (cd "$tmp" && eval "$cmd") > "$work/row$row.stdout" 2> "$work/row$row.stderr" < /dev/null
   got=$?
   problem=""

@@ -6,7 +6,8 @@
 # finds every result complete), and that no torn result file is
 # left behind (every file present is complete or still named *.partial).
 # The resumes alternate between 1 and 2 threads (--threads on --resume),
-# which must change no result.
+# which must change no result. A trajectory (trajectory.gsd) is compared
+# too, and read back with gsd.hoomd against the state files.
 # usage: kill_and_resume.sh POLYDEM_RUN SCENE WORK_DIR [KILLS]
 set -euo pipefail
 run=$1 scene=$2 work=$3 kills=${4:-20}
@@ -75,10 +76,23 @@ wait "$pid" || { echo "FAIL: the last resume failed; stderr:"; cat "$work/stderr
 [ "$(sed -n 's/^provenance = //p' "$out/polydem-manifest.txt")" = "$(cat "$out/provenance.txt")" ] ||
   { echo "FAIL: the manifest's provenance differs from provenance.txt"; exit 1; }
 n=0
-for f in "$work/reference"/*.csv; do
+for f in "$work/reference"/*.csv "$work/reference"/*.gsd; do
+  [ -e "$f" ] || continue
   cmp -s "$f" "$out/$(basename "$f")" || { echo "FAIL: $(basename "$f") differs from the uninterrupted run"; exit 1; }
   n=$((n + 1))
 done
+# The trajectory, if the scene asks for one, read by Debian's gsd package
+# (python3-gsd) against the state files; the checker's arguments from the
+# scene (frames, end_time, the rectangles' aspect).
+if grep -q '^\[trajectory\]' "$scene"; then
+  [ -s "$out/trajectory.gsd" ] || { echo "FAIL: no trajectory.gsd"; exit 1; }
+  grep -q '^file = trajectory.gsd$' "$out/polydem-manifest.txt" || { echo "FAIL: the manifest does not list trajectory.gsd"; exit 1; }
+  frames=$(sed -n '/^\[trajectory\]/,/^\[/s/^frames = //p' "$scene")
+  end=$(sed -n 's/^end_time = //p' "$scene")
+  aspect=$(sed -n 's/^aspect = //p' "$scene")
+  python=${POLYDEM_PYTHON:-/usr/bin/python3}
+  "$python" "$(dirname "$0")/check_trajectory.py" "$out" "$frames" "$end" "$aspect" || exit 1
+fi
 echo "kills survived: $killed (fresh starts $fresh, resumes $resumed, $after_end in the clean-up after a finished run's summary); $n result files byte-identical to the uninterrupted run"
 [ $killed -ge "$kills" ] || { echo "FAIL: only $killed kills"; exit 1; }
 [ $statuses -ge 1 ] || { echo "FAIL: --status was never tried (no checkpoint after the first kills)"; exit 1; }

@@ -8,6 +8,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <thread>
 #include <vector>
 
@@ -63,6 +66,32 @@ BOOST_AUTO_TEST_CASE(ranks_run_at_the_same_time) {
   };
   pool.run(job);
   BOOST_TEST(all);
+}
+
+// A process forked after the workers started has none of them (Python's
+// multiprocessing forks): its pool starts new ones instead of waiting
+// forever for the parent's, and it ends without joining them.
+BOOST_AUTO_TEST_CASE(a_forked_child_runs_jobs_with_workers_of_its_own) {
+  ThreadPool pool(3, 2000);
+  std::vector<long> slot(3, 0);
+  auto job = [&](unsigned rank) { ++slot[rank]; };
+  pool.run(job);
+  const pid_t child = fork();
+  if (child == 0) {
+    for (int k = 0; k < 100; ++k) pool.run(job);
+    _exit(slot[0] == 101 && slot[1] == 101 && slot[2] == 101 ? 0 : 1);
+  }
+  BOOST_REQUIRE(child > 0);
+  int status = -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  pid_t done = 0;
+  while ((done = waitpid(child, &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (done == 0) kill(child, SIGKILL), waitpid(child, &status, 0);
+  BOOST_TEST(done == child, "the forked child hung");
+  BOOST_TEST((WIFEXITED(status) && WEXITSTATUS(status) == 0));
+  pool.run(job);  // the parent's workers go on
+  BOOST_TEST(slot[1] == 2);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <unistd.h>
+
 #ifdef __linux__
 #include <sched.h>
 #endif
@@ -19,8 +21,21 @@ unsigned usable_cores() {
 
 ThreadPool::ThreadPool(unsigned threads, unsigned polls) : threads_(std::max(threads, 1u)), polls_(polls) {}
 
+namespace {
+// A forked child's copies of its parent's thread handles: never joined or
+// destroyed (their threads do not exist here).
+void abandon(std::vector<std::thread>& workers) {
+  new std::vector<std::thread>(std::move(workers));  // NOLINT: leaked on purpose
+  workers.clear();
+}
+}  // namespace
+
 ThreadPool::~ThreadPool() {
   if (workers_.empty()) return;
+  if (getpid() != owner_) {
+    abandon(workers_);
+    return;
+  }
   start_.stop.store(true, std::memory_order_relaxed);
   start_.generation.fetch_add(1, std::memory_order_seq_cst);
   start_.generation.notify_all();
@@ -28,7 +43,15 @@ ThreadPool::~ThreadPool() {
 }
 
 void ThreadPool::start() {
+  if (!workers_.empty() && getpid() != owner_) {
+    abandon(workers_);
+    start_.generation.store(0, std::memory_order_relaxed);
+    start_.sleepers.store(0, std::memory_order_relaxed);
+    done_.count.store(0, std::memory_order_relaxed);
+    done_.caller_asleep.store(false, std::memory_order_relaxed);
+  }
   if (!workers_.empty() || threads_ == 1) return;
+  owner_ = getpid();
   workers_.reserve(threads_ - 1);
   for (unsigned r = 1; r < threads_; ++r) workers_.emplace_back([this, r] { work(r); });
 }

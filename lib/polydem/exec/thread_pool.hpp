@@ -43,7 +43,10 @@ class ThreadPool {
 
   /// The team's size.
   unsigned size() const { return threads_; }
-  /// Starts the workers (run() does it when they are not running yet).
+  /// Starts the workers (run() does it when they are not running yet). In
+  /// a process forked after they started (the fork has none of them) it
+  /// starts new ones, leaving the old handles alone (joining them would
+  /// wait forever).
   void start();
   /// Calls job(rank) once for every rank, rank 0 on the calling thread,
   /// and returns when all have returned. A job must not throw (an
@@ -73,6 +76,7 @@ class ThreadPool {
   Line start_;
   Done done_;
   std::vector<std::thread> workers_;
+  long owner_ = 0;  // the process that started the workers
 };
 
 }  // namespace polydem

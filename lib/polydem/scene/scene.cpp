@@ -186,6 +186,8 @@ void validate(const Scene& s) {
   }
   check(std::isfinite(s.r_max) && s.r_max > 0.0 && s.r_max <= 1e6, "observe.r_max", "> 0 and <= 1e6 m", s.r_max);
   check(s.r_bins >= 1 && s.r_bins <= 100000, "observe.r_bins", "1 to 1e5", s.r_bins);
+  check(s.trajectory_frames >= 0 && s.trajectory_frames <= 100000, "trajectory.frames", "0 (none) to 1e5",
+        s.trajectory_frames);
   if (s.snapshot_times.empty()) {
     const std::pair<Observable, const char*> at_snapshots[] = {
         {Observable::speeds, "speeds"}, {Observable::structure, "structure"}, {Observable::fields, "fields"},
@@ -413,6 +415,9 @@ System empty_system(const Scene& s, const Plan& p) {
                           " steps (run.end_time / dt = " + format_number(s.end_time) + " s / " +
                           format_number(system.params().dt) + " s); allowed: at most one sample per step, " +
                           format_number(steps) + " here");
+  if (static_cast<double>(s.trajectory_frames) > steps)
+    throw InvalidArgument("scene: trajectory.frames = " + std::to_string(s.trajectory_frames) + " exceeds the run's " +
+                          format_number(steps) + " steps (run.end_time / dt); allowed: at most one frame per step");
   return system;
 }
 

@@ -102,6 +102,14 @@ struct Scene {
   int field_cells = 24;             ///< coarse-grained cells along x
   double r_max = 15.0;              ///< G(r), Q(r) range [m]
   int r_bins = 150;                 ///< G(r), Q(r) bins
+  // trajectory (trajectory.gsd, HOOMD-blue's GSD format)
+  /// Frames after the one at t = 0 (0: no trajectory); spaced as the
+  /// samples are (trajectory_sampling).
+  int trajectory_frames = 0;
+  Sampling trajectory_sampling = Sampling::log;  ///< the frames' spacing, as `sampling`
+  /// Also each frame's positions, angles and velocities in double precision
+  /// (the schema's own are float32, for the viewers).
+  bool trajectory_double = false;
 
   /// Whether `observe` holds o.
   bool observes(Observable o) const;

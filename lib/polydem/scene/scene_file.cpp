@@ -377,7 +377,15 @@ Scene read_scene(const toml::value& root, const std::string& origin) {
     s.r_bins = static_cast<int>(r.integer("r_bins", s.r_bins, 1, 100000));
     r.finish({"quantities", "times", "field_cells", "r_max", "r_bins"});
   }
-  top.finish({"name", "particles", "gas", "contact", "integration", "run", "observe"});
+  if (const toml::value* tr = top.table("trajectory")) {
+    Reader r(*tr, "", origin, lines);
+    r.set_prefix("trajectory");
+    s.trajectory_frames = static_cast<int>(r.integer("frames", s.trajectory_frames, 0, 100000));
+    s.trajectory_sampling = r.choice("sampling", "log", {"log", "linear"}) == "log" ? Sampling::log : Sampling::linear;
+    s.trajectory_double = r.boolean("double_precision", s.trajectory_double);
+    r.finish({"frames", "sampling", "double_precision"});
+  }
+  top.finish({"name", "particles", "gas", "contact", "integration", "run", "observe", "trajectory"});
   try {
     validate(s);
   } catch (const InvalidArgument& e) {

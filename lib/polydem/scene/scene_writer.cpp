@@ -112,6 +112,12 @@ std::string to_toml(const Scene& s) {
   o << "]\ntimes = [";
   for (std::size_t k = 0; k < s.snapshot_times.size(); ++k) o << (k ? ", " : "") << s.snapshot_times[k];
   o << "]\nfield_cells = " << s.field_cells << "\nr_max = " << s.r_max << "\nr_bins = " << s.r_bins << "\n";
+  // Only when asked for: the text (and so the identity) of a scene without
+  // a trajectory is what it was before trajectories existed.
+  if (s.trajectory_frames > 0)
+    o << "\n[trajectory]\nframes = " << s.trajectory_frames << "\nsampling = \""
+      << (s.trajectory_sampling == Sampling::log ? "log" : "linear") << "\"\ndouble_precision = "
+      << (s.trajectory_double ? "true" : "false") << "\n";
   return o.str();
 }
 
