@@ -9,7 +9,8 @@
 // shapes (particles/type_shapes: {"type": "Polygon", "rounding_radius": 0,
 // "vertices": [...]} or {"type": "Sphere", "diameter": d}, in the body frame
 // about the centroid, metres), particles/typeid, mass and moment_inertia.
-// Every frame holds configuration/step (steps since t = 0) and, in particle
+// Every frame holds configuration/step (the steps taken so far, the warm-up's
+// included) and, in particle
 // id order:
 //   particles/position     float32 N x 3: x, y relative to the box centre
 //                          (the schema's box runs from -L/2 to L/2), 0
@@ -47,7 +48,7 @@ class Trajectory {
   static double frame_bytes(std::size_t n, bool exact);
   /// Frames into `writer`, made for names(exact).
   Trajectory(GsdWriter writer, bool exact) : writer_(std::move(writer)), exact_(exact) {}
-  /// One frame of `whole` (every particle) at run time t [s], `step` steps after t = 0.
+  /// One frame of `whole` (every particle) at run time t [s], after `step` steps.
   void write(const System& whole, double t, std::uint64_t step);
   /// The file's state after the last frame (kept in checkpoints).
   GsdMark mark() const { return writer_.mark(); }

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # polydem-run over MPI ranks (label mpi): data/scenes/quick.toml on one
 # process, then under mpirun on 2 and 3 ranks, must give the
-# same files byte for byte (every series, state file, P(c), G/Q, field and
-# VTK file; the summary differs only in its wall-time line, the ranks'
+# same files byte for byte (every series, state file, P(c), G/Q, field,
+# VTK file and the trajectory, trajectory.gsd; the summary differs only in its wall-time line, the ranks'
 # note and its provenance line, which names the ranks), by brute force and by activity-aware stepping. Then the doors: a
 # bad scene and a --resume with nothing to resume are refused under mpirun
 # with a non-zero exit, the message once and nothing written.
@@ -17,6 +17,9 @@ run=$1 mpiexec=$2 scene=$3 work=$4
 rm -rf "$work"
 mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
+# The scene with a trajectory (trajectory.gsd, compared like the rest).
+{ cat "$3"; printf '\n[trajectory]\nframes = 20\nsampling = "linear"\ndouble_precision = true\n'; } > "$work/scene.toml"
+scene=$work/scene.toml
 mpi() { "$mpiexec" --oversubscribe --allow-run-as-root -np "$@"; }
 # Both steppers: brute force, and activity-aware stepping (its sleepers and
 # wake-ups decided by each particle's owner and carried by the ghosts).
@@ -26,7 +29,7 @@ for stepping in brute_force activity; do
     d="$work/r${k}_$stepping"
     mpi "$k" "$run" "$scene" --out "$d" --stepping "$stepping" --quiet > "$d.stdout"
     n=0
-    for f in "$work/one_$stepping"/*.csv "$work/one_$stepping"/*.vtk; do
+    for f in "$work/one_$stepping"/*.csv "$work/one_$stepping"/*.vtk "$work/one_$stepping"/*.gsd; do
       cmp -s "$f" "$d/$(basename "$f")" || fail "$(basename "$f") differs on $k ranks ($stepping)"
       n=$((n + 1))
     done
@@ -87,7 +90,7 @@ kill_a_rank 2 "$work/ck2" brute_force
 for d in ck3:activity ck2:brute_force; do
   stepping=${d#*:} d=${d%:*}
   n=0
-  for f in "$work/ck_one_$stepping"/*.csv "$work/ck_one_$stepping"/*.vtk; do
+  for f in "$work/ck_one_$stepping"/*.csv "$work/ck_one_$stepping"/*.vtk "$work/ck_one_$stepping"/*.gsd; do
     cmp -s "$f" "$work/$d/$(basename "$f")" || fail "$(basename "$f") differs after the kill and resume of $d"
     n=$((n + 1))
   done
