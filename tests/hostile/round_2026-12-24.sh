@@ -30,46 +30,24 @@ p "key repeated" $B/polydem-run "$(scene dup "$base
 [gas]
 n = 30
 ")" --out out
-p "end_time = inf" $B/polydem-run "$(scene inf '[run]
-end_time = inf
-')" --out out
-p "end_time = 1e400" $B/polydem-run "$(scene big '[run]
-end_time = 1e400
-')" --out out
-p "seed = -1" $B/polydem-run "$(scene seedneg '[gas]
-seed = -1
-')" --out out
-p "seed = 2^64" $B/polydem-run "$(scene seedbig '[gas]
-seed = 18446744073709551616
-')" --out out
-p "n = 1e9 (memory)" $B/polydem-run "$(scene huge '[gas]
-n = 1000000000
-')" --out out
-p "n = 2.5" $B/polydem-run "$(scene frac '[gas]
-n = 2.5
-')" --out out
-p "n = \"20\" (string)" $B/polydem-run "$(scene str '[gas]
-n = "20"
-')" --out out
-p "aspect = 0" $B/polydem-run "$(scene asp0 '[[particles]]
-shape = "rectangle"
-aspect = 0.0
-')" --out out
-p "particles = [] (none)" $B/polydem-run "$(scene nopart 'particles = []
-')" --out out
-p "shape = disc with aspect" $B/polydem-run "$(scene discasp '[[particles]]
-shape = "disc"
-aspect = 3.0
-')" --out out
-p "dt = -1" $B/polydem-run "$(scene dtneg '[integration]
-dt = -1.0
-')" --out out
-p "dt = \"fast\"" $B/polydem-run "$(scene dtstr '[integration]
-dt = "fast"
-')" --out out
-p "threads in scene 0" $B/polydem-run "$(scene thr0 '[integration]
-threads = 0
-')" --out out
+# Scene-file probes: name | file | text (\n: a line break).
+while IFS='|' read -r name file text; do
+  p "$name" $B/polydem-run "$(scene "$file" "$(printf '%b' "$text")")" --out out
+done <<'PROBES'
+end_time = inf|inf|[run]\nend_time = inf
+end_time = 1e400|big|[run]\nend_time = 1e400
+seed = -1|seedneg|[gas]\nseed = -1
+seed = 2^64|seedbig|[gas]\nseed = 18446744073709551616
+n = 1e9 (memory)|huge|[gas]\nn = 1000000000
+n = 2.5|frac|[gas]\nn = 2.5
+n = "20" (string)|str|[gas]\nn = "20"
+aspect = 0|asp0|[[particles]]\nshape = "rectangle"\naspect = 0.0
+particles = [] (none)|nopart|particles = []
+shape = disc with aspect|discasp|[[particles]]\nshape = "disc"\naspect = 3.0
+dt = -1|dtneg|[integration]\ndt = -1.0
+dt = "fast"|dtstr|[integration]\ndt = "fast"
+threads in scene 0|thr0|[integration]\nthreads = 0
+PROBES
 p "--out with newline in name" $B/polydem-run --out "$(printf 'out\nx')"
 p "--out /dev/null" $B/polydem-run --out /dev/null
 p "--threads 1.5" $B/polydem-run --threads 1.5 --out out
