@@ -62,7 +62,6 @@ void check_trajectory_room(const Scene& scene, std::size_t n, const fs::path& ou
 }
 
 void CoolingRun::start_trajectory() {
-  check_trajectory_room(scene_, gas_->last().particles().size(), folder_.path());
   folder_.record(kTrajectoryFile);
   trajectory_.emplace(GsdWriter::create(folder_.path() / kTrajectoryFile, Trajectory::names(scene_.trajectory_double),
                                         build_line(), "hoomd", 1, 4),
@@ -90,23 +89,13 @@ void CoolingRun::record_provenance(const std::string& event) {
   folder_.write(kProvenanceFile, text);
 }
 
-double CoolingRun::sample_time(int k) const {
+double CoolingRun::series_time(int k, int count, Sampling sampling) const {
   if (k == 0) return 0.0;
-  if (scene_.sampling == Sampling::linear) return scene_.end_time * k / scene_.samples;
+  if (sampling == Sampling::linear) return scene_.end_time * k / count;
   const double dt = gas_->last().params().dt;
   const double t_first = std::max(10.0 * dt, scene_.end_time * 1e-3);
-  if (t_first >= scene_.end_time) return scene_.end_time * k / scene_.samples;
-  return t_first * std::pow(scene_.end_time / t_first, static_cast<double>(k - 1) / (scene_.samples - 1));
-}
-
-double CoolingRun::frame_time(int k) const {
-  if (k == 0) return 0.0;
-  const int f = scene_.trajectory_frames;
-  if (scene_.trajectory_sampling == Sampling::linear) return scene_.end_time * k / f;
-  const double dt = gas_->last().params().dt;
-  const double t_first = std::max(10.0 * dt, scene_.end_time * 1e-3);
-  if (t_first >= scene_.end_time || f == 1) return scene_.end_time * k / f;
-  return t_first * std::pow(scene_.end_time / t_first, static_cast<double>(k - 1) / (f - 1));
+  if (t_first >= scene_.end_time || count == 1) return scene_.end_time * k / count;
+  return t_first * std::pow(scene_.end_time / t_first, static_cast<double>(k - 1) / (count - 1));
 }
 
 void CoolingRun::run(const std::function<void(const std::string&)>& progress) {
@@ -151,9 +140,11 @@ void CoolingRun::run(const std::function<void(const std::string&)>& progress) {
     warmed_ = true;
   }
   while (!done_) {
-    const double t_sample = next_sample_ <= scene_.samples ? sample_time(next_sample_) : kInf;
+    const double t_sample = next_sample_ <= scene_.samples ? series_time(next_sample_, scene_.samples, scene_.sampling) : kInf;
     const double t_snap = next_snapshot_ < scene_.snapshot_times.size() ? scene_.snapshot_times[next_snapshot_] : kInf;
-    const double t_frame = trajectory_ && next_frame_ <= scene_.trajectory_frames ? frame_time(next_frame_) : kInf;
+    const double t_frame = trajectory_ && next_frame_ <= scene_.trajectory_frames
+                               ? series_time(next_frame_, scene_.trajectory_frames, scene_.trajectory_sampling)
+                               : kInf;
     const double target = std::min({t_sample, t_snap, t_frame});
     if (target == kInf) break;
     while (time() < target - 0.5 * dt) {

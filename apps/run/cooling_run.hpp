@@ -98,10 +98,11 @@ class CoolingRun {
   void snapshot(double t);
   void write_checkpoint();
   void finish();
-  double sample_time(int k) const;
-  // The time of trajectory frame k (0: t = 0), spaced as the samples are.
-  double frame_time(int k) const;
-  // Opens trajectory.gsd for a fresh run (after checking the disk has room).
+  // Time k of a series of `count` after t = 0 (samples, trajectory frames):
+  // linear, or log from max(10 dt, end_time / 1000) to end_time.
+  double series_time(int k, int count, Sampling sampling) const;
+  // Opens trajectory.gsd for a fresh run (check_trajectory_room() said
+  // beforehand whether it fits).
   void start_trajectory();
   // Appends the line of this start or resume to provenance.txt: when, by
   // which build (build_line()), on how many cores, threads and ranks.

@@ -5,7 +5,6 @@
 #include <cstring>
 #include <stdexcept>
 #include <unistd.h>
-#include <utility>
 
 namespace polydem::run {
 
@@ -30,18 +29,6 @@ std::size_t type_size(GsdType t) {
   return 0;
 }
 
-// The little-endian bytes of an index entry, as the specification lays
-// them out (frame, N, location, M, id, type, flags).
-void put_entry(unsigned char* out, std::uint64_t frame, std::uint64_t n, std::int64_t location, std::uint32_t m,
-               std::uint16_t id, std::uint8_t type, std::uint8_t flags) {
-  std::memcpy(out, &frame, 8);
-  std::memcpy(out + 8, &n, 8);
-  std::memcpy(out + 16, &location, 8);
-  std::memcpy(out + 24, &m, 4);
-  std::memcpy(out + 28, &id, 2);
-  out[30] = type;
-  out[31] = flags;
-}
 
 std::runtime_error io_error(const std::filesystem::path& path, const std::string& what) {
   return std::runtime_error("trajectory '" + path.string() + "': " + what + " (" + std::strerror(errno) + ")");
@@ -49,33 +36,9 @@ std::runtime_error io_error(const std::filesystem::path& path, const std::string
 
 }  // namespace
 
-GsdWriter::GsdWriter(GsdWriter&& o) noexcept { *this = std::move(o); }
-
-GsdWriter& GsdWriter::operator=(GsdWriter&& o) noexcept {
-  if (this != &o) {
-    if (file_) std::fclose(file_);
-    file_ = std::exchange(o.file_, nullptr);
-    path_ = std::move(o.path_);
-    names_ = std::move(o.names_);
-    index_ = std::move(o.index_);
-    pending_ = std::move(o.pending_);
-    mark_ = o.mark_;
-    application_ = std::move(o.application_);
-    schema_ = std::move(o.schema_);
-    schema_version_ = o.schema_version_;
-    namelist_location_ = o.namelist_location_;
-    namelist_segments_ = o.namelist_segments_;
-  }
-  return *this;
-}
-
-GsdWriter::~GsdWriter() {
-  if (file_) std::fclose(file_);
-}
-
 void GsdWriter::write_at(std::uint64_t offset, const void* data, std::size_t size) {
   if (size == 0) return;
-  if (std::fseek(file_, static_cast<long>(offset), SEEK_SET) != 0 || std::fwrite(data, 1, size, file_) != size)
+  if (std::fseek(file_.get(), static_cast<long>(offset), SEEK_SET) != 0 || std::fwrite(data, 1, size, file_.get()) != size)
     throw io_error(path_, "cannot write");
 }
 
@@ -108,7 +71,7 @@ GsdWriter GsdWriter::create(const std::filesystem::path& path, const std::vector
   list += '\0';  // an empty name ends the list (and the block ends in a 0)
   w.namelist_segments_ = (list.size() + kSegment - 1) / kSegment;
   list.resize(w.namelist_segments_ * kSegment, '\0');
-  w.file_ = std::fopen(path.c_str(), "w+b");
+  w.file_.reset(std::fopen(path.c_str(), "w+b"));
   if (!w.file_) throw io_error(path, "cannot create");
   w.mark_.index_location = kHeader + list.size();
   w.mark_.index_capacity = kFirstCapacity;
@@ -117,7 +80,7 @@ GsdWriter GsdWriter::create(const std::filesystem::path& path, const std::vector
   w.write_at(w.namelist_location_, list.data(), list.size());
   const std::vector<unsigned char> zeros(kFirstCapacity * kEntry, 0);
   w.write_at(w.mark_.index_location, zeros.data(), zeros.size());
-  if (std::fflush(w.file_) != 0) throw io_error(path, "cannot write");
+  if (std::fflush(w.file_.get()) != 0) throw io_error(path, "cannot write");
   return w;
 }
 
@@ -125,7 +88,7 @@ GsdWriter GsdWriter::reopen(const std::filesystem::path& path, const std::vector
   GsdWriter w;
   w.path_ = path;
   w.names_ = names;
-  w.file_ = std::fopen(path.c_str(), "r+b");
+  w.file_.reset(std::fopen(path.c_str(), "r+b"));
   if (!w.file_) throw io_error(path, "cannot reopen to continue it");
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
@@ -134,7 +97,7 @@ GsdWriter GsdWriter::reopen(const std::filesystem::path& path, const std::vector
                              " bytes) than at the checkpoint (" + std::to_string(mark.file_size) +
                              " bytes): it was changed after the run wrote it");
   unsigned char h[kHeader];
-  if (std::fread(h, 1, kHeader, w.file_) != kHeader) throw io_error(path, "cannot read its header");
+  if (std::fread(h, 1, kHeader, w.file_.get()) != kHeader) throw io_error(path, "cannot read its header");
   std::uint64_t fields[5];
   std::memcpy(fields, h, sizeof fields);
   std::memcpy(&w.schema_version_, h + 40, 4);
@@ -147,39 +110,31 @@ GsdWriter GsdWriter::reopen(const std::filesystem::path& path, const std::vector
   for (const std::string& n : names) expected += n + '\0';
   std::string list(w.namelist_segments_ * kSegment, '\0');
   if (fields[0] != kMagic || w.namelist_location_ != kHeader || list.size() < expected.size() + 1 ||
-      std::fseek(w.file_, static_cast<long>(kHeader), SEEK_SET) != 0 ||
-      std::fread(list.data(), 1, list.size(), w.file_) != list.size() || list.compare(0, expected.size(), expected) != 0 ||
+      std::fseek(w.file_.get(), static_cast<long>(kHeader), SEEK_SET) != 0 ||
+      std::fread(list.data(), 1, list.size(), w.file_.get()) != list.size() || list.compare(0, expected.size(), expected) != 0 ||
       mark.index_location < kHeader + list.size() || mark.index_location + mark.index_capacity * kEntry > mark.file_size ||
       mark.entries > mark.index_capacity)
     throw std::runtime_error("trajectory '" + path.string() + "' is not the file this run's checkpoint describes");
   w.mark_ = mark;
   // The entries up to the mark, read back (a larger index needs them all).
-  std::vector<unsigned char> raw(mark.entries * kEntry);
-  if (!raw.empty() && (std::fseek(w.file_, static_cast<long>(mark.index_location), SEEK_SET) != 0 ||
-                       std::fread(raw.data(), 1, raw.size(), w.file_) != raw.size()))
-    throw io_error(path, "cannot read its index");
   w.index_.resize(mark.entries);
+  const std::size_t bytes = mark.entries * kEntry;
+  if (bytes && (std::fseek(w.file_.get(), static_cast<long>(mark.index_location), SEEK_SET) != 0 ||
+                std::fread(w.index_.data(), 1, bytes, w.file_.get()) != bytes))
+    throw io_error(path, "cannot read its index");
   for (std::uint64_t k = 0; k < mark.entries; ++k) {
-    const unsigned char* e = raw.data() + k * kEntry;
-    Entry& x = w.index_[k];
-    std::memcpy(&x.frame, e, 8);
-    std::memcpy(&x.n, e + 8, 8);
-    std::memcpy(&x.location, e + 16, 8);
-    std::memcpy(&x.m, e + 24, 4);
-    std::memcpy(&x.id, e + 28, 2);
-    x.type = e[30];
-    x.flags = e[31];
+    const Entry& x = w.index_[k];
     if (x.location <= 0 || static_cast<std::uint64_t>(x.location) >= mark.file_size || x.id >= names.size())
       throw std::runtime_error("trajectory '" + path.string() + "' has a damaged index entry " + std::to_string(k));
   }
   // Cut back: what came after the mark goes, the index's free room is
   // empty again, and the header says where the index was then.
-  if (std::fflush(w.file_) != 0 || ::ftruncate(fileno(w.file_), static_cast<off_t>(mark.file_size)) != 0)
+  if (std::fflush(w.file_.get()) != 0 || ::ftruncate(fileno(w.file_.get()), static_cast<off_t>(mark.file_size)) != 0)
     throw io_error(path, "cannot cut it back to the checkpoint");
   const std::vector<unsigned char> zeros((mark.index_capacity - mark.entries) * kEntry, 0);
   w.write_at(mark.index_location + mark.entries * kEntry, zeros.data(), zeros.size());
   w.write_header();
-  if (std::fflush(w.file_) != 0) throw io_error(path, "cannot write");
+  if (std::fflush(w.file_.get()) != 0) throw io_error(path, "cannot write");
   return w;
 }
 
@@ -212,30 +167,23 @@ void GsdWriter::end_frame() {
     m.file_size += p.bytes.size();
   }
   pending_.clear();
-  auto bytes_of = [](const std::vector<Entry>& v, std::size_t from, std::size_t to) {
-    std::vector<unsigned char> out((to - from) * kEntry);
-    for (std::size_t k = from; k < to; ++k)
-      put_entry(out.data() + (k - from) * kEntry, v[k].frame, v[k].n, v[k].location, v[k].m, v[k].id, v[k].type, v[k].flags);
-    return out;
-  };
   if (index_.size() <= m.index_capacity) {
-    const auto e = bytes_of(index_, first, index_.size());
-    write_at(m.index_location + first * kEntry, e.data(), e.size());
+    write_at(m.index_location + first * kEntry, index_.data() + first, (index_.size() - first) * kEntry);
   } else {
     // A new index after the data, twice as large; then the header.
     std::uint64_t capacity = m.index_capacity;
     while (capacity < index_.size()) capacity *= 2;
-    std::vector<unsigned char> e = bytes_of(index_, 0, index_.size());
-    e.resize(capacity * kEntry, 0);
+    std::vector<Entry> e(index_);
+    e.resize(capacity);  // the free room: entries at location 0
     m.index_location = m.file_size;
     m.index_capacity = capacity;
-    write_at(m.index_location, e.data(), e.size());
-    m.file_size += e.size();
+    write_at(m.index_location, e.data(), capacity * kEntry);
+    m.file_size += capacity * kEntry;
     mark_.index_location = m.index_location;
     mark_.index_capacity = m.index_capacity;
     write_header();
   }
-  if (std::fflush(file_) != 0) throw io_error(path_, "cannot write");
+  if (std::fflush(file_.get()) != 0) throw io_error(path_, "cannot write");
   m.entries = index_.size();
   ++m.frames;
   mark_ = m;

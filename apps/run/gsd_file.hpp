@@ -22,6 +22,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -48,11 +50,6 @@ class GsdWriter {
   /// Throws std::runtime_error when the file is missing, shorter than the
   /// mark, or not the file the mark describes.
   static GsdWriter reopen(const std::filesystem::path& path, const std::vector<std::string>& names, const GsdMark& mark);
-  GsdWriter(GsdWriter&& o) noexcept;
-  GsdWriter& operator=(GsdWriter&& o) noexcept;
-  GsdWriter(const GsdWriter&) = delete;
-  GsdWriter& operator=(const GsdWriter&) = delete;
-  ~GsdWriter();
 
   /// Adds a chunk of n x m values of `type` to the current frame; `name`
   /// must be one of the names given at creation, once per frame.
@@ -66,6 +63,7 @@ class GsdWriter {
 
  private:
   GsdWriter() = default;
+  // An index entry, laid out as on disk (32 bytes, little-endian here).
   struct Entry {
     std::uint64_t frame = 0, n = 0;
     std::int64_t location = 0;
@@ -73,6 +71,7 @@ class GsdWriter {
     std::uint16_t id = 0;
     std::uint8_t type = 0, flags = 0;
   };
+  static_assert(sizeof(Entry) == 32 && std::is_trivially_copyable_v<Entry>, "entries are written as laid out in memory");
   struct Pending {
     std::uint16_t id;
     GsdType type;
@@ -83,7 +82,10 @@ class GsdWriter {
   std::uint16_t id_of(const std::string& name) const;
   void write_at(std::uint64_t offset, const void* data, std::size_t size);
   void write_header();
-  std::FILE* file_ = nullptr;
+  struct Close {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::unique_ptr<std::FILE, Close> file_;
   std::filesystem::path path_;
   std::vector<std::string> names_;
   std::vector<Entry> index_;  // every entry so far

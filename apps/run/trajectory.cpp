@@ -53,9 +53,8 @@ void Trajectory::write(const System& whole, double t, std::uint64_t step) {
   const Box& box = whole.params().box;
   const bool first = writer_.frames() == 0;
   writer_.write_chunk("configuration/step", GsdType::uint64, 1, 1, &step);
-  // The slots in id order.
-  std::vector<std::size_t> slot(n);
-  for (std::size_t k = 0; k < n; ++k) slot[p.id[k]] = k;
+  // Particles in id order: slot(id) is where id is stored.
+  auto slot = [&whole](std::size_t id) { return whole.index_of(static_cast<std::uint32_t>(id)); };
   if (first) {
     const std::uint8_t dims = 2;
     writer_.write_chunk("configuration/dimensions", GsdType::uint8, 1, 1, &dims);
@@ -82,7 +81,7 @@ void Trajectory::write(const System& whole, double t, std::uint64_t step) {
     std::vector<std::uint32_t> typeid_(n);
     std::vector<float> mass(n), inertia(3 * n, 0.0f);
     for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t k = slot[i];
+      const std::size_t k = slot(i);
       typeid_[i] = p.shape[k];
       mass[i] = static_cast<float>(p.mass[k]);
       inertia[3 * i + 2] = static_cast<float>(p.inertia[k]);
@@ -96,7 +95,7 @@ void Trajectory::write(const System& whole, double t, std::uint64_t step) {
   std::vector<float> pos(3 * n), quat(4 * n), vel(3 * n);
   std::vector<double> omega(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t k = slot[i];
+    const std::size_t k = slot(i);
     double dx = p.x[k] - centre.x(), dy = p.y[k] - centre.y();
     if (periodic) {
       dx -= box.size.x() * std::floor(dx / box.size.x() + 0.5);
@@ -124,7 +123,7 @@ void Trajectory::write(const System& whole, double t, std::uint64_t step) {
   std::vector<std::uint32_t> label(n), touching(n, 0), renumber(c.size.size(), std::numeric_limits<std::uint32_t>::max());
   std::uint32_t next = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t& r = renumber[c.label[slot[i]]];
+    std::uint32_t& r = renumber[c.label[slot(i)]];
     if (r == std::numeric_limits<std::uint32_t>::max()) r = next++;
     label[i] = r;
   }
@@ -137,7 +136,7 @@ void Trajectory::write(const System& whole, double t, std::uint64_t step) {
   if (exact_) {
     std::vector<double> xy(2 * n), angle(n), v(2 * n);
     for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t k = slot[i];
+      const std::size_t k = slot(i);
       xy[2 * i] = p.x[k];
       xy[2 * i + 1] = p.y[k];
       angle[i] = p.angle[k];

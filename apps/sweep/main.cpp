@@ -94,6 +94,7 @@ std::string run_member(const Sweep& w, const Member& m, int threads, bool quiet)
       folder.set_state("running");
       Scene scene = sweep_member(w, m.scene, m.seed);
       scene.threads = threads;
+      check_trajectory_room(scene, scene.n, m.dir);
       System system = build_system(scene);
       run.emplace(scene, std::move(folder), std::move(system));
     }

@@ -32,20 +32,10 @@ class TeamBarrier {
     if (line_.arrived.fetch_add(1, std::memory_order_acq_rel) + 1 == threads) {
       line_.arrived.store(0, std::memory_order_relaxed);
       line_.generation.store(generation + 1, std::memory_order_seq_cst);
-      if (line_.sleepers.load(std::memory_order_seq_cst) > 0) line_.generation.notify_all();
+      wake_waiters(line_.generation, line_.sleepers);
       return;
     }
-    for (unsigned polls = 0; polls < polls_; ++polls) {
-      if (line_.generation.load(std::memory_order_acquire) != generation) return;
-      cpu_pause();
-    }
-    // Long waits sleep (a futex): a waiter announces itself before its
-    // last look at the generation, the opener looks for sleepers after
-    // opening (both sequentially consistent), so one of them sees the other.
-    line_.sleepers.fetch_add(1, std::memory_order_seq_cst);
-    while (line_.generation.load(std::memory_order_seq_cst) == generation)
-      line_.generation.wait(generation, std::memory_order_seq_cst);
-    line_.sleepers.fetch_sub(1, std::memory_order_seq_cst);
+    await_change(line_.generation, generation, polls_, line_.sleepers);  // long waits sleep (a futex)
   }
 
   /// The polls of a team with a core per thread: about 20-100 us of pause.
@@ -56,7 +46,7 @@ class TeamBarrier {
   struct alignas(64) Line {  // both counters on one line: a 2-thread barrier moves it twice
     std::atomic<unsigned> arrived{0};
     std::atomic<unsigned> generation{0};
-    std::atomic<unsigned> sleepers{0};  // waiters asleep in generation.wait()
+    std::atomic<unsigned> sleepers{0};  // waiters asleep in await_change()
   };
   Line line_;
 };

@@ -48,7 +48,7 @@ void ThreadPool::start() {
     start_.generation.store(0, std::memory_order_relaxed);
     start_.sleepers.store(0, std::memory_order_relaxed);
     done_.count.store(0, std::memory_order_relaxed);
-    done_.caller_asleep.store(false, std::memory_order_relaxed);
+    done_.sleepers.store(0, std::memory_order_relaxed);
   }
   if (!workers_.empty() || threads_ == 1) return;
   owner_ = getpid();
@@ -57,10 +57,8 @@ void ThreadPool::start() {
 }
 
 // The job and its context are written before the generation's increment
-// (release) and read after a worker sees it (acquire). Sleeping on either
-// side is announced before the sleeper's last look (sequentially
-// consistent on both sides), so that a waker sees a sleeper or the sleeper
-// sees the change, never neither.
+// (release) and read after a worker sees it (acquire); both sides wait in
+// await_change().
 void ThreadPool::run_job(Job job, void* context) {
   start();
   const unsigned helpers = threads_ - 1;
@@ -68,40 +66,22 @@ void ThreadPool::run_job(Job job, void* context) {
   context_ = context;
   done_.count.store(0, std::memory_order_relaxed);  // every worker is done with the last job
   start_.generation.fetch_add(1, std::memory_order_seq_cst);
-  if (start_.sleepers.load(std::memory_order_seq_cst) > 0) start_.generation.notify_all();
+  wake_waiters(start_.generation, start_.sleepers);
   job(context, 0);
-  for (unsigned k = 0; k < polls_; ++k) {
-    if (done_.count.load(std::memory_order_acquire) == helpers) return;
-    cpu_pause();
-  }
-  done_.caller_asleep.store(true, std::memory_order_seq_cst);
-  for (unsigned d; (d = done_.count.load(std::memory_order_seq_cst)) != helpers;)
-    done_.count.wait(d, std::memory_order_seq_cst);
-  done_.caller_asleep.store(false, std::memory_order_relaxed);
+  for (unsigned d = done_.count.load(std::memory_order_acquire); d != helpers;)
+    d = await_change(done_.count, d, polls_, done_.sleepers);
 }
 
 void ThreadPool::work(unsigned rank) {
   unsigned seen = 0;
   for (;;) {
-    unsigned g = start_.generation.load(std::memory_order_acquire);
-    for (unsigned k = 0; g == seen && k < polls_; ++k) {
-      cpu_pause();
-      g = start_.generation.load(std::memory_order_acquire);
-    }
-    if (g == seen) {
-      start_.sleepers.fetch_add(1, std::memory_order_seq_cst);
-      while ((g = start_.generation.load(std::memory_order_seq_cst)) == seen)
-        start_.generation.wait(seen, std::memory_order_seq_cst);
-      start_.sleepers.fetch_sub(1, std::memory_order_seq_cst);
-    }
-    seen = g;
+    seen = await_change(start_.generation, seen, polls_, start_.sleepers);
     if (start_.stop.load(std::memory_order_relaxed)) return;
     job_(context_, rank);
     // The caller waits for every worker before the next job, so no worker
     // can miss a generation.
-    if (done_.count.fetch_add(1, std::memory_order_seq_cst) + 1 == threads_ - 1 &&
-        done_.caller_asleep.load(std::memory_order_seq_cst))
-      done_.count.notify_one();
+    done_.count.fetch_add(1, std::memory_order_seq_cst);
+    wake_waiters(done_.count, done_.sleepers);
   }
 }
 

@@ -31,6 +31,31 @@ inline void cpu_pause() {
 #endif
 }
 
+/// Waits until `a` no longer holds `old` and returns what it holds then:
+/// polls it up to `polls` times, then sleeps on it, counted in `sleepers`
+/// (the pool's and TeamBarrier's waits). Whoever changes `a` calls
+/// wake_waiters() after: a sleeper announces itself before its last look
+/// at `a`, a waker looks for sleepers after the change (both sequentially
+/// consistent), so one of them sees the other.
+inline unsigned await_change(const std::atomic<unsigned>& a, unsigned old, unsigned polls,
+                             std::atomic<unsigned>& sleepers) {
+  for (unsigned k = 0; k < polls; ++k) {
+    const unsigned v = a.load(std::memory_order_acquire);
+    if (v != old) return v;
+    cpu_pause();
+  }
+  sleepers.fetch_add(1, std::memory_order_seq_cst);
+  unsigned v;
+  while ((v = a.load(std::memory_order_seq_cst)) == old) a.wait(old, std::memory_order_seq_cst);
+  sleepers.fetch_sub(1, std::memory_order_seq_cst);
+  return v;
+}
+
+/// After a change to `a`: wakes those asleep in await_change() on it.
+inline void wake_waiters(std::atomic<unsigned>& a, const std::atomic<unsigned>& sleepers) {
+  if (sleepers.load(std::memory_order_seq_cst) > 0) a.notify_all();
+}
+
 /// A fixed team of threads that runs one job at a time (above).
 class ThreadPool {
  public:
@@ -71,7 +96,7 @@ class ThreadPool {
   };
   struct alignas(64) Done {
     std::atomic<unsigned> count{0};       // workers done with the job
-    std::atomic<bool> caller_asleep{false};
+    std::atomic<unsigned> sleepers{0};    // the caller, asleep on count
   };
   Line start_;
   Done done_;
