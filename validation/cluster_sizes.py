@@ -7,7 +7,7 @@
         more per particle, largest, mean size, S; DIR/sizes.csv: at each
         snapshot time, the number of clusters of each size), read from
         energy.csv, clusters.csv, nematic.csv and the snapshots'
-        particles_*.vtk (their cluster labels).
+        particles_*.vtp (their cluster labels; .vtk of older runs).
     validation/cluster_sizes.py compare LARGE_DIR SMALL_DIR... [--out FILE]
         markdown tables: the share of particles in clusters and the number of
         clusters per particle at common times, and the size distribution at
@@ -16,7 +16,7 @@
         run beside the mean and standard error over the small ones.
 
 A cluster is a connected component of the contact graph (overlap area above
-1e-6 m^2, paper section 3), as polydem-run labels it in particles_*.vtk.
+1e-6 m^2, paper section 3), as polydem-run labels it in particles_*.vtp.
 """
 import argparse
 import csv
@@ -45,8 +45,29 @@ def read_csv(path):
     return rows
 
 
+def vtp_labels(path):
+    """The cluster label of every particle in a polydem-run .vtp file (raw
+    appended data, UInt64 byte counts, little-endian)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    head_end = data.find(b"<AppendedData")
+    m = re.search(rb'<DataArray type="UInt32" Name="cluster" NumberOfComponents="1" format="appended" offset="(\d+)"/>',
+                  data[:head_end])
+    if head_end < 0 or not m:
+        fail(f"{path} has no cluster labels (cell array 'cluster')")
+    start = data.index(b"_", head_end) + 1 + int(m.group(1))
+    size = int.from_bytes(data[start:start + 8], "little")
+    raw = data[start + 8:start + 8 + size]
+    if len(raw) != size or size % 4:
+        fail(f"{path}: the cluster labels are cut short")
+    return [int.from_bytes(raw[k:k + 4], "little") for k in range(0, size, 4)]
+
+
 def vtk_labels(path):
-    """The cluster label of every particle in a polydem-run VTK file."""
+    """The cluster label of every particle in a polydem-run VTK file
+    (particles_*.vtp, or the legacy particles_*.vtk of older runs)."""
+    if path.endswith(".vtp"):
+        return vtp_labels(path)
     labels = []
     with open(path) as f:
         for line in f:
@@ -70,7 +91,7 @@ def keep(run, to):
     n = None
     sizes = []
     for name in sorted(os.listdir(run)):
-        m = re.fullmatch(r"particles_t(\d+\.\d+)\.vtk", name)
+        m = re.fullmatch(r"particles_t(\d+\.\d+)\.vt[kp]", name)
         if not m:
             continue
         labels = vtk_labels(os.path.join(run, name))
@@ -84,7 +105,7 @@ def keep(run, to):
                 hist[c] = hist.get(c, 0) + 1
         sizes += [(float(m.group(1)), s, k, n) for s, k in sorted(hist.items())]
     if n is None:
-        fail(f"{run} has no particles_*.vtk snapshots")
+        fail(f"{run} has no particles_*.vtp (or .vtk) snapshots")
     os.makedirs(to, exist_ok=True)
     with open(os.path.join(to, "series.csv.part"), "w", newline="") as f:
         w = csv.writer(f)

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 extern char** environ;
@@ -128,6 +129,43 @@ std::string plot(const fs::path& dir, const std::string& name, const std::string
   fs::remove(dir / log, ec);
   fs::rename(dir / partial, dir / png, ec);
   if (ec) return "cannot rename " + partial + " to " + png + ": " + ec.message();
+  return "";
+}
+
+std::string movie(const fs::path& dir, const std::string& name, const std::vector<std::string>& pngs, double seconds) {
+  const std::string mp4 = name + ".mp4", partial = mp4 + ".partial", log = name + ".ffmpeg.log";
+  // The concat demuxer's list: polydem's own file names, relative to the
+  // list (accepted by its safe mode); the last picture is named twice so
+  // that it is shown for its duration too.
+  std::string list = "ffconcat version 1.0\n";
+  for (const std::string& png : pngs) list += "file '" + png + "'\nduration " + std::to_string(seconds) + "\n";
+  if (!pngs.empty()) list += "file '" + pngs.back() + "'\n";
+  write_atomically(dir / (name + ".ffconcat"), list);
+  std::error_code ec;
+  // 25 frames per second, each picture held for its duration; the sides
+  // rounded down to even numbers (yuv420p needs them).
+  const int code = run_program({"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-f", "concat", "-i", name + ".ffconcat", "-vf",
+                                "fps=25,scale=trunc(iw/2)*2:trunc(ih/2)*2", "-pix_fmt", "yuv420p", "-f", "mp4", partial},
+                               dir, dir / log);
+  if (code != 0) {
+    fs::remove(dir / partial, ec);
+    return code == 127 ? "ffmpeg is not installed (Debian package ffmpeg), so no movie of the snapshots"
+                       : "ffmpeg failed (exit " + std::to_string(code) + "; see " + log + ")";
+  }
+  // A movie cut short (a full disk) lacks its index, the moov box.
+  bool whole = false;
+  {
+    std::ifstream f(dir / partial, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    whole = bytes.size() > 8 && bytes.find("moov") != std::string::npos;
+  }
+  if (!whole || fault_injected(mp4)) {
+    fs::remove(dir / partial, ec);
+    return "the movie " + mp4 + " came out incomplete (disk full?)";
+  }
+  fs::remove(dir / log, ec);
+  fs::rename(dir / partial, dir / mp4, ec);
+  if (ec) return "cannot rename " + partial + " to " + mp4 + ": " + ec.message();
   return "";
 }
 

@@ -52,4 +52,11 @@ bool fault_injected(const std::string& file_name);
 /// if any, is left as it was).
 std::string plot(const fs::path& dir, const std::string& name, const std::string& script);
 
+/// Runs ffmpeg in folder `dir` on the pictures `pngs` (relative to dir, in
+/// order, `seconds` each): writes NAME.ffconcat (the list) and, when ffmpeg
+/// succeeds and the movie is whole, NAME.mp4 (H.264, yuv420p: what browsers
+/// and players open). Returns an empty string on success, else why not; the
+/// reason starts with "ffmpeg is not installed" when it cannot be started.
+std::string movie(const fs::path& dir, const std::string& name, const std::vector<std::string>& pngs, double seconds);
+
 }  // namespace polydem::files

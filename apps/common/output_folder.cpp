@@ -386,6 +386,14 @@ std::string OutputFolder::plot(const std::string& name, const std::string& scrip
   return files::plot(dir_, name, script);
 }
 
+std::string OutputFolder::movie(const std::string& name, const std::vector<std::string>& pngs, double seconds) {
+  if (read_only_) throw std::logic_error("OutputFolder: a read-only folder cannot be written");
+  bool added = false;
+  for (const std::string& f : {name + ".ffconcat", name + ".mp4", name + ".ffmpeg.log"}) added |= manifest_.files.insert(f).second;
+  if (added) save();
+  return files::movie(dir_, name, pngs, seconds);
+}
+
 void OutputFolder::set_state(const std::string& state) {
   if (manifest_.state == state) return;
   manifest_.state = state;

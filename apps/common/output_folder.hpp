@@ -83,6 +83,8 @@ class OutputFolder {
   void write(const std::string& name, const std::string& text);
   /// Runs gnuplot (files::plot) and records its files; "" or why it failed.
   std::string plot(const std::string& name, const std::string& script);
+  /// Runs ffmpeg (files::movie) and records its files; "" or why not.
+  std::string movie(const std::string& name, const std::vector<std::string>& pngs, double seconds);
   void set_state(const std::string& state);
   void set_identity(std::uint64_t scene_hash);
   /// Appends a line to the manifest's provenance (provenance_line()).

@@ -42,6 +42,10 @@ void check_trajectory_room(const Scene& scene, std::size_t n, const fs::path& ou
 /// The file that says which polydem started and resumed the run (one line
 /// each: the date, the build, cores, threads, ranks and stepping).
 inline constexpr const char* kProvenanceFile = "provenance.txt";
+/// The snapshots' ParaView collection (.pvd of the particles_*.vtp files).
+inline constexpr const char* kCollectionFile = "particles.pvd";
+/// The snapshots' movie, NAME.mp4 (made with ffmpeg when it is installed).
+inline constexpr const char* kMovieName = "snapshots";
 
 class CoolingRun {
  public:
@@ -125,6 +129,7 @@ class CoolingRun {
   // run's wall time then [s] (the summary reports them; no result file does).
   std::vector<double> decade_t_, decade_wall_;
   std::vector<std::string> missing_;  // outputs that failed at the end
+  std::string movie_note_;             // why no movie was made, when ffmpeg is missing
   std::chrono::steady_clock::time_point start_, last_checkpoint_;
 };
 

@@ -113,9 +113,16 @@ void CoolingRun::snapshot(double t) {
       style.title = files::printable(scene_.name) + "   t = " + fmt(t) + " s   E/E0 = " +
                     fmt(e0_ > 0 ? whole.translational_energy() / e0_ : 1.0, 3) + "   (lighter: faster; arrows: velocity field)";
       for (const char* ext : {".png", ".svg"}) folder_.record("snapshot_" + tag + ext);
-      folder_.record("particles_" + tag + ".vtk");
       draw_snapshot(whole, f, folder_.path() / ("snapshot_" + tag), style);
-      write_vtk(whole, &clusters, t, folder_.path() / ("particles_" + tag + ".vtk"));
+      folder_.write("particles_" + tag + ".vtp", vtp_text(whole, &clusters, t));
+      // The collection of every snapshot so far (a killed run's opens too).
+      std::vector<std::pair<double, std::string>> series;
+      for (std::size_t k = 0; k <= next_snapshot_ && k < scene_.snapshot_times.size(); ++k) {
+        const double tk = scene_.snapshot_times[k];
+        const std::string file = "particles_" + time_tag(tk) + ".vtp";
+        if (fs::exists(folder_.path() / file)) series.emplace_back(tk, file);
+      }
+      folder_.write(kCollectionFile, pvd_text(series));
     }
   }
 }

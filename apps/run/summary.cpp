@@ -115,6 +115,7 @@ std::string CoolingRun::summary() const {
     o << "  trajectory.gsd: " << trajectory_->frames() << " frame(s) of " << scene_.trajectory_frames + 1
       << " asked for, " << fmt(static_cast<double>(trajectory_->mark().file_size) * 1e-6, 3)
       << " MB (HOOMD-blue's GSD: OVITO, gsd.hoomd, freud)\n";
+  if (!movie_note_.empty()) o << "  " << kMovieName << ".mp4 not made: " << movie_note_ << "\n";
   if (done_ && next_snapshot_ < scene_.snapshot_times.size())
     o << "  stopped at E/E0 < " << scene_.end_energy_ratio << " before " << scene_.snapshot_times.size() - next_snapshot_
       << " snapshot time(s)\n";
@@ -192,6 +193,14 @@ void CoolingRun::finish() {
       << "'' every ::2 using 1:2 with linespoints pt 5 ps 0.5 title 'clusters of 2 or more', "
       << "'' every ::2 using 1:5 axes x1y2 with lines title 'fraction in clusters'\n";
     plot("clusters", g.str());
+  }
+  movie_note_.clear();
+  if (scene_.observes(Observable::snapshots) && tags.size() >= 2) {
+    std::vector<std::string> pngs;
+    for (const std::string& t : tags) pngs.push_back("snapshot_" + t + ".png");
+    const std::string why = folder_.movie(kMovieName, pngs, 0.5);
+    if (why.rfind("ffmpeg is not installed", 0) == 0) movie_note_ = why;
+    else if (!why.empty()) missing_.push_back(std::string(kMovieName) + ".mp4: " + why);
   }
   // The summary marks a finished run; it names what could not be written.
   folder_.write("summary.txt", summary());

@@ -108,8 +108,10 @@ cmp -s "$work/reference/energy.csv" "$busy/energy.csv" || fail "the first run's 
 echo "two writers: 3 second writers refused, the first run identical"
 
 # 3. A full disk at each kind of output.
+kinds=0
 for what in scene.toml checkpoint energy.csv clusters.csv nematic.csv speeds_ structure_ fields_ snapshot_t0003.000.png \
-            snapshot_t0000.000.svg particles_ energy.png speeds.png summary.txt polydem-manifest.txt; do
+            snapshot_t0000.000.svg particles_ particles.pvd energy.png speeds.png summary.txt polydem-manifest.txt \
+            $(command -v ffmpeg > /dev/null && echo snapshots.mp4); do
   d="$work/full_$what"
   POLYDEM_FAIL_OUTPUT="$what" "$run" "$scene" --out "$d" --quiet > "$d.out" 2> "$d.err"
   code=$?
@@ -125,9 +127,9 @@ for what in scene.toml checkpoint energy.csv clusters.csv nematic.csv speeds_ st
   if [ -f "$d/polydem-manifest.txt" ]; then
     grep -q "^kind = run$" "$d/polydem-manifest.txt" || fail "full disk at $what: the manifest is torn"
   fi
-  cases=$((cases + 1))
+  cases=$((cases + 1)) kinds=$((kinds + 1))
 done
-echo "full disk: 15 kinds of output, each a non-zero exit with its message"
+echo "full disk: $kinds kinds of output, each a non-zero exit with its message"
 
 # 4. --force keeps the old results until the new ones exist.
 keep="$work/keep"

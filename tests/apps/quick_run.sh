@@ -9,7 +9,9 @@
 # average to the scene's, and G(r) >= 0 with |Q(r)| <= 1. The scene runs
 # with activity-aware stepping; run again with brute force, E/E0 and R/R0
 # agree to 1e-6 at every sample, and brute force on 1 and 2 threads gives
-# bit-identical CSV and VTK files.
+# bit-identical CSV and VTK files. The ParaView series is read back with
+# VTK (check_vtk_series.py); the snapshots' movie is made when ffmpeg is
+# installed, and said to be missing in summary.txt when it is not.
 # usage: quick_run.sh POLYDEM_RUN SCENE WORK_DIR
 set -euo pipefail
 run=$1 scene=$2 out=$3
@@ -18,10 +20,19 @@ rm -rf "$out"
 fail() { echo "FAIL: $*"; exit 1; }
 for f in summary.txt scene.toml energy.csv clusters.csv nematic.csv energy.png speeds.png structure.png nematic.png \
          clusters.png speeds_t0000.000.csv speeds_t0004.000.csv structure_t0004.000.csv fields_t0004.000.csv \
-         snapshot_t0000.000.png snapshot_t0004.000.svg particles_t0004.000.vtk; do
+         snapshot_t0000.000.png snapshot_t0004.000.svg particles_t0004.000.vtp particles.pvd; do
   [ -s "$out/$f" ] || fail "$f missing or empty"
 done
 ls "$out" | grep -q '\.partial$' && fail "a .partial file was left"
+python=${POLYDEM_PYTHON:-/usr/bin/python3}
+"$python" "$(dirname "$0")/check_vtk_series.py" "$out" 2 || fail "the ParaView series (particles.pvd)"
+if command -v ffprobe > /dev/null; then
+  frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames,codec_name,width,height \
+             -of csv=p=0 "$out/snapshots.mp4") || fail "snapshots.mp4 missing or unreadable"
+  # Two snapshots, 0.5 s each at 25 frames per second: 25 frames of H.264.
+  [[ "$frames" =~ ^h264,[0-9]*[02468],[0-9]*[02468],2[4-6]$ ]] || fail "snapshots.mp4: codec,width,height,frames = $frames"
+  grep -q "^file = snapshots.mp4$" "$out/polydem-manifest.txt" || fail "the manifest does not list snapshots.mp4"
+fi
 # Which polydem made it: --version, and the folder's provenance.txt (in the
 # summary too) naming the same build.
 version=$("$run" --version) || fail "--version exited $?"
@@ -75,13 +86,19 @@ paste -d, "$out/energy.csv" "$out-brute/energy.csv" |
 sed '/^\[integration\]/a team_min_particles = 0' "$scene" > "$out-team.toml"
 grep -q '^team_min_particles = 0' "$out-team.toml" || fail "could not write the team's scene"
 "$run" "$out-team.toml" --out "$out-2threads" --stepping brute_force --threads 2 --quiet > /dev/null
-for f in "$out-brute"/*.csv "$out-brute"/*.vtk; do
+for f in "$out-brute"/*.csv "$out-brute"/*.vtp "$out-brute"/particles.pvd; do
   cmp -s "$f" "$out-2threads/$(basename "$f")" || fail "$(basename "$f") differs between 1 and 2 threads"
 done
 rm -rf "$out-2threads" "$out-brute" "$out-team.toml"
 # Linear sampling: samples at k end_time / samples, each on the step nearest.
-printf '[gas]\nn = 40\n[run]\nend_time = 2.0\nsamples = 8\nsampling = "linear"\n' > "$out-linear.toml"
-"$run" "$out-linear.toml" --out "$out-linear" --quiet > /dev/null || fail "the linearly sampled run failed"
+# (Run without ffmpeg on the PATH: the summary says why there is no movie.)
+printf '[gas]\nn = 40\n[run]\nend_time = 2.0\nsamples = 8\nsampling = "linear"\n[observe]\nquantities = ["energy", "snapshots"]\ntimes = [0.0, 2.0]\n' > "$out-linear.toml"
+mkdir -p "$out-path" && ln -sf "$(command -v gnuplot)" "$out-path/gnuplot"
+PATH="$out-path" "$run" "$out-linear.toml" --out "$out-linear" --quiet > /dev/null || fail "the linearly sampled run failed"
+grep -q "^  snapshots.mp4 not made: ffmpeg is not installed" "$out-linear/summary.txt" || fail "no word of the missing movie in summary.txt"
+grep -q "^state = finished$" "$out-linear/polydem-manifest.txt" || fail "a run without ffmpeg is not 'finished'"
+[ ! -e "$out-linear/snapshots.mp4" ] || fail "a snapshots.mp4 without ffmpeg"
+rm -rf "$out-path"
 dt=$(grep -o 'dt = [0-9.e+-]*' "$out-linear/summary.txt" | awk '{print $3}')
 awk -F, -v dt="$dt" 'NR > 1 { want = 0.25 * (NR - 2); d = $1 - want; if (d < 0) d = -d; if (d > 0.51 * dt) bad = 1; rows++ }
      END { exit bad || rows != 9 }' "$out-linear/energy.csv" || fail "linear sampling: times are not k * 0.25 s ($(cut -d, -f1 "$out-linear/energy.csv" | tr '\n' ' '))"

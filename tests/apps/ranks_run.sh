@@ -29,7 +29,7 @@ for stepping in brute_force activity; do
     d="$work/r${k}_$stepping"
     mpi "$k" "$run" "$scene" --out "$d" --stepping "$stepping" --quiet > "$d.stdout"
     n=0
-    for f in "$work/one_$stepping"/*.csv "$work/one_$stepping"/*.vtk "$work/one_$stepping"/*.gsd; do
+    for f in "$work/one_$stepping"/*.csv "$work/one_$stepping"/*.vtp "$work/one_$stepping"/*.pvd "$work/one_$stepping"/*.gsd; do
       cmp -s "$f" "$d/$(basename "$f")" || fail "$(basename "$f") differs on $k ranks ($stepping)"
       n=$((n + 1))
     done
@@ -90,7 +90,7 @@ kill_a_rank 2 "$work/ck2" brute_force
 for d in ck3:activity ck2:brute_force; do
   stepping=${d#*:} d=${d%:*}
   n=0
-  for f in "$work/ck_one_$stepping"/*.csv "$work/ck_one_$stepping"/*.vtk "$work/ck_one_$stepping"/*.gsd; do
+  for f in "$work/ck_one_$stepping"/*.csv "$work/ck_one_$stepping"/*.vtp "$work/ck_one_$stepping"/*.pvd "$work/ck_one_$stepping"/*.gsd; do
     cmp -s "$f" "$work/$d/$(basename "$f")" || fail "$(basename "$f") differs after the kill and resume of $d"
     n=$((n + 1))
   done
