@@ -99,6 +99,25 @@ bool fault_injected(const std::string& file_name) {
   return false;
 }
 
+namespace {
+
+// A helper program's output NAME.partial becomes NAME when it is whole (and
+// its log goes); else it is removed. "" or why not.
+std::string keep_output(const fs::path& dir, const std::string& name, const std::string& log, bool whole, const char* what) {
+  const std::string partial = name + ".partial";
+  std::error_code ec;
+  if (!whole || fault_injected(name)) {
+    fs::remove(dir / partial, ec);
+    return std::string("the ") + what + " " + name + " came out incomplete (disk full?)";
+  }
+  fs::remove(dir / log, ec);
+  fs::rename(dir / partial, dir / name, ec);
+  if (ec) return "cannot rename " + partial + " to " + name + ": " + ec.message();
+  return "";
+}
+
+}  // namespace
+
 std::string plot(const fs::path& dir, const std::string& name, const std::string& script) {
   const std::string png = name + ".png", partial = png + ".partial", log = name + ".gp.log";
   write_atomically(dir / (name + ".gp"),
@@ -122,14 +141,7 @@ std::string plot(const fs::path& dir, const std::string& name, const std::string
       whole = f && std::string(tail, 4) == "IEND";
     }
   }
-  if (!whole || fault_injected(png)) {
-    fs::remove(dir / partial, ec);
-    return "the picture " + png + " came out incomplete (disk full?)";
-  }
-  fs::remove(dir / log, ec);
-  fs::rename(dir / partial, dir / png, ec);
-  if (ec) return "cannot rename " + partial + " to " + png + ": " + ec.message();
-  return "";
+  return keep_output(dir, png, log, whole, "picture");
 }
 
 std::string movie(const fs::path& dir, const std::string& name, const std::vector<std::string>& pngs, double seconds) {
@@ -159,14 +171,7 @@ std::string movie(const fs::path& dir, const std::string& name, const std::vecto
     const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
     whole = bytes.size() > 8 && bytes.find("moov") != std::string::npos;
   }
-  if (!whole || fault_injected(mp4)) {
-    fs::remove(dir / partial, ec);
-    return "the movie " + mp4 + " came out incomplete (disk full?)";
-  }
-  fs::remove(dir / log, ec);
-  fs::rename(dir / partial, dir / mp4, ec);
-  if (ec) return "cannot rename " + partial + " to " + mp4 + ": " + ec.message();
-  return "";
+  return keep_output(dir, mp4, log, whole, "movie");
 }
 
 }  // namespace polydem::files

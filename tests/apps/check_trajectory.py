@@ -8,34 +8,17 @@ float32 rounding in the schema's own (relative 6e-8 of the box or of 1).
 
 usage: check_trajectory.py RUN_FOLDER FRAMES END_TIME ASPECT
 """
-import csv
 import glob
 import os
 import sys
 
 import numpy as np
+from run_folder import Failures, state  # tests/apps/run_folder.py
 import gsd.hoomd
 
 folder, frames, end_time, aspect = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-
-
-def state(path):
-    meta, rows = {}, []
-    with open(path) as f:
-        for line in f:
-            if line.startswith("# ") and " = " in line:
-                k, v = line[2:].strip().split(" = ", 1)
-                meta[k] = v
-            elif not line.startswith("#"):
-                rows.append(line)
-    table = list(csv.DictReader(rows))
-    return meta, table
+failures = Failures()
+check = failures.check
 
 
 traj = gsd.hoomd.open(os.path.join(folder, "trajectory.gsd"), "rb")

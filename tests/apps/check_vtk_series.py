@@ -10,34 +10,18 @@ label per cell.
 
 usage: check_vtk_series.py RUN_FOLDER SNAPSHOTS
 """
-import csv
 import os
 import sys
 import xml.etree.ElementTree as ET
 
 import numpy as np
+from run_folder import Failures, state  # tests/apps/run_folder.py
 import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
 folder, snapshots = sys.argv[1], int(sys.argv[2])
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-
-
-def state(path):
-    meta, rows = {}, []
-    with open(path) as f:
-        for line in f:
-            if line.startswith("# ") and " = " in line:
-                k, v = line[2:].strip().split(" = ", 1)
-                meta[k] = v
-            elif not line.startswith("#"):
-                rows.append(line)
-    return meta, list(csv.DictReader(rows))
+failures = Failures()
+check = failures.check
 
 
 root = ET.parse(os.path.join(folder, "particles.pvd")).getroot()
