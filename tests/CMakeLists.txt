@@ -93,7 +93,7 @@ if(POLYDEM_HAVE_PYTHON)
   add_test(NAME python.pytest
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT ${polydem_app_timeout}
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;POLYDEM_REFERENCE=$<TARGET_FILE:python_reference>;POLYDEM_SOURCE=${PROJECT_SOURCE_DIR};POLYDEM_PYTHON=${Python3_EXECUTABLE};MPLBACKEND=Agg")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;POLYDEM_REFERENCE=$<TARGET_FILE:python_reference>;POLYDEM_RUN=$<TARGET_FILE:polydem-run>;POLYDEM_SOURCE=${PROJECT_SOURCE_DIR};POLYDEM_PYTHON=${Python3_EXECUTABLE};MPLBACKEND=Agg")
 endif()
 
 # One system over MPI ranks (label mpi): the determinism scenes on 1 to 4

@@ -51,7 +51,9 @@ void check_trajectory_room(const Scene& scene, std::size_t n, const fs::path& ou
   std::error_code ec;
   while (!fs::exists(at, ec) && at.has_parent_path() && at != at.parent_path()) at = at.parent_path();
   const fs::space_info room = fs::space(at, ec);
-  if (ec) return;  // unknown: the writes will say so if it runs out
+  // Unknown, or a pseudo file system such as /proc (no blocks): the writes
+  // will say what is wrong.
+  if (ec || room.capacity == 0) return;
   if (bytes > 0.9 * static_cast<double>(room.available))
     throw InvalidArgument("scene: trajectory.frames = " + std::to_string(scene.trajectory_frames) + " would write about " +
                           fmt(bytes * 1e-9, 3) + " GB of trajectory.gsd (" + std::to_string(n) + " particles x about " +

@@ -34,7 +34,8 @@ std::vector<std::string> Trajectory::names(bool exact) {
                                 "particles/types", "particles/typeid", "particles/type_shapes", "particles/mass",
                                 "particles/moment_inertia", "particles/position", "particles/orientation",
                                 "particles/velocity", "log/time_s", "log/particles/omega_rad_per_s",
-                                "log/particles/cluster", "log/particles/contacts"};
+                                "log/particles/cluster", "log/particles/contacts", "log/configuration/box_lower_m",
+                                "log/configuration/box_size_m"};
   if (exact)
     for (const char* e : {"log/particles/position_m", "log/particles/angle_rad", "log/particles/velocity_m_per_s"})
       n.push_back(e);
@@ -43,7 +44,8 @@ std::vector<std::string> Trajectory::names(bool exact) {
 
 double Trajectory::frame_bytes(std::size_t n, bool exact) {
   // position 12, orientation 16, velocity 12, omega 8, cluster 4, contacts 4
-  // (+ 16 + 8 + 16 in double precision), 6 index entries of 32 bytes.
+  // (+ 16 + 8 + 16 in double precision), 8 index entries of 32 bytes and
+  // the box's corner and sides.
   return static_cast<double>(n) * (56.0 + (exact ? 40.0 : 0.0)) + 512.0;
 }
 
@@ -116,6 +118,11 @@ void Trajectory::write(const System& whole, double t, std::uint64_t step) {
   writer_.write_chunk("particles/orientation", GsdType::float32, n, 4, quat.data());
   writer_.write_chunk("particles/velocity", GsdType::float32, n, 3, vel.data());
   writer_.write_chunk("log/time_s", GsdType::float64, 1, 1, &t);
+  // The box in double precision: particles/position + lower + size / 2 is
+  // the position in polydem's (and the state files') frame.
+  const double lower[2] = {box.lower.x(), box.lower.y()}, size[2] = {box.size.x(), box.size.y()};
+  writer_.write_chunk("log/configuration/box_lower_m", GsdType::float64, 1, 2, lower);
+  writer_.write_chunk("log/configuration/box_size_m", GsdType::float64, 1, 2, size);
   writer_.write_chunk("log/particles/omega_rad_per_s", GsdType::float64, n, 1, omega.data());
   // Clusters numbered by their lowest id, and contact counts, by id.
   const std::vector<Contact> contacts = find_contacts(whole);

@@ -7,11 +7,12 @@ target_link_libraries(_polydem PRIVATE polydem::polydem polydem::scene polydem::
 set(polydem_python_dir ${PROJECT_BINARY_DIR}/python/polydem)
 set_target_properties(_polydem PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${polydem_python_dir})
 configure_file(polydem/__init__.py ${polydem_python_dir}/__init__.py COPYONLY)
+configure_file(polydem/run.py ${polydem_python_dir}/run.py COPYONLY)
 # Debian's python3 looks in PREFIX/lib/python3.X/dist-packages for PREFIX = /usr/local.
 set(POLYDEM_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages" CACHE STRING
     "where cmake --install puts the Python package polydem (relative to the prefix)")
 install(TARGETS _polydem LIBRARY DESTINATION ${POLYDEM_PYTHON_INSTALL_DIR}/polydem)
-install(FILES polydem/__init__.py DESTINATION ${POLYDEM_PYTHON_INSTALL_DIR}/polydem)
+install(FILES polydem/__init__.py polydem/run.py DESTINATION ${POLYDEM_PYTHON_INSTALL_DIR}/polydem)
 
 # The module's reference, from its docstrings (pydoc), built with the docs
 # target into build/docs/python/.

@@ -37,6 +37,10 @@ Scene default_scene() {
   s.observe = {Observable::energy,    Observable::speeds, Observable::clusters, Observable::structure,
                Observable::nematic,   Observable::fields, Observable::snapshots};
   s.snapshot_times = {0.0, 5.0, 45.0};
+  // A trajectory for the viewers and for open_run: 100 log-spaced frames
+  // after t = 0, with the exact values (about 3 MB).
+  s.trajectory_frames = 100;
+  s.trajectory_double = true;
   return s;
 }
 

@@ -39,11 +39,12 @@ from ._polydem import (  # noqa: F401  (the public API)
     voronoi_polygons,
     write_state_file,
 )
+from .run import Frame, Run, open_run  # noqa: F401  (a run folder: polydem/run.py)
 
 __all__ = [
     "ConvexPolygon", "Disc", "Scene", "Shape", "SimulationError", "System", "__version__", "build_info", "build_system",
     "coarse_grain",
-    "collide", "default_scene", "fit_decay", "fit_power_law", "load_scene", "observe", "paper_areal_density",
+    "collide", "Frame", "Run", "open_run", "default_scene", "fit_decay", "fit_power_law", "load_scene", "observe", "paper_areal_density",
     "paper_rectangle", "parse_scene", "rectangle", "regular_polygon", "restitution_table", "scene_from_dict",
     "simulate_impact", "voronoi_polygons", "write_state_file",
 ]
