@@ -96,7 +96,8 @@ target_link_libraries(polydem_analysis PUBLIC polydem PRIVATE GSL::gsl $<BUILD_I
 
 # polydem::parallel: one system spread over MPI ranks (Open MPI and Zoltan,
 # Debian's libopenmpi-dev and libtrilinos-zoltan-dev; built when both are
-# found and POLYDEM_MPI is on). Build tree only for now: not installed.
+# found and POLYDEM_MPI is on). Installed with the rest: a consumer asks
+# for it with find_package(polydem COMPONENTS parallel).
 set(POLYDEM_HAVE_PARALLEL OFF PARENT_SCOPE)
 if(POLYDEM_MPI)
   find_package(MPI COMPONENTS CXX QUIET)
@@ -106,8 +107,9 @@ if(POLYDEM_MPI)
   find_library(ZOLTAN_LIBRARY NAMES trilinos_zoltan zoltan)
   if(MPI_CXX_FOUND AND ZOLTAN_INCLUDE_DIR AND ZOLTAN_LIBRARY)
     add_library(polydem_parallel polydem/parallel/partition.cpp polydem/parallel/domain.cpp
-                polydem/parallel/domain_system.cpp)
+                polydem/parallel/domain_system.cpp polydem/parallel/domain_observe.cpp)
     add_library(polydem::parallel ALIAS polydem_parallel)
+    set_target_properties(polydem_parallel PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME parallel)
     target_include_directories(polydem_parallel SYSTEM PRIVATE ${ZOLTAN_INCLUDE_DIR})
     target_link_libraries(polydem_parallel PUBLIC polydem MPI::MPI_CXX PRIVATE ${ZOLTAN_LIBRARY}
                           $<BUILD_INTERFACE:polydem_warnings>)
@@ -118,13 +120,23 @@ if(POLYDEM_MPI)
   endif()
 endif()
 
-install(TARGETS polydem polydem_scene polydem_analysis EXPORT polydemTargets
+set(polydem_installed polydem polydem_scene polydem_analysis)
+set(polydem_skip_parallel "")
+if(TARGET polydem_parallel)
+  list(APPEND polydem_installed polydem_parallel)
+  set(POLYDEM_INSTALLS_PARALLEL ON)
+else()
+  set(polydem_skip_parallel PATTERN "parallel" EXCLUDE)
+  set(POLYDEM_INSTALLS_PARALLEL OFF)
+endif()
+install(TARGETS ${polydem_installed} EXPORT polydemTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY polydem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp"
         PATTERN "toml_text.hpp" EXCLUDE        # internal: needs toml11
         PATTERN "activity_state.hpp" EXCLUDE   # internal: System's private stepper state
-        PATTERN "parallel" EXCLUDE)            # polydem::parallel is not installed yet
+        PATTERN "domain_halo.hpp" EXCLUDE      # internal: polydem::parallel's halo (needs its privates)
+        ${polydem_skip_parallel})
 set(polydem_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/polydem)
 install(EXPORT polydemTargets NAMESPACE polydem:: DESTINATION ${polydem_cmake_dir})
 configure_package_config_file(cmake/polydemConfig.cmake.in

@@ -63,6 +63,7 @@ add_test(NAME unit.install.find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                  -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check
+                 -DPARALLEL=${POLYDEM_HAVE_PARALLEL} -DMPIEXEC=${MPIEXEC_EXECUTABLE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(unit.install.find_package PROPERTIES LABELS unit TIMEOUT 300)
 polydem_unit_test(simulation system_activity)
@@ -94,6 +95,18 @@ if(POLYDEM_HAVE_PYTHON)
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT ${polydem_app_timeout}
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;POLYDEM_REFERENCE=$<TARGET_FILE:python_reference>;POLYDEM_RUN=$<TARGET_FILE:polydem-run>;POLYDEM_SOURCE=${PROJECT_SOURCE_DIR};POLYDEM_PYTHON=${Python3_EXECUTABLE};MPLBACKEND=Agg")
+endif()
+
+# polydem.parallel from Python (mpi4py) on 2 and 3 ranks.
+if(POLYDEM_HAVE_PYTHON_PARALLEL)
+  foreach(ranks 2 3)
+    add_test(NAME mpi.python.ranks${ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root ${MPIEXEC_NUMPROC_FLAG} ${ranks}
+                     ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/parallel_check.py
+                     ${PROJECT_SOURCE_DIR}/data/scenes/quick.toml ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(mpi.python.ranks${ranks} PROPERTIES LABELS mpi TIMEOUT ${polydem_team_timeout}
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;OMPI_MCA_mpi_yield_when_idle=1")
+  endforeach()
 endif()
 
 # One system over MPI ranks (label mpi): the determinism scenes on 1 to 4

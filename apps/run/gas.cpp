@@ -35,7 +35,7 @@ int serve_resumed() { return 1; }
 namespace {
 
 // What rank 0 asks of the others.
-enum Order : int { kRun = 1, kGather = 2, kEnd = 3, kCheckpoint = 4, kTotals = 5 };
+enum Order : int { kRun = 1, kGather = 2, kEnd = 3, kCheckpoint = 4, kTotals = 5, kContacts = 6 };
 struct Command {
   int order = kEnd;
   int code = 0;                // kEnd: the exit code
@@ -52,8 +52,11 @@ parallel::DomainParams domain_params(const Scene&) { return {}; }
 
 // One step of the protocol on every rank: the order's collective part.
 void obey(const Command& c, parallel::DomainSystem& d, System& view, std::uint64_t& collisions,
-          std::ostream* out = nullptr, Gas::Totals* totals = nullptr) {
-  if (c.order == kTotals) {
+          std::ostream* out = nullptr, Gas::Totals* totals = nullptr, ContactSummary* contacts = nullptr) {
+  if (c.order == kContacts) {
+    const ContactSummary summary = d.contact_summary();
+    if (contacts) *contacts = summary;
+  } else if (c.order == kTotals) {
     Gas::Totals t;
     if (d.local().steps() == 0) d.prepare_forces();  // the start's contacts, before a step
     t.translational = d.local().translational_energy();
@@ -105,6 +108,14 @@ class SpreadGas final : public Gas {
     Totals t;
     obey(c, domain_, view_, collisions_, nullptr, &t);
     return t;
+  }
+  ContactSummary contacts() override {
+    Command c;
+    c.order = kContacts;
+    broadcast(c);
+    ContactSummary summary;
+    obey(c, domain_, view_, collisions_, nullptr, nullptr, &summary);
+    return summary;
   }
   double time() const override { return domain_.local().time(); }
   std::uint64_t steps() const override { return domain_.local().steps(); }

@@ -4,9 +4,11 @@
 // in serve(), what to do: step together, or send their particles to rank 0,
 // where whole() assembles a copy of the whole system, slot for slot the
 // System one process would hold, for the samples, snapshots and summary.
-// What sums over the particles (totals()) needs no gather.
+// What sums over the particles (totals()) and the samples' clusters and S
+// (contacts()) need no gather.
 #pragma once
 
+#include "polydem/observe/structure.hpp"
 #include "polydem/scene/scene.hpp"
 #include "polydem/simulation/system.hpp"
 
@@ -38,6 +40,9 @@ class Gas {
     if (view_.steps() == 0) view_.prepare_forces();  // the start's contacts, before a step
     return {view_.translational_energy(), view_.rotational_energy(), view_.contact_stats().contacts};
   }
+  /// The clusters' counts and S now (over ranks: joined through the ghosts,
+  /// no gather; the same numbers, S to the bit, as one process's).
+  virtual ContactSummary contacts() { return summarize_contacts(view_); }
   /// The whole system now (over ranks: gathered on rank 0 first).
   virtual const System& whole() { return view_; }
   /// The whole system as of the last whole() (one process: now): its

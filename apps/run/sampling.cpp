@@ -36,22 +36,10 @@ void CoolingRun::sample() {
   }
   const bool want_clusters = scene_.observes(Observable::clusters), want_s = scene_.observes(Observable::nematic);
   if (want_clusters || want_s) {
-    const System& whole = gas_->whole();
-    const auto contacts = find_contacts(whole);
-    if (want_clusters) {
-      const Clusters c = find_clusters(whole.particles().size(), contacts);
-      std::size_t in = 0;
-      for (std::uint32_t s : c.size) in += s >= 2 ? s : 0;
-      const std::size_t multi = c.multi();
-      clusters_.rows.push_back({t, static_cast<double>(multi), static_cast<double>(c.largest),
-                                multi ? static_cast<double>(in) / multi : 0.0, static_cast<double>(in) / n});
-    }
-    if (want_s) {
-      std::vector<bool> touched(whole.particles().size(), false);
-      for (const Contact& c : contacts) touched[c.i] = touched[c.j] = true;
-      const double with = static_cast<double>(std::count(touched.begin(), touched.end(), true));
-      nematic_.rows.push_back({t, nematic_order_at_contact(whole, contacts), with / n});
-    }
+    const ContactSummary c = gas_->contacts();  // over ranks: no gather
+    const auto multi = static_cast<double>(c.multi), in = static_cast<double>(c.in_clusters);
+    if (want_clusters) clusters_.rows.push_back({t, multi, static_cast<double>(c.largest), multi > 0 ? in / multi : 0.0, in / n});
+    if (want_s) nematic_.rows.push_back({t, c.nematic_order, static_cast<double>(c.with_contacts) / n});
   }
 }
 

@@ -1,6 +1,8 @@
 # ctest script: install polydem into a scratch prefix, build the consumer
 # project against it with find_package, and run it.
-# Arguments: -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=...
+# With polydem::parallel built, the consumer must find it too and its MPI
+# program must run on 2 ranks (oversubscribed).
+# Arguments: -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... [-DMPIEXEC=... -DPARALLEL=ON]
 file(REMOVE_RECURSE ${WORK_DIR})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix
                 RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -21,4 +23,14 @@ endif()
 execute_process(COMMAND ${WORK_DIR}/build/consumer RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "the consumer failed (${rc})")
+endif()
+if(PARALLEL)
+  if(NOT EXISTS ${WORK_DIR}/build/consumer_parallel)
+    message(FATAL_ERROR "the installed polydem has no polydem::parallel (find_package(polydem COMPONENTS parallel))")
+  endif()
+  execute_process(COMMAND ${MPIEXEC} --oversubscribe --allow-run-as-root -n 2 ${WORK_DIR}/build/consumer_parallel
+                  RESULT_VARIABLE rc)
+  if(rc)
+    message(FATAL_ERROR "the parallel consumer failed on 2 ranks (${rc})")
+  endif()
 endif()

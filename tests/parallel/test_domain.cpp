@@ -12,7 +12,9 @@
 // and that the particles did change hands.
 //   mpirun -np 3 build/tests/test_parallel_domain [--threads T] [--steps N]
 #include "polydem/core/error.hpp"
+#include "polydem/observe/structure.hpp"
 #include "polydem/parallel/domain.hpp"
+#include "polydem/simulation/presets.hpp"
 #include "polydem/simulation/state_hash.hpp"
 #include "support/determinism_scenes.hpp"
 
@@ -106,6 +108,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   int passed = 0, failed = 0;
+  int spanning = 0;  // cases whose largest cluster outnumbers every rank's particles (so spans ranks)
   // One process's run of a case: the state every split must end in.
   auto uninterrupted = [&](const Case& c) {
     System one = make_case(c, threads);
@@ -147,6 +150,17 @@ int main(int argc, char** argv) {
                               spread.local().angular_momentum()};
       const double sums_one[5] = {one.translational_energy(), one.rotational_energy(), one.momentum().x(),
                                   one.momentum().y(), one.angular_momentum()};
+      // The samples' clusters and S without a gather: one process's numbers.
+      const ContactSummary cs = spread.contact_summary(), cs_one = summarize_contacts(one);
+      unsigned long long owned = spread.stats().owned, most_owned = 0;
+      MPI_Allreduce(&owned, &most_owned, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, MPI_COMM_WORLD);
+      if (cs.largest > most_owned) ++spanning;
+      if (rank == 0 && std::getenv("POLYDEM_TEST_VERBOSE"))
+        std::printf("  clusters: %llu of 2+, largest %llu, %llu in them, S %.17g; one process: %llu, %llu, %llu, %.17g; most owned %llu\n",
+                    static_cast<unsigned long long>(cs.multi), static_cast<unsigned long long>(cs.largest),
+                    static_cast<unsigned long long>(cs.in_clusters), cs.nematic_order,
+                    static_cast<unsigned long long>(cs_one.multi), static_cast<unsigned long long>(cs_one.largest),
+                    static_cast<unsigned long long>(cs_one.in_clusters), cs_one.nematic_order, most_owned);
       if (got != want) {
         ok = false;
         char m[160];
@@ -161,6 +175,17 @@ int main(int argc, char** argv) {
         ok = false;
         why = "energies or momenta over the ranks differ from one process's in the last bits (translational " +
               format_number(sums[0]) + " against " + format_number(sums_one[0]) + ")";
+      } else if (cs.multi != cs_one.multi || cs.largest != cs_one.largest || cs.in_clusters != cs_one.in_clusters ||
+                 cs.with_contacts != cs_one.with_contacts || cs.particles != cs_one.particles ||
+                 std::memcmp(&cs.nematic_order, &cs_one.nematic_order, sizeof(double)) != 0) {
+        ok = false;
+        why = "clusters or S over the ranks differ from one process's (" + std::to_string(cs.multi) + " clusters of 2+, largest " +
+              std::to_string(cs.largest) + ", " + std::to_string(cs.in_clusters) + " in them, S " + format_number(cs.nematic_order) +
+              "; one process " + std::to_string(cs_one.multi) + ", " + std::to_string(cs_one.largest) + ", " +
+              std::to_string(cs_one.in_clusters) + ", " + format_number(cs_one.nematic_order) + ")";
+      } else if (cs_one.multi == 0) {
+        ok = false;
+        why = "no clusters to compare";
       } else if (one.collisions() == 0) {
         ok = false;
         why = "the scene did not collide";
@@ -180,6 +205,67 @@ int main(int argc, char** argv) {
     }
     verdict(ok, label, why);
   }
+  // Clusters that must span the ranks: a slab of 60 touching discs across
+  // the periodic box (3 rows of 20, closed through the boundary), a ring of
+  // 20, and 9 lone discs: 89 particles, so on 2 or more ranks the slab
+  // outnumbers every rank's share and its labels must be joined through
+  // the ghosts (and through the periodic boundary).
+  {
+    const std::string label = "clusters across the ranks' borders / " + std::to_string(ranks) + " ranks x " +
+                              std::to_string(threads) + " threads";
+    bool ok = true;
+    std::string why;
+    try {
+      auto slab = [threads] {
+        SystemParams sp;
+        sp.box = Box::periodic(18.0, 18.0);
+        sp.contact = paper::contact_model(1e3);
+        sp.dt = 1e-5;
+        sp.threads.count = threads;
+        System s(sp);
+        const std::uint32_t disc = s.add_shape(Disc(0.5), 1.0);
+        // (numbered from x = 4.5 m, so that the lowest id is out of reach of
+        // some rank on every split: one pass over the local parts is not enough)
+        for (int row = 0; row < 3; ++row)
+          for (int c = 0; c < 20; ++c) {
+            const int col = (c + 5) % 20;
+            s.add_particle(disc, Pose(0.9 * col + 0.45 * row, 2.0 + 0.8 * row, 0.0));
+          }
+        for (int col = 0; col < 20; ++col) s.add_particle(disc, Pose(0.9 * col, 10.0, 0.0));
+        for (int k = 0; k < 9; ++k) s.add_particle(disc, Pose(1.0 + 2.0 * k, 14.0, 0.0), Vec2(0.01 * k, 0.0));
+        return s;
+      };
+      System one = slab();
+      one.run(40);
+      const ContactSummary want = summarize_contacts(one);
+      parallel::DomainParams dp;
+      dp.rebalance_every = 1;
+      parallel::DomainSystem spread(slab(), MPI_COMM_WORLD, dp);
+      spread.run(40);
+      const ContactSummary got = spread.contact_summary();
+      unsigned long long owned = spread.stats().owned, most_owned = 0;
+      MPI_Allreduce(&owned, &most_owned, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, MPI_COMM_WORLD);
+      if (want.multi != 2 || want.largest != 60 || want.in_clusters != 80 || want.with_contacts != 80)
+        ok = false, why = "one process: " + std::to_string(want.multi) + " clusters of 2+, largest " +
+                          std::to_string(want.largest) + ", " + std::to_string(want.in_clusters) + " in them (expected 2, 60, 80)";
+      else if (got.multi != want.multi || got.largest != want.largest || got.in_clusters != want.in_clusters ||
+               got.with_contacts != want.with_contacts ||
+               std::memcmp(&got.nematic_order, &want.nematic_order, sizeof(double)) != 0)
+        ok = false, why = "over the ranks: " + std::to_string(got.multi) + " clusters of 2+, largest " +
+                          std::to_string(got.largest) + ", " + std::to_string(got.in_clusters) + " in them, S " +
+                          format_number(got.nematic_order) + " (one process: S " + format_number(want.nematic_order) + ")";
+      else if (ranks > 1 && most_owned >= 60)
+        ok = false, why = "a rank owns " + std::to_string(most_owned) + " particles: the slab need not span ranks";
+      if (ranks > 1 && most_owned < 60) ++spanning;
+    } catch (const std::exception& e) {
+      ok = false;
+      why = e.what();
+    }
+    verdict(ok, label, why);
+  }
+  // Over ranks, some case's clusters must have been joined across borders.
+  verdict(ranks == 1 || spanning > 0, "clusters joined across the ranks' borders",
+          std::to_string(spanning) + " cases with a cluster larger than any rank's share");
   // Checkpoints: each scene checkpointed on all the ranks halfway resumes
   // on the first two of them (a communicator of its own) and on one
   // process; both must end in the uninterrupted run's state.

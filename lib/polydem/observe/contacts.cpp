@@ -19,13 +19,17 @@ std::vector<Contact> find_contacts(const System& system, double min_area) {
   cell_list_pairs(box, p.x, p.y, radius, 0.0, pairs);
   std::vector<Contact> out;
   for (const CandidatePair& c : pairs) {
-    Vec2 d(p.x[c.j] - p.x[c.i], p.y[c.j] - p.y[c.i]);
+    // The geometry from the lower id to the higher, so that a pair gives the
+    // same bits whatever slots its particles hold (over MPI ranks too).
+    const bool flip = p.id[c.j] < p.id[c.i];
+    const std::uint32_t a = flip ? c.j : c.i, b = flip ? c.i : c.j;
+    Vec2 d(p.x[b] - p.x[a], p.y[b] - p.y[a]);
     if (box.is_periodic()) d = box.minimum_image(d);
-    const Pose pi(p.x[c.i], p.y[c.i], p.angle[c.i]);
-    const Pose pj(p.x[c.i] + d.x(), p.y[c.i] + d.y(), p.angle[c.j]);
+    const Pose pa(p.x[a], p.y[a], p.angle[a]);
+    const Pose pb(p.x[a] + d.x(), p.y[a] + d.y(), p.angle[b]);
     const ContactGeometry g =
-        collide(system.shape(p.shape[c.i]), pi, system.shape(p.shape[c.j]), pj, system.params().tolerances, true);
-    if (g.touching && g.area > min_area) out.push_back({c.i, c.j, g.area, d});
+        collide(system.shape(p.shape[a]), pa, system.shape(p.shape[b]), pb, system.params().tolerances, true);
+    if (g.touching && g.area > min_area) out.push_back({c.i, c.j, g.area, flip ? Vec2(-d) : d});
   }
   return out;
 }

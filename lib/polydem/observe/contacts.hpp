@@ -25,6 +25,9 @@ struct Contact {
 };
 
 /// Every pair whose overlap area exceeds min_area [m^2] (> 0), sorted by (i, j).
+/// Each pair's geometry is computed from its lower id to its higher, so the
+/// same pair gives the same bits in any slot order (and in any rank's part of
+/// a system spread over MPI ranks, ghosts included).
 std::vector<Contact> find_contacts(const System& system, double min_area = kPaperClusterAreaThreshold);
 
 /// The orientation of a particle's long axis in the world [rad]: its angle

@@ -2,6 +2,7 @@
 
 #include "polydem/core/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace polydem {
@@ -48,25 +49,57 @@ RadialProfile radial_structure(const System& system, const Clusters& clusters, c
   return out;
 }
 
-double nematic_order_at_contact(const System& system, const std::vector<Contact>& contacts) {
-  const std::size_t n = system.particles().size();
-  std::vector<double> sum(n, 0.0);
-  std::vector<int> count(n, 0);
+NematicParts nematic_parts(const System& system, const std::vector<Contact>& contacts,
+                           const std::vector<std::uint8_t>* counted) {
+  const Particles& p = system.particles();
+  const std::size_t n = p.size();
+  require(!counted || counted->size() == n, "nematic_parts", "counted must have one entry per slot");
+  // (slot, partner id, q) twice per contact, then each slot's terms in
+  // partner-id order.
+  struct Term {
+    std::uint32_t slot, partner;
+    double q;
+  };
+  std::vector<Term> terms;
+  terms.reserve(2 * contacts.size());
   for (const Contact& c : contacts) {
-    const double q = std::cos(2.0 * (long_axis_angle(system, c.i) - long_axis_angle(system, c.j)));
-    sum[c.i] += q;
-    sum[c.j] += q;
-    ++count[c.i];
-    ++count[c.j];
+    const bool i_low = p.id[c.i] < p.id[c.j];
+    const std::uint32_t lo = i_low ? c.i : c.j, hi = i_low ? c.j : c.i;
+    const double q = std::cos(2.0 * (long_axis_angle(system, lo) - long_axis_angle(system, hi)));
+    if (!counted || (*counted)[c.i]) terms.push_back({c.i, p.id[c.j], q});
+    if (!counted || (*counted)[c.j]) terms.push_back({c.j, p.id[c.i], q});
   }
-  double s = 0.0;
-  std::size_t with = 0;
-  for (std::size_t k = 0; k < n; ++k)
-    if (count[k] > 0) {
-      s += sum[k] / count[k];
-      ++with;
-    }
-  return with ? s / static_cast<double>(with) : 0.0;
+  std::sort(terms.begin(), terms.end(),
+            [](const Term& a, const Term& b) { return a.slot != b.slot ? a.slot < b.slot : a.partner < b.partner; });
+  NematicParts out;
+  for (std::size_t at = 0; at < terms.size();) {
+    std::size_t end = at;
+    double sum = 0.0;
+    for (; end < terms.size() && terms[end].slot == terms[at].slot; ++end) sum += terms[end].q;
+    out.total.add(sum / static_cast<double>(end - at));
+    ++out.with;
+    at = end;
+  }
+  return out;
+}
+
+double nematic_order_at_contact(const System& system, const std::vector<Contact>& contacts) {
+  const NematicParts parts = nematic_parts(system, contacts);
+  return parts.with ? parts.total.value() / static_cast<double>(parts.with) : 0.0;
+}
+
+ContactSummary summarize_contacts(const System& system) {
+  const std::vector<Contact> contacts = find_contacts(system);
+  const Clusters c = find_clusters(system.particles().size(), contacts);
+  ContactSummary out;
+  out.particles = system.particles().size();
+  out.multi = c.multi();
+  out.largest = c.largest;
+  for (std::uint32_t size : c.size) out.in_clusters += size >= 2 ? size : 0;
+  const NematicParts parts = nematic_parts(system, contacts);
+  out.with_contacts = parts.with;
+  out.nematic_order = parts.with ? parts.total.value() / static_cast<double>(parts.with) : 0.0;
+  return out;
 }
 
 }  // namespace polydem

@@ -19,7 +19,10 @@
 // pair by pair through the nearest image.
 #pragma once
 
+#include "polydem/core/exact_sum.hpp"
 #include "polydem/observe/clusters.hpp"
+
+#include <cstdint>
 
 #include <vector>
 
@@ -46,7 +49,35 @@ struct RadialProfile {
 /// G(r) and Q(r) of the current configuration.
 RadialProfile radial_structure(const System& system, const Clusters& clusters, const RadialBins& bins);
 
-/// S of the current configuration from its contacts.
+/// S of the current configuration from its contacts: nematic_parts() over
+/// every particle, total / with (0 without contacts).
 double nematic_order_at_contact(const System& system, const std::vector<Contact>& contacts);
+
+/// The sums S is made of. Each particle's mean of cos 2(theta_lo - theta_hi)
+/// over its contacts (lo, hi: the pair's lower and higher id) is added in
+/// the order of its partners' ids, and the particles' means exactly
+/// (ExactSum): the same bits whatever the slots' order, and over MPI ranks
+/// the parts of every rank's own particles add up to one process's.
+struct NematicParts {
+  ExactSum total;          ///< the sum of the counted particles' means
+  std::uint64_t with = 0;  ///< counted particles with at least one contact
+};
+/// Over the slots with counted[k] != 0 (null: every slot).
+NematicParts nematic_parts(const System& system, const std::vector<Contact>& contacts,
+                           const std::vector<std::uint8_t>* counted = nullptr);
+
+/// What the samples record of the contacts: the clusters' counts (paper
+/// section 3) and S, the same on one process and over MPI ranks
+/// (DomainSystem::contact_summary()).
+struct ContactSummary {
+  std::uint64_t particles = 0;          ///< in the whole system
+  std::uint64_t multi = 0;              ///< clusters of two or more
+  std::uint64_t largest = 0;            ///< the largest cluster (1 when nothing touches; 0 when empty)
+  std::uint64_t in_clusters = 0;        ///< particles in clusters of two or more
+  std::uint64_t with_contacts = 0;      ///< particles with at least one contact (= in_clusters)
+  double nematic_order = 0.0;           ///< S (nematic_order_at_contact)
+};
+/// The summary of a System on one process.
+ContactSummary summarize_contacts(const System& system);
 
 }  // namespace polydem

@@ -380,4 +380,32 @@ void Domain::refresh_due(System& s) {
   ++stats.refreshes;
 }
 
+// Through the refresh's lists: what this rank sends its ghosts' holders,
+// one value per particle in the order they share.
+void Domain::share(const System& s, std::vector<std::uint32_t>& value) {
+  Scope busy(*this);
+  const std::size_t k = static_cast<std::size_t>(ranks_);
+  std::vector<std::vector<std::uint32_t>> out(k), in(k);
+  std::vector<MPI_Request> requests;
+  for (std::size_t q = 0; q < k; ++q) {
+    in[q].resize(recv_ids_[q].size());
+    if (in[q].empty()) continue;
+    requests.emplace_back();
+    MPI_Irecv(in[q].data(), static_cast<int>(in[q].size()), MPI_UINT32_T, static_cast<int>(q), kShareTag, comm_,
+              &requests.back());
+  }
+  for (std::size_t q = 0; q < k; ++q) {
+    if (send_ids_[q].empty()) continue;
+    for (const std::uint32_t id : send_ids_[q]) out[q].push_back(value[s.index_of(id)]);
+    requests.emplace_back();
+    MPI_Isend(out[q].data(), static_cast<int>(out[q].size()), MPI_UINT32_T, static_cast<int>(q), kShareTag, comm_,
+              &requests.back());
+    stats.bytes_sent += out[q].size() * sizeof(std::uint32_t);
+    ++stats.messages_sent;
+  }
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  for (std::size_t q = 0; q < k; ++q)
+    for (std::size_t m = 0; m < recv_ids_[q].size(); ++m) value[s.index_of(recv_ids_[q][m])] = in[q][m];
+}
+
 }  // namespace polydem::parallel::detail

@@ -17,6 +17,7 @@
 // particles, and the ghosts carry the decisions (docs/PARALLEL.md).
 #pragma once
 
+#include "polydem/observe/structure.hpp"
 #include "polydem/parallel/partition.hpp"
 #include "polydem/simulation/system.hpp"
 
@@ -99,6 +100,13 @@ class DomainSystem {
   /// or on every rank of another DomainSystem of any size, it continues as
   /// this one would. Other ranks write nothing.
   void save_state(System& view, std::ostream& out);
+  /// The clusters' counts and S of the whole system now, without a gather
+  /// (collective; every rank gets the result): each rank finds the
+  /// contacts of its particles and its ghosts, labels its clusters by their
+  /// lowest id and joins the labels across the borders through the ghosts;
+  /// rank 0 adds up the sizes. The same numbers, S to the bit, as
+  /// summarize_contacts() of the same system on one process.
+  ContactSummary contact_summary();
   /// Pair collisions since the start, over all ranks.
   std::uint64_t collisions();
   /// The contact counts over all ranks (a pair two ranks hold counted

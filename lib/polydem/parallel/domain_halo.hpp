@@ -113,6 +113,8 @@ class Domain final : public Halo {
   // reach of them since the list's build, and the list as it is.
   void adopt(System& s);
   void cut_owned(const System& s, std::span<const float> weight, std::span<const float> shares);
+  // Each ghost's entry of `value` (one per slot) becomes its owner's.
+  void share(const System& s, std::vector<std::uint32_t>& value);
 
   // The first split: rank r owns the r-th of K equal runs of the slots and
   // treats the rest as ghosts until the first list build hands them over.
@@ -142,7 +144,7 @@ class Domain final : public Halo {
   // ghosts, and of the ghosts rank q sends here, both in the order sent.
   std::vector<std::vector<std::uint32_t>> send_ids_, recv_ids_;
   std::vector<std::vector<std::byte>> out_, in_;  // the refresh's buffers, kept from step to step
-  static constexpr int kRefreshTag = 7101;
+  static constexpr int kRefreshTag = 7101, kShareTag = 7102;
   double busy_ = 0.0;                    // this rank's own work since the last cut [s]
   Clock::time_point left_ = Clock::now();  // when the halo's last call returned
   std::uint64_t builds_since_cut_ = 0;
