@@ -15,8 +15,9 @@
 // cooled once); when it does not, the warm-up runs over the ranks and its
 // end is written there. Settle: steps run untimed before the timed ones
 // (after the state file's load too), so that the balancer has measured
-// the work and cut by it. Balancer: on (the default, DomainParams{}) or
-// off (the first split by count is kept to the end).
+// the work and cut by it. Balancer: on (the default, DomainParams{}), off
+// (the first split by count is kept to the end) or work=X (the default but
+// DomainParams::work_imbalance_limit = X).
 // apps/bench/ranks.sh runs it beside the host's ceiling (two one-rank runs
 // side by side) and reports medians.
 #include "paper_gas.hpp"
@@ -63,6 +64,8 @@ int main(int argc, char** argv) {
     balance.rebalance_every = 0;
     balance.imbalance_limit = 0.0;
     balance.work_imbalance_limit = 0.0;
+  } else if (argc > 9 && std::string(argv[9]).rfind("work=", 0) == 0) {
+    balance.work_imbalance_limit = std::atof(argv[9] + 5);  // a cut by work at this measured ratio
   }
   int code = 0;
   try {
