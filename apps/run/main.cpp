@@ -148,8 +148,11 @@ int run_main(int argc, char** argv, int rank, int ranks) {
     std::optional<System> system;
     std::string start_text;  // the start file, read before --force may move it aside
     if (!resume) {
-      check_trajectory_room(scene, scene.n, dir);  // before the gas is placed: a refusal takes no time
+      // Before the gas is placed, a refusal takes no time; a start file's
+      // count is known once it is read.
+      if (scene.start.empty()) check_trajectory_room(scene, scene.n, dir);
       system.emplace(build_system(scene));
+      if (!scene.start.empty()) check_trajectory_room(scene, system->particles().size(), dir);
       if (!scene.start.empty()) start_text = read_state_text(scene.start);
     }
     using Claim = files::OutputFolder::Claim;

@@ -94,8 +94,9 @@ std::string run_member(const Sweep& w, const Member& m, int threads, bool quiet)
       folder.set_state("running");
       Scene scene = sweep_member(w, m.scene, m.seed);
       scene.threads = threads;
-      check_trajectory_room(scene, scene.n, m.dir);
+      if (scene.start.empty()) check_trajectory_room(scene, scene.n, m.dir);
       System system = build_system(scene);
+      if (!scene.start.empty()) check_trajectory_room(scene, system.particles().size(), m.dir);
       run.emplace(scene, std::move(folder), std::move(system));
     }
     try {

@@ -263,7 +263,9 @@ PYBIND11_MODULE(_polydem, m) {
       .def_static(
           "empty",
           [](double lx, double ly, bool periodic, double gamma_n, bool friction, double dt, const std::string& integrator,
-             bool rotation, const std::string& stepping, int threads) {
+             bool rotation, const std::string& stepping, long long threads) {
+            if (threads < 1 || threads > 1024)
+              throw InvalidArgument("System.empty: threads = " + std::to_string(threads) + " is out of range; allowed: 1 to 1024");
             SystemParams p;
             p.box = periodic ? Box::periodic(lx, ly) : Box::walls(lx, ly);
             p.contact = paper::contact_model(gamma_n);
@@ -277,7 +279,7 @@ PYBIND11_MODULE(_polydem, m) {
             if (stepping == to_string(Stepping::brute_force)) p.stepping = Stepping::brute_force;
             else if (stepping == to_string(Stepping::activity)) p.stepping = Stepping::activity;
             else throw InvalidArgument("System.empty: stepping '" + stepping + "' is not one of brute_force, activity");
-            p.threads.count = threads;
+            p.threads.count = static_cast<int>(threads);
             return System(p);
           },
           py::arg("lx"), py::arg("ly"), py::arg("periodic").noconvert() = true, py::arg("gamma_n") = 1e3,

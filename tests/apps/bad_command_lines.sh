@@ -47,6 +47,14 @@ echo "not polydem's" > "$work/victim.txt"
 { printf 'x = '; head -c 50000 /dev/zero | tr '\0' '['; } > "$work/deep.toml"
 # A trajectory no disk holds: 10^6 particles x 10^5 frames (about 5.6 TB).
 printf '[gas]\nn = 1000000\n[run]\nend_time = 1000.0\n[trajectory]\nframes = 100000\n' > "$work/huge_trajectory.toml"
+# The same from a start file of 4 x 10^5 discs (the scene's own gas.n is 300):
+# the estimate counts the file's particles (about 2.2 TB).
+{ printf '# polydem state file, format 1\n# box = periodic\n# box_lower_m = 0,0\n# box_size_m = 1300,1300\n'
+  echo 'id,species,variant,x_m,y_m,angle_rad,vx_m_per_s,vy_m_per_s,spin_rad_per_s'
+  awk 'BEGIN { for (k = 0; k < 400000; k++) printf "%d,0,0,%.1f,%.1f,0,0.1,0,0\n", k, 1 + 2 * (k % 640), 1 + 2 * int(k / 640) }'
+} > "$work/many.csv"
+printf '[[particles]]\nshape = "disc"\n[gas]\nstart = "%s"\n[run]\nend_time = 1000.0\n[trajectory]\nframes = 100000\n' \
+  "$work/many.csv" > "$work/huge_start_trajectory.toml"
 cp -a "$work/killed" "$work/locked"
 flock "$work/locked/.polydem.lock" sleep 120 &
 holder=$!
@@ -65,6 +73,7 @@ while IFS= read -r line; do
   for f in killed foreign_ckpt edited sweepdir member damaged evil locked; do cmd=${cmd//\{$f\}/$work/$f}; done
   cmd=${cmd//\{deep\}/$work/deep.toml}
   cmd=${cmd//\{huge_trajectory\}/$work/huge_trajectory.toml}
+  cmd=${cmd//\{huge_start_trajectory\}/$work/huge_start_trajectory.toml}
   (cd "$tmp" && eval "$cmd") > "$work/row$row.stdout" 2> "$work/row$row.stderr" < /dev/null
   got=$?
   problem=""

@@ -269,6 +269,9 @@ def test_a_system_built_by_hand_from_arrays_runs_like_the_scenes():
     assert labels.dtype == np.uint32 and labels.shape == (a.size,)
     with pytest.raises(ValueError, match="integrator 'rk4' is not one of gear, verlet, euler"):
         polydem.System.empty(10.0, 10.0, integrator="rk4")
+    for threads in (0, -1, 2**31):  # a sentence, not pybind's signature listing
+        with pytest.raises(ValueError, match=f"threads = {threads} is out of range; allowed: 1 to 1024"):
+            polydem.System.empty(10.0, 10.0, threads=threads)
     with pytest.raises(ValueError, match="one length"):
         b.add_particles(shape, np.zeros(2), np.zeros(3), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2))
 

@@ -63,7 +63,13 @@ class Domain final : public Halo {
     send_ids_.resize(static_cast<std::size_t>(ranks_));
     recv_ids_.resize(static_cast<std::size_t>(ranks_));
   }
-  ~Domain() override { MPI_Comm_free(&comm_); }
+  ~Domain() override {
+    // A DomainSystem that outlives MPI (a Python object freed after mpi4py
+    // finalized MPI at exit) has nothing left to free.
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (!finalized) MPI_Comm_free(&comm_);
+  }
 
   double max(double mine) override {
     Scope busy(*this);
