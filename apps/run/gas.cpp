@@ -38,7 +38,7 @@ namespace {
 enum Order : int { kRun = 1, kGather = 2, kEnd = 3, kCheckpoint = 4, kTotals = 5, kContacts = 6 };
 struct Command {
   int order = kEnd;
-  int code = 0;                // kEnd: the exit code
+  int code = 0;                // kEnd: the exit code; kContacts: 1 clusters | 2 S
   unsigned long long steps = 0;  // kRun
 };
 
@@ -54,7 +54,7 @@ parallel::DomainParams domain_params(const Scene&) { return {}; }
 void obey(const Command& c, parallel::DomainSystem& d, System& view, std::uint64_t& collisions,
           std::ostream* out = nullptr, Gas::Totals* totals = nullptr, ContactSummary* contacts = nullptr) {
   if (c.order == kContacts) {
-    const ContactSummary summary = d.contact_summary();
+    const ContactSummary summary = d.contact_summary(c.code & 1, c.code & 2);
     if (contacts) *contacts = summary;
   } else if (c.order == kTotals) {
     Gas::Totals t;
@@ -109,9 +109,10 @@ class SpreadGas final : public Gas {
     obey(c, domain_, view_, collisions_, nullptr, &t);
     return t;
   }
-  ContactSummary contacts() override {
+  ContactSummary contacts(bool clusters, bool nematic) override {
     Command c;
     c.order = kContacts;
+    c.code = (clusters ? 1 : 0) | (nematic ? 2 : 0);  // what to compute
     broadcast(c);
     ContactSummary summary;
     obey(c, domain_, view_, collisions_, nullptr, nullptr, &summary);

@@ -42,7 +42,7 @@ class Gas {
   }
   /// The clusters' counts and S now (over ranks: joined through the ghosts,
   /// no gather; the same numbers, S to the bit, as one process's).
-  virtual ContactSummary contacts() { return summarize_contacts(view_); }
+  virtual ContactSummary contacts(bool clusters, bool nematic) { return summarize_contacts(view_, clusters, nematic); }
   /// The whole system now (over ranks: gathered on rank 0 first).
   virtual const System& whole() { return view_; }
   /// The whole system as of the last whole() (one process: now): its

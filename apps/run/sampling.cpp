@@ -36,7 +36,7 @@ void CoolingRun::sample() {
   }
   const bool want_clusters = scene_.observes(Observable::clusters), want_s = scene_.observes(Observable::nematic);
   if (want_clusters || want_s) {
-    const ContactSummary c = gas_->contacts();  // over ranks: no gather
+    const ContactSummary c = gas_->contacts(want_clusters, want_s);  // over ranks: no gather
     const auto multi = static_cast<double>(c.multi), in = static_cast<double>(c.in_clusters);
     if (want_clusters) clusters_.rows.push_back({t, multi, static_cast<double>(c.largest), multi > 0 ? in / multi : 0.0, in / n});
     if (want_s) nematic_.rows.push_back({t, c.nematic_order, static_cast<double>(c.with_contacts) / n});

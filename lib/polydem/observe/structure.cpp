@@ -88,14 +88,17 @@ double nematic_order_at_contact(const System& system, const std::vector<Contact>
   return parts.with ? parts.total.value() / static_cast<double>(parts.with) : 0.0;
 }
 
-ContactSummary summarize_contacts(const System& system) {
+ContactSummary summarize_contacts(const System& system, bool clusters, bool nematic) {
   const std::vector<Contact> contacts = find_contacts(system);
-  const Clusters c = find_clusters(system.particles().size(), contacts);
   ContactSummary out;
   out.particles = system.particles().size();
-  out.multi = c.multi();
-  out.largest = c.largest;
-  for (std::uint32_t size : c.size) out.in_clusters += size >= 2 ? size : 0;
+  if (clusters) {
+    const Clusters c = find_clusters(system.particles().size(), contacts);
+    out.multi = c.multi();
+    out.largest = c.largest;
+    for (std::uint32_t size : c.size) out.in_clusters += size >= 2 ? size : 0;
+  }
+  if (!nematic) return out;
   const NematicParts parts = nematic_parts(system, contacts);
   out.with_contacts = parts.with;
   out.nematic_order = parts.with ? parts.total.value() / static_cast<double>(parts.with) : 0.0;

@@ -77,7 +77,8 @@ struct ContactSummary {
   std::uint64_t with_contacts = 0;      ///< particles with at least one contact (= in_clusters)
   double nematic_order = 0.0;           ///< S (nematic_order_at_contact)
 };
-/// The summary of a System on one process.
-ContactSummary summarize_contacts(const System& system);
+/// The summary of a System on one process; what is not asked for (the
+/// clusters' counts, S and with_contacts) is left at zero and not computed.
+ContactSummary summarize_contacts(const System& system, bool clusters = true, bool nematic = true);
 
 }  // namespace polydem

@@ -105,8 +105,9 @@ class DomainSystem {
   /// contacts of its particles and its ghosts, labels its clusters by their
   /// lowest id and joins the labels across the borders through the ghosts;
   /// rank 0 adds up the sizes. The same numbers, S to the bit, as
-  /// summarize_contacts() of the same system on one process.
-  ContactSummary contact_summary();
+  /// summarize_contacts() of the same system on one process (what is not
+  /// asked for is left at zero and not computed).
+  ContactSummary contact_summary(bool clusters = true, bool nematic = true);
   /// Pair collisions since the start, over all ranks.
   std::uint64_t collisions();
   /// The contact counts over all ranks (a pair two ranks hold counted

@@ -19,7 +19,7 @@ std::uint32_t root(std::vector<std::uint32_t>& parent, std::uint32_t k) {
 
 }  // namespace
 
-ContactSummary DomainSystem::contact_summary() {
+ContactSummary DomainSystem::contact_summary(bool clusters, bool nematic) {
   if (system_.steps() == 0) prepare_forces();  // the start's list and ghosts, as totals do
   const System& s = system_;
   const Particles& p = s.particles();
@@ -30,10 +30,13 @@ ContactSummary DomainSystem::contact_summary() {
   ContactSummary out;
   out.particles = s.total_particles();
   // S: each rank's own particles' parts, every partner in reach (a ghost).
-  const NematicParts mine = nematic_parts(s, contacts, &owned);
-  const ExactSum total = domain_->sum(mine.total);
-  out.with_contacts = domain_->sum(mine.with);
-  out.nematic_order = out.with_contacts ? total.value() / static_cast<double>(out.with_contacts) : 0.0;
+  if (nematic) {
+    const NematicParts mine = nematic_parts(s, contacts, &owned);
+    const ExactSum total = domain_->sum(mine.total);
+    out.with_contacts = domain_->sum(mine.with);
+    out.nematic_order = out.with_contacts ? total.value() / static_cast<double>(out.with_contacts) : 0.0;
+  }
+  if (!clusters) return out;
   // Clusters: this rank's components (its particles and ghosts), each
   // labelled by the lowest label of its members; a ghost's label is its
   // owner's. Repeated until no rank's own particles change label: then
