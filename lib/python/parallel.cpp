@@ -95,21 +95,22 @@ PYBIND11_MODULE(_parallel, m) {
                      "ranks and threads. Every method is collective (all ranks call it, in the same order) unless it "
                      "says otherwise.")
       .def(py::init([](const Scene& scene, py::handle comm, int rebalance_every, double imbalance_limit,
-                       double work_imbalance_limit) {
+                       double work_imbalance_limit, double wait_slice_us) {
              parallel::DomainParams p;
              p.rebalance_every = rebalance_every;
              p.imbalance_limit = imbalance_limit;
-             if (!std::isfinite(work_imbalance_limit) || (work_imbalance_limit != 0.0 && work_imbalance_limit < 1.0))
-               throw InvalidArgument("DomainSystem: work_imbalance_limit must be 0 (off) or >= 1");
              p.work_imbalance_limit = work_imbalance_limit;
+             p.wait_slice_us = wait_slice_us;
              return std::make_unique<Spread>(scene, comm, p);
            }),
            py::arg("scene"), py::arg("comm"), py::arg("rebalance_every") = 0, py::arg("imbalance_limit") = 1.25,
-           py::arg("work_imbalance_limit") = 1.1,
+           py::arg("work_imbalance_limit") = 1.1, py::arg("wait_slice_us") = 100.0,
            "Builds the scene's System on this rank (every rank must pass the same scene) and spreads it over "
            "`comm`. rebalance_every: new cuts every this many list builds (0: by imbalance only); "
            "imbalance_limit: new cuts once a rank owns this many times the mean (0: never); "
-           "work_imbalance_limit: new cuts once a rank's measured work is this many times the mean (0: never).")
+           "work_imbalance_limit: new cuts once a rank's measured work is this many times the mean (0: never); "
+           "wait_slice_us: the scheduler slice [us] each rank's stepping thread asks Linux for while it runs "
+           "(0: the system's; 100 to 100000), so that a rank woken by a message runs at once on a shared machine.")
       .def("run", &Spread::run, py::arg("steps"), "Steps, with the GIL released (collective).")
       .def("state_hash", [](Spread& s) { return s.d().state_hash(); },
            "The whole system's state hash: System.state_hash() of one process's run of the same scene.")

@@ -17,8 +17,16 @@ run=$1 mpiexec=$2 scene=$3 work=$4
 rm -rf "$work"
 mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
-# The scene with a trajectory (trajectory.gsd, compared like the rest).
-{ cat "$3"; printf '\n[trajectory]\nframes = 20\nsampling = "linear"\ndouble_precision = true\n'; } > "$work/scene.toml"
+# The scene with a trajectory (trajectory.gsd, compared like the rest),
+# cut to 1 s (the comparisons) and 2 s (the kills, which need two
+# checkpoints before the end): every step of a run over ranks waits for
+# the others a few times, and on a loaded machine each wait costs about
+# half a millisecond (docs/PARALLEL.md), so the test runs few steps.
+{ cat "$3"; printf '\n[trajectory]\nframes = 20\nsampling = "linear"\ndouble_precision = true\n'; } > "$work/full.toml"
+cut() { sed -e "s/^end_time = .*/end_time = $1/" -e "s/^times = .*/times = [0.0, $1]/" "$work/full.toml"; }
+cut 1.0 > "$work/scene.toml"
+cut 2.0 > "$work/long.toml"
+grep -q "^end_time = 1.0" "$work/scene.toml" && grep -q "^times = \[0.0, 1.0\]" "$work/scene.toml" || fail "the scene was not cut to 1 s"
 scene=$work/scene.toml
 mpi() { "$mpiexec" --oversubscribe --allow-run-as-root -np "$@"; }
 # Both steppers: brute force, and activity-aware stepping (its sleepers and
@@ -57,7 +65,7 @@ set -e
 [ "$code" -ne 0 ] || fail "--resume of a finished run over ranks was not refused"
 [ "$(grep -c 'Nothing to resume' "$work/res.out")" -eq 1 ] || fail "the --resume refusal is not said exactly once"
 # Checkpoints every 0.3 s of wall time.
-sed -e 's/^checkpoint_every = .*/checkpoint_every = 0.3/' "$scene" > "$work/ck.toml"
+sed -e 's/^checkpoint_every = .*/checkpoint_every = 0.3/' "$work/long.toml" > "$work/ck.toml"
 for stepping in brute_force activity; do
   "$run" "$work/ck.toml" --out "$work/ck_one_$stepping" --stepping "$stepping" --quiet > /dev/null
 done

@@ -19,6 +19,10 @@
 #include "support/determinism_scenes.hpp"
 
 #include <mpi.h>
+#if defined(__linux__)
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 #include <cinttypes>
 #include <cstdio>
@@ -27,6 +31,7 @@
 #include <exception>
 #include <sstream>
 #include <string>
+#include <vector>
 
 using namespace polydem;
 using namespace polydem::testing;
@@ -83,6 +88,39 @@ System make_case(const Case& c, int threads) {
   return make(c.scene, c.integrator, c.stepping, threads, c.stepping == kAware ? 0.2 : 0.0);
 }
 
+// The cuts of a case: every few list builds and whenever the balancer
+// asks (by count or measured work), except in the brute-force disc scenes:
+// they have no list skin and build their list at every step, so there
+// only every 100 builds (12 cuts in 1200 steps; each is a Zoltan run of
+// many collectives, which on a loaded machine cost a scheduler slice each).
+parallel::DomainParams cuts(const Case& c, int few) {
+  parallel::DomainParams dp;
+  dp.rebalance_every = few;
+  if (c.scene != Scene::mixed_periodic && c.stepping == Stepping::brute_force) {
+    dp.rebalance_every = 100;
+    dp.imbalance_limit = 0.0;
+    dp.work_imbalance_limit = 0.0;
+  }
+  return dp;
+}
+
+// The calling thread's scheduler slice [ns] as Linux reports it
+// (sched_getattr's sched_runtime; 0 where it is not reported).
+std::uint64_t thread_slice_ns() {
+#if defined(__linux__) && defined(SYS_sched_getattr)
+  struct {
+    std::uint32_t size, policy;
+    std::uint64_t flags;
+    std::int32_t nice;
+    std::uint32_t priority;
+    std::uint64_t runtime, deadline, period;
+    std::uint32_t util_min, util_max;
+  } a{};
+  if (syscall(SYS_sched_getattr, 0, &a, sizeof a, 0) == 0) return a.runtime;
+#endif
+  return 0;
+}
+
 // "scene / integrator / stepping", the start of a case's label.
 std::string case_name(const Case& c) {
   return std::string(name(c.scene)) + " / " + to_string(c.integrator) + " / " + to_string(c.stepping);
@@ -97,7 +135,9 @@ int main(int argc, char** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   int threads = 1;
-  std::uint64_t steps = 3000;
+  // 1200 steps: the cases must still cluster, wake sleepers and cut (600 do
+  // not cluster the mixed gas; each case checks that it did all three).
+  std::uint64_t steps = 1200;
   for (int a = 1; a + 1 < argc; a += 2) {
     if (std::strcmp(argv[a], "--threads") == 0) threads = std::atoi(argv[a + 1]);
     else if (std::strcmp(argv[a], "--steps") == 0) steps = std::strtoull(argv[a + 1], nullptr, 10);
@@ -109,30 +149,56 @@ int main(int argc, char** argv) {
   }
   int passed = 0, failed = 0;
   int spanning = 0;  // cases whose largest cluster outnumbers every rank's particles (so spans ranks)
-  // One process's run of a case: the state every split must end in.
-  auto uninterrupted = [&](const Case& c) {
-    System one = make_case(c, threads);
-    one.run(steps);
-    return one;
+  // One process's run of each case (on one thread: a System's bits do not
+  // depend on its threads, tests/simulation): the state every split must
+  // end in. The cases are spread over the ranks (case k on rank k mod K),
+  // each reference computed once and sent to every rank, so that K ranks
+  // on fewer cores do not all repeat every reference.
+  constexpr std::size_t kCount = sizeof kCases / sizeof kCases[0];
+  struct Reference {
+    std::uint64_t hash = 0, collisions = 0, sleeps = 0, wakes = 0;
+    double sums[5] = {};
+    ContactSummary summary;
   };
-  // Every rank's verdict counts; rank 0 prints it.
+  std::vector<Reference> refs(kCount);
+  for (std::size_t k = 0; k < kCount; ++k) {
+    if (static_cast<int>(k % static_cast<std::size_t>(ranks)) != rank) continue;
+    System one = make_case(kCases[k], 1);
+    one.run(steps);
+    Reference& r = refs[k];
+    r.hash = state_hash(one);
+    r.collisions = one.collisions();
+    r.sleeps = one.activity_stats().sleeps;
+    r.wakes = one.activity_stats().wakes;
+    const double sums[5] = {one.translational_energy(), one.rotational_energy(), one.momentum().x(), one.momentum().y(),
+                            one.angular_momentum()};
+    std::memcpy(r.sums, sums, sizeof sums);
+    r.summary = summarize_contacts(one);
+  }
+  for (std::size_t k = 0; k < kCount; ++k)
+    MPI_Bcast(&refs[k], sizeof(Reference), MPI_BYTE, static_cast<int>(k % static_cast<std::size_t>(ranks)), MPI_COMM_WORLD);
+  // Every rank's verdict counts; rank 0 prints it, with the seconds since
+  // the last.
+  double last = MPI_Wtime();
   auto verdict = [&](bool ok, const std::string& label, const std::string& why) {
     int mine = ok ? 1 : 0, all = 0;
     MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     if (!ok) std::printf("rank %d: %s: %s\n", rank, label.c_str(), why.c_str());
-    if (rank == 0) std::printf("%s: %s\n", label.c_str(), all ? "same state" : "FAILED");
+    const double now = MPI_Wtime();
+    if (rank == 0) std::printf("%s: %s (%.2f s)\n", label.c_str(), all ? "same state" : "FAILED", now - last);
+    last = now;
     (all ? passed : failed) += 1;
   };
-  for (const Case& c : kCases) {
+  for (std::size_t k = 0; k < kCount; ++k) {
+    const Case& c = kCases[k];
+    const Reference& one = refs[k];
     const std::string label =
         case_name(c) + " / " + std::to_string(ranks) + " ranks x " + std::to_string(threads) + " threads";
     bool ok = true;
     std::string why;
     try {
-      const System one = uninterrupted(c);
-      const std::uint64_t want = state_hash(one);
-      parallel::DomainParams dp;
-      dp.rebalance_every = 2;
+      const std::uint64_t want = one.hash;
+      const parallel::DomainParams dp = cuts(c, 2);
       parallel::DomainSystem spread(make_case(c, threads), MPI_COMM_WORLD, dp);
       spread.run(steps);
       const std::uint64_t got = spread.state_hash();
@@ -148,10 +214,9 @@ int main(int argc, char** argv) {
       const double sums[5] = {spread.local().translational_energy(), spread.local().rotational_energy(),
                               spread.local().momentum().x(), spread.local().momentum().y(),
                               spread.local().angular_momentum()};
-      const double sums_one[5] = {one.translational_energy(), one.rotational_energy(), one.momentum().x(),
-                                  one.momentum().y(), one.angular_momentum()};
+      const double(&sums_one)[5] = one.sums;
       // The samples' clusters and S without a gather: one process's numbers.
-      const ContactSummary cs = spread.contact_summary(), cs_one = summarize_contacts(one);
+      const ContactSummary cs = spread.contact_summary(), &cs_one = one.summary;
       unsigned long long owned = spread.stats().owned, most_owned = 0;
       MPI_Allreduce(&owned, &most_owned, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, MPI_COMM_WORLD);
       if (cs.largest > most_owned) ++spanning;
@@ -161,15 +226,20 @@ int main(int argc, char** argv) {
                     static_cast<unsigned long long>(cs.in_clusters), cs.nematic_order,
                     static_cast<unsigned long long>(cs_one.multi), static_cast<unsigned long long>(cs_one.largest),
                     static_cast<unsigned long long>(cs_one.in_clusters), cs_one.nematic_order, most_owned);
+      if (rank == 0 && std::getenv("POLYDEM_TEST_VERBOSE"))
+        std::printf("  rank 0: %llu list builds, %llu cuts, %llu refreshes, %llu messages, %llu bytes sent\n",
+                    static_cast<unsigned long long>(st.rebuilds), static_cast<unsigned long long>(st.cuts),
+                    static_cast<unsigned long long>(st.refreshes), static_cast<unsigned long long>(st.messages_sent),
+                    static_cast<unsigned long long>(st.bytes_sent));
       if (got != want) {
         ok = false;
         char m[160];
         std::snprintf(m, sizeof m, "state hash 0x%016" PRIx64 " on %d ranks, 0x%016" PRIx64 " on one process", got,
                       ranks, want);
         why = m;
-      } else if (collisions != one.collisions()) {
+      } else if (collisions != one.collisions) {
         ok = false;
-        why = "collisions " + std::to_string(collisions) + " over the ranks, " + std::to_string(one.collisions()) +
+        why = "collisions " + std::to_string(collisions) + " over the ranks, " + std::to_string(one.collisions) +
               " on one process";
       } else if (std::memcmp(sums, sums_one, sizeof sums) != 0) {
         ok = false;
@@ -186,18 +256,18 @@ int main(int argc, char** argv) {
       } else if (cs_one.multi == 0) {
         ok = false;
         why = "no clusters to compare";
-      } else if (one.collisions() == 0) {
+      } else if (one.collisions == 0) {
         ok = false;
         why = "the scene did not collide";
       } else if (ranks > 1 && (all_moved == 0 || st.cuts < 2)) {
         ok = false;
         why = "no particle changed hands, or no rebalance ran (" + std::to_string(st.cuts) + " cuts)";
-      } else if (c.stepping == kAware && (all_counts[0] != one.activity_stats().sleeps ||
-                                          all_counts[1] != one.activity_stats().wakes || all_counts[1] == 0)) {
+      } else if (c.stepping == kAware && (all_counts[0] != one.sleeps ||
+                                          all_counts[1] != one.wakes || all_counts[1] == 0)) {
         ok = false;
         why = "sleeps " + std::to_string(all_counts[0]) + " and wakes " + std::to_string(all_counts[1]) +
-              " over the ranks, " + std::to_string(one.activity_stats().sleeps) + " and " +
-              std::to_string(one.activity_stats().wakes) + " on one process (none woken: not a test)";
+              " over the ranks, " + std::to_string(one.sleeps) + " and " +
+              std::to_string(one.wakes) + " on one process (none woken: not a test)";
       }
     } catch (const std::exception& e) {
       ok = false;
@@ -269,19 +339,18 @@ int main(int argc, char** argv) {
   // Checkpoints: each scene checkpointed on all the ranks halfway resumes
   // on the first two of them (a communicator of its own) and on one
   // process; both must end in the uninterrupted run's state.
-  for (const Case& c : kCases) {
+  for (std::size_t k = 0; k < kCount; ++k) {
+    const Case& c = kCases[k];
     if (c.integrator == IntegratorKind::semi_implicit_euler) continue;
     const std::string label = case_name(c) + ": checkpoint on " + std::to_string(ranks) + " ranks, resumed on " +
                               std::to_string(std::min(ranks, 2)) + " and on 1";
     bool ok = true;
     std::string why;
     try {
-      const System one = uninterrupted(c);
-      const std::uint64_t want = state_hash(one);
+      const std::uint64_t want = refs[k].hash;
       std::string bytes;
       {
-        parallel::DomainParams dp;
-        dp.rebalance_every = 3;
+        const parallel::DomainParams dp = cuts(c, 3);
         parallel::DomainSystem spread(make_case(c, threads), MPI_COMM_WORLD, dp);
         spread.run(steps / 2);
         System view = make_case(c, threads);
@@ -311,14 +380,16 @@ int main(int argc, char** argv) {
         }
         MPI_Comm_free(&two);
       }
-      // On one process.
-      System alone = make_case(c, threads);
-      std::istringstream in(bytes, std::ios::binary);
-      alone.load_state(in);
-      alone.run(steps - steps / 2);
-      if (state_hash(alone) != want) {
-        ok = false;
-        why += (why.empty() ? "" : "; ") + std::string("resumed on one process: another state");
+      // On one process: the last rank (on 3 or more, beside the two).
+      if (rank == ranks - 1) {
+        System alone = make_case(c, threads);
+        std::istringstream in(bytes, std::ios::binary);
+        alone.load_state(in);
+        alone.run(steps - steps / 2);
+        if (state_hash(alone) != want) {
+          ok = false;
+          why += (why.empty() ? "" : "; ") + std::string("resumed on one process: another state");
+        }
       }
     } catch (const std::exception& e) {
       ok = false;
@@ -353,6 +424,42 @@ int main(int argc, char** argv) {
       std::printf("guard on %d ranks: %s (%s)\n", ranks, all ? "every rank stopped alike" : "FAILED",
                   message.substr(0, 80).c_str());
     (all ? passed : failed) += 1;
+  }
+  // The short scheduler slice (DomainParams::wait_slice_us) is this
+  // thread's while a DomainSystem lives, and the old one comes back after.
+  // Where the kernel does not report a thread's slice (before 6.12), the
+  // check says so and counts as passed.
+  {
+    const std::uint64_t before = thread_slice_ns();
+    std::uint64_t during = 0, during_off = 0;
+    {
+      parallel::DomainSystem spread(make_case(kCases[0], threads), MPI_COMM_WORLD);
+      during = thread_slice_ns();
+    }
+    const std::uint64_t after = thread_slice_ns();
+    {
+      parallel::DomainParams off;
+      off.wait_slice_us = 0.0;
+      parallel::DomainSystem spread(make_case(kCases[0], threads), MPI_COMM_WORLD, off);
+      during_off = thread_slice_ns();
+    }
+    bool refused = false;
+    try {
+      parallel::DomainParams bad;
+      bad.wait_slice_us = 50.0;
+      parallel::DomainSystem spread(make_case(kCases[0], threads), MPI_COMM_WORLD, bad);
+    } catch (const InvalidArgument& e) {
+      refused = std::strstr(e.what(), "wait_slice_us") != nullptr;
+    }
+    const bool reported = before != 0;
+    const bool ok = refused && (!reported || (during == 100000 && after == before && during_off == before));
+    char m[200];
+    std::snprintf(m, sizeof m, "slice %llu ns before, %llu while a DomainSystem lives, %llu after, %llu with wait_slice_us = 0%s",
+                  static_cast<unsigned long long>(before), static_cast<unsigned long long>(during),
+                  static_cast<unsigned long long>(after), static_cast<unsigned long long>(during_off),
+                  refused ? "" : "; wait_slice_us = 50 was not refused");
+    verdict(ok, std::string("the ranks' scheduler slice") + (reported ? "" : " (not reported by this kernel)"), m);
+    if (rank == 0) std::printf("  %s\n", m);
   }
   if (rank == 0) std::printf("%d passed, %d failed\n", passed, failed);
   MPI_Finalize();

@@ -62,12 +62,16 @@ one.run(500)
 check(resumed.state_hash() == one.state_hash(), "the checkpoint of the ranks did not continue as one process")
 # Bad arguments.
 for bad, error in ((lambda: polydem.parallel.DomainSystem(scene, "world"), TypeError),
-                   (lambda: polydem.parallel.DomainSystem(scene, comm, work_imbalance_limit=0.5), ValueError)):
+                   (lambda: polydem.parallel.DomainSystem(scene, comm, work_imbalance_limit=0.5), ValueError),
+                   (lambda: polydem.parallel.DomainSystem(scene, comm, work_imbalance_limit=float("nan")), ValueError),
+                   (lambda: polydem.parallel.DomainSystem(scene, comm, wait_slice_us=50.0), ValueError),
+                   (lambda: polydem.parallel.DomainSystem(scene, comm, wait_slice_us=float("inf")), ValueError)):
     try:
         bad()
         failures.append(f"{bad} did not raise")
-    except error:
-        pass
+    except error as e:
+        if error is ValueError and "DomainParams" not in str(e):
+            failures.append(f"the refusal does not name DomainParams: {e}")
 everyone = comm.allgather(failures)
 if comm.Get_rank() == 0:
     for rank, f in enumerate(everyone):

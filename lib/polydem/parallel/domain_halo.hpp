@@ -5,6 +5,7 @@
 #pragma once
 
 #include "polydem/parallel/domain.hpp"
+#include "polydem/parallel/wait_slice.hpp"
 #include "polydem/simulation/settings.hpp"
 
 #include <mpi.h>
@@ -56,7 +57,11 @@ class Domain final : public Halo {
   };
 
  public:
-  Domain(MPI_Comm comm, const DomainParams& params) : params_(params), partition_(comm) {
+  // The constructing thread asks for a short scheduler slice for as long
+  // as the Domain lives (DomainParams::wait_slice_us): every exchange, the
+  // steps' and the gathers' and samples', waits for other ranks.
+  Domain(MPI_Comm comm, const DomainParams& params)
+      : params_(params), slice_(valid_slice(params.wait_slice_us)), partition_(comm) {
     MPI_Comm_dup(comm, &comm_);
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &ranks_);
@@ -131,6 +136,8 @@ class Domain final : public Halo {
 
   int rank() const { return rank_; }
   int ranks() const { return ranks_; }
+  const DomainParams& params() const { return params_; }
+  const WaitSlice& slice() const { return slice_; }
   MPI_Comm comm() const { return comm_; }
   DomainStats stats;
 
@@ -141,7 +148,10 @@ class Domain final : public Halo {
   // The ranks other than `owner` whose regions come within reach of (x, y).
   void ghost_ranks(const System& s, double x, double y, int owner, std::vector<int>& out) const;
 
+  // A slice out of range is not asked for (DomainSystem refuses it).
+  static double valid_slice(double us) { return us >= 100.0 && us <= 1e5 ? us : 0.0; }
   DomainParams params_;
+  WaitSlice slice_;
   Partition partition_;
   MPI_Comm comm_ = MPI_COMM_NULL;
   int rank_ = 0, ranks_ = 1;

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <ostream>
 
 namespace polydem::parallel {
@@ -16,11 +17,17 @@ namespace polydem::parallel {
 using detail::append;
 using detail::read;
 
+
 DomainSystem::DomainSystem(System whole, MPI_Comm comm, const DomainParams& params)
     : domain_(std::make_unique<detail::Domain>(comm, params)), system_(std::move(whole)) {
   require(params.rebalance_every >= 0, "DomainParams", "rebalance_every must be >= 0 list builds (0: by imbalance only)");
   require(std::isfinite(params.imbalance_limit) && (params.imbalance_limit == 0.0 || params.imbalance_limit >= 1.0),
           "DomainParams", "imbalance_limit must be 0 (off) or >= 1");
+  require(std::isfinite(params.work_imbalance_limit) &&
+              (params.work_imbalance_limit == 0.0 || params.work_imbalance_limit >= 1.0),
+          "DomainParams", "work_imbalance_limit must be 0 (off) or >= 1");
+  require(params.wait_slice_us == 0.0 || (params.wait_slice_us >= 100.0 && params.wait_slice_us <= 1e5), "DomainParams",
+          "wait_slice_us must be 0 (the system's slice) or 100 to 100000 microseconds");
   domain_->first_split(system_);
   system_.attach_halo(domain_.get());
   if (system_.pair_list().builds() > 0) domain_->adopt(system_);  // a checkpoint, loaded on every rank
@@ -28,7 +35,13 @@ DomainSystem::DomainSystem(System whole, MPI_Comm comm, const DomainParams& para
 
 DomainSystem::~DomainSystem() { system_.attach_halo(nullptr); }
 
-void DomainSystem::run(std::uint64_t steps) { system_.run(steps); }
+void DomainSystem::run(std::uint64_t steps) {
+  // The slice was asked for by the thread that made this DomainSystem;
+  // another thread stepping it asks for its own while it runs.
+  std::optional<detail::WaitSlice> slice;
+  if (!domain_->slice().mine()) slice.emplace(domain_->params().wait_slice_us);
+  system_.run(steps);
+}
 
 std::uint64_t DomainSystem::state_hash() {
   // Every rank's owned particles to rank 0, in id order there.
