@@ -136,7 +136,7 @@ install(DIRECTORY polydem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING
         PATTERN "toml_text.hpp" EXCLUDE        # internal: needs toml11
         PATTERN "activity_state.hpp" EXCLUDE   # internal: System's private stepper state
         PATTERN "domain_halo.hpp" EXCLUDE      # internal: polydem::parallel's halo (needs its privates)
-        PATTERN "wait_slice.hpp" EXCLUDE       # internal: the halo's scheduler slice
+        PATTERN "wait_slice.hpp" EXCLUDE       # internal: the teams' and ranks' scheduler slice
         ${polydem_skip_parallel})
 set(polydem_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/polydem)
 install(EXPORT polydemTargets NAMESPACE polydem:: DESTINATION ${polydem_cmake_dir})

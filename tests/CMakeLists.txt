@@ -52,6 +52,8 @@ polydem_unit_test(simulation initial_state)
 # Teams of 2 and 3 threads under the sanitizers take 15 s alone, several times that on a loaded machine:
 # beside two busy threads on the 2 cores (ctest -j2, 2026-12-24) unit.simulation.system took 148 s
 # (idle 4.9 s) and system_activity 281 s (idle 7.3 s); determinism (idle 8.4 s) ran past its 120 s.
+# Since the teams' threads ask for a short scheduler slice (exec/wait_slice.hpp), the same three
+# beside two busy programs (ctest -j2, Release): 46, 109 and 55 s (without the slice: 34, 298, 311 s).
 set_tests_properties(unit.simulation.system unit.simulation.determinism PROPERTIES TIMEOUT ${polydem_team_timeout})
 polydem_unit_test(scene scene_file)
 polydem_unit_test(scene scene)

@@ -1,5 +1,7 @@
 #include "polydem/exec/thread_pool.hpp"
 
+#include "polydem/exec/wait_slice.hpp"
+
 #include <algorithm>
 
 #include <unistd.h>
@@ -73,6 +75,9 @@ void ThreadPool::run_job(Job job, void* context) {
 }
 
 void ThreadPool::work(unsigned rank) {
+  // A worker waits for the caller at every step: woken, it should run at
+  // once, not after another program's slice (exec/wait_slice.hpp).
+  const exec::WaitSlice slice(exec::WaitSlice::kTeamUs);
   unsigned seen = 0;
   for (;;) {
     seen = await_change(start_.generation, seen, polls_, start_.sleepers);

@@ -49,7 +49,7 @@ struct DomainParams {
   /// after [us] (0: leave the system's; otherwise 100 to 100000). A rank
   /// that waits for another's message at every step then runs as soon as
   /// the message comes instead of after another program's slice: on 2
-  /// cores beside two busy programs, a step's exchanges took 0.4-0.8 ms
+  /// cores beside two busy programs, a step's exchanges took 0.4-1.0 ms
   /// with 100 us against 4.6-5 ms with the system's (docs/PARALLEL.md).
   /// Alone on its cores a rank is not affected; older kernels ignore it.
   double wait_slice_us = 100.0;

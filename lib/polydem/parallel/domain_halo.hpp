@@ -4,8 +4,8 @@
 // each step, and the cuts.
 #pragma once
 
+#include "polydem/exec/wait_slice.hpp"
 #include "polydem/parallel/domain.hpp"
-#include "polydem/parallel/wait_slice.hpp"
 #include "polydem/simulation/settings.hpp"
 
 #include <mpi.h>
@@ -137,7 +137,7 @@ class Domain final : public Halo {
   int rank() const { return rank_; }
   int ranks() const { return ranks_; }
   const DomainParams& params() const { return params_; }
-  const WaitSlice& slice() const { return slice_; }
+  const exec::WaitSlice& slice() const { return slice_; }
   MPI_Comm comm() const { return comm_; }
   DomainStats stats;
 
@@ -151,7 +151,7 @@ class Domain final : public Halo {
   // A slice out of range is not asked for (DomainSystem refuses it).
   static double valid_slice(double us) { return us >= 100.0 && us <= 1e5 ? us : 0.0; }
   DomainParams params_;
-  WaitSlice slice_;
+  exec::WaitSlice slice_;
   Partition partition_;
   MPI_Comm comm_ = MPI_COMM_NULL;
   int rank_ = 0, ranks_ = 1;

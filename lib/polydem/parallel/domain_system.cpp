@@ -38,7 +38,7 @@ DomainSystem::~DomainSystem() { system_.attach_halo(nullptr); }
 void DomainSystem::run(std::uint64_t steps) {
   // The slice was asked for by the thread that made this DomainSystem;
   // another thread stepping it asks for its own while it runs.
-  std::optional<detail::WaitSlice> slice;
+  std::optional<exec::WaitSlice> slice;
   if (!domain_->slice().mine()) slice.emplace(domain_->params().wait_slice_us);
   system_.run(steps);
 }

@@ -14,6 +14,7 @@
 
 #include "polydem/core/clock.hpp"
 #include "polydem/core/error.hpp"
+#include "polydem/exec/wait_slice.hpp"
 #include "polydem/simulation/activity_state.hpp"
 
 #include <algorithm>
@@ -330,6 +331,9 @@ std::uint64_t System::one_thread_steps(std::uint64_t n) {
 }
 
 void System::run(std::uint64_t n) {
+  // With a team, the calling thread waits for its workers at every step:
+  // woken, it should run at once (exec/wait_slice.hpp).
+  const exec::WaitSlice slice(executor_.threads() > 1 ? exec::WaitSlice::kTeamUs : 0.0);
   if (!act_ && team_pays() && !halo_) {
     // Windows of threads.window steps, each to the team or to one thread
     // (TeamChoice: whichever was faster lately); the same bits either way.

@@ -1,5 +1,6 @@
-// A thread's scheduler slice, shortened while a rank may wait for another's
-// messages (internal to polydem::parallel; DomainParams::wait_slice_us).
+// A thread's scheduler slice, shortened while it may wait for another
+// thread or process at every step: a team's threads (ThreadPool, System::run)
+// and a rank of a gas over MPI (DomainParams::wait_slice_us). Internal.
 #pragma once
 
 #include <cstdint>
@@ -10,16 +11,22 @@
 #include <unistd.h>
 #endif
 
-namespace polydem::parallel::detail {
+namespace polydem::exec {
 
 // The calling thread's scheduler slice set to `us` microseconds while the
 // object lives, and the old attributes back after (Linux's sched_setattr:
 // for a normal thread, sched_runtime is its slice under EEVDF, 6.12 and
 // later; earlier kernels take the call and ignore the field). A failure
 // leaves the thread as it was: the slice only shortens waits. Freed on
-// another thread, it leaves that thread alone.
+// another thread, it leaves that thread alone. On a machine whose cores
+// are free, a slice changes nothing: it matters only when another program
+// wants the core, and then a thread woken by its partner runs at once
+// instead of after that program's slice (about 3 ms).
 class WaitSlice {
  public:
+  /// The slice a team's threads ask for [us].
+  static constexpr double kTeamUs = 100.0;
+
   explicit WaitSlice(double us) : owner_(std::this_thread::get_id()) {
 #if defined(__linux__) && defined(SYS_sched_setattr) && defined(SYS_sched_getattr)
     if (us <= 0.0) return;
@@ -63,4 +70,4 @@ class WaitSlice {
   bool set_ = false;
 };
 
-}  // namespace polydem::parallel::detail
+}  // namespace polydem::exec
