@@ -44,13 +44,15 @@ struct DomainParams {
   /// and give each rank a share of that weight in proportion to its
   /// measured speed (0: never by work).
   double work_imbalance_limit = 1.1;
-  /// While run() steps, its thread asks Linux (6.12 or later, EEVDF) for a
-  /// scheduler slice of this many microseconds, and gives the old one back
-  /// after [us] (0: leave the system's; otherwise 100 to 100000). A rank
-  /// that waits for another's message at every step then runs as soon as
-  /// the message comes instead of after another program's slice: on 2
-  /// cores beside two busy programs, a step's exchanges took 0.4-1.0 ms
-  /// with 100 us against 4.6-5 ms with the system's (docs/PARALLEL.md).
+  /// The thread that makes the DomainSystem asks Linux (6.12 or later,
+  /// EEVDF) for a scheduler slice of this many microseconds while it lives,
+  /// and gets the old one back after (another thread calling run() asks for
+  /// its own while it runs) [us] (0: leave the system's; otherwise 100 to
+  /// 100000). A rank that waits for another's message at every step then
+  /// runs as soon as the message comes instead of after another program's
+  /// slice: on 2 cores beside two busy programs, a step's exchanges took
+  /// 0.4-1.0 ms with 100 us against 4.6-5 ms with the system's
+  /// (docs/PARALLEL.md).
   /// Alone on its cores a rank is not affected; older kernels ignore it.
   double wait_slice_us = 100.0;
 };
