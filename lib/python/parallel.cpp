@@ -109,8 +109,9 @@ PYBIND11_MODULE(_parallel, m) {
            "`comm`. rebalance_every: new cuts every this many list builds (0: by imbalance only); "
            "imbalance_limit: new cuts once a rank owns this many times the mean (0: never); "
            "work_imbalance_limit: new cuts once a rank's measured work is this many times the mean (0: never); "
-           "wait_slice_us: the scheduler slice [us] each rank's stepping thread asks Linux for while it runs "
-           "(0: the system's; 100 to 100000), so that a rank woken by a message runs at once on a shared machine.")
+           "wait_slice_us: the scheduler slice [us] the calling thread asks Linux for while the DomainSystem "
+           "lives (0: the system's; 100 to 100000), so that a rank woken by a message runs at once on a shared "
+           "machine.")
       .def("run", &Spread::run, py::arg("steps"), "Steps, with the GIL released (collective).")
       .def("state_hash", [](Spread& s) { return s.d().state_hash(); },
            "The whole system's state hash: System.state_hash() of one process's run of the same scene.")

@@ -61,7 +61,7 @@ class Domain final : public Halo {
   // as the Domain lives (DomainParams::wait_slice_us): every exchange, the
   // steps' and the gathers' and samples', waits for other ranks.
   Domain(MPI_Comm comm, const DomainParams& params)
-      : params_(params), slice_(valid_slice(params.wait_slice_us)), partition_(comm) {
+      : params_(params), slice_(params.wait_slice_us), partition_(comm) {
     MPI_Comm_dup(comm, &comm_);
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &ranks_);
@@ -148,8 +148,6 @@ class Domain final : public Halo {
   // The ranks other than `owner` whose regions come within reach of (x, y).
   void ghost_ranks(const System& s, double x, double y, int owner, std::vector<int>& out) const;
 
-  // A slice out of range is not asked for (DomainSystem refuses it).
-  static double valid_slice(double us) { return us >= 100.0 && us <= 1e5 ? us : 0.0; }
   DomainParams params_;
   exec::WaitSlice slice_;
   Partition partition_;

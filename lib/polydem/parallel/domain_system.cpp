@@ -17,9 +17,11 @@ namespace polydem::parallel {
 using detail::append;
 using detail::read;
 
+namespace {
 
-DomainSystem::DomainSystem(System whole, MPI_Comm comm, const DomainParams& params)
-    : domain_(std::make_unique<detail::Domain>(comm, params)), system_(std::move(whole)) {
+// The params, refused (InvalidArgument naming the field) before any rank
+// duplicates the communicator.
+const DomainParams& checked(const DomainParams& params) {
   require(params.rebalance_every >= 0, "DomainParams", "rebalance_every must be >= 0 list builds (0: by imbalance only)");
   require(std::isfinite(params.imbalance_limit) && (params.imbalance_limit == 0.0 || params.imbalance_limit >= 1.0),
           "DomainParams", "imbalance_limit must be 0 (off) or >= 1");
@@ -28,6 +30,13 @@ DomainSystem::DomainSystem(System whole, MPI_Comm comm, const DomainParams& para
           "DomainParams", "work_imbalance_limit must be 0 (off) or >= 1");
   require(params.wait_slice_us == 0.0 || (params.wait_slice_us >= 100.0 && params.wait_slice_us <= 1e5), "DomainParams",
           "wait_slice_us must be 0 (the system's slice) or 100 to 100000 microseconds");
+  return params;
+}
+
+}  // namespace
+
+DomainSystem::DomainSystem(System whole, MPI_Comm comm, const DomainParams& params)
+    : domain_(std::make_unique<detail::Domain>(comm, checked(params))), system_(std::move(whole)) {
   domain_->first_split(system_);
   system_.attach_halo(domain_.get());
   if (system_.pair_list().builds() > 0) domain_->adopt(system_);  // a checkpoint, loaded on every rank
