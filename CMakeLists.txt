@@ -40,7 +40,10 @@ else()
   set(POLYDEM_TIME_FACTOR 1)
 endif()
 math(EXPR polydem_unit_timeout "120 * ${POLYDEM_TIME_FACTOR}")
-math(EXPR polydem_team_timeout "400 * ${POLYDEM_TIME_FACTOR}")
+# Tests that run teams of threads or several ranks. Five runs in a row of `ctest -LE slow -j2`
+# beside two busy one-thread programs on the 2 cores (2026-12-24, 932-1061 s each, all passed):
+# the longest of them, unit.simulation.system_activity, took 192-234 s.
+math(EXPR polydem_team_timeout "600 * ${POLYDEM_TIME_FACTOR}")
 math(EXPR polydem_app_timeout "600 * ${POLYDEM_TIME_FACTOR}")
 if(POLYDEM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -96,9 +96,9 @@ if(POLYDEM_BUILD_APPS)
       add_test(NAME mpi.run.ranks
                COMMAND bash ${app_tests}/ranks_run.sh $<TARGET_FILE:polydem-run> ${MPIEXEC_EXECUTABLE}
                        ${PROJECT_SOURCE_DIR}/data/scenes/quick.toml ${CMAKE_CURRENT_BINARY_DIR}/test-ranks)
-      # 32 s idle; beside two busy programs on the 2 cores 388 s (2026-12-24),
-      # every step's waits then costing about half a millisecond.
-      math(EXPR polydem_ranks_run_timeout "900 * ${POLYDEM_TIME_FACTOR}")
+      # 32 s idle; beside two busy programs on the 2 cores 276-408 s (six loaded suite
+      # runs, 2026-12-24), every step's waits then costing about half a millisecond.
+      math(EXPR polydem_ranks_run_timeout "1200 * ${POLYDEM_TIME_FACTOR}")
       set_tests_properties(mpi.run.ranks PROPERTIES LABELS mpi TIMEOUT ${polydem_ranks_run_timeout}
         ENVIRONMENT "OMPI_MCA_mpi_yield_when_idle=1")
     endif()

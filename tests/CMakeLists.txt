@@ -54,6 +54,8 @@ polydem_unit_test(simulation initial_state)
 # (idle 4.9 s) and system_activity 281 s (idle 7.3 s); determinism (idle 8.4 s) ran past its 120 s.
 # Since the teams' threads ask for a short scheduler slice (exec/wait_slice.hpp), the same three
 # beside two busy programs (ctest -j2, Release): 46, 109 and 55 s (without the slice: 34, 298, 311 s).
+# In five whole loaded suite runs (ctest -LE slow -j2 beside two busy programs, Release, 2026-12-24):
+# system 52 s at most, determinism 64 s, system_activity 234 s (the team limit, 600 s, is 2.6x that).
 set_tests_properties(unit.simulation.system unit.simulation.determinism PROPERTIES TIMEOUT ${polydem_team_timeout})
 polydem_unit_test(scene scene_file)
 polydem_unit_test(scene scene)

@@ -56,7 +56,9 @@ printf '[gas]\nn = 1000000\n[run]\nend_time = 1000.0\n[trajectory]\nframes = 100
 printf '[[particles]]\nshape = "disc"\n[gas]\nstart = "%s"\n[run]\nend_time = 1000.0\n[trajectory]\nframes = 100000\n' \
   "$work/many.csv" > "$work/huge_start_trajectory.toml"
 cp -a "$work/killed" "$work/locked"
-flock "$work/locked/.polydem.lock" sleep 120 &
+# The holder's output goes nowhere: a sleep left holding ctest's pipe kept
+# the test open until it ended (120 s, whatever the rows took).
+flock "$work/locked/.polydem.lock" sleep 120 > /dev/null 2>&1 < /dev/null &
 holder=$!
 trap 'kill $holder 2> /dev/null' EXIT
 sleep 0.2

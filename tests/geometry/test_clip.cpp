@@ -131,4 +131,51 @@ BOOST_AUTO_TEST_CASE(random_pairs_give_the_same_area_either_way_round_inside_bot
   BOOST_TEST(overlapping > 500);  // the trials do overlap, often
 }
 
+// Two regular 32-gons about one centre, one turned by half a step: their
+// intersection is the regular 64-gon with their apothem, the most vertices
+// a clip can give (ClipPolygon::kCapacity), every vertex a crossing and the
+// owners alternating. Area of a regular 2n-gon of apothem r: 2n r^2 tan(pi/2n).
+BOOST_AUTO_TEST_CASE(the_largest_intersection_fills_the_capacity_exactly) {
+  constexpr int n = ConvexPolygon::kMaxVertices;
+  const double R = 0.8, r = R * std::cos(M_PI / n);
+  const ConvexPolygon p = regular_polygon(n, R);
+  const std::vector<Vec2> a = placed(p, Pose(0.3, -0.2, 0.0)), b = placed(p, Pose(0.3, -0.2, M_PI / n));
+  const ClipPolygon c = intersect(a, b);
+  BOOST_TEST(c.count == ClipPolygon::kCapacity);
+  const double want = 2.0 * n * r * r * std::tan(M_PI / (2.0 * n));
+  BOOST_TEST(std::abs(area(c) - want) <= 1e-12 * want, "area " << area(c) << " against " << want);
+  int first = 0, second = 0;
+  for (int k = 0; k < c.count; ++k) {
+    first += c.owner[static_cast<std::size_t>(k)] == EdgeOwner::first;
+    second += c.owner[static_cast<std::size_t>(k)] == EdgeOwner::second;
+    BOOST_TEST((c.owner[static_cast<std::size_t>(k)] != c.owner[static_cast<std::size_t>((k + 1) % c.count)]));
+  }
+  BOOST_TEST(first == n);
+  BOOST_TEST(second == n);
+}
+
+// Vertices on the clip line (within snap) stay as they are and make no new
+// vertex; an edge along the line belongs to both polygons.
+BOOST_AUTO_TEST_CASE(vertices_on_the_line_are_kept_and_edges_along_it_are_shared) {
+  ClipPolygon sq;
+  sq.count = 4;
+  sq.v[0] = Vec2(0, 0);
+  sq.v[1] = Vec2(1, 0);
+  sq.v[2] = Vec2(1, 1);
+  sq.v[3] = Vec2(0, 1);
+  sq.owner.fill(EdgeOwner::second);
+  ClipPolygon out;
+  clip_by_half_plane(sq, Vec2(1, 0), 1.0, 1e-12, out);  // x <= 1: the right edge on the line
+  BOOST_TEST(out.count == 4);
+  for (int k = 0; k < 4; ++k) BOOST_TEST((out.v[static_cast<std::size_t>(k)] == sq.v[static_cast<std::size_t>(k)]));
+  BOOST_TEST((out.owner[1] == EdgeOwner::both));
+  BOOST_TEST((out.owner[0] == EdgeOwner::second));
+  clip_by_half_plane(sq, Vec2(1, 1) / std::sqrt(2.0), 1.0 / std::sqrt(2.0), 1e-12, out);  // x + y <= 1
+  BOOST_TEST(out.count == 3);  // vertices 1 and 3 on the line, 2 cut off, no new vertex
+  BOOST_TEST((out.v[0] == sq.v[0]));
+  BOOST_TEST((out.v[1] == sq.v[1]));
+  BOOST_TEST((out.v[2] == sq.v[3]));
+  BOOST_TEST((out.owner[1] == EdgeOwner::first));  // vertex 1 -> 3 runs along the line
+}
+
 BOOST_AUTO_TEST_SUITE_END()

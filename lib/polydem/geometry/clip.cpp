@@ -5,79 +5,121 @@
 
 namespace polydem {
 
+namespace detail {
+
+// Inside means d <= 0. Points exactly on the line are kept as they are, and
+// no intersection point is made for them, so no duplicates arise from ties.
+//
+// Branch-free (the sides of random pairs defeat a branch predictor): every
+// candidate is written at index `kept` and counted only when kept (one slot
+// past the last kept vertex may be written; the arrays have room for it).
+// The cases, for edge a -> b with sides sa, sb of the line (-1, 0, +1):
+//   sa <= 0, sb <= 0: a, owned as the edge (both when the edge lies on the line);
+//   sa <  0, sb >  0: a, then the exit point (the clip line's run starts);
+//   sa == 0, sb >  0: a, on the line, where the clip line's run starts;
+//   sa >  0, sb <  0: the entry point, owned as the edge;
+//   sa >  0, sb >= 0: nothing (b, if on the line, is emitted next).
+// Owners are bits: first = 1, second = 2, both = 3 (first | second).
+void clip_loop_half_plane(const ClipLoop& in, double nx, double ny, double c, double snap, ClipLoop& out) {
+  const int m = in.count;
+  out.count = 0;
+  if (m == 0) return;
+  std::array<double, ClipLoop::kCapacity + 1> d;
+  std::array<int, ClipLoop::kCapacity + 1> side;
+  for (int k = 0; k < m; ++k) {
+    const double s = (nx * in.x[k] + ny * in.y[k]) - c;
+    d[k] = std::abs(s) <= snap ? 0.0 : s;
+    side[k] = static_cast<int>(d[k] > 0.0) - static_cast<int>(d[k] < 0.0);
+  }
+  d[m] = d[0];
+  side[m] = side[0];
+  constexpr unsigned first = static_cast<unsigned>(EdgeOwner::first);
+  int kept = 0;
+  for (int k = 0; k < m; ++k) {
+    const int sa = side[k], sb = side[k + 1];
+    const unsigned own = in.owner[k];
+    const unsigned on_a = static_cast<unsigned>(sa == 0);
+    const unsigned leaves = on_a & static_cast<unsigned>(sb > 0);  // a on the line, b outside
+    const unsigned along = on_a & static_cast<unsigned>(sb == 0);  // the edge on the line
+    const unsigned own_a = (own | along) ^ (leaves * ((own | along) ^ first));
+    out.x[kept] = in.x[k];
+    out.y[kept] = in.y[k];
+    out.owner[kept] = static_cast<std::uint8_t>(own_a);
+    kept += static_cast<int>(sa <= 0);
+    const unsigned exits = static_cast<unsigned>(sa < 0);
+    const double t = d[k] / (d[k] - d[k + 1]);  // unused (and possibly 0/0) when not crossing
+    out.x[kept] = in.x[k] + t * (in.x[k + 1] - in.x[k]);
+    out.y[kept] = in.y[k] + t * (in.y[k + 1] - in.y[k]);
+    out.owner[kept] = static_cast<std::uint8_t>(own ^ (exits * (own ^ first)));
+    kept += static_cast<int>(sa * sb < 0);
+  }
+  out.count = kept;
+  out.close();
+}
+
+void clip_loop_convex(std::span<const Vec2> first_normals, std::span<const double> first_offsets,
+                      const double* x, const double* y, int count, double snap, ClipLoop& out,
+                      std::uint64_t line_mask) {
+  ClipLoop scratch;
+  // Ping-pong between the two buffers so that the final one is `out`.
+  const int lines = static_cast<int>(first_normals.size());
+  if (lines < 64) line_mask &= (std::uint64_t{1} << lines) - 1;
+  const bool odd = std::popcount(line_mask) % 2 == 1;
+  ClipLoop* cur = odd ? &scratch : &out;
+  ClipLoop* nxt = odd ? &out : &scratch;
+  cur->count = count;
+  for (int k = 0; k < count; ++k) {
+    cur->x[k] = x[k];
+    cur->y[k] = y[k];
+    cur->owner[k] = static_cast<std::uint8_t>(EdgeOwner::second);
+  }
+  cur->close();
+  for (std::uint64_t bits = line_mask; bits != 0; bits &= bits - 1) {
+    const auto k = static_cast<std::size_t>(std::countr_zero(bits));
+    clip_loop_half_plane(*cur, first_normals[k].x(), first_normals[k].y(), first_offsets[k], snap, *nxt);
+    std::swap(cur, nxt);
+    if (cur->count < 3) break;
+  }
+  if (cur != &out) out = *cur;
+}
+
+}  // namespace detail
+
 namespace {
 
-EdgeOwner with_first(EdgeOwner o) {
-  return o == EdgeOwner::second ? EdgeOwner::both : o;
+void to_loop(const ClipPolygon& in, detail::ClipLoop& out) {
+  out.count = in.count;
+  for (int k = 0; k < in.count; ++k) {
+    out.x[k] = in.v[k].x();
+    out.y[k] = in.v[k].y();
+    out.owner[k] = static_cast<std::uint8_t>(in.owner[k]);
+  }
+  if (in.count > 0) out.close();
+}
+
+void from_loop(const detail::ClipLoop& in, ClipPolygon& out) {
+  out.count = in.count;
+  for (int k = 0; k < in.count; ++k) {
+    out.v[k] = Vec2(in.x[k], in.y[k]);
+    out.owner[k] = static_cast<EdgeOwner>(in.owner[k]);
+  }
 }
 
 }  // namespace
 
-// Inside means d <= 0. Points exactly on the line are kept as they are, and
-// no intersection point is made for them, so no duplicates arise from ties.
 void clip_by_half_plane(const ClipPolygon& in, const Vec2& n, double c, double snap, ClipPolygon& out) {
-  out.count = 0;
-  const int m = in.count;
-  if (m == 0) return;
-  std::array<double, ClipPolygon::kCapacity> d;
-  for (int k = 0; k < m; ++k) {
-    double s = n.dot(in.v[k]) - c;
-    d[k] = std::abs(s) <= snap ? 0.0 : s;
-  }
-  auto emit = [&out](const Vec2& p, EdgeOwner o) {
-    out.v[out.count] = p;
-    out.owner[out.count] = o;
-    ++out.count;
-  };
-  for (int k = 0; k < m; ++k) {
-    const int k1 = (k + 1 == m) ? 0 : k + 1;
-    const double da = d[k], db = d[k1];
-    const Vec2& a = in.v[k];
-    const Vec2& b = in.v[k1];
-    const EdgeOwner own = in.owner[k];
-    if (da <= 0.0) {
-      if (db <= 0.0) {
-        // Both inside; an edge on the line lies on both boundaries.
-        emit(a, (da == 0.0 && db == 0.0) ? with_first(own) : own);
-      } else if (da < 0.0) {
-        emit(a, own);
-        const double t = da / (da - db);
-        emit(a + t * (b - a), EdgeOwner::first);  // leaves: run along the clip line
-      } else {
-        emit(a, EdgeOwner::first);  // a is on the line and the edge leaves
-      }
-    } else if (db < 0.0) {
-      const double t = da / (da - db);
-      emit(a + t * (b - a), own);  // enters
-    }
-    // da > 0 and db >= 0: nothing (b, if on the line, is emitted next).
-  }
+  detail::ClipLoop a, b;
+  to_loop(in, a);
+  detail::clip_loop_half_plane(a, n.x(), n.y(), c, snap, b);
+  from_loop(b, out);
 }
 
 void clip_convex(std::span<const Vec2> first_normals, std::span<const double> first_offsets,
                  const double* x, const double* y, int count, double snap, ClipPolygon& out,
                  std::uint64_t line_mask) {
-  ClipPolygon scratch;
-  ClipPolygon* cur = &out;
-  ClipPolygon* nxt = &scratch;
-  // Ping-pong between the two buffers so that the final one is `out`.
-  const int lines = static_cast<int>(first_normals.size());
-  if (lines < 64) line_mask &= (std::uint64_t{1} << lines) - 1;
-  if (std::popcount(line_mask) % 2 == 1) std::swap(cur, nxt);
-  cur->count = count;
-  for (int k = 0; k < count; ++k) {
-    cur->v[k].x() = x[k];
-    cur->v[k].y() = y[k];
-    cur->owner[k] = EdgeOwner::second;
-  }
-  for (int k = 0; k < lines; ++k) {
-    if (!((line_mask >> k) & 1u)) continue;
-    clip_by_half_plane(*cur, first_normals[static_cast<std::size_t>(k)],
-             first_offsets[static_cast<std::size_t>(k)], snap, *nxt);
-    std::swap(cur, nxt);
-    if (cur->count < 3) break;
-  }
-  if (cur != &out) out = *cur;
+  detail::ClipLoop loop;
+  detail::clip_loop_convex(first_normals, first_offsets, x, y, count, snap, loop, line_mask);
+  from_loop(loop, out);
 }
 
 }  // namespace polydem

@@ -30,6 +30,33 @@ struct ClipPolygon {
   std::array<EdgeOwner, kCapacity> owner;    ///< owner[k]: edge v[k] -> v[k+1]
 };
 
+namespace detail {
+
+/// The clipping core's polygon: coordinates in separate arrays (the loops
+/// then read and write plain doubles), the first vertex repeated after the
+/// last (x[count] = x[0]) so that edge k is always k -> k + 1.
+struct ClipLoop {
+  static constexpr int kCapacity = ClipPolygon::kCapacity;  ///< most vertices
+  int count = 0;                                  ///< vertices in use
+  std::array<double, kCapacity + 1> x, y;         ///< vertices, counter-clockwise, closed
+  std::array<std::uint8_t, kCapacity + 1> owner;  ///< EdgeOwner bits of edge k -> k + 1
+  /// Repeats the first vertex after the last (call after filling x, y).
+  void close() {
+    x[static_cast<std::size_t>(count)] = x[0];
+    y[static_cast<std::size_t>(count)] = y[0];
+  }
+};
+
+/// clip_by_half_plane on ClipLoops: the half-plane nx x + ny y <= c.
+void clip_loop_half_plane(const ClipLoop& in, double nx, double ny, double c, double snap, ClipLoop& out);
+
+/// clip_convex on ClipLoops: `out` holds the result, closed.
+void clip_loop_convex(std::span<const Vec2> first_normals, std::span<const double> first_offsets,
+                      const double* x, const double* y, int count, double snap, ClipLoop& out,
+                      std::uint64_t line_mask = ~std::uint64_t{0});
+
+}  // namespace detail
+
 /// Clips `in` by the half-plane {x : n . x <= c}, the line owned by `first`,
 /// into `out` (which must not be `in`).
 void clip_by_half_plane(const ClipPolygon& in, const Vec2& n, double c, double snap,

@@ -53,13 +53,22 @@ void make_local(const ConvexPolygon& b, const Transform& xa, const Transform& xb
 // |projection| of its first half. Every axis is still visited in order
 // with the same early exit, so the gap, the mask and the early return are
 // those of the plain loops (up to the sign of a zero, which no test reads).
+//
+// NA, NB > 0 fix the vertex counts at compile time for two point-symmetric
+// polygons (two rectangles: every loop unrolled); 0 reads them at run time.
+// The arithmetic is the same either way, so are the results.
+template <int NA, int NB>
 double sat_gap_local(const ConvexPolygon& a, const ConvexPolygon& b, const LocalPair& lp,
                      bool early_exit, double snap = 0.0, std::uint64_t* cutting = nullptr) {
+  static_assert((NA == 0) == (NB == 0), "both counts fixed or neither");
+  constexpr bool fixed = NA > 0;
   double gap = -std::numeric_limits<double>::infinity();
   const Vec2* an = a.normals().data();
   const double* ao = a.offsets().data();
-  const int na = a.size(), nb = lp.nb;
-  const int ha = a.symmetric() ? na / 2 : na;
+  const int na = fixed ? NA : a.size(), nb = fixed ? NB : lp.nb;
+  const bool sym_a = fixed || a.symmetric(), sym_b = fixed || b.symmetric();
+  const int ha = sym_a ? na / 2 : na;
+  std::uint64_t mask = 0;
   std::array<double, kMax> lo_a, hi_a;  // a's first ha axes: extremes of b's projections
   for (int e = 0; e < na; ++e) {
     double lo, hi;
@@ -79,14 +88,15 @@ double sat_gap_local(const ConvexPolygon& a, const ConvexPolygon& b, const Local
       hi = -lo_a[e - ha];
     }
     gap = std::max(gap, lo - ao[e]);
-    if (cutting && hi >= ao[e] - snap) *cutting |= std::uint64_t{1} << e;
+    mask |= std::uint64_t{hi >= ao[e] - snap} << e;
     if (early_exit && gap > 0.0) return gap;
   }
+  if (cutting) *cutting |= mask;
   const Vec2* bn = b.normals().data();
   const Vec2* av = a.vertices().data();
   const double c = lp.rel.c, sn = lp.rel.s;
-  const int hb = b.symmetric() ? nb / 2 : nb;
-  const int va = a.symmetric() ? na / 2 : na;  // a's vertices to project
+  const int hb = sym_b ? nb / 2 : nb;
+  const int va = sym_a ? na / 2 : na;  // a's vertices to project
   std::array<double, kMax> hi_b;  // b's first hb axes: the largest projection of a's vertices
   for (int e = 0; e < nb; ++e) {
     double nx, ny, lo;
@@ -122,44 +132,60 @@ double sat_gap_local(const ConvexPolygon& a, const ConvexPolygon& b, const Local
   return gap;
 }
 
+using detail::ClipLoop;
+
 struct Crossings {
   int count = 0;
-  std::array<Vec2, ClipPolygon::kCapacity> p;
+  std::array<Vec2, ClipLoop::kCapacity> p;
 };
 
 // Crossing points of the intersection's boundary (see the header). Edges
 // shorter than min_len are ignored, so round-off duplicates are not crossings.
-void find_crossings(const ClipPolygon& cp, double min_len, Crossings& out) {
+//
+// Branch-free over the edges (the owners of random pairs defeat a branch
+// predictor): runs of equal owner are kept as arrays, and every write goes
+// either to its place or to a scratch slot past the end.
+void find_crossings(const ClipLoop& cp, double min_len, Crossings& out) {
   out.count = 0;
-  // Runs of equal owner over the edges that are long enough.
-  struct Run { EdgeOwner owner; Vec2 from, to; };
-  std::array<Run, ClipPolygon::kCapacity> runs;
+  constexpr int kScratch = ClipLoop::kCapacity;
+  std::array<double, ClipLoop::kCapacity + 1> fx, fy, tx, ty;  // each run's ends
+  std::array<unsigned, ClipLoop::kCapacity + 1> ow;            // its owner
+  const double min2 = min_len * min_len;
   int nr = 0;
+  unsigned last = 0;  // the last run's owner (0: no run yet)
   for (int k = 0; k < cp.count; ++k) {
-    const Vec2& a = cp.v[k];
-    const Vec2& b = cp.v[k + 1 == cp.count ? 0 : k + 1];
-    if ((b - a).squaredNorm() <= min_len * min_len) continue;
-    if (nr > 0 && runs[nr - 1].owner == cp.owner[k]) {
-      runs[nr - 1].to = b;
-    } else {
-      runs[nr++] = Run{cp.owner[k], a, b};
-    }
+    const double dx = cp.x[k + 1] - cp.x[k], dy = cp.y[k + 1] - cp.y[k];
+    const bool counts = !(dx * dx + dy * dy <= min2);
+    const unsigned o = cp.owner[k];
+    const bool starts = counts & (o != last);
+    const int from = starts ? nr : kScratch;
+    fx[from] = cp.x[k];
+    fy[from] = cp.y[k];
+    ow[from] = o;
+    const int to = counts ? nr - 1 + static_cast<int>(starts) : kScratch;
+    tx[to] = cp.x[k + 1];
+    ty[to] = cp.y[k + 1];
+    nr += static_cast<int>(starts);
+    last = counts ? o : last;
   }
-  if (nr > 1 && runs[nr - 1].owner == runs[0].owner) {  // the loop closes inside a run
-    runs[0].from = runs[nr - 1].from;
+  if (nr > 1 && ow[nr - 1] == ow[0]) {  // the loop closes inside a run
+    fx[0] = fx[nr - 1];
+    fy[0] = fy[nr - 1];
     --nr;
   }
   if (nr < 2) return;
+  constexpr unsigned both = static_cast<unsigned>(EdgeOwner::both);
+  int count = 0;
   for (int r = 0; r < nr; ++r) {
-    const Run& prev = runs[(r + nr - 1) % nr];
-    const Run& cur = runs[r];
-    const Run& next = runs[(r + 1) % nr];
-    if (cur.owner == EdgeOwner::both) {
-      if (prev.owner != next.owner) out.p[out.count++] = 0.5 * (cur.from + cur.to);
-    } else if (next.owner != EdgeOwner::both && next.owner != cur.owner) {
-      out.p[out.count++] = cur.to;
-    }
+    const unsigned prev = ow[r == 0 ? nr - 1 : r - 1], cur = ow[r], next = ow[r + 1 == nr ? 0 : r + 1];
+    const bool on_both = cur == both;
+    // A run on both boundaries between two different owners: its middle; a
+    // run followed by the other polygon's: its end.
+    const bool crossing = on_both ? prev != next : ((next != both) & (next != cur));
+    out.p[count] = on_both ? Vec2(0.5 * (fx[r] + tx[r]), 0.5 * (fy[r] + ty[r])) : Vec2(tx[r], ty[r]);
+    count += static_cast<int>(crossing);
   }
+  out.count = count;
 }
 
 // Largest cross-section of the convex polygon cp along direction n: the
@@ -167,14 +193,14 @@ void find_crossings(const ClipPolygon& cp, double min_len, Crossings& out) {
 // section length is concave and piecewise linear, so its maximum sits at a
 // vertex; the two boundary chains between the extreme vertices in s are
 // walked together (O(count)).
-double max_thickness(const ClipPolygon& cp, const Vec2& n) {
+double max_thickness(const ClipLoop& cp, const Vec2& n) {
   const int m = cp.count;
   if (m < 3) return 0.0;
-  std::array<double, ClipPolygon::kCapacity> s, h;  // NOLINT: filled below
+  std::array<double, ClipLoop::kCapacity> s, h;  // NOLINT: filled below
   int lo = 0, hi = 0;
   for (int k = 0; k < m; ++k) {
-    s[k] = n.y() * cp.v[k].x() - n.x() * cp.v[k].y();  // -perp_ccw(n) . v
-    h[k] = n.dot(cp.v[k]);
+    s[k] = n.y() * cp.x[k] - n.x() * cp.y[k];  // -perp_ccw(n) . v
+    h[k] = n.x() * cp.x[k] + n.y() * cp.y[k];
     if (s[k] < s[lo]) lo = k;
     if (s[k] > s[hi]) hi = k;
   }
@@ -204,31 +230,43 @@ double max_thickness(const ClipPolygon& cp, const Vec2& n) {
 // The full narrow phase in a's frame. Returns false (and leaves `c` as not
 // touching) when the polygons do not overlap with positive area.
 bool overlap_local(const ConvexPolygon& a, const ConvexPolygon& b, const LocalPair& lp,
-                   const GeometryTolerances& tol, ContactGeometry& c, ClipPolygon& cp,
+                   const GeometryTolerances& tol, ContactGeometry& c, ClipLoop& cp,
                    Crossings& xs) {
   const double scale = std::max(a.bounding_radius(), b.bounding_radius());
   const double snap = tol.line_snap * scale;
   std::uint64_t cutting = 0;
   // The first axis found separating: a lower bound on the distance (the
   // normals are unit vectors).
-  const double gap = sat_gap_local(a, b, lp, true, snap, &cutting);
+  const bool boxes = a.size() == 4 && b.size() == 4 && a.symmetric() && b.symmetric();
+  const double gap = boxes ? sat_gap_local<4, 4>(a, b, lp, true, snap, &cutting)
+                           : sat_gap_local<0, 0>(a, b, lp, true, snap, &cutting);
   if (gap > 0.0) {
     c.gap = gap;
     return false;
   }
-  clip_convex(a.normals(), a.offsets(), lp.bx.data(), lp.by.data(), lp.nb, snap, cp, cutting);
-  if (cp.count < 3) return false;
-  const double area = signed_area(std::span<const Vec2>(cp.v.data(), cp.count));
-  if (!(area > 0.0)) return false;
+  detail::clip_loop_convex(a.normals(), a.offsets(), lp.bx.data(), lp.by.data(), lp.nb, snap, cp, cutting);
+  const int m = cp.count;
+  if (m < 3) return false;
 
-  // Chord vector: a's share of the boundary (ties half).
-  Vec2 chord = Vec2::Zero();
-  for (int k = 0; k < cp.count; ++k) {
-    const Vec2& p = cp.v[k];
-    const Vec2& q = cp.v[k + 1 == cp.count ? 0 : k + 1];
-    if (cp.owner[k] == EdgeOwner::first) chord += q - p;
-    else if (cp.owner[k] == EdgeOwner::both) chord += 0.5 * (q - p);
+  // The area by the shoelace formula about the first vertex (as
+  // signed_area), and the chord vector: a's share of the boundary, edges on
+  // both counting half. The weights 0 (second), 1 (first), 1/2 (both) are
+  // indexed by the owner bits; multiplying by 1 and adding 0 are exact, so
+  // this is the plain sum of a's edges.
+  static constexpr std::array<double, 4> kShare = {0.0, 1.0, 0.0, 0.5};
+  const double ox = cp.x[0], oy = cp.y[0];
+  double twice = 0.0;
+  for (int k = 1; k + 1 < m; ++k)
+    twice += (cp.x[k] - ox) * (cp.y[k + 1] - oy) - (cp.y[k] - oy) * (cp.x[k + 1] - ox);
+  const double area = 0.5 * twice;
+  if (!(area > 0.0)) return false;
+  double cx = 0.0, cy = 0.0;
+  for (int k = 0; k < m; ++k) {
+    const double w = kShare[cp.owner[k]];
+    cx += w * (cp.x[k + 1] - cp.x[k]);
+    cy += w * (cp.y[k + 1] - cp.y[k]);
   }
+  const Vec2 chord(cx, cy);
 
   find_crossings(cp, tol.edge_min * scale, xs);
 
@@ -252,16 +290,15 @@ bool overlap_local(const ConvexPolygon& a, const ConvexPolygon& b, const LocalPa
     for (int k = 0; k < xs.count; ++k) point += xs.p[k];
     point /= xs.count;
   } else {
-    double twice = 0.0;
-    const Vec2 o = cp.v[0];
-    for (int k = 0; k < cp.count; ++k) {
-      const Vec2& p = cp.v[k];
-      const Vec2& q = cp.v[k + 1 == cp.count ? 0 : k + 1];
+    double tw = 0.0;
+    const Vec2 o(ox, oy);
+    for (int k = 0; k < m; ++k) {
+      const Vec2 p(cp.x[k], cp.y[k]), q(cp.x[k + 1], cp.y[k + 1]);
       const double w = cross(p - o, q - o);
-      twice += w;
+      tw += w;
       point += w * ((p - o) + (q - o));
     }
-    point = o + point / (3.0 * twice);
+    point = o + point / (3.0 * tw);
   }
   c.touching = true;
   c.area = area;
@@ -293,7 +330,7 @@ ContactGeometry overlap_polygon_polygon(const ConvexPolygon& a, const Transform&
   }
   LocalPair lp;
   make_local(b, xa, xb, lp);
-  ClipPolygon cp;
+  ClipLoop cp;
   Crossings xs;
   if (!overlap_local(a, b, lp, tol, c, cp, xs)) return ContactGeometry{.gap = c.gap};
   return c;
@@ -303,7 +340,7 @@ double separating_axis_gap(const ConvexPolygon& a, const Transform& xa, const Co
                            const Transform& xb) {
   LocalPair lp;
   make_local(b, xa, xb, lp);
-  return sat_gap_local(a, b, lp, false);
+  return sat_gap_local<0, 0>(a, b, lp, false);
 }
 
 PolygonOverlapDetail overlap_polygon_polygon_detail(const ConvexPolygon& a, const Pose& pa,
@@ -312,7 +349,7 @@ PolygonOverlapDetail overlap_polygon_polygon_detail(const ConvexPolygon& a, cons
   PolygonOverlapDetail d;
   LocalPair lp;
   make_local(b, Transform(pa), Transform(pb), lp);
-  ClipPolygon cp;
+  ClipLoop cp;
   Crossings xs;
   if (!overlap_local(a, b, lp, tol, d.contact, cp, xs)) {
     d.contact = ContactGeometry{};
@@ -320,8 +357,8 @@ PolygonOverlapDetail overlap_polygon_polygon_detail(const ConvexPolygon& a, cons
   }
   auto world = [&](const Vec2& p) { return Vec2(pa.position + lp.ra.apply(p)); };
   for (int k = 0; k < cp.count; ++k) {
-    d.intersection.push_back(world(cp.v[k]));
-    d.owners.push_back(cp.owner[k]);
+    d.intersection.push_back(world(Vec2(cp.x[k], cp.y[k])));
+    d.owners.push_back(static_cast<EdgeOwner>(cp.owner[k]));
   }
   for (int k = 0; k < xs.count; ++k) d.crossing_points.push_back(world(xs.p[k]));
   return d;
