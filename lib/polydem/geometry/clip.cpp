@@ -24,15 +24,21 @@ void clip_loop_half_plane(const ClipLoop& in, double nx, double ny, double c, do
   const int m = in.count;
   out.count = 0;
   if (m == 0) return;
+  auto distance = [&](int k) {
+    const double s = (nx * in.x[k] + ny * in.y[k]) - c;
+    return std::abs(s) <= snap ? 0.0 : s;
+  };
+  auto sign = [](double v) { return static_cast<int>(v > 0.0) - static_cast<int>(v < 0.0); };
   std::array<double, ClipLoop::kCapacity + 1> d;
   std::array<int, ClipLoop::kCapacity + 1> side;
   for (int k = 0; k < m; ++k) {
-    const double s = (nx * in.x[k] + ny * in.y[k]) - c;
-    d[k] = std::abs(s) <= snap ? 0.0 : s;
-    side[k] = static_cast<int>(d[k] > 0.0) - static_cast<int>(d[k] < 0.0);
+    d[k] = distance(k);
+    side[k] = sign(d[k]);
   }
-  d[m] = d[0];
-  side[m] = side[0];
+  // The closing copy (m > 0 here) from a value computed again, the same
+  // bits: GCC cannot tell that the loop wrote d[0] and warns of reading it.
+  d[m] = distance(0);
+  side[m] = sign(d[m]);
   constexpr unsigned first = static_cast<unsigned>(EdgeOwner::first);
   int kept = 0;
   for (int k = 0; k < m; ++k) {
