@@ -308,8 +308,13 @@ int main(int argc, char** argv) {
       System one = slab();
       one.run(40);
       const ContactSummary want = summarize_contacts(one);
+      // Only the first split, by counts: later cuts weigh each rank by its
+      // measured speed, which on oversubscribed cores once gave one rank 61
+      // of the 89 particles (CI, 4 ranks x 2 threads) and the slab to one rank.
       parallel::DomainParams dp;
-      dp.rebalance_every = 1;
+      dp.rebalance_every = 0;
+      dp.imbalance_limit = 0.0;
+      dp.work_imbalance_limit = 0.0;
       parallel::DomainSystem spread(slab(), MPI_COMM_WORLD, dp);
       spread.run(40);
       const ContactSummary got = spread.contact_summary();
