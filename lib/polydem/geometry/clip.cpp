@@ -31,14 +31,14 @@ void clip_loop_half_plane(const ClipLoop& in, double nx, double ny, double c, do
   auto sign = [](double v) { return static_cast<int>(v > 0.0) - static_cast<int>(v < 0.0); };
   std::array<double, ClipLoop::kCapacity + 1> d;
   std::array<int, ClipLoop::kCapacity + 1> side;
-  for (int k = 0; k < m; ++k) {
+  d[0] = distance(0);  // outside the loop, so that the closing copy reads a written value
+  side[0] = sign(d[0]);
+  for (int k = 1; k < m; ++k) {
     d[k] = distance(k);
     side[k] = sign(d[k]);
   }
-  // The closing copy (m > 0 here) from a value computed again, the same
-  // bits: GCC cannot tell that the loop wrote d[0] and warns of reading it.
-  d[m] = distance(0);
-  side[m] = sign(d[m]);
+  d[m] = d[0];
+  side[m] = side[0];
   constexpr unsigned first = static_cast<unsigned>(EdgeOwner::first);
   int kept = 0;
   for (int k = 0; k < m; ++k) {
@@ -100,7 +100,7 @@ void to_loop(const ClipPolygon& in, detail::ClipLoop& out) {
     out.y[k] = in.v[k].y();
     out.owner[k] = static_cast<std::uint8_t>(in.owner[k]);
   }
-  if (in.count > 0) out.close();
+  out.close();
 }
 
 void from_loop(const detail::ClipLoop& in, ClipPolygon& out) {

@@ -40,8 +40,10 @@ struct ClipLoop {
   int count = 0;                                  ///< vertices in use
   std::array<double, kCapacity + 1> x, y;         ///< vertices, counter-clockwise, closed
   std::array<std::uint8_t, kCapacity + 1> owner;  ///< EdgeOwner bits of edge k -> k + 1
-  /// Repeats the first vertex after the last (call after filling x, y).
+  /// Repeats the first vertex after the last (call after filling x, y; a
+  /// loop of no vertices stays as it is).
   void close() {
+    if (count == 0) return;
     x[static_cast<std::size_t>(count)] = x[0];
     y[static_cast<std::size_t>(count)] = y[0];
   }

@@ -4,6 +4,7 @@
 #include "polydem/geometry/overlap_disc.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 
 namespace polydem {
@@ -14,26 +15,37 @@ ContactGeometry wall_polygon(const ConvexPolygon& poly, const Transform& x, cons
   // Work relative to the centroid, in world axes: the wall is n . y >= c'.
   const double cl = c - n.dot(x.position);
   if (poly.bounding_radius() <= cl) return {};
-  ClipPolygon in, out;
+  // The clipping core's arrays directly (clip_by_half_plane would copy the
+  // polygon in and out); the same operations, so the same bits.
+  detail::ClipLoop in, out;
   in.count = poly.size();
   double deepest = -INFINITY;
   for (int k = 0; k < poly.size(); ++k) {
-    in.v[k] = x.rotation.apply(poly.vertex(k));
-    in.owner[k] = EdgeOwner::second;
-    deepest = std::max(deepest, n.dot(in.v[k]) - cl);
+    const Vec2 v = x.rotation.apply(poly.vertex(k));
+    in.x[k] = v.x();
+    in.y[k] = v.y();
+    in.owner[k] = static_cast<std::uint8_t>(EdgeOwner::second);
+    deepest = std::max(deepest, n.dot(v) - cl);
   }
   if (deepest <= 0.0) return {};
-  clip_by_half_plane(in, -n, -cl, 0.0, out);
-  if (out.count < 3) return {};
-  const double area = signed_area(std::span<const Vec2>(out.v.data(), out.count));
+  in.close();
+  detail::clip_loop_half_plane(in, -n.x(), -n.y(), -cl, 0.0, out);
+  const int m = out.count;
+  if (m < 3) return {};
+  // The shoelace sum about the first vertex, as signed_area.
+  const Vec2 o(out.x[0], out.y[0]);
+  double twice = 0.0;
+  for (int k = 1; k + 1 < m; ++k)
+    twice += cross(Vec2(out.x[k], out.y[k]) - o, Vec2(out.x[k + 1], out.y[k + 1]) - o);
+  const double area = 0.5 * twice;
   if (!(area > 0.0)) return {};
   // The wall's share of the boundary is the chord; its middle the contact point.
   Vec2 a = Vec2::Zero(), b = Vec2::Zero();
   bool found = false;
-  for (int k = 0; k < out.count; ++k)
-    if (out.owner[k] == EdgeOwner::first) {
-      a = out.v[k];
-      b = out.v[k + 1 == out.count ? 0 : k + 1];
+  for (int k = 0; k < m; ++k)
+    if (out.owner[k] == static_cast<std::uint8_t>(EdgeOwner::first)) {
+      a = Vec2(out.x[k], out.y[k]);
+      b = Vec2(out.x[k + 1], out.y[k + 1]);  // the loop is closed: k + 1 = m is vertex 0
       found = true;
     }
   ContactGeometry g;
