@@ -3,7 +3,7 @@
 // timed steps and what the decomposition sent: bytes and messages per step
 // and rank (counted, not timed), the ghosts' share, the imbalance and the
 // state hash (the same on any number of ranks).
-//   mpirun -np K bench_ranks N STEPS [threads] [gamma_n] [warm-up steps] [stepping] [state file] [settle] [balancer]
+//   mpirun -np K bench_ranks N STEPS [threads] [gamma_n] [warm-up steps] [stepping] [state file] [settle] [balancer] [start]
 //     the paper's dilute gas (bench::make_paper_gas) of N particles;
 //   mpirun -np K bench_ranks SCENE.toml STEPS [threads] [-] [warm-up steps] [-] [state file] [settle] [balancer]
 //     a scene file's gas (its stepping and laws; the fourth and sixth
@@ -17,7 +17,11 @@
 // (after the state file's load too), so that the balancer has measured
 // the work and cut by it. Balancer: on (the default, DomainParams{}), off
 // (the first split by count is kept to the end) or work=X (the default but
-// DomainParams::work_imbalance_limit = X).
+// DomainParams::work_imbalance_limit = X). Start: parts (the default: rank 0
+// places the gas and hands out the shares, the other ranks build parts
+// with no particles) or whole (every rank places the whole gas); a state
+// file is loaded whole on every rank either way. Each rank's peak resident
+// memory is printed (rank 0's, and the most of the others').
 // apps/bench/ranks.sh runs it beside the host's ceiling (two one-rank runs
 // side by side) and reports medians.
 #include "paper_gas.hpp"
@@ -33,6 +37,8 @@
 #include <fstream>
 #include <string>
 
+#include <sys/resource.h>
+
 using namespace polydem;
 
 int main(int argc, char** argv) {
@@ -45,7 +51,7 @@ int main(int argc, char** argv) {
     if (rank == 0)
       std::fprintf(stderr,
                    "usage: bench_ranks N|SCENE.toml STEPS [threads] [gamma_n] [warm-up steps] [brute_force|activity] "
-                   "[state file] [settle steps] [on|off]\n");
+                   "[state file] [settle steps] [on|off|work=X] [parts|whole]\n");
     MPI_Finalize();
     return 2;
   }
@@ -70,24 +76,28 @@ int main(int argc, char** argv) {
   int code = 0;
   try {
     const std::string state = argc > 7 && std::string(argv[7]) != "-" ? argv[7] : "";
-    auto make = [&] {
-      if (!from_scene) return bench::make_paper_gas(g);
-      Scene scene = load_scene(what);
-      scene.threads = g.threads;
-      return build_system(scene);
-    };
-    System whole = make();
-    g.n = static_cast<int>(whole.particles().size());
-    g.stepping = whole.params().stepping;
     std::ifstream saved;
     if (!state.empty()) saved.open(state, std::ios::binary);
     const bool from_file = saved.is_open();
+    const bool parts = !from_file && !(argc > 10 && std::string(argv[10]) == "whole");
+    // part: the scene's System with none of the particles.
+    auto make = [&](bool part) {
+      bench::PaperGas q = g;
+      q.part = part;
+      if (!from_scene) return bench::make_paper_gas(q);
+      Scene scene = load_scene(what);
+      scene.threads = g.threads;
+      return part ? build_system_part(scene) : build_system(scene);
+    };
+    System whole = make(parts && rank != 0);
+    g.n = static_cast<int>(whole.total_particles());
+    g.stepping = whole.params().stepping;
     if (from_file) whole.load_state(saved);  // every rank alike
     parallel::DomainSystem gas(std::move(whole), MPI_COMM_WORLD, balance);
     if (!from_file) {
       gas.run(warm);  // the first split and the first list builds are not timed
       if (!state.empty()) {
-        System view = make();
+        System view = make(true);  // filled on rank 0
         std::ofstream out;
         if (rank == 0) out.open(state, std::ios::binary);
         gas.save_state(view, out);
@@ -111,7 +121,14 @@ int main(int argc, char** argv) {
     const double awake = gas.activity_stats().awake_steps - awake_before;
     const parallel::DomainStats mine_stats = gas.stats();
     const std::uint64_t hash = gas.state_hash();
+    // Peak resident memory [MiB]: rank 0's, and the most of the others'.
+    rusage use{};
+    getrusage(RUSAGE_SELF, &use);
+    double rss = static_cast<double>(use.ru_maxrss) / 1024.0, others = rank == 0 ? 0.0 : rss, others_most = 0.0;
+    MPI_Reduce(&others, &others_most, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
     if (rank == 0) {
+      std::printf("start %s  peak memory rank 0 %.1f MiB, other ranks at most %.1f MiB\n",
+                  from_file ? "from the state file (whole on every rank)" : parts ? "parts" : "whole", rss, others_most);
       const double s = static_cast<double>(steps), k = ranks;
       std::printf("ranks %d threads %d N %d steps %" PRIu64 " wall %.3f s  %.4g particle-steps/s  "
                   "bytes/step/rank mean %.4g max %.4g  messages/step/rank %.3g  ghosts/N %.4f  rebuilds %llu  "

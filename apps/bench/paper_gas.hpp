@@ -28,6 +28,7 @@ struct PaperGas {
   bool choose = true;   // team_probe_every: the default (team or one thread, whichever is faster), or 0 (always the team)
   Stepping stepping = Stepping::brute_force;
   std::uint64_t seed = 42;
+  bool part = false;  // a part with none of the particles (System::make_part), for the ranks other than 0
 };
 
 inline System make_paper_gas(const PaperGas& g) {
@@ -55,6 +56,10 @@ inline System make_paper_gas(const PaperGas& g) {
   sp.box = g.walls ? Box::walls(L, L) : Box::periodic(L, L);
   System s(sp);
   s.add_shape(paper_rectangle(g.aspect), rho);
+  if (g.part) {
+    s.make_part(shapes.size());
+    return s;
+  }
   GasParams gp;
   gp.seed = g.seed;
   gp.velocity_sigma = 1.0;

@@ -117,7 +117,7 @@ void CoolingRun::run(const std::function<void(const std::string&)>& progress) {
     if (progress && now - last_print > std::chrono::milliseconds(500)) {
       last_print = now;
       const double wall = std::chrono::duration<double>(now - start_).count();
-      const double rate = static_cast<double>(gas_->last().particles().size()) * static_cast<double>(gas_->steps() - steps_at_start) / wall;
+      const double rate = static_cast<double>(gas_->last().total_particles()) * static_cast<double>(gas_->steps() - steps_at_start) / wall;
       const double frac = warmed_ ? time() / scene_.end_time : 0.0;
       const double e = e0_ > 0 ? gas_->totals().translational / e0_ : 1.0;
       char line[256];
@@ -128,7 +128,7 @@ void CoolingRun::run(const std::function<void(const std::string&)>& progress) {
     }
   };
   if (!warmed_) {
-    const double n = static_cast<double>(gas_->last().particles().size());
+    const double n = static_cast<double>(gas_->last().total_particles());
     const double target = scene_.warmup_collisions * 0.5 * n;
     while (static_cast<double>(gas_->collisions()) < target) {
       if (gas_->time() > 100.0 * scene_.end_time)

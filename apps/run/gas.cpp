@@ -148,7 +148,7 @@ class SpreadGas final : public Gas {
 bool ranks_available() { return true; }
 
 std::unique_ptr<Gas> spread_gas(const Scene& scene, System system) {
-  System view = build_system(scene);  // the copy rank 0 gathers into
+  System view = build_system_part(scene);  // the copy rank 0 gathers into (empty until the first gather)
   return std::make_unique<SpreadGas>(scene, std::move(system), std::move(view));
 }
 

@@ -11,9 +11,9 @@
 // ../common/output_folder.hpp and docs/OUTPUT_FOLDERS.md.
 //
 // Under mpirun (built with polydem::parallel) the ranks share one system
-// (docs/PARALLEL.md): every rank reads the scene and builds it, rank 0
-// alone touches the output folder and prints; brute-force stepping only,
-// and no checkpoints yet.
+// (docs/PARALLEL.md): every rank reads and checks the scene, rank 0 alone
+// places the gas (the others build parts with no particles and get their
+// shares from it), touches the output folder and prints.
 #include "cooling_run.hpp"
 #include "polydem/core/build_info.hpp"
 #include "polydem/core/error.hpp"
@@ -147,20 +147,32 @@ int run_main(int argc, char** argv, int rank, int ranks) {
     // cannot run leaves nothing behind.
     std::optional<System> system;
     std::string start_text;  // the start file, read before --force may move it aside
+    // Under mpirun, what rank 0 alone finds wrong (the gas cannot be
+    // placed, the folder cannot be claimed), told to the others below.
+    std::string refused;
     if (!resume) {
       // Before the gas is placed, a refusal takes no time; a start file's
       // count is known once it is read.
       if (scene.start.empty()) check_trajectory_room(scene, scene.n, dir);
-      system.emplace(build_system(scene));
-      if (!scene.start.empty()) check_trajectory_room(scene, system->particles().size(), dir);
-      if (!scene.start.empty()) start_text = read_state_text(scene.start);
+      if (ranks > 1 && rank != 0) {
+        system.emplace(build_system_part(scene));  // its share comes from rank 0
+      } else if (ranks > 1) {
+        try {
+          system.emplace(build_system(scene));
+        } catch (const InvalidArgument& e) {
+          refused = e.what();
+        }
+      } else {
+        system.emplace(build_system(scene));
+      }
+      if (!scene.start.empty() && system) check_trajectory_room(scene, system->total_particles(), dir);
+      if (!scene.start.empty() && rank == 0) start_text = read_state_text(scene.start);
     }
     using Claim = files::OutputFolder::Claim;
     if (ranks > 1) {
       // Rank 0 claims the folder; the others learn whether it could.
-      std::string refused;
       std::optional<files::OutputFolder> claimed;
-      if (rank == 0) {
+      if (rank == 0 && refused.empty()) {
         try {
           claimed.emplace(files::OutputFolder::claim(dir, files::FolderKind::run, force ? Claim::replace : Claim::fresh,
                                                      "polydem-run"));

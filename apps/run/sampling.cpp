@@ -21,7 +21,7 @@ void CoolingRun::sample() {
   // Log-spaced times closer than a step fall on one step: one row for it.
   if (!energy_.rows.empty() && energy_.rows.back()[0] == t) return;
   const Gas::Totals totals = gas_->totals();
-  const double n = static_cast<double>(gas_->last().particles().size());
+  const double n = static_cast<double>(gas_->last().total_particles());
   const double e = totals.translational, r = totals.rotational;
   if (next_sample_ == 0) {
     e0_ = e;

@@ -48,12 +48,12 @@ using namespace detail;
 std::string CoolingRun::summary() const {
   const System& whole = gas_->last();
   std::ostringstream o;
-  const Particles& p = whole.particles();
+  const double n = static_cast<double>(whole.total_particles());  // over ranks, the view may not be gathered yet
   const double wall = wall_seconds();
   const double end = energy_.rows.empty() ? 0.0 : energy_.rows.back()[0];
   const PowerLaw fe = fit_power_law(energy_, 1, 0.1 * end, end), fr = fit_power_law(energy_, 2, 0.1 * end, end);
   o << "polydem-run: " << files::printable(scene_.name) << "\n"
-    << "  " << p.size() << " particles, box " << fmt(whole.params().box.size.x()) << " x "
+    << "  " << whole.total_particles() << " particles, box " << fmt(whole.params().box.size.x()) << " x "
     << fmt(whole.params().box.size.y()) << " m ("
     << (whole.params().box.kind == BoundaryKind::walls ? "walls" : "periodic") << "), "
     << (scene_.start.empty() ? "area fraction " + fmt(scene_.area_fraction, 6) + ", seed " + std::to_string(scene_.seed)
@@ -61,7 +61,7 @@ std::string CoolingRun::summary() const {
     << "\n"
     << "  dt = " << fmt(whole.params().dt) << " s, " << gas_->steps() << " steps, t = " << fmt(end)
     << " s after a warm-up of " << fmt(t_offset_) << " s\n"
-    << "  wall time " << fmt(wall) << " s (" << fmt(p.size() * static_cast<double>(gas_->steps()) / std::max(wall, 1e-9), 3)
+    << "  wall time " << fmt(wall) << " s (" << fmt(n * static_cast<double>(gas_->steps()) / std::max(wall, 1e-9), 3)
     << " particle-steps/s, " << fmt(end / std::max(wall, 1e-9), 3) << " simulated s per wall s, "
     << (scene_.stepping == Stepping::activity ? "activity-aware stepping, " : "brute force, ")
     << scene_.threads << " thread(s)"
@@ -74,7 +74,7 @@ std::string CoolingRun::summary() const {
   }
   if (scene_.stepping == Stepping::activity) {
     const ActivityStats& a = whole.activity_stats();
-    o << "  activity-aware: " << fmt(100.0 * a.awake_steps / std::max(1.0, p.size() * static_cast<double>(gas_->steps())), 3)
+    o << "  activity-aware: " << fmt(100.0 * a.awake_steps / std::max(1.0, n * static_cast<double>(gas_->steps())), 3)
       << "% of the particle-steps integrated, " << a.skipped_steps << " idle steps passed over, " << a.wakes
       << " wake-ups, " << a.late_wakes << " late\n";
   }

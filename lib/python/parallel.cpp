@@ -10,9 +10,11 @@
 #include <mpi4py/mpi4py.h>
 #include <pybind11/pybind11.h>
 
+#include <climits>
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace py = pybind11;
@@ -29,12 +31,36 @@ MPI_Comm communicator(py::handle comm) {
   return *c;
 }
 
+// The scene's System for this rank: rank 0 places the gas, the others
+// build parts with no particles (their shares come from rank 0). A refusal
+// on any rank is raised on every rank, with the first refusing rank's
+// message (rank 0 alone finds a gas that cannot be placed).
+System start(const Scene& scene, MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  std::optional<System> s;
+  std::string error;
+  try {
+    s.emplace(rank == 0 ? build_system(scene) : build_system_part(scene));
+  } catch (const InvalidArgument& e) {
+    error = e.what();
+  }
+  int mine = error.empty() ? INT_MAX : rank, first = INT_MAX;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
+  if (first == INT_MAX) return std::move(*s);
+  int length = static_cast<int>(error.size());
+  MPI_Bcast(&length, 1, MPI_INT, first, comm);
+  error.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(error.data(), length, MPI_CHAR, first, comm);
+  throw InvalidArgument(error);
+}
+
 // A DomainSystem with its scene (to build the System a gather fills) and a
 // flag that refuses a second call while run() has the GIL released.
 class Spread {
  public:
   Spread(const Scene& scene, py::handle comm, const parallel::DomainParams& params)
-      : scene_(scene), domain_(build_system(scene), communicator(comm), params) {}
+      : scene_(scene), domain_(start(scene, communicator(comm)), communicator(comm), params) {}
 
   void run(std::uint64_t steps) {
     guard();
@@ -52,14 +78,14 @@ class Spread {
   }
   py::object gather() {
     guard();
-    System view = build_system(scene_);
+    System view = build_system_part(scene_);  // filled on rank 0
     domain_.gather(view);
     if (domain_.rank() != 0) return py::none();
     return py::cast(std::move(view));
   }
   void save(const std::string& path) {
     guard();
-    System view = build_system(scene_);
+    System view = build_system_part(scene_);  // filled on rank 0
     if (domain_.rank() == 0) {
       std::ofstream out(path, std::ios::binary);
       // Every rank must still take part in the gather: say so after it.
@@ -90,8 +116,8 @@ PYBIND11_MODULE(_parallel, m) {
   py::module_::import("polydem._polydem");  // Scene and System
   py::class_<Spread>(m, "DomainSystem",
                      "One System spread over the ranks of an mpi4py communicator by domain decomposition "
-                     "(docs/PARALLEL.md): every rank builds the scene's System alike, then each keeps its region's "
-                     "particles and ghosts of its neighbours'. The state is the same, bit for bit, on any number of "
+                     "(docs/PARALLEL.md): rank 0 places the scene's gas and hands each rank its share (the others "
+                     "never hold the whole gas), then each keeps its region's particles and ghosts of its neighbours'. The state is the same, bit for bit, on any number of "
                      "ranks and threads. Every method is collective (all ranks call it, in the same order) unless it "
                      "says otherwise.")
       .def(py::init([](const Scene& scene, py::handle comm, int rebalance_every, double imbalance_limit,
@@ -105,8 +131,9 @@ PYBIND11_MODULE(_parallel, m) {
            }),
            py::arg("scene"), py::arg("comm"), py::arg("rebalance_every") = 0, py::arg("imbalance_limit") = 1.25,
            py::arg("work_imbalance_limit") = 1.1, py::arg("wait_slice_us") = 100.0,
-           "Builds the scene's System on this rank (every rank must pass the same scene) and spreads it over "
-           "`comm`. rebalance_every: new cuts every this many list builds (0: by imbalance only); "
+           "Builds the scene's System (every rank must pass the same scene: rank 0 places the gas, the others "
+           "get their shares from it; a scene refused on any rank raises the same ValueError on every rank) and "
+           "spreads it over `comm`. rebalance_every: new cuts every this many list builds (0: by imbalance only); "
            "imbalance_limit: new cuts once a rank owns this many times the mean (0: never); "
            "work_imbalance_limit: new cuts once a rank's measured work is this many times the mean (0: never); "
            "wait_slice_us: the scheduler slice [us] the calling thread asks Linux for while the DomainSystem "

@@ -4,7 +4,8 @@
 # same files byte for byte (every series, state file, P(c), G/Q, field,
 # VTK file and the trajectory, trajectory.gsd; the summary differs only in its wall-time line, the ranks'
 # note and its provenance line, which names the ranks), by brute force and by activity-aware stepping. Then the doors: a
-# bad scene and a --resume with nothing to resume are refused under mpirun
+# bad scene, a gas that cannot be placed (found by rank 0 alone: the others
+# build parts) and a --resume with nothing to resume are refused under mpirun
 # with a non-zero exit, the message once and nothing written.
 # (A guard that stops one rank stops all: tests/parallel/test_domain.cpp.)
 # Last, checkpoints: a run on 3 ranks (activity-aware) whose one rank is
@@ -50,14 +51,23 @@ for stepping in brute_force activity; do
   done
 done
 # Refused before any rank starts: nothing written, exit 2, the message once.
+# refused NAME RANKS WORDS: the scene $work/NAME.toml on RANKS ranks.
+refused() {
+  local name=$1 k=$2 words=$3 code
+  set +e
+  mpi "$k" "$run" "$work/$name.toml" --out "$work/$name" --quiet > "$work/$name.out" 2>&1
+  code=$?
+  set -e
+  [ "$code" -eq 2 ] || fail "$name.toml over $k ranks was not refused with exit 2 (exit $code)"
+  [ ! -e "$work/$name" ] || fail "the refused run of $name.toml left its folder"
+  [ "$(grep -c "$words" "$work/$name.out")" -eq 1 ] || fail "the refusal of $name.toml is not said exactly once"
+}
 sed -e 's/^dt = .*/dt = -1.0/' "$scene" > "$work/bad.toml"
-set +e
-mpi 2 "$run" "$work/bad.toml" --out "$work/bad" --quiet > "$work/bad.out" 2>&1
-code=$?
-set -e
-[ "$code" -eq 2 ] || fail "a bad scene over ranks was not refused with exit 2 (exit $code)"
-[ ! -e "$work/bad" ] || fail "a refused run left its folder"
-[ "$(grep -c 'integration.dt' "$work/bad.out")" -eq 1 ] || fail "the refusal is not said exactly once"
+refused bad 2 'integration.dt'
+# A gas that cannot be placed: rank 0 alone places it (the others build
+# parts with no particles) and finds it; every rank stops, alike.
+sed -e 's/^area_fraction = .*/area_fraction = 0.5/' "$scene" > "$work/jammed.toml"
+refused jammed 3 'random placement failed'
 set +e
 mpi 2 "$run" --out "$work/one_brute_force" --resume --quiet > "$work/res.out" 2>&1
 code=$?

@@ -42,6 +42,7 @@ struct Case {
   Scene scene;
   IntegratorKind integrator;
   Stepping stepping = Stepping::brute_force;
+  std::size_t reorder_min = 0;  // neighbours.reorder_min_particles (0: the scene's)
 };
 
 constexpr Stepping kAware = Stepping::activity;
@@ -59,6 +60,10 @@ const Case kCases[] = {
     {Scene::discs_walls, IntegratorKind::velocity_verlet, kAware},
     {Scene::hertz_discs, IntegratorKind::gear_pc5, kAware},
     {Scene::hertz_discs, IntegratorKind::velocity_verlet, kAware},
+    // Reordered by one process (36 particles >= 30), while a rank's part
+    // (owned and ghosts) may hold fewer: every rank must still reorder
+    // with it (reorder() is collective, and the keys order the sums).
+    {Scene::discs_walls, IntegratorKind::gear_pc5, Stepping::brute_force, 30},
 };
 
 // The mixed gas at 25 times its stability limit (allowed on purpose): a
@@ -84,8 +89,13 @@ System make_unstable(int threads) {
 
 // Activity-aware cases with a narrow list skin, so that the list is built
 // (and particles change hands) many times in the run.
-System make_case(const Case& c, int threads) {
-  return make(c.scene, c.integrator, c.stepping, threads, c.stepping == kAware ? 0.2 : 0.0);
+// With `part`, a part with none of the particles (System::make_part): rank
+// 0 then starts with every particle and hands the others their shares.
+System make_case(const Case& c, int threads, bool part = false) {
+  Variant v;
+  v.part = part;
+  v.reorder_min = c.reorder_min;
+  return make(c.scene, c.integrator, c.stepping, threads, c.stepping == kAware ? 0.2 : 0.0, v);
 }
 
 // The cuts of a case: every few list builds and whenever the balancer
@@ -192,14 +202,19 @@ int main(int argc, char** argv) {
   for (std::size_t k = 0; k < kCount; ++k) {
     const Case& c = kCases[k];
     const Reference& one = refs[k];
-    const std::string label =
-        case_name(c) + " / " + std::to_string(ranks) + " ranks x " + std::to_string(threads) + " threads";
+    // Every other case starts from rank 0 alone: the others build parts
+    // with no particles and get their shares from it.
+    const bool parts = k % 2 == 1;
+    const std::string label = case_name(c) + (c.reorder_min ? " / reordered from " + std::to_string(c.reorder_min) : "") +
+                              " / " + std::to_string(ranks) + " ranks x " + std::to_string(threads) + " threads" +
+                              (parts ? " / from rank 0's particles" : "");
     bool ok = true;
     std::string why;
     try {
       const std::uint64_t want = one.hash;
       const parallel::DomainParams dp = cuts(c, 2);
-      parallel::DomainSystem spread(make_case(c, threads), MPI_COMM_WORLD, dp);
+      parallel::DomainSystem spread(make_case(c, threads, parts && rank != 0), MPI_COMM_WORLD, dp);
+      const std::size_t first_share = spread.stats().owned;  // this rank's run of the first split
       spread.run(steps);
       const std::uint64_t got = spread.state_hash();
       const std::uint64_t collisions = spread.collisions();
@@ -231,7 +246,10 @@ int main(int argc, char** argv) {
                     static_cast<unsigned long long>(st.rebuilds), static_cast<unsigned long long>(st.cuts),
                     static_cast<unsigned long long>(st.refreshes), static_cast<unsigned long long>(st.messages_sent),
                     static_cast<unsigned long long>(st.bytes_sent));
-      if (got != want) {
+      if (first_share == 0) {
+        ok = false;
+        why = "no particles after the first split";
+      } else if (got != want) {
         ok = false;
         char m[160];
         std::snprintf(m, sizeof m, "state hash 0x%016" PRIx64 " on %d ranks, 0x%016" PRIx64 " on one process", got,
@@ -274,6 +292,35 @@ int main(int argc, char** argv) {
       why = e.what();
     }
     verdict(ok, label, why);
+  }
+  // Starts that do not fit together are refused on every rank alike, with
+  // what each rank holds: a part of another count, and parts on every rank
+  // (nobody holds the particles).
+  if (ranks > 1) {
+    const Case& c = kCases[0];
+    for (int variant = 0; variant < 2; ++variant) {
+      const std::string label = std::string("a start that does not fit: ") +
+                                (variant == 0 ? "a part of 47 beside 48 particles" : "parts on every rank");
+      std::string message;
+      try {
+        System s = make_case(c, 1, variant == 1 || rank != 0);
+        if (variant == 0 && rank == ranks - 1) {
+          s = System(s.params());  // the same settings, a part of 47
+          s.make_part(47);
+        }
+        parallel::DomainSystem spread(std::move(s), MPI_COMM_WORLD, {});
+      } catch (const InvalidArgument& e) {
+        message = e.what();
+      }
+      // The same message on every rank.
+      unsigned long long length = message.size(), most = 0, least = 0;
+      MPI_Allreduce(&length, &most, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, MPI_COMM_WORLD);
+      MPI_Allreduce(&length, &least, 1, MPI_UNSIGNED_LONG_LONG, MPI_MIN, MPI_COMM_WORLD);
+      const bool names = message.find("the ranks hold") != std::string::npos &&
+                         message.find(variant == 0 ? "0 of 47" : "0 of 48") != std::string::npos &&
+                         message.find("make_part") != std::string::npos;
+      verdict(names && most == least, label, message.empty() ? "not refused" : "refused with: " + message);
+    }
   }
   // Clusters that must span the ranks: a slab of 60 touching discs across
   // the periodic box (3 rows of 20, closed through the boundary), a ring of

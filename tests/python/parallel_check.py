@@ -1,7 +1,8 @@
 """polydem.parallel.DomainSystem under mpirun: the quick scene spread over the
 ranks ends in one process's state (hash, energies, the gathered arrays, the
 clusters and S, all to the bit), its checkpoint continues on one process as
-the uninterrupted run does, and bad arguments raise. Every rank checks; the
+the uninterrupted run does, and bad arguments raise (a gas only rank 0 finds
+unplaceable on every rank alike). Every rank checks; the
 exit code is non-zero when any rank failed.
 
     mpirun -np 3 python3 tests/python/parallel_check.py QUICK_SCENE WORK_DIR
@@ -72,6 +73,16 @@ for bad, error in ((lambda: polydem.parallel.DomainSystem(scene, "world"), TypeE
     except error as e:
         if error is ValueError and "DomainParams" not in str(e):
             failures.append(f"the refusal does not name DomainParams: {e}")
+# A gas that cannot be placed: only rank 0 places it (the others build
+# parts), and every rank raises rank 0's refusal.
+jammed = polydem.load_scene(scene_path)
+jammed.area_fraction = 0.5
+try:
+    polydem.parallel.DomainSystem(jammed, comm)
+    failures.append("a gas that cannot be placed was spread")
+except ValueError as e:
+    said = comm.allgather(str(e))
+    check("random placement failed" in str(e) and len(set(said)) == 1, f"the refusal differs over the ranks: {said}")
 everyone = comm.allgather(failures)
 if comm.Get_rank() == 0:
     for rank, f in enumerate(everyone):

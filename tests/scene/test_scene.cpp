@@ -128,4 +128,34 @@ BOOST_AUTO_TEST_CASE(a_scene_builds_its_gas_with_its_settings) {
   BOOST_TEST(area / (side.x() * side.y()) == s.area_fraction, boost::test_tools::tolerance(1e-12));
 }
 
+// A part of the scene's System (a rank's before its share arrives): the
+// settings, shapes and step of the whole, none of the particles, the
+// whole's count; a System with particles, or a part of no particles, is
+// refused.
+BOOST_AUTO_TEST_CASE(a_part_is_the_whole_without_its_particles) {
+  Scene s;
+  s.n = 300;
+  s.seed = 5;
+  const System whole = build_system(s);
+  System part = build_system_part(s);
+  BOOST_TEST(part.particles().size() == 0u);
+  BOOST_TEST(part.total_particles() == 300u);
+  BOOST_TEST(whole.total_particles() == 300u);
+  BOOST_TEST(part.params().dt == whole.params().dt);
+  BOOST_TEST(part.params().box.size.x() == whole.params().box.size.x());
+  BOOST_TEST(part.shape_count() == whole.shape_count());
+  System again = build_system(s);
+  BOOST_CHECK_THROW(again.make_part(300), InvalidArgument);  // holds particles
+  System empty(whole.params());
+  BOOST_CHECK_THROW(empty.make_part(0), InvalidArgument);
+  try {
+    again.make_part(300);
+  } catch (const InvalidArgument& e) {
+    BOOST_TEST(std::string(e.what()).find("System::make_part") != std::string::npos);
+  }
+  Scene bad = s;
+  bad.area_fraction = 0.9;  // refused by validate(), on every rank alike
+  BOOST_CHECK_THROW(build_system_part(bad), InvalidArgument);
+}
+
 BOOST_AUTO_TEST_SUITE_END()

@@ -45,15 +45,31 @@ inline void add_grid_gas(System& s, const std::vector<std::uint32_t>& shapes, in
   }
 }
 
+// What make() may change in a scene (the defaults: the scene as it is).
+struct Variant {
+  bool part = false;               // a part with none of the particles (System::make_part)
+  std::size_t reorder_min = 0;     // neighbours.reorder_min_particles (0: the scene's)
+};
+
 // activity_skin: the activity-aware stepper's list skin [m] (0: its own
 // choice, wide enough that these short runs seldom rebuild).
-inline System make(Scene scene, IntegratorKind integ, Stepping stepping, int threads, double activity_skin = 0.0) {
+inline System make(Scene scene, IntegratorKind integ, Stepping stepping, int threads, double activity_skin = 0.0,
+                   const Variant& variant = {}) {
+  // The gas, or with variant.part only its count.
+  auto gas = [&variant](System& s, const std::vector<std::uint32_t>& shapes, int n, int cols, double pitch, double speed,
+                        std::uint64_t seed) {
+    if (variant.part) s.make_part(static_cast<std::size_t>(n));
+    else add_grid_gas(s, shapes, n, cols, pitch, speed, seed);
+  };
   SystemParams sp;
   sp.integrator = integ;
   sp.stepping = stepping;
   sp.activity.skin = activity_skin;
   force_team(sp, threads);
   sp.guards.interval = 50;
+  const auto reorder_min = [&variant](SystemParams& q) {
+    if (variant.reorder_min > 0) q.neighbours.reorder_min_particles = variant.reorder_min;
+  };
   switch (scene) {
     case Scene::mixed_periodic: {
       // The paper's laws on rectangles, a Voronoi cell and a disc; slots
@@ -68,6 +84,7 @@ inline System make(Scene scene, IntegratorKind integ, Stepping stepping, int thr
       sp.neighbours.skin = 0.3;
       sp.neighbours.reorder_every = 2;
       sp.neighbours.reorder_min_particles = 0;
+      reorder_min(sp);
       System s(sp);
       VoronoiParams vp;
       vp.seed = 7;
@@ -75,7 +92,7 @@ inline System make(Scene scene, IntegratorKind integ, Stepping stepping, int thr
       const std::vector<std::uint32_t> shapes{s.add_shape(paper_rectangle(1.0), 0.1),
                                               s.add_shape(paper_rectangle(3.0), 0.1), s.add_shape(cells[3], 0.1),
                                               s.add_shape(Disc(0.6), 0.1)};
-      add_grid_gas(s, shapes, 48, 8, 3.6, 6.0, 11);
+      gas(s, shapes, 48, 8, 3.6, 6.0, 11);
       return s;
     }
     case Scene::discs_walls: {
@@ -87,9 +104,10 @@ inline System make(Scene scene, IntegratorKind integ, Stepping stepping, int thr
       sp.contact.normal = law;
       sp.contact.tangential = CundallStrack::Params{300.0, 5.0, 0.4};
       sp.dt = 1e-4;
+      reorder_min(sp);
       System s(sp);
       const std::vector<std::uint32_t> shapes{s.add_shape(Disc(0.5), 1.0), s.add_shape(Disc(0.35), 1.0)};
-      add_grid_gas(s, shapes, 36, 6, 1.3, 4.0, 23);
+      gas(s, shapes, 36, 6, 1.3, 4.0, 23);
       return s;
     }
     case Scene::hertz_discs: {
@@ -101,9 +119,10 @@ inline System make(Scene scene, IntegratorKind integ, Stepping stepping, int thr
       sp.contact.normal = law;
       sp.dt = 5e-5;
       sp.peak_speed = 5.0;
+      reorder_min(sp);
       System s(sp);
       const std::vector<std::uint32_t> shapes{s.add_shape(Disc(0.5), 1.0)};
-      add_grid_gas(s, shapes, 25, 5, 1.15, 3.0, 31);
+      gas(s, shapes, 25, 5, 1.15, 3.0, 31);
       return s;
     }
   }

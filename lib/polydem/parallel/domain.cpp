@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
 namespace polydem::parallel::detail {
 
@@ -36,6 +38,71 @@ std::vector<std::byte> Domain::exchange(const std::vector<std::vector<std::byte>
   MPI_Alltoallv(send.data(), send_counts.data(), send_at.data(), MPI_BYTE, in.data(), recv_counts.data(),
                 recv_at.data(), MPI_BYTE, comm_);
   return in;
+}
+
+void Domain::first_split(System& s) {
+  const std::size_t n = s.total_particles(), k = static_cast<std::size_t>(ranks_), r = static_cast<std::size_t>(rank_);
+  // What each rank holds: its particles, the whole system's count, and
+  // whether its list was built (a loaded checkpoint).
+  const unsigned long long mine[3] = {s.particles().size(), n, s.pair_list().builds() > 0 ? 1ull : 0ull};
+  std::vector<unsigned long long> all(3 * k);
+  MPI_Allgather(mine, 3, MPI_UNSIGNED_LONG_LONG, all.data(), 3, MPI_UNSIGNED_LONG_LONG, comm_);
+  bool every_whole = true, parts = true;
+  for (std::size_t q = 0; q < k; ++q) {
+    const unsigned long long held = all[3 * q], total = all[3 * q + 1], built = all[3 * q + 2];
+    every_whole = every_whole && held == total && total == all[1] && built == all[2];
+    parts = parts && total == all[1] && built == 0 && (q == 0 ? held == total : held == 0);
+  }
+  if (every_whole) {
+    for (std::size_t i = 0; i < n; ++i) s.set_ghost(i, !(i >= n * r / k && i < n * (r + 1) / k));
+    stats.owned = n * (r + 1) / k - n * r / k;
+    stats.ghosts = n - stats.owned;
+    return;
+  }
+  if (!parts) {
+    std::string held;
+    for (std::size_t q = 0; q < k; ++q)
+      held += (q ? ", " : "") + std::to_string(all[3 * q]) + " of " + std::to_string(all[3 * q + 1]) +
+              (all[3 * q + 2] ? " (a loaded checkpoint)" : "");
+    throw InvalidArgument("DomainSystem: the ranks hold " + held +
+                          " particles; allowed: every rank the whole system built alike (the same scene and seed, or "
+                          "the same checkpoint loaded), or rank 0 the whole system, not stepped, and every other rank an "
+                          "empty part of it (System::make_part, build_system_part)");
+  }
+  // Rank 0 sends each rank its run's records, in pieces of at most 1 GiB
+  // (MPI's counts are ints); it keeps run 0.
+  const std::size_t width = s.record_bytes();  // not stepped: no stepper state yet, on any rank
+  constexpr std::size_t kPiece = std::size_t{1} << 30;
+  std::vector<std::byte> records;
+  auto bounds = [&](std::size_t q) { return std::pair<std::size_t, std::size_t>(n * q / k, n * (q + 1) / k); };
+  if (rank_ == 0) {
+    for (std::size_t q = 1; q < k; ++q) {
+      const auto [begin, end] = bounds(q);
+      records.resize((end - begin) * width);
+      for (std::size_t i = begin; i < end; ++i) s.pack_record(i, records.data() + (i - begin) * width);
+      for (std::size_t at = 0; at < records.size(); at += kPiece) {
+        const int count = static_cast<int>(std::min(kPiece, records.size() - at));
+        MPI_Send(records.data() + at, count, MPI_BYTE, static_cast<int>(q), kSplitTag, comm_);
+        stats.bytes_sent += static_cast<std::uint64_t>(count);
+        ++stats.messages_sent;
+      }
+    }
+    std::vector<std::uint8_t> keep(n, 0);
+    const auto [begin, end] = bounds(0);
+    for (std::size_t i = begin; i < end; ++i) keep[i] = 1;
+    s.redistribute(keep, {}, {}, {});
+  } else {
+    const auto [begin, end] = bounds(r);
+    records.resize((end - begin) * width);
+    for (std::size_t at = 0; at < records.size(); at += kPiece) {
+      const int count = static_cast<int>(std::min(kPiece, records.size() - at));
+      MPI_Recv(records.data() + at, count, MPI_BYTE, 0, kSplitTag, comm_, MPI_STATUS_IGNORE);
+    }
+    const std::vector<std::uint8_t> owned(end - begin, 0);
+    s.redistribute({}, records, owned, {});
+  }
+  stats.owned = s.particles().size();
+  stats.ghosts = 0;
 }
 
 void Domain::ghost_ranks(const System& s, double x, double y, int owner, std::vector<int>& out) const {

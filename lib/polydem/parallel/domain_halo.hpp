@@ -127,12 +127,13 @@ class Domain final : public Halo {
   // Each ghost's entry of `value` (one per slot) becomes its owner's.
   void share(const System& s, std::vector<std::uint32_t>& value);
 
-  // The first split: rank r owns the r-th of K equal runs of the slots and
-  // treats the rest as ghosts until the first list build hands them over.
-  void first_split(System& s) {
-    const std::size_t n = s.particles().size(), k = static_cast<std::size_t>(ranks_), r = static_cast<std::size_t>(rank_);
-    for (std::size_t i = 0; i < n; ++i) s.set_ghost(i, !(i >= n * r / k && i < n * (r + 1) / k));
-  }
+  // The first split (collective): rank r owns the r-th of K equal runs of
+  // the slots. Every rank holds the whole system (the others' runs stay as
+  // ghosts until the first list build hands them over), or rank 0 holds it
+  // and sends each other rank, a part with no particles
+  // (System::make_part), its run. Anything else is refused on every rank
+  // alike (InvalidArgument).
+  void first_split(System& s);
 
   int rank() const { return rank_; }
   int ranks() const { return ranks_; }
@@ -158,7 +159,7 @@ class Domain final : public Halo {
   // ghosts, and of the ghosts rank q sends here, both in the order sent.
   std::vector<std::vector<std::uint32_t>> send_ids_, recv_ids_;
   std::vector<std::vector<std::byte>> out_, in_;  // the refresh's buffers, kept from step to step
-  static constexpr int kRefreshTag = 7101, kShareTag = 7102;
+  static constexpr int kRefreshTag = 7101, kShareTag = 7102, kSplitTag = 7103;
   double busy_ = 0.0;                    // this rank's own work since the last cut [s]
   Clock::time_point left_ = Clock::now();  // when the halo's last call returned
   std::uint64_t builds_since_cut_ = 0;

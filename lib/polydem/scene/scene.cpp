@@ -576,4 +576,12 @@ System build_system(const Scene& s) {
   return system;
 }
 
+System build_system_part(const Scene& s) {
+  validate(s);
+  const Plan p = plan(s);
+  System system = empty_system(s, p);
+  system.make_part(p.n);
+  return system;
+}
+
 }  // namespace polydem

@@ -167,4 +167,13 @@ RunEstimate estimate_run(const Scene& scene);
 /// The System of the scene with its initial gas (and nothing stepped yet).
 System build_system(const Scene& scene);
 
+/// The System of the scene holding none of its particles: one process's
+/// part of the scene's gas spread over processes, before
+/// polydem::parallel::DomainSystem hands it its share from rank 0, which
+/// builds the whole with build_system() (so that no other process ever
+/// holds the whole gas). The same settings, shapes and time step as
+/// build_system() gives, and the same refusals of the scene (a start file
+/// is read and checked here too); no gas is placed. Throws InvalidArgument.
+System build_system_part(const Scene& scene);
+
 }  // namespace polydem

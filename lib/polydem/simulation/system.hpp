@@ -166,6 +166,14 @@ class System {
   Halo* halo() const { return halo_; }
   /// Particles in the whole system, over all processes.
   std::size_t total_particles() const { return s_.total; }
+  /// Makes this System, which holds no particle yet and has not stepped,
+  /// one process's part of a system of `total` particles spread over
+  /// processes: polydem::parallel::DomainSystem fills it with its share of
+  /// the particles from the process that holds them all (so that only that
+  /// one process ever holds the whole gas). Throws InvalidArgument if it
+  /// holds particles, has stepped or is spread already, or if `total` is
+  /// not 1 to 2^32 - 1.
+  void make_part(std::size_t total);
   /// Whether slot i holds a ghost (a copy of another process's particle).
   bool is_ghost(std::size_t i) const { return s_.ghost[i] != 0; }
   /// Marks slot i a ghost or owned (the first split, before any step).

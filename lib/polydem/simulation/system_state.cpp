@@ -14,7 +14,9 @@
 namespace polydem {
 
 bool System::reorder_due() const {
-  return s_.params.neighbours.reorder_every > 0 && s_.p.size() >= s_.params.neighbours.reorder_min_particles &&
+  // The whole system's count: every process of a system spread over processes
+  // decides alike (reorder() is collective there).
+  return s_.params.neighbours.reorder_every > 0 && s_.total >= s_.params.neighbours.reorder_min_particles &&
          s_.pairs.builds() >= s_.next_reorder_build;
 }
 

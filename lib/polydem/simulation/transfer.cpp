@@ -13,10 +13,21 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 
 namespace polydem {
 
 void System::attach_halo(Halo* halo) { halo_ = halo; }
+
+void System::make_part(std::size_t total) {
+  require(s_.p.size() == 0 && s_.steps == 0 && s_.pairs.builds() == 0 && !halo_, "System::make_part",
+          "only a System that holds no particle, has not stepped and is not spread over processes becomes a part");
+  require(total >= 1 && total < SystemState::kNotHere, "System::make_part",
+          "total = " + std::to_string(total) + " particles; allowed: 1 to " + std::to_string(SystemState::kNotHere - 1));
+  s_.total = total;
+  s_.slot_of.assign(total, SystemState::kNotHere);
+  s_.prepared = false;
+}
 
 void System::set_ghost(std::size_t i, bool ghost) {
   require(i < s_.p.size(), "System::set_ghost", "particle index out of range");
@@ -188,6 +199,7 @@ void System::redistribute(std::span<const std::uint8_t> keep, std::span<const st
   for (std::uint32_t& s : s_.slot_of) s = SystemState::kNotHere;
   const bool walls = s_.params.box.kind == BoundaryKind::walls, aware = act_ && act_->ready;
   auto compact = [&](auto& v) {  // the kept slots first, room for the records after
+    if (v.size() < n) v.resize(n);  // not in use yet (a System that has not stepped): zeros
     const auto w = v;
     v.resize(stay.size());
     for (std::size_t k = 0; k < stay.size(); ++k) v[k] = w[stay[k]];
