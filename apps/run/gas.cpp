@@ -58,7 +58,10 @@ void obey(const Command& c, parallel::DomainSystem& d, System& view, std::uint64
     if (contacts) *contacts = summary;
   } else if (c.order == kTotals) {
     Gas::Totals t;
-    if (d.local().steps() == 0) d.prepare_forces();  // the start's contacts, before a step
+    if (d.local().steps() == 0) {
+      d.prepare_forces();  // the start's contacts, before a step: they count as collisions, as on one process
+      collisions = d.collisions();
+    }
     t.translational = d.local().translational_energy();
     t.rotational = d.local().rotational_energy();
     t.contacts = d.contact_stats().contacts;

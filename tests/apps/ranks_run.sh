@@ -50,6 +50,18 @@ for stepping in brute_force activity; do
     echo "$k ranks, $stepping: $n files identical to one process's"
   done
 done
+# From a state file in which pairs touch (the one-process run's end): the
+# start's contacts count as on one process (the first row of energy.csv).
+sed -e "s|^\[gas\]|[gas]\nstart = \"$work/one_brute_force/state_t0001.000.csv\"|" \
+    -e '/^n = /d' -e '/^area_fraction = /d' -e '/^seed = /d' -e '/^velocity_sigma/d' -e '/^spin_sigma/d' \
+    "$scene" > "$work/from_state.toml"
+"$run" "$work/from_state.toml" --out "$work/one_from_state" --quiet > /dev/null
+[ "$(awk -F, 'NR == 2 {print $7}' "$work/one_from_state/energy.csv")" -gt 0 ] || fail "no pair touches at the start file's time"
+mpi 2 "$run" "$work/from_state.toml" --out "$work/r2_from_state" --quiet > /dev/null
+for f in "$work/one_from_state"/*.csv; do
+  cmp -s "$f" "$work/r2_from_state/$(basename "$f")" || fail "$(basename "$f") from a state file differs on 2 ranks"
+done
+echo "2 ranks from a state file with touching pairs: files identical to one process's"
 # Refused before any rank starts: nothing written, exit 2, the message once.
 # refused NAME RANKS WORDS: the scene $work/NAME.toml on RANKS ranks.
 refused() {
