@@ -130,4 +130,11 @@ if(POLYDEM_HAVE_PARALLEL)
         ENVIRONMENT "OMPI_MCA_mpi_yield_when_idle=1")
     endforeach()
   endforeach()
+  # The gathers and the start's hand-out in pieces of 97 bytes (1 GiB in a
+  # run; a record then spans pieces): the same states and checkpoints.
+  add_test(NAME mpi.domain.ranks3_pieces
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root ${MPIEXEC_NUMPROC_FLAG} 3
+                   $<TARGET_FILE:test_parallel_domain> --piece 97)
+  set_tests_properties(mpi.domain.ranks3_pieces PROPERTIES LABELS mpi TIMEOUT ${polydem_team_timeout}
+    ENVIRONMENT "OMPI_MCA_mpi_yield_when_idle=1")
 endif()

@@ -10,10 +10,11 @@
 // checks that the ranks own every particle exactly once (the hash's
 // gather), that the collisions counted over the ranks equal one process's
 // and that the particles did change hands.
-//   mpirun -np 3 build/tests/test_parallel_domain [--threads T] [--steps N]
+//   mpirun -np 3 build/tests/test_parallel_domain [--threads T] [--steps N] [--piece BYTES]
 #include "polydem/core/error.hpp"
 #include "polydem/observe/structure.hpp"
 #include "polydem/parallel/domain.hpp"
+#include "polydem/parallel/domain_halo.hpp"
 #include "polydem/simulation/presets.hpp"
 #include "polydem/simulation/state_hash.hpp"
 #include "support/determinism_scenes.hpp"
@@ -151,6 +152,8 @@ int main(int argc, char** argv) {
   for (int a = 1; a + 1 < argc; a += 2) {
     if (std::strcmp(argv[a], "--threads") == 0) threads = std::atoi(argv[a + 1]);
     else if (std::strcmp(argv[a], "--steps") == 0) steps = std::strtoull(argv[a + 1], nullptr, 10);
+    else if (std::strcmp(argv[a], "--piece") == 0)  // gathers and hand-outs in pieces of this many bytes
+      parallel::detail::message_piece_bytes() = std::strtoull(argv[a + 1], nullptr, 10);
   }
   if (provided < MPI_THREAD_FUNNELED && threads > 1) {
     if (rank == 0) std::printf("MPI gives no MPI_THREAD_FUNNELED: threads > 1 cannot be tested\n");

@@ -69,10 +69,9 @@ void Domain::first_split(System& s) {
                           "the same checkpoint loaded), or rank 0 the whole system, not stepped, and every other rank an "
                           "empty part of it (System::make_part, build_system_part)");
   }
-  // Rank 0 sends each rank its run's records, in pieces of at most 1 GiB
-  // (MPI's counts are ints); it keeps run 0.
+  // Rank 0 sends each rank its run's records, in pieces (MPI's counts are
+  // ints); it keeps run 0.
   const std::size_t width = s.record_bytes();  // not stepped: no stepper state yet, on any rank
-  constexpr std::size_t kPiece = std::size_t{1} << 30;
   std::vector<std::byte> records;
   auto bounds = [&](std::size_t q) { return std::pair<std::size_t, std::size_t>(n * q / k, n * (q + 1) / k); };
   if (rank_ == 0) {
@@ -80,12 +79,7 @@ void Domain::first_split(System& s) {
       const auto [begin, end] = bounds(q);
       records.resize((end - begin) * width);
       for (std::size_t i = begin; i < end; ++i) s.pack_record(i, records.data() + (i - begin) * width);
-      for (std::size_t at = 0; at < records.size(); at += kPiece) {
-        const int count = static_cast<int>(std::min(kPiece, records.size() - at));
-        MPI_Send(records.data() + at, count, MPI_BYTE, static_cast<int>(q), kSplitTag, comm_);
-        stats.bytes_sent += static_cast<std::uint64_t>(count);
-        ++stats.messages_sent;
-      }
+      send_pieces(records.data(), records.size(), static_cast<int>(q), kSplitTag, comm_, stats);
     }
     std::vector<std::uint8_t> keep(n, 0);
     const auto [begin, end] = bounds(0);
@@ -94,10 +88,7 @@ void Domain::first_split(System& s) {
   } else {
     const auto [begin, end] = bounds(r);
     records.resize((end - begin) * width);
-    for (std::size_t at = 0; at < records.size(); at += kPiece) {
-      const int count = static_cast<int>(std::min(kPiece, records.size() - at));
-      MPI_Recv(records.data() + at, count, MPI_BYTE, 0, kSplitTag, comm_, MPI_STATUS_IGNORE);
-    }
+    recv_pieces(records.data(), records.size(), 0, kSplitTag, comm_);
     const std::vector<std::uint8_t> owned(end - begin, 0);
     s.redistribute({}, records, owned, {});
   }

@@ -10,6 +10,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <climits>
 #include <cstddef>
@@ -26,6 +27,34 @@ struct Header {
   double x = 0.0, y = 0.0;  // [m]
   std::uint32_t id = 0, pad = 0;
 };
+
+// The largest message a rank sends to gather or hand out whole systems
+// [bytes]: MPI's counts and displacements are ints, so more goes in pieces
+// of this size, one after another (1 GiB; tests make it small to exercise
+// the pieces).
+inline std::size_t& message_piece_bytes() {
+  static std::size_t bytes = std::size_t{1} << 30;
+  return bytes;
+}
+
+// The tag of a gather's pieces (DomainSystem::gather_bytes).
+inline constexpr int kGatherTag = 7104;
+
+// `bytes` to rank `to`, in pieces (see above); recv_pieces takes them.
+inline void send_pieces(const std::byte* bytes, std::size_t size, int to, int tag, MPI_Comm comm, DomainStats& stats) {
+  for (std::size_t at = 0; at < size; at += message_piece_bytes()) {
+    const int count = static_cast<int>(std::min(message_piece_bytes(), size - at));
+    MPI_Send(bytes + at, count, MPI_BYTE, to, tag, comm);
+    stats.bytes_sent += static_cast<std::uint64_t>(count);
+    ++stats.messages_sent;
+  }
+}
+inline void recv_pieces(std::byte* bytes, std::size_t size, int from, int tag, MPI_Comm comm) {
+  for (std::size_t at = 0; at < size; at += message_piece_bytes()) {
+    const int count = static_cast<int>(std::min(message_piece_bytes(), size - at));
+    MPI_Recv(bytes + at, count, MPI_BYTE, from, tag, comm, MPI_STATUS_IGNORE);
+  }
+}
 
 template <class T>
 inline void append(std::vector<std::byte>& out, const T& v) {

@@ -6,6 +6,7 @@
 #include "polydem/parallel/domain_halo.hpp"
 #include "polydem/simulation/state_hash.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numeric>
@@ -91,19 +92,25 @@ std::uint64_t DomainSystem::state_hash() {
 }
 
 std::vector<std::byte> DomainSystem::gather_bytes(const std::vector<std::byte>& mine) {
-  if (mine.size() > INT_MAX) throw SimulationError("DomainSystem: more than 2 GiB to gather from one rank");
+  // Each rank's bytes to rank 0 in rank order, point to point and in pieces
+  // (MPI's counts and displacements are ints): no limit but rank 0's memory.
   const int k = domain_->ranks();
-  int count = static_cast<int>(mine.size());
-  std::vector<int> counts(static_cast<std::size_t>(k)), at(static_cast<std::size_t>(k));
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, domain_->comm());
+  const unsigned long long size = mine.size();
+  std::vector<unsigned long long> sizes(static_cast<std::size_t>(k));
+  MPI_Gather(&size, 1, MPI_UNSIGNED_LONG_LONG, sizes.data(), 1, MPI_UNSIGNED_LONG_LONG, 0, domain_->comm());
   std::vector<std::byte> all;
-  if (domain_->rank() == 0) {
-    std::partial_sum(counts.begin(), counts.end() - 1, at.begin() + 1);
-    const long long total = static_cast<long long>(at.back()) + counts.back();
-    if (total > INT_MAX) throw SimulationError("DomainSystem: more than 2 GiB to gather on rank 0");
-    all.resize(static_cast<std::size_t>(total));
+  if (domain_->rank() != 0) {
+    detail::send_pieces(mine.data(), mine.size(), 0, detail::kGatherTag, domain_->comm(), domain_->stats);
+    return all;
   }
-  MPI_Gatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), at.data(), MPI_BYTE, 0, domain_->comm());
+  all.resize(static_cast<std::size_t>(std::accumulate(sizes.begin(), sizes.end(), 0ull)));
+  std::copy(mine.begin(), mine.end(), all.begin());
+  std::size_t at = mine.size();
+  for (int q = 1; q < k; ++q) {
+    detail::recv_pieces(all.data() + at, static_cast<std::size_t>(sizes[static_cast<std::size_t>(q)]), q,
+                        detail::kGatherTag, domain_->comm());
+    at += static_cast<std::size_t>(sizes[static_cast<std::size_t>(q)]);
+  }
   return all;
 }
 
