@@ -193,12 +193,12 @@ int main(int argc, char** argv) {
   // Every rank's verdict counts; rank 0 prints it, with the seconds since
   // the last.
   double last = MPI_Wtime();
-  auto verdict = [&](bool ok, const std::string& label, const std::string& why) {
+  auto verdict = [&](bool ok, const std::string& label, const std::string& why, const char* passed_as = "same state") {
     int mine = ok ? 1 : 0, all = 0;
     MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     if (!ok) std::printf("rank %d: %s: %s\n", rank, label.c_str(), why.c_str());
     const double now = MPI_Wtime();
-    if (rank == 0) std::printf("%s: %s (%.2f s)\n", label.c_str(), all ? "same state" : "FAILED", now - last);
+    if (rank == 0) std::printf("%s: %s (%.2f s)\n", label.c_str(), all ? passed_as : "FAILED", now - last);
     last = now;
     (all ? passed : failed) += 1;
   };
@@ -297,19 +297,20 @@ int main(int argc, char** argv) {
     verdict(ok, label, why);
   }
   // Starts that do not fit together are refused on every rank alike, with
-  // what each rank holds: a part of another count, and parts on every rank
-  // (nobody holds the particles).
+  // what each rank holds: a part of another count, parts on every rank
+  // (nobody holds the particles), a part of another scene (no shapes).
   if (ranks > 1) {
     const Case& c = kCases[0];
-    for (int variant = 0; variant < 2; ++variant) {
-      const std::string label = std::string("a start that does not fit: ") +
-                                (variant == 0 ? "a part of 47 beside 48 particles" : "parts on every rank");
+    const char* kinds[] = {"a part of 47 beside 48 particles", "parts on every rank", "a part without the shapes"};
+    for (int variant = 0; variant < 3; ++variant) {
+      const std::string label = std::string("a start that does not fit: ") + kinds[variant];
       std::string message;
       try {
         System s = make_case(c, 1, variant == 1 || rank != 0);
-        if (variant == 0 && rank == ranks - 1) {
-          s = System(s.params());  // the same settings, a part of 47
-          s.make_part(47);
+        if (variant == 0 && rank == ranks - 1) s.make_part(47);
+        if (variant == 2 && rank == ranks - 1) {
+          s = System(s.params());  // the same settings, no shapes
+          s.make_part(48);
         }
         parallel::DomainSystem spread(std::move(s), MPI_COMM_WORLD, {});
       } catch (const InvalidArgument& e) {
@@ -319,10 +320,13 @@ int main(int argc, char** argv) {
       unsigned long long length = message.size(), most = 0, least = 0;
       MPI_Allreduce(&length, &most, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, MPI_COMM_WORLD);
       MPI_Allreduce(&length, &least, 1, MPI_UNSIGNED_LONG_LONG, MPI_MIN, MPI_COMM_WORLD);
-      const bool names = message.find("the ranks hold") != std::string::npos &&
-                         message.find(variant == 0 ? "0 of 47" : "0 of 48") != std::string::npos &&
-                         message.find("make_part") != std::string::npos;
-      verdict(names && most == least, label, message.empty() ? "not refused" : "refused with: " + message);
+      const bool names = variant == 2 ? message.find("other shapes") != std::string::npos &&
+                                            message.find("the same scene and settings") != std::string::npos
+                                      : message.find("the ranks hold") != std::string::npos &&
+                                            message.find(variant == 0 ? "0 of 47" : "0 of 48") != std::string::npos &&
+                                            message.find("make_part") != std::string::npos;
+      verdict(names && most == least, label, message.empty() ? "not refused" : "refused with: " + message,
+              "refused alike on every rank");
     }
   }
   // Clusters that must span the ranks: a slab of 60 touching discs across

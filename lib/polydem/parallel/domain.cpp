@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <utility>
 
@@ -42,14 +43,27 @@ std::vector<std::byte> Domain::exchange(const std::vector<std::vector<std::byte>
 
 void Domain::first_split(System& s) {
   const std::size_t n = s.total_particles(), k = static_cast<std::size_t>(ranks_), r = static_cast<std::size_t>(rank_);
-  // What each rank holds: its particles, the whole system's count, and
-  // whether its list was built (a loaded checkpoint).
-  const unsigned long long mine[3] = {s.particles().size(), n, s.pair_list().builds() > 0 ? 1ull : 0ull};
-  std::vector<unsigned long long> all(3 * k);
-  MPI_Allgather(mine, 3, MPI_UNSIGNED_LONG_LONG, all.data(), 3, MPI_UNSIGNED_LONG_LONG, comm_);
+  // What each rank holds: its particles, the whole system's count, whether
+  // its list was built (a loaded checkpoint), and what its records and
+  // shapes are (the same scene and settings on every rank, or the
+  // hand-overs would not fit).
+  double dt = s.params().dt;
+  unsigned long long dt_bits = 0;
+  std::memcpy(&dt_bits, &dt, sizeof dt);
+  constexpr std::size_t kFields = 6;
+  const unsigned long long mine[kFields] = {s.particles().size(), n, s.pair_list().builds() > 0 ? 1ull : 0ull,
+                                            s.record_bytes(), s.shape_count(), dt_bits};
+  std::vector<unsigned long long> all(kFields * k);
+  MPI_Allgather(mine, kFields, MPI_UNSIGNED_LONG_LONG, all.data(), kFields, MPI_UNSIGNED_LONG_LONG, comm_);
+  for (std::size_t q = 1; q < k; ++q)
+    for (std::size_t f = 3; f < kFields; ++f)
+      if (all[kFields * q + f] != all[f])
+        throw InvalidArgument("DomainSystem: rank " + std::to_string(q) + "'s System is not rank 0's (" +
+                              std::string(f == 3 ? "its particles' records differ in size" : f == 4 ? "other shapes" : "another dt") +
+                              "); allowed: the same scene and settings on every rank");
   bool every_whole = true, parts = true;
   for (std::size_t q = 0; q < k; ++q) {
-    const unsigned long long held = all[3 * q], total = all[3 * q + 1], built = all[3 * q + 2];
+    const unsigned long long held = all[kFields * q], total = all[kFields * q + 1], built = all[kFields * q + 2];
     every_whole = every_whole && held == total && total == all[1] && built == all[2];
     parts = parts && total == all[1] && built == 0 && (q == 0 ? held == total : held == 0);
   }
@@ -62,8 +76,8 @@ void Domain::first_split(System& s) {
   if (!parts) {
     std::string held;
     for (std::size_t q = 0; q < k; ++q)
-      held += (q ? ", " : "") + std::to_string(all[3 * q]) + " of " + std::to_string(all[3 * q + 1]) +
-              (all[3 * q + 2] ? " (a loaded checkpoint)" : "");
+      held += (q ? ", " : "") + std::to_string(all[kFields * q]) + " of " + std::to_string(all[kFields * q + 1]) +
+              (all[kFields * q + 2] ? " (a loaded checkpoint)" : "");
     throw InvalidArgument("DomainSystem: the ranks hold " + held +
                           " particles; allowed: every rank the whole system built alike (the same scene and seed, or "
                           "the same checkpoint loaded), or rank 0 the whole system, not stepped, and every other rank an "
