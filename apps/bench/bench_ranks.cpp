@@ -20,8 +20,8 @@
 // DomainParams::work_imbalance_limit = X). Start: parts (the default: rank 0
 // places the gas and hands out the shares, the other ranks build parts
 // with no particles) or whole (every rank places the whole gas); a state
-// file is loaded whole on every rank either way. Each rank's peak resident
-// memory is printed (rank 0's, and the most of the others').
+// file is loaded likewise (by rank 0 alone, or by every rank). Each rank's
+// peak resident memory is printed (rank 0's, and the most of the others').
 // apps/bench/ranks.sh runs it beside the host's ceiling (two one-rank runs
 // side by side) and reports medians.
 #include "paper_gas.hpp"
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     std::ifstream saved;
     if (!state.empty()) saved.open(state, std::ios::binary);
     const bool from_file = saved.is_open();
-    const bool parts = !from_file && !(argc > 10 && std::string(argv[10]) == "whole");
+    const bool parts = !(argc > 10 && std::string(argv[10]) == "whole");
     // part: the scene's System with none of the particles.
     auto make = [&](bool part) {
       bench::PaperGas q = g;
@@ -92,7 +92,17 @@ int main(int argc, char** argv) {
     System whole = make(parts && rank != 0);
     g.n = static_cast<int>(whole.total_particles());
     g.stepping = whole.params().stepping;
-    if (from_file) whole.load_state(saved);  // every rank alike
+    // Parts: rank 0 alone loads (and hands out the shares); a refusal there
+    // must stop every rank.
+    std::string refused;
+    try {
+      if (from_file && (!parts || rank == 0)) whole.load_state(saved);
+    } catch (const InvalidArgument& e) {
+      refused = e.what();
+    }
+    int bad = refused.empty() ? 0 : 1, any = 0;
+    MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    if (any) throw InvalidArgument(refused.empty() ? "the state file was refused on another rank" : refused);
     parallel::DomainSystem gas(std::move(whole), MPI_COMM_WORLD, balance);
     if (!from_file) {
       gas.run(warm);  // the first split and the first list builds are not timed
@@ -127,8 +137,8 @@ int main(int argc, char** argv) {
     double rss = static_cast<double>(use.ru_maxrss) / 1024.0, others = rank == 0 ? 0.0 : rss, others_most = 0.0;
     MPI_Reduce(&others, &others_most, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
     if (rank == 0) {
-      std::printf("start %s  peak memory rank 0 %.1f MiB, other ranks at most %.1f MiB\n",
-                  from_file ? "from the state file (whole on every rank)" : parts ? "parts" : "whole", rss, others_most);
+      std::printf("start %s%s  peak memory rank 0 %.1f MiB, other ranks at most %.1f MiB\n", parts ? "parts" : "whole",
+                  from_file ? " (from the state file)" : "", rss, others_most);
       const double s = static_cast<double>(steps), k = ranks;
       std::printf("ranks %d threads %d N %d steps %" PRIu64 " wall %.3f s  %.4g particle-steps/s  "
                   "bytes/step/rank mean %.4g max %.4g  messages/step/rank %.3g  ghosts/N %.4f  rebuilds %llu  "

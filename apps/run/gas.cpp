@@ -176,47 +176,39 @@ void end_ranks(Gas& gas, int code) {
 }
 
 namespace {
-// A resumed run's scene (as TOML) and state (System::save_state()), from
-// rank 0 to the others; `ok` 0: the resume failed, nothing follows.
-void broadcast_resume(int& ok, std::string& scene, std::string& state) {
+// A resumed run's scene (as TOML), from rank 0 to the others; `ok` 0: the
+// resume failed, nothing follows. (The checkpoint stays on rank 0: the
+// others build parts and get their shares from it, DomainSystem.)
+void broadcast_resume(int& ok, std::string& scene) {
   MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (!ok) return;
-  for (std::string* s : {&scene, &state}) {
-    unsigned long long size = s->size();
-    MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
-    s->resize(static_cast<std::size_t>(size));
-    for (std::size_t at = 0; at < s->size(); at += 1u << 30)  // pieces under MPI's int counts
-      MPI_Bcast(s->data() + at, static_cast<int>(std::min<std::size_t>(s->size() - at, 1u << 30)), MPI_CHAR, 0,
-                MPI_COMM_WORLD);
-  }
+  unsigned long long size = scene.size();
+  MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  scene.resize(static_cast<std::size_t>(size));
+  MPI_Bcast(scene.data(), static_cast<int>(size), MPI_CHAR, 0, MPI_COMM_WORLD);
 }
 }  // namespace
 
 std::unique_ptr<Gas> spread_resumed(const Scene& scene, System system) {
-  std::ostringstream state(std::ios::binary);
-  system.save_state(state);
   int ok = 1;
-  std::string text = to_toml(scene), bytes = state.str();
-  broadcast_resume(ok, text, bytes);
+  std::string text = to_toml(scene);
+  broadcast_resume(ok, text);
   return spread_gas(scene, std::move(system));
 }
 
 void cancel_resume() {
   int ok = 0;
   std::string none;
-  broadcast_resume(ok, none, none);
+  broadcast_resume(ok, none);
 }
 
 int serve_resumed() {
   int ok = 0;
-  std::string text, bytes;
-  broadcast_resume(ok, text, bytes);
+  std::string text;
+  broadcast_resume(ok, text);
   if (!ok) return 2;
   const Scene scene = parse_scene(text, "the resumed run's scene (from rank 0)");
-  System system = build_system(scene);
-  std::istringstream in(bytes, std::ios::binary);
-  system.load_state(in);
-  return serve(scene, std::move(system));
+  return serve(scene, build_system_part(scene));
 }
 
 #endif

@@ -75,14 +75,16 @@ std::unique_ptr<Gas> spread_gas(const Scene& scene, System system);
 int serve(const Scene& scene, System system);
 /// Rank 0, at the end: the other ranks leave serve() with `code`.
 void end_ranks(Gas& gas, int code);
-/// Rank 0 of a resumed run over ranks: sends the scene and the loaded
-/// System to the other ranks (in serve_resumed()) and spreads it.
+/// Rank 0 of a resumed run over ranks: sends the scene to the other ranks
+/// (in serve_resumed()) and spreads the loaded System, each rank getting
+/// its share of it from rank 0.
 std::unique_ptr<Gas> spread_resumed(const Scene& scene, System system);
 /// Rank 0, when a resume fails before spread_resumed(): the other ranks
 /// leave serve_resumed() with exit code 2.
 void cancel_resume();
-/// The other ranks of a resumed run: receive the scene and the state, then
-/// serve(); returns the exit code rank 0 gives.
+/// The other ranks of a resumed run: receive the scene, build a part of it
+/// without particles (their shares come from rank 0), then serve();
+/// returns the exit code rank 0 gives.
 int serve_resumed();
 
 }  // namespace polydem::run

@@ -396,13 +396,16 @@ int main(int argc, char** argv) {
   verdict(ranks == 1 || spanning > 0, "clusters joined across the ranks' borders",
           std::to_string(spanning) + " cases with a cluster larger than any rank's share");
   // Checkpoints: each scene checkpointed on all the ranks halfway resumes
-  // on the first two of them (a communicator of its own) and on one
-  // process; both must end in the uninterrupted run's state.
+  // on the first two of them (a communicator of its own; every other case
+  // loaded on the first alone) and on one process; both must end in the
+  // uninterrupted run's state.
   for (std::size_t k = 0; k < kCount; ++k) {
     const Case& c = kCases[k];
     if (c.integrator == IntegratorKind::semi_implicit_euler) continue;
-    const std::string label = case_name(c) + ": checkpoint on " + std::to_string(ranks) + " ranks, resumed on " +
-                              std::to_string(std::min(ranks, 2)) + " and on 1";
+    const std::string label = case_name(c) + (c.reorder_min ? " / reordered from " + std::to_string(c.reorder_min) : "") +
+                              ": checkpoint on " + std::to_string(ranks) + " ranks, resumed on " +
+                              std::to_string(std::min(ranks, 2)) + (k % 2 == 1 ? " (loaded on rank 0 alone)" : "") +
+                              " and on 1";
     bool ok = true;
     std::string why;
     try {
@@ -412,7 +415,7 @@ int main(int argc, char** argv) {
         const parallel::DomainParams dp = cuts(c, 3);
         parallel::DomainSystem spread(make_case(c, threads), MPI_COMM_WORLD, dp);
         spread.run(steps / 2);
-        System view = make_case(c, threads);
+        System view = make_case(c, threads, k % 2 == 1);  // a part: save_state() fills it
         std::ostringstream out(std::ios::binary);
         spread.save_state(view, out);
         bytes = out.str();
@@ -425,9 +428,12 @@ int main(int argc, char** argv) {
       MPI_Comm two = MPI_COMM_NULL;
       MPI_Comm_split(MPI_COMM_WORLD, rank < 2 ? 0 : MPI_UNDEFINED, rank, &two);
       if (two != MPI_COMM_NULL) {
-        System loaded = make_case(c, threads);
+        // Every other case loads the checkpoint on rank 0 alone: the
+        // other rank is a part and gets its share from rank 0.
+        const bool part = k % 2 == 1 && rank != 0;
+        System loaded = make_case(c, threads, part);
         std::istringstream in(bytes, std::ios::binary);
-        loaded.load_state(in);
+        if (!part) loaded.load_state(in);
         {
           parallel::DomainSystem resumed(std::move(loaded), two);
           resumed.run(steps - steps / 2);

@@ -41,48 +41,55 @@ std::vector<std::byte> Domain::exchange(const std::vector<std::vector<std::byte>
   return in;
 }
 
-void Domain::first_split(System& s) {
+bool Domain::first_split(System& s) {
   const std::size_t n = s.total_particles(), k = static_cast<std::size_t>(ranks_), r = static_cast<std::size_t>(rank_);
   // What each rank holds: its particles, the whole system's count, whether
-  // its list was built (a loaded checkpoint), and what its records and
-  // shapes are (the same scene and settings on every rank, or the
-  // hand-overs would not fit).
+  // its list was built (a loaded checkpoint) and its stepper's state set.
+  const bool stepper = s.record_bytes(true) != s.record_bytes(false);
+  const unsigned long long mine[4] = {s.particles().size(), n, s.pair_list().builds() > 0 ? 1ull : 0ull, stepper ? 1ull : 0ull};
+  std::vector<unsigned long long> all(4 * k);
+  MPI_Allgather(mine, 4, MPI_UNSIGNED_LONG_LONG, all.data(), 4, MPI_UNSIGNED_LONG_LONG, comm_);
+  bool every_whole = true, parts = true;
+  for (std::size_t q = 0; q < k; ++q) {
+    const unsigned long long held = all[4 * q], total = all[4 * q + 1], built = all[4 * q + 2];
+    every_whole = every_whole && held == total && total == all[1] && built == all[2];
+    parts = parts && total == all[1] && (q == 0 ? held == total : held == 0 && built == 0);
+  }
+  if (!every_whole && !parts) {
+    std::string held;
+    for (std::size_t q = 0; q < k; ++q)
+      held += (q ? ", " : "") + std::to_string(all[4 * q]) + " of " + std::to_string(all[4 * q + 1]) +
+              (all[4 * q + 2] ? " (a loaded checkpoint)" : "");
+    throw InvalidArgument("DomainSystem: the ranks hold " + held +
+                          " particles; allowed: every rank the whole system built alike (the same scene and seed, or "
+                          "the same checkpoint loaded), or rank 0 the whole system (built, or a checkpoint loaded) "
+                          "and every other rank an empty part of it (System::make_part, build_system_part)");
+  }
+  // A part beside a loaded checkpoint takes the stepper's state with its
+  // records, as the whole has it.
+  const bool adopt = parts && !every_whole && all[2] != 0;
+  if (adopt && rank_ != 0 && all[3] != 0) s.take_stepper_records();
+  // The same scene and settings on every rank, or the hand-overs would
+  // not fit: the records' size, the shapes, the time step.
   double dt = s.params().dt;
   unsigned long long dt_bits = 0;
   std::memcpy(&dt_bits, &dt, sizeof dt);
-  constexpr std::size_t kFields = 6;
-  const unsigned long long mine[kFields] = {s.particles().size(), n, s.pair_list().builds() > 0 ? 1ull : 0ull,
-                                            s.record_bytes(), s.shape_count(), dt_bits};
-  std::vector<unsigned long long> all(kFields * k);
-  MPI_Allgather(mine, kFields, MPI_UNSIGNED_LONG_LONG, all.data(), kFields, MPI_UNSIGNED_LONG_LONG, comm_);
+  const unsigned long long kind[3] = {s.record_bytes(), s.shape_count(), dt_bits};
+  std::vector<unsigned long long> kinds(3 * k);
+  MPI_Allgather(kind, 3, MPI_UNSIGNED_LONG_LONG, kinds.data(), 3, MPI_UNSIGNED_LONG_LONG, comm_);
   for (std::size_t q = 1; q < k; ++q)
-    for (std::size_t f = 3; f < kFields; ++f)
-      if (all[kFields * q + f] != all[f])
+    for (std::size_t f = 0; f < 3; ++f)
+      if (kinds[3 * q + f] != kinds[f])
         throw InvalidArgument("DomainSystem: rank " + std::to_string(q) + "'s System is not rank 0's (" +
-                              std::string(f == 3 ? "its particles' records differ in size" : f == 4 ? "other shapes" : "another dt") +
+                              std::string(f == 0 ? "its particles' records differ in size" : f == 1 ? "other shapes" : "another dt") +
                               "); allowed: the same scene and settings on every rank");
-  bool every_whole = true, parts = true;
-  for (std::size_t q = 0; q < k; ++q) {
-    const unsigned long long held = all[kFields * q], total = all[kFields * q + 1], built = all[kFields * q + 2];
-    every_whole = every_whole && held == total && total == all[1] && built == all[2];
-    parts = parts && total == all[1] && built == 0 && (q == 0 ? held == total : held == 0);
-  }
   if (every_whole) {
     for (std::size_t i = 0; i < n; ++i) s.set_ghost(i, !(i >= n * r / k && i < n * (r + 1) / k));
     stats.owned = n * (r + 1) / k - n * r / k;
     stats.ghosts = n - stats.owned;
-    return;
+    return false;
   }
-  if (!parts) {
-    std::string held;
-    for (std::size_t q = 0; q < k; ++q)
-      held += (q ? ", " : "") + std::to_string(all[kFields * q]) + " of " + std::to_string(all[kFields * q + 1]) +
-              (all[kFields * q + 2] ? " (a loaded checkpoint)" : "");
-    throw InvalidArgument("DomainSystem: the ranks hold " + held +
-                          " particles; allowed: every rank the whole system built alike (the same scene and seed, or "
-                          "the same checkpoint loaded), or rank 0 the whole system, not stepped, and every other rank an "
-                          "empty part of it (System::make_part, build_system_part)");
-  }
+  if (adopt) return true;
   // Rank 0 sends each rank its run's records, in pieces (MPI's counts are
   // ints); it keeps run 0.
   const std::size_t width = s.record_bytes();  // not stepped: no stepper state yet, on any rank
@@ -108,6 +115,132 @@ void Domain::first_split(System& s) {
   }
   stats.owned = s.particles().size();
   stats.ghosts = 0;
+  return false;
+}
+
+void Domain::adopt_from_root(System& s) {
+  const std::size_t k = static_cast<std::size_t>(ranks_);
+  // Rank 0's list skin (a part has not made its list yet) and clocks.
+  double rmax = 0.0;
+  for (std::size_t q = 0; q < s.shape_count(); ++q) rmax = std::max(rmax, s.shape(static_cast<std::uint32_t>(q)).bounding_radius());
+  double skin = s.pair_list().skin();
+  MPI_Bcast(&skin, 1, MPI_DOUBLE, 0, comm_);
+  reach_ = 2.0 * rmax + 2.0 * skin;  // as adopt()
+  std::vector<std::byte> clocks = s.clock_bytes();
+  MPI_Bcast(clocks.data(), static_cast<int>(clocks.size()), MPI_BYTE, 0, comm_);
+  System::ActivityClock clock = s.activity_clock();
+  MPI_Bcast(&clock, static_cast<int>(sizeof clock), MPI_BYTE, 0, comm_);
+  unsigned long long builds = s.pair_list().builds();
+  MPI_Bcast(&builds, 1, MPI_UNSIGNED_LONG_LONG, 0, comm_);
+  cut_owned(s, {}, {});  // from rank 0's particles: the others hold none
+  const std::size_t width = s.record_bytes();
+  if (rank_ == 0) {
+    // Who holds each particle: its owner, and the ranks within reach as ghosts.
+    const Particles& p = s.particles();
+    const std::size_t n = p.size();
+    std::vector<std::vector<std::uint32_t>> slots(k);
+    std::vector<std::vector<std::uint8_t>> ghost(k);
+    std::vector<int> near;
+    for (std::size_t i = 0; i < n; ++i) {
+      const int owner = partition_.owner(p.x[i], p.y[i]);
+      ghost_ranks(s, p.x[i], p.y[i], owner, near);
+      slots[static_cast<std::size_t>(owner)].push_back(static_cast<std::uint32_t>(i));
+      ghost[static_cast<std::size_t>(owner)].push_back(0);
+      for (const int q : near) {
+        slots[static_cast<std::size_t>(q)].push_back(static_cast<std::uint32_t>(i));
+        ghost[static_cast<std::size_t>(q)].push_back(1);
+      }
+    }
+    std::vector<System::SpringRecord> listed;
+    s.listed_pairs(listed);
+    std::vector<std::uint8_t> on(n, 0);  // for rank q: 1 owned there, 2 a ghost there
+    std::vector<std::byte> records, pairs;
+    std::vector<double> x0, y0;
+    for (std::size_t q = 1; q < k; ++q) {
+      const std::size_t m = slots[q].size();
+      records.resize(m * width);
+      x0.resize(m);
+      y0.resize(m);
+      for (std::size_t r = 0; r < m; ++r) {
+        const std::uint32_t i = slots[q][r];
+        s.pack_record(i, records.data() + r * width);
+        x0[r] = s.pair_list().build_x()[i];
+        y0[r] = s.pair_list().build_y()[i];
+        on[i] = ghost[q][r] ? 2 : 1;
+      }
+      pairs.clear();
+      for (const System::SpringRecord& c : listed) {
+        const std::uint8_t a = on[s.index_of(c.a)], b = on[s.index_of(c.b)];
+        if (a == 0 || b == 0 || (a == 2 && b == 2)) continue;
+        append(pairs, c.a);
+        append(pairs, c.b);
+        append(pairs, c.spring);
+        append(pairs, c.touching);
+      }
+      for (const std::uint32_t i : slots[q]) on[i] = 0;
+      const unsigned long long sizes[2] = {m, pairs.size()};
+      MPI_Send(sizes, 2, MPI_UNSIGNED_LONG_LONG, static_cast<int>(q), kSplitTag, comm_);
+      const int to = static_cast<int>(q);
+      send_pieces(records.data(), records.size(), to, kSplitTag, comm_, stats);
+      send_pieces(reinterpret_cast<const std::byte*>(ghost[q].data()), m, to, kSplitTag, comm_, stats);
+      send_pieces(reinterpret_cast<const std::byte*>(x0.data()), m * sizeof(double), to, kSplitTag, comm_, stats);
+      send_pieces(reinterpret_cast<const std::byte*>(y0.data()), m * sizeof(double), to, kSplitTag, comm_, stats);
+      send_pieces(pairs.data(), pairs.size(), to, kSplitTag, comm_, stats);
+      std::vector<std::uint32_t>().swap(slots[q]);
+      std::vector<std::uint8_t>().swap(ghost[q]);
+    }
+    // Rank 0 keeps its own, with the list as it is (as adopt()).
+    std::vector<std::uint8_t> keep(n, 0);
+    for (std::size_t r = 0; r < slots[0].size(); ++r) keep[slots[0][r]] = ghost[0][r] ? 2 : 1;
+    s.redistribute(keep, {}, {}, {}, true);
+  } else {
+    unsigned long long sizes[2] = {0, 0};
+    MPI_Recv(sizes, 2, MPI_UNSIGNED_LONG_LONG, 0, kSplitTag, comm_, MPI_STATUS_IGNORE);
+    const auto m = static_cast<std::size_t>(sizes[0]);
+    std::vector<std::byte> records(m * width), pairs(static_cast<std::size_t>(sizes[1]));
+    std::vector<std::uint8_t> ghost(m);
+    std::vector<double> x0(m), y0(m);
+    recv_pieces(records.data(), records.size(), 0, kSplitTag, comm_);
+    recv_pieces(reinterpret_cast<std::byte*>(ghost.data()), m, 0, kSplitTag, comm_);
+    recv_pieces(reinterpret_cast<std::byte*>(x0.data()), m * sizeof(double), 0, kSplitTag, comm_);
+    recv_pieces(reinterpret_cast<std::byte*>(y0.data()), m * sizeof(double), 0, kSplitTag, comm_);
+    recv_pieces(pairs.data(), pairs.size(), 0, kSplitTag, comm_);
+    std::vector<System::SpringRecord> listed;
+    for (std::size_t at = 0; at + 17 <= pairs.size(); at += 17) {
+      System::SpringRecord h;
+      h.a = read<std::uint32_t>(pairs.data() + at);
+      h.b = read<std::uint32_t>(pairs.data() + at + 4);
+      h.spring = read<double>(pairs.data() + at + 8);
+      h.touching = read<std::uint8_t>(pairs.data() + at + 16);
+      listed.push_back(h);
+    }
+    s.adopt_records(records, ghost, listed, x0, y0, builds);
+    // The clocks are the whole's; its tallies stay with rank 0 (as adopt()).
+    s.set_clock_bytes(clocks);
+    s.set_clocks(s, 0, ContactStats{});
+    const ActivityStats whole = clock.stats;
+    clock.stats = ActivityStats{};
+    clock.stats.rebuilds = whole.rebuilds;
+    clock.stats.skipped_steps = whole.skipped_steps;
+    s.set_activity_clock(clock);
+  }
+  // Who sends which ghost to whom, from each rank's own slots (in key
+  // order, as adopt() finds them from the whole).
+  for (auto& ids : send_ids_) ids.clear();
+  for (auto& ids : recv_ids_) ids.clear();
+  const Particles& p = s.particles();
+  std::vector<int> near;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const int owner = partition_.owner(p.x[i], p.y[i]);
+    if (owner == rank_) {
+      ghost_ranks(s, p.x[i], p.y[i], owner, near);
+      for (const int q : near) send_ids_[static_cast<std::size_t>(q)].push_back(p.id[i]);
+    } else {
+      recv_ids_[static_cast<std::size_t>(owner)].push_back(p.id[i]);
+    }
+  }
+  stats.owned = stats.ghosts = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) (s.is_ghost(i) ? stats.ghosts : stats.owned) += 1;
 }
 
 void Domain::ghost_ranks(const System& s, double x, double y, int owner, std::vector<int>& out) const {

@@ -162,7 +162,14 @@ class Domain final : public Halo {
   // and sends each other rank, a part with no particles
   // (System::make_part), its run. Anything else is refused on every rank
   // alike (InvalidArgument).
-  void first_split(System& s);
+  // Returns true when rank 0 holds a loaded checkpoint and the others
+  // parts: adopt_from_root() then hands the particles out.
+  bool first_split(System& s);
+  // A checkpoint loaded on rank 0 alone (the others parts with no
+  // particles): rank 0 cuts, and sends each rank its region's particles
+  // and the ghosts within reach, with their pairs and build positions and
+  // the clocks; the list stays as it is (as adopt() with every rank whole).
+  void adopt_from_root(System& s);
 
   int rank() const { return rank_; }
   int ranks() const { return ranks_; }

@@ -38,9 +38,10 @@ const DomainParams& checked(const DomainParams& params) {
 
 DomainSystem::DomainSystem(System whole, MPI_Comm comm, const DomainParams& params)
     : domain_(std::make_unique<detail::Domain>(comm, checked(params))), system_(std::move(whole)) {
-  domain_->first_split(system_);
+  const bool from_root = domain_->first_split(system_);
   system_.attach_halo(domain_.get());
-  if (system_.pair_list().builds() > 0) domain_->adopt(system_);  // a checkpoint, loaded on every rank
+  if (from_root) domain_->adopt_from_root(system_);                    // a checkpoint, loaded on rank 0
+  else if (system_.pair_list().builds() > 0) domain_->adopt(system_);  // a checkpoint, loaded on every rank
 }
 
 DomainSystem::~DomainSystem() { system_.attach_halo(nullptr); }

@@ -200,6 +200,13 @@ class System {
   /// of a system spread over processes (DomainSystem::gather()) takes
   /// them from its parts.
   void set_clocks(const System& from, std::uint64_t collisions, const ContactStats& stats);
+  /// The clocks (as set_clocks() copies them, with the collisions and the
+  /// contact statistics) as bytes: what a part on another process needs of
+  /// a loaded checkpoint besides its particles (set_clock_bytes()).
+  std::vector<std::byte> clock_bytes() const;
+  /// Sets the clocks from another process's clock_bytes() (the same scene
+  /// and settings). Throws InvalidArgument if the bytes do not fit.
+  void set_clock_bytes(std::span<const std::byte> bytes);
   /// A listed pair's contact history, by the particles' ids.
   struct SpringRecord {
     std::uint32_t a = 0;         ///< one particle's id
@@ -220,6 +227,18 @@ class System {
   void redistribute(std::span<const std::uint8_t> keep, std::span<const std::byte> records,
                     std::span<const std::uint8_t> record_ghost, std::span<const SpringRecord> springs,
                     bool keep_list = false);
+  /// A part that holds no particle takes its share of a checkpoint loaded
+  /// on another process: `records` (record_bytes() each, with the
+  /// stepper's state when take_stepper_records() was called), which of
+  /// them are ghosts, the listed pairs by ids with their histories (those
+  /// of particles not here, or of two ghosts, are left out), each record's
+  /// position at the list's build [m] and the list's build count. As
+  /// redistribute() with keep_list: the list stays as it was, and no
+  /// build follows. Throws InvalidArgument if this System holds particles
+  /// or the arrays do not fit the records.
+  void adopt_records(std::span<const std::byte> records, std::span<const std::uint8_t> record_ghost,
+                     std::span<const SpringRecord> pairs, std::span<const double> x0, std::span<const double> y0,
+                     std::uint64_t builds);
   /// The activity-aware stepper's clocks and counts, as a copy of a system
   /// spread over processes takes them from its parts.
   struct ActivityClock {

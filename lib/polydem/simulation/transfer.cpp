@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <type_traits>
 
 namespace polydem {
 
@@ -103,6 +104,55 @@ void System::set_clocks(const System& from, std::uint64_t collisions, const Cont
   s_.collisions = collisions;
   s_.stats = stats;
   if (s_.prepared) integrator_->prepare_step(s_.p, s_.params.dt, false);  // the history's time step is dt
+}
+
+std::vector<std::byte> System::clock_bytes() const {
+  std::vector<std::byte> out;
+  s_.for_each_clock([&](const auto& v) {
+    static_assert(std::is_trivially_copyable_v<std::decay_t<decltype(v)>>);
+    const auto* b = reinterpret_cast<const std::byte*>(&v);
+    out.insert(out.end(), b, b + sizeof v);
+  });
+  return out;
+}
+
+void System::set_clock_bytes(std::span<const std::byte> bytes) {
+  std::size_t need = 0;
+  s_.for_each_clock([&](const auto& v) { need += sizeof v; });
+  require(bytes.size() == need, "System::set_clock_bytes",
+          std::to_string(bytes.size()) + " bytes; a System's clocks take " + std::to_string(need));
+  std::size_t at = 0;
+  s_.for_each_clock([&](auto& v) {
+    std::memcpy(&v, bytes.data() + at, sizeof v);
+    at += sizeof v;
+  });
+  if (s_.prepared) integrator_->prepare_step(s_.p, s_.params.dt, false);  // as set_clocks()
+}
+
+void System::adopt_records(std::span<const std::byte> records, std::span<const std::uint8_t> record_ghost,
+                           std::span<const SpringRecord> pairs, std::span<const double> x0, std::span<const double> y0,
+                           std::uint64_t builds) {
+  const std::size_t m = record_ghost.size();
+  require(s_.p.size() == 0, "System::adopt_records", "only a part that holds no particle adopts records");
+  require(x0.size() == m && y0.size() == m, "System::adopt_records", "one build position per record");
+  // Where a record holds the particle's id.
+  std::size_t width = 0, id_at = 0;
+  for_each_moving_array([&](auto& v) {
+    if (static_cast<const void*>(&v) == static_cast<const void*>(&s_.p.id)) id_at = width;
+    width += sizeof(v[0]);
+  });
+  redistribute({}, records, record_ghost, {});
+  // The build positions by the new slots (the records are sorted by key).
+  std::vector<double> bx(m), by(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    std::uint32_t id = 0;
+    std::memcpy(&id, records.data() + k * width + id_at, sizeof id);
+    const std::size_t slot = index_of(id);
+    bx[slot] = x0[k];
+    by[slot] = y0[k];
+  }
+  restore_pair_list(pairs, std::move(bx), std::move(by), builds);
+  reset_move_bounds();
 }
 
 // The pairs of `records` whose particles are both here and not both ghosts,
