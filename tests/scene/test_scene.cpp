@@ -9,7 +9,10 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 using namespace polydem;
 
@@ -156,6 +159,21 @@ BOOST_AUTO_TEST_CASE(a_part_is_the_whole_without_its_particles) {
   Scene bad = s;
   bad.area_fraction = 0.9;  // refused by validate(), on every rank alike
   BOOST_CHECK_THROW(build_system_part(bad), InvalidArgument);
+  // The clocks travel as bytes: a part takes a stepped whole's time, steps
+  // and dt; bytes of another length are refused.
+  System stepped = build_system(s);
+  stepped.run(20);
+  part.set_clock_bytes(stepped.clock_bytes());
+  BOOST_TEST(part.time() == stepped.time());
+  BOOST_TEST(part.steps() == stepped.steps());
+  BOOST_TEST(part.collisions() == stepped.collisions());
+  std::vector<std::byte> short_clocks = stepped.clock_bytes();
+  short_clocks.pop_back();
+  BOOST_CHECK_THROW(part.set_clock_bytes(short_clocks), InvalidArgument);
+  // Only a part with no particles adopts records.
+  BOOST_CHECK_THROW(stepped.adopt_records({}, {}, {}, {}, {}, 1), InvalidArgument);
+  const std::vector<std::uint8_t> one_flag(1, 0);
+  BOOST_CHECK_THROW(part.adopt_records({}, one_flag, {}, {}, {}, 1), InvalidArgument);  // no position for it
 }
 
 BOOST_AUTO_TEST_SUITE_END()
