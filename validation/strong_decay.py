@@ -4,8 +4,10 @@
     validation/strong_decay.py extract SWEEP_DIR... --to DIR
         keeps each member's series (t, E/E0, R/R0, cluster share, S) of the
         sweeps' members (SCENE/seed_S/energy.csv, clusters.csv, nematic.csv)
-        as DIR/SCENE_seedS.csv: small files that outlive the run folders
-        (data/results/ holds the committed ones).
+        as DIR/SCENE_seedS.csv, and its speed distributions, G(r) and Q(r)
+        at the snapshot times and its summary (speeds_t*.csv,
+        structure_t*.csv, summary.txt) in DIR/SCENE_seedS/: small files that
+        outlive the run folders (data/results/ holds the committed ones).
     validation/strong_decay.py report DIR [--out FILE]
         the exponent of E ~ t^-beta by half-decade of time, for every scene
         in DIR, as the mean and standard error over its seeds, beside the
@@ -71,6 +73,14 @@ def extract(sweeps, to):
                         s = nematic.get(t, {}).get("S", "")
                         w.writerow([t, r["E_over_E0"], r["R_over_R0"], c, s])
                 os.replace(out + ".part", out)
+                # The snapshots' P(c), G(r) and Q(r), and the summary's fits.
+                keep = os.path.join(to, f"{scene}_seed{m.group(1)}")
+                os.makedirs(keep, exist_ok=True)
+                for name in sorted(os.listdir(mdir)):
+                    if re.fullmatch(r"(speeds|structure)_t[0-9.]+\.csv|summary\.txt", name):
+                        with open(os.path.join(mdir, name), "rb") as src, open(os.path.join(keep, name) + ".part", "wb") as dst:
+                            dst.write(src.read())
+                        os.replace(os.path.join(keep, name) + ".part", os.path.join(keep, name))
                 count += 1
     print(f"strong_decay.py: {count} member(s) kept in {to}")
 
