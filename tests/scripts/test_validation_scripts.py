@@ -97,6 +97,12 @@ class StrongDecayFolders(unittest.TestCase):
             f.write("time_s,S\n0,0\n1.5,0.3\n3,0.4\n")
         with open(os.path.join(mdir, "polydem-manifest.txt"), "w") as f:
             f.write("format = 1\nstate = %s\n" % ("finished" if finished else "running"))
+        # The snapshot's files that extract keeps, and one it does not.
+        for name, text in (("speeds_t0003.000.csv", "c,P,maxwell_2d\n0.05,0.1,0.08\n"),
+                           ("structure_t0003.000.csv", "r_m,G,Q,ordered_pairs\n0.05,0,0,0\n"),
+                           ("summary.txt", "polydem-run: rods\n"), ("state_t0003.000.csv", "id\n")):
+            with open(os.path.join(mdir, name), "w") as f:
+                f.write(text)
         return os.path.join(root, "sweep")
 
     def test_extract_joins_the_series_on_time_and_leaves_out_unfinished_members(self):
@@ -105,7 +111,11 @@ class StrongDecayFolders(unittest.TestCase):
             to = os.path.join(root, "kept")
             r = run_script(os.path.join(VALIDATION, "strong_decay.py"), "extract", sweep, "--to", to)
             self.assertEqual(r.returncode, 0, r.stderr)
-            self.assertEqual(sorted(os.listdir(to)), ["rods_seed7.csv"])
+            self.assertEqual(sorted(os.listdir(to)), ["rods_seed7", "rods_seed7.csv"])
+            kept = os.path.join(to, "rods_seed7")
+            self.assertEqual(sorted(os.listdir(kept)), ["speeds_t0003.000.csv", "structure_t0003.000.csv", "summary.txt"])
+            with open(os.path.join(kept, "speeds_t0003.000.csv")) as f:
+                self.assertEqual(f.read(), "c,P,maxwell_2d\n0.05,0.1,0.08\n")
             rows = read_rows(os.path.join(to, "rods_seed7.csv"))
             self.assertEqual([r["time_s"] for r in rows], ["0", "1.5", "3"])
             self.assertEqual([r["fraction_in_clusters"] for r in rows], ["0", "", "0.2"])

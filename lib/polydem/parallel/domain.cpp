@@ -153,6 +153,10 @@ void Domain::adopt_from_root(System& s) {
     }
     std::vector<System::SpringRecord> listed;
     s.listed_pairs(listed);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> ends;  // each listed pair's slots
+    ends.reserve(listed.size());
+    for (const System::SpringRecord& c : listed)
+      ends.emplace_back(static_cast<std::uint32_t>(s.index_of(c.a)), static_cast<std::uint32_t>(s.index_of(c.b)));
     std::vector<std::uint8_t> on(n, 0);  // for rank q: 1 owned there, 2 a ghost there
     std::vector<std::byte> records, pairs;
     std::vector<double> x0, y0;
@@ -169,8 +173,9 @@ void Domain::adopt_from_root(System& s) {
         on[i] = ghost[q][r] ? 2 : 1;
       }
       pairs.clear();
-      for (const System::SpringRecord& c : listed) {
-        const std::uint8_t a = on[s.index_of(c.a)], b = on[s.index_of(c.b)];
+      for (std::size_t e = 0; e < listed.size(); ++e) {
+        const System::SpringRecord& c = listed[e];
+        const std::uint8_t a = on[ends[e].first], b = on[ends[e].second];
         if (a == 0 || b == 0 || (a == 2 && b == 2)) continue;
         append(pairs, c.a);
         append(pairs, c.b);

@@ -77,10 +77,17 @@ class Domain;
 /// One System over the ranks of a communicator (above).
 class DomainSystem {
  public:
-  /// Spreads `whole`, built alike on every rank (same particles, same
-  /// settings: a scene built from the same file and seed, or the same
-  /// checkpoint loaded on every rank), over the ranks of `comm`.
-  DomainSystem(System whole, MPI_Comm comm, const DomainParams& params = {});
+  /// Spreads a system over the ranks of `comm`. Either rank 0's `system`
+  /// holds the whole system (built, or a checkpoint loaded) and every
+  /// other rank's is a part of it without particles (System::make_part,
+  /// build_system_part: the same settings and shapes), and rank 0 hands
+  /// each rank its share (so no other rank ever holds the whole); or every
+  /// rank's holds the whole system alike (same particles, same settings: a
+  /// scene built from the same file and seed, or the same checkpoint
+  /// loaded on every rank). The state is the same either way. Anything
+  /// else (parts of other counts, parts on every rank, a rank with other
+  /// shapes, records or dt) throws InvalidArgument on every rank alike.
+  DomainSystem(System system, MPI_Comm comm, const DomainParams& params = {});
   ~DomainSystem();
   DomainSystem(const DomainSystem&) = delete;
   DomainSystem& operator=(const DomainSystem&) = delete;

@@ -36,8 +36,8 @@ const DomainParams& checked(const DomainParams& params) {
 
 }  // namespace
 
-DomainSystem::DomainSystem(System whole, MPI_Comm comm, const DomainParams& params)
-    : domain_(std::make_unique<detail::Domain>(comm, checked(params))), system_(std::move(whole)) {
+DomainSystem::DomainSystem(System system, MPI_Comm comm, const DomainParams& params)
+    : domain_(std::make_unique<detail::Domain>(comm, checked(params))), system_(std::move(system)) {
   const bool from_root = domain_->first_split(system_);
   system_.attach_halo(domain_.get());
   if (from_root) domain_->adopt_from_root(system_);                    // a checkpoint, loaded on rank 0
