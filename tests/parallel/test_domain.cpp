@@ -462,6 +462,37 @@ int main(int argc, char** argv) {
     }
     verdict(ok, label, why);
   }
+  // A checkpoint whose dt was changed by set_dt(), loaded on rank 0 alone:
+  // the parts take rank 0's dt with its clocks, and the run goes on as on
+  // one process.
+  {
+    const std::string label = "a checkpoint after set_dt(), loaded on rank 0 alone, on " + std::to_string(ranks) + " ranks";
+    bool ok = true;
+    std::string why;
+    try {
+      const Case& c = kCases[1];  // mixed, Verlet, brute force
+      System one = make_case(c, 1);
+      one.run(100);
+      one.set_dt(0.5 * one.params().dt);
+      one.run(100);
+      std::ostringstream out(std::ios::binary);
+      one.save_state(out);
+      one.run(300);
+      System mine = make_case(c, threads, rank != 0);
+      if (rank == 0) {
+        std::istringstream in(out.str(), std::ios::binary);
+        mine.load_state(in);
+      }
+      parallel::DomainSystem spread(std::move(mine), MPI_COMM_WORLD);
+      spread.run(300);
+      if (spread.state_hash() != state_hash(one)) ok = false, why = "another state than one process's";
+      else if (spread.local().params().dt != one.params().dt) ok = false, why = "another dt on this rank";
+    } catch (const std::exception& e) {
+      ok = false;
+      why = e.what();
+    }
+    verdict(ok, label, why);
+  }
   // A guard that trips on one rank stops all with one message: the mixed
   // gas at 25 times its stability limit (allowed on purpose) blows up; every
   // rank must throw SimulationError, with the same text as every other.

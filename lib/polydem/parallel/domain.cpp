@@ -70,8 +70,9 @@ bool Domain::first_split(System& s) {
   const bool adopt = parts && !every_whole && all[2] != 0;
   if (adopt && rank_ != 0 && all[3] != 0) s.take_stepper_records();
   // The same scene and settings on every rank, or the hand-overs would
-  // not fit: the records' size, the shapes, the time step.
-  double dt = s.params().dt;
+  // not fit: the records' size, the shapes, the time step (a checkpoint's
+  // parts take rank 0's, which set_dt() may have changed: not compared).
+  double dt = adopt ? 0.0 : s.params().dt;
   unsigned long long dt_bits = 0;
   std::memcpy(&dt_bits, &dt, sizeof dt);
   const unsigned long long kind[3] = {s.record_bytes(), s.shape_count(), dt_bits};
