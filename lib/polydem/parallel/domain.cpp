@@ -178,10 +178,7 @@ void Domain::adopt_from_root(System& s) {
         const System::SpringRecord& c = listed[e];
         const std::uint8_t a = on[ends[e].first], b = on[ends[e].second];
         if (a == 0 || b == 0 || (a == 2 && b == 2)) continue;
-        append(pairs, c.a);
-        append(pairs, c.b);
-        append(pairs, c.spring);
-        append(pairs, c.touching);
+        append_spring(pairs, c);
       }
       for (const std::uint32_t i : slots[q]) on[i] = 0;
       const unsigned long long sizes[2] = {m, pairs.size()};
@@ -212,14 +209,7 @@ void Domain::adopt_from_root(System& s) {
     recv_pieces(reinterpret_cast<std::byte*>(y0.data()), m * sizeof(double), 0, kSplitTag, comm_);
     recv_pieces(pairs.data(), pairs.size(), 0, kSplitTag, comm_);
     std::vector<System::SpringRecord> listed;
-    for (std::size_t at = 0; at + 17 <= pairs.size(); at += 17) {
-      System::SpringRecord h;
-      h.a = read<std::uint32_t>(pairs.data() + at);
-      h.b = read<std::uint32_t>(pairs.data() + at + 4);
-      h.spring = read<double>(pairs.data() + at + 8);
-      h.touching = read<std::uint8_t>(pairs.data() + at + 16);
-      listed.push_back(h);
-    }
+    for (std::size_t at = 0; at + kSpringBytes <= pairs.size(); at += kSpringBytes) listed.push_back(read_spring(pairs.data() + at));
     s.adopt_records(records, ghost, listed, x0, y0, builds);
     // The clocks are the whole's; its tallies stay with rank 0 (as adopt()).
     s.set_clock_bytes(clocks);
@@ -377,12 +367,7 @@ void Domain::rebuild(System& s) {
   }
   for (std::size_t q = 0; q < k; ++q) {
     append(out[q], static_cast<std::uint64_t>(spring_out[q].size()));
-    for (const System::SpringRecord& r : spring_out[q]) {
-      append(out[q], r.a);
-      append(out[q], r.b);
-      append(out[q], r.spring);
-      append(out[q], r.touching);
-    }
+    for (const System::SpringRecord& r : spring_out[q]) append_spring(out[q], r);
   }
   std::vector<std::size_t> from;
   const std::vector<std::byte> arrived = exchange(out, from);
@@ -397,15 +382,7 @@ void Domain::rebuild(System& s) {
     for (std::uint64_t r = 0; r < m; ++r, at += stride) arrivals.push_back(at);
     const auto ns = read<std::uint64_t>(at);
     at += sizeof(std::uint64_t);
-    for (std::uint64_t r = 0; r < ns; ++r) {
-      System::SpringRecord h;
-      h.a = read<std::uint32_t>(at);
-      h.b = read<std::uint32_t>(at + 4);
-      h.spring = read<double>(at + 8);
-      h.touching = read<std::uint8_t>(at + 16);
-      at += 17;
-      springs_in.push_back(h);
-    }
+    for (std::uint64_t r = 0; r < ns; ++r, at += kSpringBytes) springs_in.push_back(read_spring(at));
   }
   // 2. Each rank's particles, kept and arrived, as ghosts to the ranks
   // within reach of them.

@@ -69,6 +69,24 @@ inline T read(const std::byte* in) {
   return v;
 }
 
+// A listed pair's history on the wire: ids a and b, the spring, whether
+// it touched (17 bytes, packed).
+inline constexpr std::size_t kSpringBytes = 17;
+inline void append_spring(std::vector<std::byte>& out, const System::SpringRecord& r) {
+  append(out, r.a);
+  append(out, r.b);
+  append(out, r.spring);
+  append(out, r.touching);
+}
+inline System::SpringRecord read_spring(const std::byte* in) {
+  System::SpringRecord h;
+  h.a = read<std::uint32_t>(in);
+  h.b = read<std::uint32_t>(in + 4);
+  h.spring = read<double>(in + 8);
+  h.touching = read<std::uint8_t>(in + 16);
+  return h;
+}
+
 class Domain final : public Halo {
   // The seconds between the halo's calls are this rank's own work; a
   // Scope marks a call (the exchanges and the waits for other ranks).

@@ -201,10 +201,7 @@ void DomainSystem::save_state(System& view, std::ostream& out) {
   std::vector<std::byte> pairs;
   for (const CandidatePair& c : system_.pair_list().pairs()) {
     if (system_.is_ghost(c.i)) continue;
-    append(pairs, p.id[c.i]);
-    append(pairs, p.id[c.j]);
-    append(pairs, c.spring);
-    append(pairs, static_cast<std::uint8_t>(c.in_contact));
+    detail::append_spring(pairs, {p.id[c.i], p.id[c.j], c.spring, static_cast<std::uint8_t>(c.in_contact)});
   }
   const std::vector<std::byte> all = gather_bytes(mine);
   const std::vector<std::byte> all_pairs = gather_bytes(pairs);
@@ -235,14 +232,8 @@ void DomainSystem::save_state(System& view, std::ostream& out) {
     y0[k] = by[r];
   }
   std::vector<System::SpringRecord> histories;
-  for (std::size_t at = 0; at + 17 <= all_pairs.size(); at += 17) {
-    System::SpringRecord h;
-    h.a = read<std::uint32_t>(all_pairs.data() + at);
-    h.b = read<std::uint32_t>(all_pairs.data() + at + 4);
-    h.spring = read<double>(all_pairs.data() + at + 8);
-    h.touching = read<std::uint8_t>(all_pairs.data() + at + 16);
-    histories.push_back(h);
-  }
+  for (std::size_t at = 0; at + detail::kSpringBytes <= all_pairs.size(); at += detail::kSpringBytes)
+    histories.push_back(detail::read_spring(all_pairs.data() + at));
   view.restore_pair_list(histories, std::move(x0), std::move(y0), system_.pair_list().builds());
   view.set_clocks(system_, collisions, st);
   view.set_activity_clock(clock);
