@@ -2,12 +2,15 @@
 """How the strongly damped gas cools late: E(t)'s local exponent across seeds.
 
     validation/strong_decay.py extract SWEEP_DIR... --to DIR
-        keeps each member's series (t, E/E0, R/R0, cluster share, S) of the
-        sweeps' members (SCENE/seed_S/energy.csv, clusters.csv, nematic.csv)
-        as DIR/SCENE_seedS.csv, and its speed distributions, G(r) and Q(r)
-        at the snapshot times and its summary (speeds_t*.csv,
-        structure_t*.csv, summary.txt) in DIR/SCENE_seedS/: small files that
-        outlive the run folders (data/results/ holds the committed ones).
+        keeps each member's series (t, E/E0, R/R0, cluster share, S, share
+        of particles with contacts) of the sweeps' members
+        (SCENE/seed_S/energy.csv, clusters.csv, nematic.csv) as
+        DIR/SCENE_seedS.csv, and its speed distributions, G(r) and Q(r) at
+        the snapshot times, its summary and its scene (speeds_t*.csv,
+        structure_t*.csv, summary.txt, scene.toml) in DIR/SCENE_seedS/:
+        small files that outlive the run folders (data/results/ holds the
+        committed ones; validation/strong_verdicts.py judges the paper's
+        claims from them).
     validation/strong_decay.py report DIR [--out FILE]
         the exponent of E ~ t^-beta by half-decade of time, for every scene
         in DIR, as the mean and standard error over its seeds, beside the
@@ -66,18 +69,20 @@ def extract(sweeps, to):
                 out = os.path.join(to, f"{scene}_seed{m.group(1)}.csv")
                 with open(out + ".part", "w", newline="") as f:
                     w = csv.writer(f)
-                    w.writerow(["time_s", "E_over_E0", "R_over_R0", "fraction_in_clusters", "S"])
+                    w.writerow(["time_s", "E_over_E0", "R_over_R0", "fraction_in_clusters", "S",
+                                "fraction_with_contacts"])
                     for r in energy:
                         t = r["time_s"]
                         c = clusters.get(t, {}).get("fraction_in_clusters", "")
                         s = nematic.get(t, {}).get("S", "")
-                        w.writerow([t, r["E_over_E0"], r["R_over_R0"], c, s])
+                        wc = nematic.get(t, {}).get("fraction_with_contacts", "")
+                        w.writerow([t, r["E_over_E0"], r["R_over_R0"], c, s, wc])
                 os.replace(out + ".part", out)
-                # The snapshots' P(c), G(r) and Q(r), and the summary's fits.
+                # The snapshots' P(c), G(r) and Q(r), the summary's fits, the scene as run.
                 keep = os.path.join(to, f"{scene}_seed{m.group(1)}")
                 os.makedirs(keep, exist_ok=True)
                 for name in sorted(os.listdir(mdir)):
-                    if re.fullmatch(r"(speeds|structure)_t[0-9.]+\.csv|summary\.txt", name):
+                    if re.fullmatch(r"(speeds|structure)_t[0-9.]+\.csv|summary\.txt|scene\.toml", name):
                         with open(os.path.join(mdir, name), "rb") as src, open(os.path.join(keep, name) + ".part", "wb") as dst:
                             dst.write(src.read())
                         os.replace(os.path.join(keep, name) + ".part", os.path.join(keep, name))

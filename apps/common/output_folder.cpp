@@ -417,7 +417,7 @@ std::string provenance_line(const std::string& event, const std::string& details
   std::tm utc{};
   gmtime_r(&now, &utc);
   std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return event + " " + when + " by " + build_line() + "; " + std::to_string(usable_cores()) + " cores, " + details;
+  return event + " " + when + " by " + build_line() + "; " + cores_text() + ", " + details;
 }
 
 void OutputFolder::remove(const std::string& name) {

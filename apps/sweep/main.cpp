@@ -398,8 +398,8 @@ int main(int argc, char** argv) {
       std::vector<sweep::SceneResult> results;    // for the paper's claims
       summary << "polydem-sweep: " << files::printable(w.name) << ", " << w.scenes.size() << " scenes x " << w.seeds.size()
               << " seeds, " << ranks << " rank(s), built " << (kWithMpi ? "with" : "without") << " MPI\n"
-              << "  made by " << polydem::build_line() << " on " << polydem::usable_cores()
-              << " cores (each member's provenance.txt: which build ran it, when, threads; the sweep's in "
+              << "  made by " << polydem::build_line() << " on " << polydem::cores_text()
+              << " (each member's provenance.txt: which build ran it, when, threads; the sweep's in "
               << files::kManifestName << ")\n";
       for (std::size_t s = 0; s < w.scenes.size(); ++s) {
         const std::string stem = fs::path(w.scenes[s]).stem().string();

@@ -36,9 +36,11 @@ fi
 # Which polydem made it: --version, and the folder's provenance.txt (in the
 # summary too) naming the same build.
 version=$("$run" --version) || fail "--version exited $?"
+cores="$(nproc) cores"  # or under a binding (taskset, mpirun) "1 of 2 cores usable"
+[ "$(nproc)" -eq "$(getconf _NPROCESSORS_ONLN)" ] || cores="$(nproc) of $(getconf _NPROCESSORS_ONLN) cores usable"
 [[ "$version" =~ ^polydem\ [0-9]+\.[0-9]+\.[0-9]+\ \(commit\ .+,\ .+,\ .+\)$ ]] || fail "--version printed '$version'"
 grep -q '^started [0-9-]*T[0-9:]*Z by polydem ' "$out/provenance.txt" &&
-  grep -qF " by $version; $(nproc) cores, " "$out/provenance.txt" && grep -qF " x 1 rank(s), activity" "$out/provenance.txt" ||
+  grep -qF " by $version; $cores, " "$out/provenance.txt" && grep -qF " x 1 rank(s), activity" "$out/provenance.txt" ||
   fail "provenance.txt does not name this build: $(cat "$out/provenance.txt")"
 grep -qF "by $version" "$out/summary.txt" || fail "summary.txt does not name the build"
 grep -q "^file = provenance.txt$" "$out/polydem-manifest.txt" || fail "the manifest does not list provenance.txt"

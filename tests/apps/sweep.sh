@@ -50,10 +50,13 @@ grep -q "the paper's claims (claims.md)" "$work/a/summary.txt" || fail "summary 
 [ "$(grep -c 'done earlier' "$work/again.stdout")" -eq 6 ] || fail "a finished member ran again"
 # The sweep's manifest: which build started it, and that it was run again.
 version=$("$sweep" --version)
-grep -q "^provenance = started [0-9-]*T[0-9:]*Z by $version; $(nproc) cores, 1 thread(s) per member, 1 rank(s)$" "$work/a/polydem-manifest.txt" &&
+# All of the host's cores ("2 cores"), or under a binding "1 of 2 cores usable".
+cores="$(nproc) cores"
+[ "$(nproc)" -eq "$(getconf _NPROCESSORS_ONLN)" ] || cores="$(nproc) of $(getconf _NPROCESSORS_ONLN) cores usable"
+grep -q "^provenance = started [0-9-]*T[0-9:]*Z by $version; $cores, 1 thread(s) per member, 1 rank(s)$" "$work/a/polydem-manifest.txt" &&
   grep -q "^provenance = continued .* by $version; " "$work/a/polydem-manifest.txt" ||
   fail "the sweep's manifest does not record its starts: $(grep '^provenance' "$work/a/polydem-manifest.txt")"
-grep -qF "made by $version on $(nproc) cores" "$work/a/summary.txt" || fail "the sweep's summary does not name the build"
+grep -qF "made by $version on $cores (" "$work/a/summary.txt" || fail "the sweep's summary does not name the build"
 # Killed and started again: the same ensembles.
 ( "$sweep" "$src/tiny.toml" --out "$work/k" --quiet > /dev/null 2>&1 & pid=$!; sleep 0.7; kill -9 $pid 2> /dev/null || true; wait $pid 2> /dev/null || true )
 "$sweep" "$src/tiny.toml" --out "$work/k" --quiet > "$work/k.stdout" || fail "resumed sweep exited $?"

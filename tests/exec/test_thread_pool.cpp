@@ -9,6 +9,8 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <sched.h>
+#include <string>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <thread>
@@ -47,6 +49,34 @@ BOOST_AUTO_TEST_CASE(a_pool_never_used_or_only_started_ends_cleanly) {
     started.start();  // a second start is nothing
   }
   BOOST_TEST(usable_cores() >= 1u);
+}
+
+// The provenance's words: all of the host's cores, or the part a binding
+// leaves ("1 of 2 cores usable", as under mpirun's one core per rank). The
+// binding is made here on this thread (sched_getaffinity(0) reads the
+// calling thread's mask) and undone.
+BOOST_AUTO_TEST_CASE(cores_text_names_the_usable_part_of_the_host) {
+  const unsigned host = host_cores(), usable = usable_cores();
+  BOOST_TEST(usable <= host);
+  BOOST_TEST(cores_text() == (usable == host ? std::to_string(host) + " cores"
+                                             : std::to_string(usable) + " of " + std::to_string(host) + " cores usable"));
+#ifdef __linux__
+  cpu_set_t was;
+  CPU_ZERO(&was);
+  BOOST_REQUIRE(sched_getaffinity(0, sizeof(was), &was) == 0);
+  int first = 0;
+  while (!CPU_ISSET(first, &was)) ++first;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(first, &one);
+  BOOST_REQUIRE(sched_setaffinity(0, sizeof(one), &one) == 0);
+  const unsigned bound = usable_cores();
+  const std::string text = cores_text();
+  BOOST_REQUIRE(sched_setaffinity(0, sizeof(was), &was) == 0);
+  BOOST_TEST(bound == 1u);
+  BOOST_TEST(text == (host == 1 ? std::string("1 cores") : "1 of " + std::to_string(host) + " cores usable"));
+  BOOST_TEST(usable_cores() == usable);
+#endif
 }
 
 // Ranks run side by side, not one after another: rank 0 waits (bounded)

@@ -18,7 +18,15 @@ unsigned usable_cores() {
   CPU_ZERO(&set);
   if (sched_getaffinity(0, sizeof(set), &set) == 0) return static_cast<unsigned>(std::max(CPU_COUNT(&set), 1));
 #endif
-  return std::max(std::thread::hardware_concurrency(), 1u);
+  return host_cores();
+}
+
+unsigned host_cores() { return std::max(std::thread::hardware_concurrency(), 1u); }
+
+std::string cores_text() {
+  const unsigned usable = usable_cores(), host = std::max(host_cores(), usable);
+  return usable == host ? std::to_string(host) + " cores"
+                        : std::to_string(usable) + " of " + std::to_string(host) + " cores usable";
 }
 
 ThreadPool::ThreadPool(unsigned threads, unsigned polls) : threads_(std::max(threads, 1u)), polls_(polls) {}

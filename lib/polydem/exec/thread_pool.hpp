@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -23,6 +24,14 @@ namespace polydem {
 
 /// The cores this process may run on (its affinity mask; at least 1).
 unsigned usable_cores();
+
+/// The host's online cores (at least 1): what usable_cores() is a part of
+/// when a launcher (mpirun, taskset) binds the process.
+unsigned host_cores();
+
+/// "2 cores" when the process may use all of the host's, else "1 of 2 cores
+/// usable": the words of provenance lines and summaries.
+std::string cores_text();
 
 /// One pause of a polling loop (the CPU's spin-wait hint).
 inline void cpu_pause() {

@@ -17,6 +17,7 @@
 #include <cstring>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace polydem::parallel::detail {
@@ -70,20 +71,27 @@ inline T read(const std::byte* in) {
 }
 
 // A listed pair's history on the wire: ids a and b, the spring, whether
-// it touched (17 bytes, packed).
-inline constexpr std::size_t kSpringBytes = 17;
-inline void append_spring(std::vector<std::byte>& out, const System::SpringRecord& r) {
+// it touched, packed field after field (no padding: 17 bytes).
+using SpringRecord = System::SpringRecord;
+inline constexpr std::size_t kSpringAt = 2 * sizeof(std::uint32_t);             // the spring's offset
+inline constexpr std::size_t kTouchingAt = kSpringAt + sizeof(double);           // the flag's offset
+inline constexpr std::size_t kSpringBytes = kTouchingAt + sizeof(std::uint8_t);  // one record
+static_assert(std::is_same_v<decltype(SpringRecord::a), std::uint32_t> && std::is_same_v<decltype(SpringRecord::b), std::uint32_t> &&
+                  std::is_same_v<decltype(SpringRecord::spring), double> &&
+                  std::is_same_v<decltype(SpringRecord::touching), std::uint8_t>,
+              "the wire layout of a pair's history follows SpringRecord's fields");
+inline void append_spring(std::vector<std::byte>& out, const SpringRecord& r) {
   append(out, r.a);
   append(out, r.b);
   append(out, r.spring);
   append(out, r.touching);
 }
-inline System::SpringRecord read_spring(const std::byte* in) {
-  System::SpringRecord h;
+inline SpringRecord read_spring(const std::byte* in) {
+  SpringRecord h;
   h.a = read<std::uint32_t>(in);
-  h.b = read<std::uint32_t>(in + 4);
-  h.spring = read<double>(in + 8);
-  h.touching = read<std::uint8_t>(in + 16);
+  h.b = read<std::uint32_t>(in + sizeof(std::uint32_t));
+  h.spring = read<double>(in + kSpringAt);
+  h.touching = read<std::uint8_t>(in + kTouchingAt);
   return h;
 }
 
