@@ -146,7 +146,7 @@ def claims_beta(path, claim, scene):
 
 
 @pytest.mark.parametrize("batch,scene,seeds", [(1, "paper_d1_strong", "1,2,3"), (1, "paper_d2_strong", "1,2,3"),
-                                               (2, "paper_d3_strong", "1,2")])
+                                               (2, "paper_d3_strong", "1,2"), (4, "paper_d4_strong", "1,3")])
 def test_the_kept_members_give_the_sweeps_own_claims(batch, scene, seeds):
     kept = SOURCE / "data" / "results" / "paper_strong_verlet"
     claims = kept / f"batch_{batch}_claims.md"
@@ -155,3 +155,16 @@ def test_the_kept_members_give_the_sweeps_own_claims(batch, scene, seeds):
     for claim, est in (("strong damping: E(t) ~ t^-1.2", row["be"]), ("R(t) ~ t^-2 for every shape and damping", row["br"])):
         mean, se = claims_beta(claims, claim, scene)
         assert f"{est.mean:.3f}" == mean and f"{est.se:.3f}" == se, (claim, est.mean, est.se)
+
+
+def test_reproduction_md_holds_the_table_the_kept_members_give():
+    """REPRODUCTION.md's table of the strong half at the paper's size is the
+    script's output on data/results/paper_strong_verlet: a member kept
+    without the table regenerated (or a table edited by hand) fails here."""
+    text = (SOURCE / "REPRODUCTION.md").read_text()
+    begin = "<!-- strong_verdicts.py data/results/paper_strong_verlet: begin -->\n"
+    end = "<!-- strong_verdicts.py: end -->"
+    assert begin in text and end in text
+    table = text[text.index(begin) + len(begin):text.index(end)]
+    rows = judged(SOURCE / "data" / "results" / "paper_strong_verlet")
+    assert table == strong_verdicts.render(rows)
