@@ -37,6 +37,7 @@ fi
 # summary too) naming the same build.
 version=$("$run" --version) || fail "--version exited $?"
 cores="$(nproc) cores"  # or under a binding (taskset, mpirun) "1 of 2 cores usable"
+[ "$(nproc)" -eq 1 ] && cores="1 core"
 [ "$(nproc)" -eq "$(getconf _NPROCESSORS_ONLN)" ] || cores="$(nproc) of $(getconf _NPROCESSORS_ONLN) cores usable"
 [[ "$version" =~ ^polydem\ [0-9]+\.[0-9]+\.[0-9]+\ \(commit\ .+,\ .+,\ .+\)$ ]] || fail "--version printed '$version'"
 grep -q '^started [0-9-]*T[0-9:]*Z by polydem ' "$out/provenance.txt" &&

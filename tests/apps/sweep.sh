@@ -52,6 +52,7 @@ grep -q "the paper's claims (claims.md)" "$work/a/summary.txt" || fail "summary 
 version=$("$sweep" --version)
 # All of the host's cores ("2 cores"), or under a binding "1 of 2 cores usable".
 cores="$(nproc) cores"
+[ "$(nproc)" -eq 1 ] && cores="1 core"
 [ "$(nproc)" -eq "$(getconf _NPROCESSORS_ONLN)" ] || cores="$(nproc) of $(getconf _NPROCESSORS_ONLN) cores usable"
 grep -q "^provenance = started [0-9-]*T[0-9:]*Z by $version; $cores, 1 thread(s) per member, 1 rank(s)$" "$work/a/polydem-manifest.txt" &&
   grep -q "^provenance = continued .* by $version; " "$work/a/polydem-manifest.txt" ||

@@ -58,8 +58,8 @@ BOOST_AUTO_TEST_CASE(a_pool_never_used_or_only_started_ends_cleanly) {
 BOOST_AUTO_TEST_CASE(cores_text_names_the_usable_part_of_the_host) {
   const unsigned host = host_cores(), usable = usable_cores();
   BOOST_TEST(usable <= host);
-  BOOST_TEST(cores_text() == (usable == host ? std::to_string(host) + " cores"
-                                             : std::to_string(usable) + " of " + std::to_string(host) + " cores usable"));
+  const std::string all = host == 1 ? "1 core" : std::to_string(host) + " cores";
+  BOOST_TEST(cores_text() == (usable == host ? all : std::to_string(usable) + " of " + std::to_string(host) + " cores usable"));
 #ifdef __linux__
   cpu_set_t was;
   CPU_ZERO(&was);
@@ -74,7 +74,7 @@ BOOST_AUTO_TEST_CASE(cores_text_names_the_usable_part_of_the_host) {
   const std::string text = cores_text();
   BOOST_REQUIRE(sched_setaffinity(0, sizeof(was), &was) == 0);
   BOOST_TEST(bound == 1u);
-  BOOST_TEST(text == (host == 1 ? std::string("1 cores") : "1 of " + std::to_string(host) + " cores usable"));
+  BOOST_TEST(text == (host == 1 ? all : "1 of " + std::to_string(host) + " cores usable"));
   BOOST_TEST(usable_cores() == usable);
 #endif
 }

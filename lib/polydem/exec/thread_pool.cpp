@@ -25,8 +25,8 @@ unsigned host_cores() { return std::max(std::thread::hardware_concurrency(), 1u)
 
 std::string cores_text() {
   const unsigned usable = usable_cores(), host = std::max(host_cores(), usable);
-  return usable == host ? std::to_string(host) + " cores"
-                        : std::to_string(usable) + " of " + std::to_string(host) + " cores usable";
+  if (usable < host) return std::to_string(usable) + " of " + std::to_string(host) + " cores usable";
+  return host == 1 ? "1 core" : std::to_string(host) + " cores";
 }
 
 ThreadPool::ThreadPool(unsigned threads, unsigned polls) : threads_(std::max(threads, 1u)), polls_(polls) {}

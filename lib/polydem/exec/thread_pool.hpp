@@ -29,8 +29,8 @@ unsigned usable_cores();
 /// when a launcher (mpirun, taskset) binds the process.
 unsigned host_cores();
 
-/// "2 cores" when the process may use all of the host's, else "1 of 2 cores
-/// usable": the words of provenance lines and summaries.
+/// "2 cores" ("1 core") when the process may use all of the host's, else
+/// "1 of 2 cores usable": the words of provenance lines and summaries.
 std::string cores_text();
 
 /// One pause of a polling loop (the CPU's spin-wait hint).
