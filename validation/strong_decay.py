@@ -141,18 +141,35 @@ def fmt(m, se, digits=3):
     return f"{m:.{digits}f}" + (f" ± {se:.{digits}f}" if se is not None else " (1 seed)")
 
 
-def report(folder, out):
-    members = {}
+def kept_members(folder, who="strong_decay.py"):
+    """(scene, seed, path) of the members kept in folder (SCENE_seedS.csv), by name; refuses a folder without any."""
+    found = []
     for name in sorted(os.listdir(folder)):
         m = re.fullmatch(r"(.+)_seed(\d+)\.csv", name)
-        if not m:
-            continue
-        rows = read_csv(os.path.join(folder, name))
+        if m:
+            found.append((m.group(1), int(m.group(2)), os.path.join(folder, name)))
+    if not found:
+        raise SystemExit(f"{who}: no SCENE_seedS.csv files in '{folder}'")
+    return found
+
+
+def write_text(text, out):
+    """text to the file out (whole or not at all: through out.part), or to stdout without one."""
+    if not out:
+        sys.stdout.write(text)
+        return
+    with open(out + ".part", "w") as f:
+        f.write(text)
+    os.replace(out + ".part", out)
+
+
+def report(folder, out):
+    members = {}
+    for scene, seed, path in kept_members(folder):
+        rows = read_csv(path)
         series = [(float(r["time_s"]), float(r["E_over_E0"])) for r in rows]
         share = [(float(r["time_s"]), float(r["fraction_in_clusters"])) for r in rows if r["fraction_in_clusters"]]
-        members.setdefault(m.group(1), []).append((int(m.group(2)), series, share))
-    if not members:
-        raise SystemExit(f"strong_decay.py: no SCENE_seedS.csv files in '{folder}'")
+        members.setdefault(scene, []).append((seed, series, share))
     lines = []
     head = "| scene | seeds | t at E/E0 = 1e-2 [s] | t at 1e-3 [s] | " + " | ".join(
         f"β over [{lo:.3g}, {hi:.3g}] s" for lo, hi in WINDOWS) + " | β, each seed's last decade | cluster share at the end |"
@@ -226,13 +243,7 @@ def report(folder, out):
     lines.append("|---|---|---|---|---|---|")
     for scene, window, m, se, n in sorted(zrows, key=lambda z: z[0]):
         lines.append(f"| {scene} | {window} | {m:.3f} ± {se:.3f} | {n} | {(m - 1) / se:+.1f} | {(m - 1.2) / se:+.1f} |")
-    text = "\n".join(lines) + "\n"
-    if out:
-        with open(out + ".part", "w") as f:
-            f.write(text)
-        os.replace(out + ".part", out)
-    else:
-        sys.stdout.write(text)
+    write_text("\n".join(lines) + "\n", out)
 
 
 def main():

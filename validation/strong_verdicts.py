@@ -51,7 +51,7 @@ import tomllib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-import strong_decay  # noqa: E402  (read_csv, mean_se)
+import strong_decay  # noqa: E402  (kept_members, read_csv, mean_se, write_text)
 
 DECIDED_BELOW = 0.02
 ABOUT_SLACK = 0.15
@@ -86,6 +86,7 @@ class Member:
         self.t = [float(r["time_s"]) for r in rows]
         self.e = [float(r["E_over_E0"]) for r in rows]
         self.r = [float(r["R_over_R0"]) for r in rows]
+        self.series = list(zip(self.t, self.e))  # (t, E/E0), as strong_decay's windows read it
         self.s = [(float(r["time_s"]), num(r["S"]), num(r.get("fraction_with_contacts"))) for r in rows if r["S"]]
         self.dir = os.path.join(folder, f"{scene}_seed{seed}")
         self.spec = self.read_scene()
@@ -138,12 +139,10 @@ class Estimate:
         self.end = statistics.fmean(ends) if ends else math.nan
         self.mean = self.se = self.tau = self.tau_se = math.nan
         if fits:
-            betas = [f["beta"] for f in fits]
-            taus = [f["tau"] for f in fits]
-            self.mean = statistics.fmean(betas)
-            self.se = statistics.stdev(betas) / math.sqrt(len(betas)) if len(betas) > 1 else fits[0]["beta_err"]
-            self.tau = statistics.fmean(taus)
-            self.tau_se = statistics.stdev(taus) / math.sqrt(len(taus)) if len(taus) > 1 else fits[0]["tau_err"]
+            self.mean, se = strong_decay.mean_se([f["beta"] for f in fits])
+            self.tau, tau_se = strong_decay.mean_se([f["tau"] for f in fits])
+            self.se = fits[0]["beta_err"] if se is None else se
+            self.tau_se = fits[0]["tau_err"] if tau_se is None else tau_se
 
     def ok(self):
         return math.isfinite(self.mean) and math.isfinite(self.se)
@@ -255,16 +254,9 @@ def nematic(members):
 
 def load(folder, only):
     groups = {}
-    for name in sorted(os.listdir(folder)):
-        m = re.fullmatch(r"(.+)_seed(\d+)\.csv", name)
-        if not m:
-            continue
-        scene, seed = m.group(1), int(m.group(2))
-        if scene in only and seed not in only[scene]:
-            continue
-        groups.setdefault(scene, []).append(Member(folder, scene, seed))
-    if not groups:
-        raise SystemExit(f"strong_verdicts.py: no SCENE_seedS.csv files in '{folder}'")
+    for scene, seed, _ in strong_decay.kept_members(folder, "strong_verdicts.py"):
+        if scene not in only or seed in only[scene]:
+            groups.setdefault(scene, []).append(Member(folder, scene, seed))
     for ms in groups.values():
         ms.sort(key=lambda m: m.seed)
     return groups
@@ -281,9 +273,9 @@ def judge(groups, polydem):
         row = {"members": ms, "spec": spec, "be": be, "br": br,
                "ve": judge_exponent(be, 1.2, ABOUT_SLACK), "vr": judge_exponent(br, 2.0, ABOUT_SLACK),
                "pc": maxwell(ms), "nematic": nematic(ms),
-               "last": strong_decay.mean_se([b for b in (strong_decay.local_exponent(list(zip(m.t, m.e)), m.t[-1] / 10, m.t[-1])
+               "last": strong_decay.mean_se([b for b in (strong_decay.local_exponent(m.series, m.t[-1] / 10, m.t[-1])
                                                          for m in ms) if b is not None]),
-               "t2": strong_decay.mean_se([x for x in (strong_decay.first_below(list(zip(m.t, m.e)), 1e-2) for m in ms) if x is not None])}
+               "t2": strong_decay.mean_se([x for x in (strong_decay.first_below(m.series, 1e-2) for m in ms) if x is not None])}
         if spec["shape"] == "rectangle" and spec["aspect"] >= 2.0:
             row["gq"] = structure_verdicts(richest_structure(ms), spec["aspect"])
         out[scene] = row
@@ -399,13 +391,7 @@ def main():
     if not os.path.isdir(a.folder):
         raise SystemExit(f"strong_verdicts.py: '{a.folder}' is not a folder")
     only = parse_only(a.only)
-    text = render(judge(load(a.folder, only), need_polydem()))
-    if a.out:
-        with open(a.out + ".part", "w") as f:
-            f.write(text)
-        os.replace(a.out + ".part", a.out)
-    else:
-        sys.stdout.write(text)
+    strong_decay.write_text(render(judge(load(a.folder, only), need_polydem())), a.out)
 
 
 if __name__ == "__main__":

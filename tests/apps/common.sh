@@ -22,3 +22,19 @@ stop_and_kill() {
 has_checkpoints() {
   [ -f "$1/checkpoint.bin" ] && { [ "${2:-1}" -lt 2 ] || [ -f "$1/checkpoint.prev.bin" ]; }
 }
+
+# cores_words: what provenance lines say of this process's cores (polydem's
+# cores_text): "2 cores" ("1 core") when it may use all of the host's, else,
+# under a binding (taskset, mpirun), "1 of 2 cores usable".
+cores_words() {
+  local usable host
+  usable=$(nproc)
+  host=$(getconf _NPROCESSORS_ONLN)
+  if [ "$usable" -lt "$host" ]; then
+    echo "$usable of $host cores usable"
+  elif [ "$host" -eq 1 ]; then
+    echo "1 core"
+  else
+    echo "$host cores"
+  fi
+}

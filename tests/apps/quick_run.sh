@@ -36,9 +36,8 @@ fi
 # Which polydem made it: --version, and the folder's provenance.txt (in the
 # summary too) naming the same build.
 version=$("$run" --version) || fail "--version exited $?"
-cores="$(nproc) cores"  # or under a binding (taskset, mpirun) "1 of 2 cores usable"
-[ "$(nproc)" -eq 1 ] && cores="1 core"
-[ "$(nproc)" -eq "$(getconf _NPROCESSORS_ONLN)" ] || cores="$(nproc) of $(getconf _NPROCESSORS_ONLN) cores usable"
+source "$(dirname "$0")/common.sh"
+cores=$(cores_words)
 [[ "$version" =~ ^polydem\ [0-9]+\.[0-9]+\.[0-9]+\ \(commit\ .+,\ .+,\ .+\)$ ]] || fail "--version printed '$version'"
 grep -q '^started [0-9-]*T[0-9:]*Z by polydem ' "$out/provenance.txt" &&
   grep -qF " by $version; $cores, " "$out/provenance.txt" && grep -qF " x 1 rank(s), activity" "$out/provenance.txt" ||

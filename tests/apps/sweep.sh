@@ -50,10 +50,8 @@ grep -q "the paper's claims (claims.md)" "$work/a/summary.txt" || fail "summary 
 [ "$(grep -c 'done earlier' "$work/again.stdout")" -eq 6 ] || fail "a finished member ran again"
 # The sweep's manifest: which build started it, and that it was run again.
 version=$("$sweep" --version)
-# All of the host's cores ("2 cores"), or under a binding "1 of 2 cores usable".
-cores="$(nproc) cores"
-[ "$(nproc)" -eq 1 ] && cores="1 core"
-[ "$(nproc)" -eq "$(getconf _NPROCESSORS_ONLN)" ] || cores="$(nproc) of $(getconf _NPROCESSORS_ONLN) cores usable"
+source "$(dirname "$0")/common.sh"
+cores=$(cores_words)
 grep -q "^provenance = started [0-9-]*T[0-9:]*Z by $version; $cores, 1 thread(s) per member, 1 rank(s)$" "$work/a/polydem-manifest.txt" &&
   grep -q "^provenance = continued .* by $version; " "$work/a/polydem-manifest.txt" ||
   fail "the sweep's manifest does not record its starts: $(grep '^provenance' "$work/a/polydem-manifest.txt")"
