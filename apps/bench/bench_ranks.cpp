@@ -25,6 +25,7 @@
 // apps/bench/ranks.sh runs it beside the host's ceiling (two one-rank runs
 // side by side) and reports medians.
 #include "paper_gas.hpp"
+#include "polydem/parallel/agree.hpp"
 #include "polydem/parallel/domain.hpp"
 #include "polydem/scene/scene_file.hpp"
 
@@ -100,9 +101,8 @@ int main(int argc, char** argv) {
     } catch (const InvalidArgument& e) {
       refused = e.what();
     }
-    int bad = refused.empty() ? 0 : 1, any = 0;
-    MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    if (any) throw InvalidArgument(refused.empty() ? "the state file was refused on another rank" : refused);
+    refused = parallel::first_refusal(MPI_COMM_WORLD, refused);
+    if (!refused.empty()) throw InvalidArgument(refused);
     parallel::DomainSystem gas(std::move(whole), MPI_COMM_WORLD, balance);
     if (!from_file) {
       gas.run(warm);  // the first split and the first list builds are not timed

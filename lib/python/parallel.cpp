@@ -4,13 +4,13 @@
 // python3-mpi4py) are both found; polydem/parallel.py wraps it.
 #include "polydem/core/error.hpp"
 #include "polydem/observe/structure.hpp"
+#include "polydem/parallel/agree.hpp"
 #include "polydem/parallel/domain.hpp"
 #include "polydem/scene/scene.hpp"
 
 #include <mpi4py/mpi4py.h>
 #include <pybind11/pybind11.h>
 
-#include <climits>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -45,14 +45,9 @@ System start(const Scene& scene, MPI_Comm comm) {
   } catch (const InvalidArgument& e) {
     error = e.what();
   }
-  int mine = error.empty() ? INT_MAX : rank, first = INT_MAX;
-  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
-  if (first == INT_MAX) return std::move(*s);
-  int length = static_cast<int>(error.size());
-  MPI_Bcast(&length, 1, MPI_INT, first, comm);
-  error.resize(static_cast<std::size_t>(length));
-  MPI_Bcast(error.data(), length, MPI_CHAR, first, comm);
-  throw InvalidArgument(error);
+  const std::string first = parallel::first_refusal(comm, error);
+  if (first.empty()) return std::move(*s);
+  throw InvalidArgument(first);
 }
 
 // A DomainSystem with its scene (to build the System a gather fills) and a

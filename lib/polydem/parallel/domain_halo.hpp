@@ -5,6 +5,7 @@
 #pragma once
 
 #include "polydem/exec/wait_slice.hpp"
+#include "polydem/parallel/agree.hpp"
 #include "polydem/parallel/domain.hpp"
 #include "polydem/simulation/settings.hpp"
 
@@ -12,7 +13,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <climits>
 #include <cstddef>
 #include <cstring>
 #include <span>
@@ -161,14 +161,7 @@ class Domain final : public Halo {
   }
   std::string agree(const std::string& mine) override {
     Scope busy(*this);
-    int first = mine.empty() ? INT_MAX : rank_, lowest = INT_MAX;
-    MPI_Allreduce(&first, &lowest, 1, MPI_INT, MPI_MIN, comm_);
-    if (lowest == INT_MAX) return "";
-    int length = static_cast<int>(mine.size());
-    MPI_Bcast(&length, 1, MPI_INT, lowest, comm_);
-    std::string text = rank_ == lowest ? mine : std::string(static_cast<std::size_t>(length), ' ');
-    MPI_Bcast(text.data(), length, MPI_CHAR, lowest, comm_);
-    return text;
+    return first_refusal(comm_, mine);
   }
 
   void rebuild(System& s) override;
