@@ -100,6 +100,7 @@ int main(int argc, char** argv) {
       if (from_file && (!parts || rank == 0)) whole.load_state(saved);
     } catch (const InvalidArgument& e) {
       refused = e.what();
+      if (refused.empty()) refused = "the state file was refused";  // an empty text reads as none
     }
     refused = parallel::first_refusal(MPI_COMM_WORLD, refused);
     if (!refused.empty()) throw InvalidArgument(refused);

@@ -44,6 +44,7 @@ System start(const Scene& scene, MPI_Comm comm) {
     s.emplace(rank == 0 ? build_system(scene) : build_system_part(scene));
   } catch (const InvalidArgument& e) {
     error = e.what();
+    if (error.empty()) error = "DomainSystem: the scene was refused";  // an empty text reads as none
   }
   const std::string first = parallel::first_refusal(comm, error);
   if (first.empty()) return std::move(*s);

@@ -6,13 +6,15 @@
 #include <mpi.h>
 
 #include <climits>
+#include <cstddef>
 #include <string>
 
 namespace polydem::parallel {
 
 /// The text of the lowest-numbered rank of `comm` whose `mine` is not empty,
 /// returned on every rank; "" when every rank's is empty. Collective: every
-/// rank of `comm` calls it, with its own refusal's message or "" for none.
+/// rank of `comm` calls it, with its own refusal's message or "" for none
+/// (so a refusal must have a message: an empty one reads as none).
 /// Which rank's message wins does not depend on timing, so the error a run
 /// reports is the same from one run to the next.
 inline std::string first_refusal(MPI_Comm comm, const std::string& mine) {
