@@ -95,14 +95,15 @@ int main(int argc, char** argv) {
     g.stepping = whole.params().stepping;
     // Parts: rank 0 alone loads (and hands out the shares); a refusal there
     // must stop every rank.
+    bool bad = false;
     std::string refused;
     try {
       if (from_file && (!parts || rank == 0)) whole.load_state(saved);
     } catch (const InvalidArgument& e) {
+      bad = true;
       refused = e.what();
-      if (refused.empty()) refused = "the state file was refused";  // an empty text reads as none
     }
-    refused = parallel::first_refusal(MPI_COMM_WORLD, refused);
+    refused = parallel::first_refusal(MPI_COMM_WORLD, bad, refused);
     if (!refused.empty()) throw InvalidArgument(refused);
     parallel::DomainSystem gas(std::move(whole), MPI_COMM_WORLD, balance);
     if (!from_file) {

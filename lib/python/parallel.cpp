@@ -44,9 +44,8 @@ System start(const Scene& scene, MPI_Comm comm) {
     s.emplace(rank == 0 ? build_system(scene) : build_system_part(scene));
   } catch (const InvalidArgument& e) {
     error = e.what();
-    if (error.empty()) error = "DomainSystem: the scene was refused";  // an empty text reads as none
   }
-  const std::string first = parallel::first_refusal(comm, error);
+  const std::string first = parallel::first_refusal(comm, !s, error);
   if (first.empty()) return std::move(*s);
   throw InvalidArgument(first);
 }

@@ -18,6 +18,7 @@ run=$1 scene=$2 out=$3
 rm -rf "$out"
 "$run" "$scene" --out "$out" --quiet > "$out.stdout"
 fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/common.sh"
 for f in summary.txt scene.toml energy.csv clusters.csv nematic.csv energy.png speeds.png structure.png nematic.png \
          clusters.png speeds_t0000.000.csv speeds_t0004.000.csv structure_t0004.000.csv fields_t0004.000.csv \
          snapshot_t0000.000.png snapshot_t0004.000.svg particles_t0004.000.vtp particles.pvd; do
@@ -36,7 +37,6 @@ fi
 # Which polydem made it: --version, and the folder's provenance.txt (in the
 # summary too) naming the same build.
 version=$("$run" --version) || fail "--version exited $?"
-source "$(dirname "$0")/common.sh"
 cores=$(cores_words)
 [[ "$version" =~ ^polydem\ [0-9]+\.[0-9]+\.[0-9]+\ \(commit\ .+,\ .+,\ .+\)$ ]] || fail "--version printed '$version'"
 grep -q '^started [0-9-]*T[0-9:]*Z by polydem ' "$out/provenance.txt" &&

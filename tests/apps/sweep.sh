@@ -14,6 +14,7 @@ sweep=$1 src=$2 work=$3
 rm -rf "$work"
 mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/common.sh"
 "$sweep" "$src/tiny.toml" --out "$work/a" --quiet > "$work/a.stdout" || fail "sweep exited $?"
 [ "$(grep -c ',done,' "$work/a/members.csv")" -eq 6 ] || fail "not every member is done"
 for s in tiny_a tiny_b; do
@@ -50,7 +51,6 @@ grep -q "the paper's claims (claims.md)" "$work/a/summary.txt" || fail "summary 
 [ "$(grep -c 'done earlier' "$work/again.stdout")" -eq 6 ] || fail "a finished member ran again"
 # The sweep's manifest: which build started it, and that it was run again.
 version=$("$sweep" --version)
-source "$(dirname "$0")/common.sh"
 cores=$(cores_words)
 grep -q "^provenance = started [0-9-]*T[0-9:]*Z by $version; $cores, 1 thread(s) per member, 1 rank(s)$" "$work/a/polydem-manifest.txt" &&
   grep -q "^provenance = continued .* by $version; " "$work/a/polydem-manifest.txt" ||

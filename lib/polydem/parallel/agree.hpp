@@ -11,16 +11,18 @@
 
 namespace polydem::parallel {
 
-/// The text of the lowest-numbered rank of `comm` whose `mine` is not empty,
-/// returned on every rank; "" when every rank's is empty. Collective: every
-/// rank of `comm` calls it, with its own refusal's message or "" for none
-/// (so a refusal must have a message: an empty one reads as none).
-/// Which rank's message wins does not depend on timing, so the error a run
-/// reports is the same from one run to the next.
-inline std::string first_refusal(MPI_Comm comm, const std::string& mine) {
+/// Whether any rank of `comm` refused, and if so the message of the
+/// lowest-numbered one that did, returned on every rank ("" when none did).
+/// Collective: every rank of `comm` calls it, saying whether it refused and
+/// why. A refusal always comes back as a refusal: one with an empty message
+/// is given the text "refused on rank K". Which rank's message wins does not
+/// depend on timing, so the error a run reports is the same from one run to
+/// the next.
+inline std::string first_refusal(MPI_Comm comm, bool refused, const std::string& message) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  int first = mine.empty() ? INT_MAX : rank, lowest = INT_MAX;
+  const std::string mine = !refused ? "" : message.empty() ? "refused on rank " + std::to_string(rank) : message;
+  int first = refused ? rank : INT_MAX, lowest = INT_MAX;
   MPI_Allreduce(&first, &lowest, 1, MPI_INT, MPI_MIN, comm);
   if (lowest == INT_MAX) return "";
   int length = static_cast<int>(mine.size());
@@ -28,6 +30,12 @@ inline std::string first_refusal(MPI_Comm comm, const std::string& mine) {
   std::string text = rank == lowest ? mine : std::string(static_cast<std::size_t>(length), ' ');
   MPI_Bcast(text.data(), length, MPI_CHAR, lowest, comm);
   return text;
+}
+
+/// The same where a non-empty `mine` is the refusal and "" none (the
+/// halo's agree()).
+inline std::string first_refusal(MPI_Comm comm, const std::string& mine) {
+  return first_refusal(comm, !mine.empty(), mine);
 }
 
 }  // namespace polydem::parallel
