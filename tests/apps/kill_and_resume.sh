@@ -27,6 +27,15 @@ start() {
   fi
   pid=$!
 }
+# --status reads the checkpoint and writes nothing.
+check_status() {
+  before=$(ls -l --time-style=+%s.%N "$out" | md5sum)
+  "$run" --status --out "$out" > "$work/status.txt" || { echo "FAIL: --status failed"; exit 1; }
+  grep -q "^status of the run in" "$work/status.txt" && grep -q " steps, t = " "$work/status.txt" ||
+    { echo "FAIL: --status printed:"; cat "$work/status.txt"; exit 1; }
+  [ "$(ls -l --time-style=+%s.%N "$out" | md5sum)" = "$before" ] || { echo "FAIL: --status changed the folder"; exit 1; }
+  statuses=$((statuses + 1))
+}
 while [ $killed -lt "$kills" ]; do
   start
   sleep "0.$((RANDOM % 40 + 5))"
@@ -45,15 +54,7 @@ while [ $killed -lt "$kills" ]; do
       rm -rf "$out"
       continue
     fi
-    # --status reads the checkpoint and writes nothing.
-    if [ -f "$out/checkpoint.bin" ] && [ $killed -le 3 ]; then
-      before=$(ls -l --time-style=+%s.%N "$out" | md5sum)
-      "$run" --status --out "$out" > "$work/status.txt" || { echo "FAIL: --status failed"; exit 1; }
-      grep -q "^status of the run in" "$work/status.txt" && grep -q " steps, t = " "$work/status.txt" ||
-        { echo "FAIL: --status printed:"; cat "$work/status.txt"; exit 1; }
-      [ "$(ls -l --time-style=+%s.%N "$out" | md5sum)" = "$before" ] || { echo "FAIL: --status changed the folder"; exit 1; }
-      statuses=$((statuses + 1))
-    fi
+    if [ -f "$out/checkpoint.bin" ] && [ $statuses -lt 3 ]; then check_status; fi
     # Every finished CSV ends with a newline (torn files would be *.partial).
     for f in "$out"/*.csv; do
       [ -e "$f" ] || continue
@@ -65,6 +66,26 @@ while [ $killed -lt "$kills" ]; do
   fi
   if [ -f "$out/summary.txt" ]; then rm -rf "$out"; fi
 done
+# The last run must be a resume, so that its record in provenance.txt can be
+# checked (and --status tried, if no kill found a checkpoint): when the kills
+# left no checkpoint (on a loaded host a fresh start may be killed before its
+# first one), start afresh and kill it once one exists.
+tries=0
+while [ ! -f "$out/checkpoint.bin" ]; do
+  tries=$((tries + 1))
+  [ $tries -le 5 ] || { echo "FAIL: five fresh starts ended without a checkpoint"; exit 1; }
+  rm -rf "$out"
+  start
+  while [ ! -f "$out/checkpoint.bin" ] && kill -0 "$pid" 2> /dev/null; do sleep 0.05; done
+  if kill -9 "$pid" 2> /dev/null; then
+    wait "$pid" 2> /dev/null || true
+    killed=$((killed + 1))
+  else
+    wait "$pid" || { echo "FAIL: the run failed; stderr:"; cat "$work/stderr.txt"; exit 1; }
+  fi
+  if [ -f "$out/summary.txt" ]; then rm -rf "$out"; fi
+done
+[ $statuses -ge 1 ] || check_status  # every kill came before a checkpoint
 # Let it finish.
 start
 wait "$pid" || { echo "FAIL: the last resume failed; stderr:"; cat "$work/stderr.txt"; exit 1; }
@@ -95,5 +116,4 @@ if grep -q '^\[trajectory\]' "$scene"; then
 fi
 echo "kills survived: $killed (fresh starts $fresh, resumes $resumed, $after_end in the clean-up after a finished run's summary); $n result files byte-identical to the uninterrupted run"
 [ $killed -ge "$kills" ] || { echo "FAIL: only $killed kills"; exit 1; }
-[ $statuses -ge 1 ] || { echo "FAIL: --status was never tried (no checkpoint after the first kills)"; exit 1; }
 echo "--status read $statuses checkpoints without changing the folder"
