@@ -76,7 +76,9 @@ while [ ! -f "$out/checkpoint.bin" ]; do
   [ $tries -le 5 ] || { echo "FAIL: five fresh starts ended without a checkpoint"; exit 1; }
   rm -rf "$out"
   start
-  while [ ! -f "$out/checkpoint.bin" ] && kill -0 "$pid" 2> /dev/null; do sleep 0.05; done
+  while [ ! -f "$out/checkpoint.bin" ] && [ ! -f "$out/summary.txt" ] && kill -0 "$pid" 2> /dev/null; do
+    sleep 0.05
+  done
   if kill -9 "$pid" 2> /dev/null; then
     wait "$pid" 2> /dev/null || true
     killed=$((killed + 1))
