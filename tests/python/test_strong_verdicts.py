@@ -148,7 +148,10 @@ def claims_beta(path, claim, scene):
 @pytest.mark.parametrize("batch,scene,seeds", [(1, "paper_d1_strong", "1,2,3"), (1, "paper_d2_strong", "1,2,3"),
                                                (2, "paper_d3_strong", "1,2"), (4, "paper_d4_strong", "1,3"),
                                                (5, "voronoi_quarter_strong", "1,2"), (6, "paper_d5_strong", "1,2"),
-                                               (8, "voronoi_half_strong", "1,2")])
+                                               (8, "voronoi_half_strong", "1,2"),
+                                               # one member per scene: the fit's own standard error
+                                               (7, "paper_d5_strong", "3"), (7, "paper_d3_strong", "3"),
+                                               (9, "voronoi_half_strong", "3"), (9, "voronoi_quarter_strong", "3")])
 def test_the_kept_members_give_the_sweeps_own_claims(batch, scene, seeds):
     kept = SOURCE / "data" / "results" / "paper_strong_verlet"
     claims = kept / f"batch_{batch}_claims.md"
