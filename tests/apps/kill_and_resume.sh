@@ -36,12 +36,22 @@ check_status() {
   [ "$(ls -l --time-style=+%s.%N "$out" | md5sum)" = "$before" ] || { echo "FAIL: --status changed the folder"; exit 1; }
   statuses=$((statuses + 1))
 }
-while [ $killed -lt "$kills" ]; do
-  start
-  sleep "0.$((RANDOM % 40 + 5))"
+# Kills the run started last: true if it was killed, false if it had ended
+# first (a failed run stops the test).
+kill_run() {
   if kill -9 "$pid" 2> /dev/null; then
     wait "$pid" 2> /dev/null || true
     killed=$((killed + 1))
+    return 0
+  fi
+  wait "$pid" || { echo "FAIL: the run failed; stderr:"; cat "$work/stderr.txt"; exit 1; }
+  return 1
+}
+while [ $killed -lt "$kills" ]; do
+  start
+  sleep "0.$((RANDOM % 40 + 5))"
+  # A run that finished before the kill is started again from scratch below, to keep killing.
+  if kill_run; then
     if [ -f "$out/summary.txt" ]; then
       # Killed in the clean-up after its summary (checkpoints and replaced
       # files are removed after it): the run had ended, so every result must
@@ -60,9 +70,6 @@ while [ $killed -lt "$kills" ]; do
       [ -e "$f" ] || continue
       if [ -n "$(tail -c 1 "$f")" ]; then echo "FAIL: torn file $f"; exit 1; fi
     done
-  else
-    # Finished before the kill: it is started again from scratch below, to keep killing.
-    wait "$pid" || { echo "FAIL: the run failed; stderr:"; cat "$work/stderr.txt"; exit 1; }
   fi
   if [ -f "$out/summary.txt" ]; then rm -rf "$out"; fi
 done
@@ -74,17 +81,11 @@ tries=0
 while [ ! -f "$out/checkpoint.bin" ]; do
   tries=$((tries + 1))
   [ $tries -le 5 ] || { echo "FAIL: five fresh starts ended without a checkpoint"; exit 1; }
-  rm -rf "$out"
   start
   while [ ! -f "$out/checkpoint.bin" ] && [ ! -f "$out/summary.txt" ] && kill -0 "$pid" 2> /dev/null; do
     sleep 0.05
   done
-  if kill -9 "$pid" 2> /dev/null; then
-    wait "$pid" 2> /dev/null || true
-    killed=$((killed + 1))
-  else
-    wait "$pid" || { echo "FAIL: the run failed; stderr:"; cat "$work/stderr.txt"; exit 1; }
-  fi
+  kill_run || true
   if [ -f "$out/summary.txt" ]; then rm -rf "$out"; fi
 done
 [ $statuses -ge 1 ] || check_status  # every kill came before a checkpoint
